@@ -1,0 +1,5 @@
+"""python -m drivetrain_cli"""
+
+from .cli import main
+
+main()

@@ -1,0 +1,63 @@
+"""Damping models for forced response (paper Eq 29).
+
+The paper assumes 5 % modal damping on all modes and builds C from the normal modal matrix
+(its refs 11, 16): C = M·Φ·diag(2·ζr·ωr)·Φᵀ·M for mass-normalised Φ. Rayleigh damping
+C = α·M + β·K gives ζr = α/(2ωr) + β·ωr/2 (Clough & Penzien, Dynamics of Structures, §12.4).
+Rigid-body modes are never damped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from .modal import ModalResult
+
+
+@dataclass(frozen=True)
+class ModalDamping:
+    """Modal damping ratios: one value for every elastic mode, or one per elastic mode."""
+
+    ratios: tuple[float, ...] = (0.05,)
+
+
+@dataclass(frozen=True)
+class RayleighDamping:
+    """C = α·M + β·K; alpha [1/s], beta [s]."""
+
+    alpha: float = 0.0
+    beta: float = 0.0
+
+
+Damping = ModalDamping | RayleighDamping
+
+
+def damping_ratios(modal: ModalResult, damping: Damping) -> np.ndarray:
+    """(m,) damping ratio of each mode of ``modal``; zero on rigid-body modes."""
+    omega = modal.omega
+    zeta = np.zeros_like(omega)
+    elastic = omega > 0.0
+    if isinstance(damping, RayleighDamping):
+        w = omega[elastic]
+        zeta[elastic] = damping.alpha / (2.0 * w) + damping.beta * w / 2.0
+        return zeta
+    ratios = np.asarray(damping.ratios, dtype=float)
+    n_elastic = int(elastic.sum())
+    if ratios.size == 1:
+        zeta[elastic] = ratios[0]
+    elif ratios.size >= n_elastic:
+        zeta[elastic] = ratios[:n_elastic]
+    else:
+        raise ModelError(
+            f"{ratios.size} modal damping ratios given for {n_elastic} elastic modes; "
+            "give one value, or one per elastic mode"
+        )
+    return zeta
+
+
+def modal_damping_matrix(modal: ModalResult, zeta: np.ndarray) -> np.ndarray:
+    """C = M·Φ·diag(2·ζ·ω)·Φᵀ·M [N·m·s/rad] for mass-normalised Φ (all modes kept)."""
+    M, phi = modal.system.M, modal.shapes
+    return M @ phi @ np.diag(2.0 * zeta * modal.omega) @ phi.T @ M

@@ -1,0 +1,134 @@
+"""Undamped modes of the semi-definite torsional system K·φ = ω²·M·φ (paper Eq 1).
+
+Solved as a symmetric standard problem through the Cholesky factor of M (M = L·Lᵀ,
+A = L⁻¹·K·L⁻ᵀ), which keeps the start-up free of scipy. Rigid-body modes are built exactly from
+the kinematics of each connected part (the null space of the spring deflections) and reported at
+0 Hz; the elastic modes come from the eigen-solution and are M-orthogonal to them.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.assembly import System
+from .describe import describe_modes, strain_energy_fractions
+
+
+class PrecisionWarning(UserWarning):
+    """The eigen-solution lost digits: the model is badly scaled or nearly locked."""
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """Modes of a :class:`System`.
+
+    omega : (m,) natural circular frequencies [rad/s], ascending, rigid-body modes exactly 0.
+    shapes : (n, m) mass-normalised shapes, φᵀ·M·φ = I [rad/√(kg·m²)].
+    n_rigid : number of rigid-body modes (one per connected part).
+    descriptions : (m,) where each mode's strain energy sits, e.g. ``"clutch spring"``.
+    """
+
+    system: System
+    omega: np.ndarray
+    shapes: np.ndarray
+    n_rigid: int
+    descriptions: tuple[str, ...]
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """Natural frequencies [Hz]."""
+        return self.omega / (2.0 * np.pi)
+
+    @property
+    def dofs(self) -> tuple[str, ...]:
+        return self.system.dofs
+
+    def scaled_shapes(self, refer_to: str | None = None) -> np.ndarray:
+        """Shapes scaled to max |φ| = 1, largest entry positive, optionally referred to a shaft.
+
+        Referring divides each DOF by its kinematic ratio θ_dof/θ_ref (its gear ratio to the
+        reference), so a rigid-body mode is flat across the gearbox.
+        """
+        shapes = self.shapes.copy()
+        if refer_to is not None:
+            shapes = shapes / kinematic_ratios(self.system, refer_to)[:, None]
+        peak = np.take_along_axis(shapes, np.abs(shapes).argmax(axis=0)[None, :], axis=0)[0]
+        return shapes / np.where(peak == 0.0, 1.0, peak)
+
+    def energy_fractions(self) -> np.ndarray:
+        """(n_springs, m) share of each mode's strain energy held by each spring."""
+        return strain_energy_fractions(self.system, self.shapes)
+
+
+def rigid_body_modes(system: System) -> np.ndarray:
+    """(n, r) mass-normalised rigid-body modes, one per connected part of the DOF graph."""
+    modes = []
+    for part in system.components():
+        D = np.array([s.deflection[part] for s in system.springs if np.any(s.deflection[part])])
+        if D.size == 0:
+            local = np.ones((len(part), 1))
+        else:
+            _, sv, vt = np.linalg.svd(D)
+            tol = sv.max() * len(part) * 1e-12
+            rank = int(np.sum(sv > tol))
+            local = vt[rank:].T
+        for column in local.T:
+            mode = np.zeros(system.size)
+            mode[part] = column
+            mode /= np.sqrt(mode @ system.M @ mode)
+            pivot = mode[np.abs(mode).argmax()]
+            modes.append(mode * np.sign(pivot))
+    return np.array(modes).T if modes else np.zeros((system.size, 0))
+
+
+def kinematic_ratios(system: System, reference: str) -> np.ndarray:
+    """θ_dof/θ_ref of every DOF in rigid-body motion (1 for DOFs not connected to ``reference``)."""
+    ref = system.index(reference)
+    ratios = np.ones(system.size)
+    rigid = rigid_body_modes(system)
+    for mode in rigid.T:
+        if abs(mode[ref]) > 1e-12:
+            support = np.abs(mode) > 1e-12
+            ratios[support] = mode[support] / mode[ref]
+    return ratios
+
+
+def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
+    """Natural frequencies and mass-normalised mode shapes of ``system``.
+
+    ``n_modes`` keeps the lowest modes (rigid-body modes included); None keeps all.
+    """
+    L = np.linalg.cholesky(system.M)
+    Linv = np.linalg.inv(L)
+    A = Linv @ system.K @ Linv.T
+    A = 0.5 * (A + A.T)
+    lam, Y = np.linalg.eigh(A)
+    rigid = rigid_body_modes(system)
+    r = rigid.shape[1]
+    scale = max(abs(lam[-1]), np.finfo(float).tiny)
+    if r and lam[r - 1] > 1e-8 * scale:
+        warnings.warn(
+            f"{system.name}: rigid-body eigenvalue {lam[r - 1]:.3g} is not small against "
+            f"{scale:.3g}; results may have lost precision",
+            PrecisionWarning,
+            stacklevel=2,
+        )
+    if r < system.size and lam[r] < 1e-12 * scale:
+        warnings.warn(
+            f"{system.name}: the lowest elastic eigenvalue {lam[r]:.3g} is within round-off of "
+            f"zero (largest {scale:.3g}); the model is too badly scaled to resolve it",
+            PrecisionWarning,
+            stacklevel=2,
+        )
+    elastic = Linv.T @ Y[:, r:]
+    omega = np.concatenate([np.zeros(r), np.sqrt(np.clip(lam[r:], 0.0, None))])
+    shapes = np.hstack([rigid, elastic])
+    peak = np.take_along_axis(shapes, np.abs(shapes).argmax(axis=0)[None, :], axis=0)[0]
+    shapes = shapes * np.sign(peak)
+    if n_modes is not None:
+        omega, shapes = omega[:n_modes], shapes[:, :n_modes]
+    descriptions = describe_modes(system, shapes, omega)
+    return ModalResult(system, omega, shapes, r, descriptions)

@@ -1,0 +1,76 @@
+"""What every command shares: loading, error handling, output folders and printing."""
+
+from __future__ import annotations
+
+import sys
+import warnings
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from ..errors import ConfigError, ConfigErrors, DrivetrainError
+from ..report.export import Outputs, json_text
+
+ConfigArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
+OutOpt = Annotated[
+    Path | None, typer.Option("--out", help="output folder [default: outputs/<config name>/]")
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="print JSON results on stdout, nothing else")]
+NoPlotsOpt = Annotated[bool, typer.Option("--no-plots", help="skip the PNG figures")]
+EngagedOpt = Annotated[
+    str | None, typer.Option("--engaged", help="override the engaged gear: 1..n, R or N")
+]
+DmfOpt = Annotated[bool, typer.Option("--dmf", help="replace the flywheel by the config's DMF")]
+
+
+def fail(message: str, code: int = 2) -> None:
+    """Print ``message`` on stderr and exit with ``code``."""
+    sys.stderr.write(message.rstrip() + "\n")
+    raise typer.Exit(code)
+
+
+@contextmanager
+def guarded() -> Iterator[None]:
+    """Turn drivetrain's errors into one clear message each and exit code 2; warnings to stderr."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            yield
+        except ConfigErrors as exc:
+            fail("\n".join(f"error: {e}" for e in exc.errors))
+        except DrivetrainError as exc:
+            fail(f"error: {exc}")
+        finally:
+            seen = set()
+            for w in caught:
+                text = f"warning: {w.message}"
+                if text not in seen:
+                    seen.add(text)
+                    sys.stderr.write(text + "\n")
+
+
+def output_folder(out: Path | None, name: str, *tags: str) -> Path:
+    """``out``, or ``outputs/<name>[-tag...]`` under the working directory."""
+    if out is not None:
+        if out.exists() and not out.is_dir():
+            raise ConfigError("--out names a file, not a folder", file=str(out))
+        return out
+    suffix = "".join(f"-{t}" for t in tags if t)
+    return Path("outputs") / f"{name}{suffix}"
+
+
+def finish(
+    outputs: Outputs, folder: Path, payload: object, as_json: bool, show: Callable[[], Any]
+) -> None:
+    """Write the staged files, then print JSON or the human view and the files written."""
+    written = outputs.commit(folder)
+    if as_json:
+        sys.stdout.write(json_text(payload))
+        return
+    show()
+    from rich.console import Console
+
+    Console().print(f"[dim]wrote {', '.join(str(p) for p in written)}[/dim]")

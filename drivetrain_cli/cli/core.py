@@ -1,0 +1,322 @@
+"""`modes`, `frf` and `validate`: the paper's Sections 2.1-2.2 (Eqs 1-19, 29-32) from a terminal."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+
+from ..analysis import (
+    ModalDamping,
+    ModalResult,
+    RayleighDamping,
+    frequency_grid,
+    frequency_response,
+    solve_modes,
+)
+from ..analysis.peaks import resonance_peaks
+from ..config import LoadedConfig, load
+from ..model import System, assemble
+from ..model.elements import GearMesh, Shaft, Weld
+from ..report.export import Outputs, csv_bytes
+from .common import (
+    ConfigArg,
+    DmfOpt,
+    EngagedOpt,
+    JsonOpt,
+    NoPlotsOpt,
+    OutOpt,
+    finish,
+    guarded,
+    output_folder,
+)
+
+
+def prepare(config: Path, engaged: str | None, dmf: bool) -> tuple[LoadedConfig, System]:
+    """Load ``config`` and assemble the system the options ask for."""
+    loaded = load(config)
+    return loaded, assemble(loaded.network(dmf=dmf, engaged=engaged))
+
+
+def variant_tags(engaged: str | None, dmf: bool) -> tuple[str, ...]:
+    return (f"gear{engaged}" if engaged else "", "dmf" if dmf else "")
+
+
+def modes_payload(modal: ModalResult, shown: int, refer_to: str | None) -> dict:
+    shapes = modal.scaled_shapes(refer_to)
+    return {
+        "model": modal.system.name,
+        "dofs": list(modal.dofs),
+        "modes": [
+            {
+                "index": k,
+                "frequency_hz": float(modal.frequencies_hz[k]),
+                "description": modal.descriptions[k],
+                "shape": shapes[:, k].tolist(),
+            }
+            for k in range(shown)
+        ],
+    }
+
+
+def shape_plot_modes(modal: ModalResult, count: int = 3) -> list[int]:
+    """Indices of the first ``count`` elastic modes (the paper's Fig 4 shows three)."""
+    return list(range(modal.n_rigid, min(modal.n_rigid + count, len(modal.omega))))
+
+
+def modes(
+    config: ConfigArg,
+    engaged: EngagedOpt = None,
+    n_modes: Annotated[int | None, typer.Option("--modes", min=1, help="modes to list")] = None,
+    refer_to: Annotated[
+        str | None, typer.Option("--refer-to", help="refer shapes to this DOF's shaft speed")
+    ] = None,
+    dmf: DmfOpt = False,
+    out: OutOpt = None,
+    as_json: JsonOpt = False,
+    no_plots: NoPlotsOpt = False,
+) -> None:
+    """Natural frequencies and mode shapes (paper Eqs 1-19, Table 4, Fig 4)."""
+    with guarded():
+        loaded, system = prepare(config, engaged, dmf)
+        modal = solve_modes(system)
+        if refer_to is not None:
+            system.index(refer_to)
+        shown = min(n_modes or system.size, system.size)
+        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf))
+        shapes = modal.scaled_shapes(refer_to)
+        outputs = Outputs()
+        outputs.add(
+            "modes.csv",
+            csv_bytes(
+                {
+                    "mode": list(range(system.size)),
+                    "frequency_hz": modal.frequencies_hz,
+                    "omega_rad_s": modal.omega,
+                    "description": list(modal.descriptions),
+                }
+            ),
+        )
+        outputs.add(
+            "mode_shapes.csv",
+            csv_bytes(
+                {
+                    "dof": list(system.dofs),
+                    **{
+                        f"mode_{k} ({modal.frequencies_hz[k]:.3f} Hz)": shapes[:, k]
+                        for k in range(system.size)
+                    },
+                }
+            ),
+        )
+        if not no_plots:
+            from ..report.export import figure_bytes
+            from ..report.plots.modes import ShapeSet, mode_shapes_figure
+
+            shape_set = ShapeSet(
+                system.name, system.dofs, modal.frequencies_hz, shapes, modal.descriptions
+            )
+            ref = f", referred to {refer_to}" if refer_to else ""
+            figure = mode_shapes_figure(
+                [shape_set], shape_plot_modes(modal, 4), f"{system.name}: mode shapes{ref}"
+            )
+            outputs.add("mode_shapes.png", figure_bytes(figure))
+
+        def show() -> None:
+            from rich.console import Console
+
+            from ..report.tables import table
+
+            Console().print(
+                table(
+                    f"{system.name}: {system.size} DOFs, {modal.n_rigid} rigid-body mode(s)",
+                    {
+                        "mode": list(range(shown)),
+                        "frequency [Hz]": modal.frequencies_hz[:shown],
+                        "order-1 speed [rpm]": modal.frequencies_hz[:shown] * 60.0,
+                        "description": list(modal.descriptions[:shown]),
+                    },
+                )
+            )
+
+        finish(outputs, folder, modes_payload(modal, shown, refer_to), as_json, show)
+
+
+def frf(
+    config: ConfigArg,
+    excite: Annotated[
+        str | None, typer.Option("--excite", help="DOF taking the unit torque")
+    ] = None,
+    response: Annotated[
+        list[str] | None, typer.Option("--response", help="response DOF (repeat for more)")
+    ] = None,
+    fmin: Annotated[float | None, typer.Option("--fmin", help="lowest frequency [Hz]")] = None,
+    fmax: Annotated[float | None, typer.Option("--fmax", help="highest frequency [Hz]")] = None,
+    points: Annotated[int | None, typer.Option("--points", help="number of frequencies")] = None,
+    log: Annotated[bool, typer.Option("--log", help="logarithmic frequency grid")] = False,
+    damping: Annotated[
+        float | None, typer.Option("--damping", help="modal damping ratio for every mode")
+    ] = None,
+    engaged: EngagedOpt = None,
+    dmf: DmfOpt = False,
+    out: OutOpt = None,
+    as_json: JsonOpt = False,
+    no_plots: NoPlotsOpt = False,
+) -> None:
+    """Mobility and transmissibility for a unit harmonic torque (paper Eqs 29-32, Fig 5)."""
+    with guarded():
+        loaded, system = prepare(config, engaged, dmf)
+        spec = loaded.config.frf
+        exc = excite or spec.excite or system.roles.get("engine") or system.dofs[0]
+        if dmf and excite is None and exc == "f":
+            exc = system.roles["engine"]
+        responses = response or spec.responses or list(system.dofs)
+        if dmf and not response:
+            responses = [system.roles["engine"] if r == "f" else r for r in responses]
+        for r in [exc, *responses]:
+            system.index(r)
+        grid = frequency_grid(
+            fmin or spec.fmin, fmax or spec.fmax, points or spec.points, log or spec.log
+        )
+        model = damping_model(loaded, damping)
+        modal = solve_modes(system)
+        result = frequency_response(modal, grid, exc, model)
+        rows = {r: system.dofs[system.index(r)] for r in responses}
+        Y, TR = result.mobility, result.transmissibility()
+        columns: dict[str, object] = {"frequency_hz": grid}
+        for r, dof in rows.items():
+            i = result.row(dof)
+            columns[f"Y_{r}{exc}_abs [rad/s/(N*m)]"] = np.abs(Y[i])
+            columns[f"Y_{r}{exc}_deg [deg]"] = np.degrees(np.angle(Y[i]))
+        for r, dof in rows.items():
+            i = result.row(dof)
+            columns[f"TR_{r}{exc}_abs [-]"] = np.abs(TR[i])
+            columns[f"TR_{r}{exc}_deg [deg]"] = np.degrees(np.angle(TR[i]))
+        outputs = Outputs()
+        outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
+        if not no_plots:
+            from ..report.export import figure_bytes
+            from ..report.plots.frf import Curve, magnitude_figure
+
+            curves = [
+                Curve(f"|Y_{r}{exc}|", grid, np.abs(Y[result.row(d)])) for r, d in rows.items()
+            ]
+            figure = magnitude_figure(
+                curves,
+                "mobility |θ̇/T| [rad/s/(N·m)], 0-peak",
+                f"{system.name}: unit torque at {exc}",
+            )
+            outputs.add("frf.png", figure_bytes(figure))
+        payload = {
+            "excitation": exc,
+            "frequency_hz": grid,
+            "mobility": {
+                r: {"abs": np.abs(Y[result.row(d)]), "deg": np.degrees(np.angle(Y[result.row(d)]))}
+                for r, d in rows.items()
+            },
+            "transmissibility": {
+                r: {
+                    "abs": np.abs(TR[result.row(d)]),
+                    "deg": np.degrees(np.angle(TR[result.row(d)])),
+                }
+                for r, d in rows.items()
+            },
+        }
+        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf))
+
+        def show() -> None:
+            from rich.console import Console
+
+            from ..report.tables import table
+
+            peaks = {r: resonance_peaks(grid, np.abs(Y[result.row(d)])) for r, d in rows.items()}
+            Console().print(
+                table(
+                    f"{system.name}: mobility peaks, unit torque at {exc} ({result.method})",
+                    {
+                        "response": [f"Y_{r}{exc}" for r in rows],
+                        "peaks [Hz]": [
+                            ", ".join(f"{f:.1f}" for f in p) or "-" for p in peaks.values()
+                        ],
+                        "max |Y| [rad/s/(N·m)]": [
+                            float(np.abs(Y[result.row(d)]).max()) for d in rows.values()
+                        ],
+                    },
+                )
+            )
+
+        finish(outputs, folder, payload, as_json, show)
+
+
+def damping_model(loaded: LoadedConfig, zeta: float | None) -> ModalDamping | RayleighDamping:
+    """The damping of the config, or one modal ratio from the command line."""
+    if zeta is not None:
+        if not 0.0 <= zeta < 1.0:
+            from ..errors import ConfigError
+
+            raise ConfigError(f"--damping must be in [0, 1), got {zeta}")
+        return ModalDamping((zeta,))
+    spec = loaded.config.damping
+    if spec.rayleigh is not None:
+        return RayleighDamping(spec.rayleigh.alpha, spec.rayleigh.beta)
+    if isinstance(spec.modal, list):
+        return ModalDamping(tuple(spec.modal))
+    return ModalDamping((spec.modal if spec.modal is not None else 0.0,))
+
+
+def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False) -> None:
+    """Check a config and print the model: DOFs, couplings, power path, loose gears."""
+    with guarded():
+        loaded = load(config)
+        network = loaded.network(dmf=dmf, engaged=engaged)
+        system = assemble(network)
+        from rich.console import Console
+
+        from ..report.tables import table
+
+        console = Console()
+        members = {d: [] for d in system.dofs}
+        for node, row in zip(system.nodes, system.T, strict=True):
+            members[system.dofs[int(np.flatnonzero(row)[0])]].append(node)
+        labels = {i.name: i.label for i in network.inertias}
+        console.print(
+            table(
+                f"{loaded.path}: valid. {system.size} DOFs",
+                {
+                    "DOF": list(system.dofs),
+                    "label": [labels[d] for d in system.dofs],
+                    "inertia [kg·m²]": np.diag(system.M),
+                    "rigidly carries": [
+                        ", ".join(m for m in members[d] if m != d) or "-" for d in system.dofs
+                    ],
+                },
+            )
+        )
+        kinds, values = [], []
+        for c in network.couplings:
+            if isinstance(c, Shaft):
+                kinds.append("shaft")
+                values.append(f"k = {c.stiffness:g} N·m/rad")
+            elif isinstance(c, GearMesh):
+                kinds.append("mesh")
+                stiff = "rigid" if c.rigid else f"k = {c.stiffness:g} N/m"
+                values.append(f"R = {c.radius_a * 1e3:g}/{c.radius_b * 1e3:g} mm, {stiff}")
+            else:
+                assert isinstance(c, Weld)
+                kinds.append("weld")
+                values.append("rigid")
+        console.print(
+            table(
+                "couplings",
+                {
+                    "name": [c.name for c in network.couplings],
+                    "type": kinds,
+                    "between": [f"{c.a} - {c.b}" for c in network.couplings],
+                    "value": values,
+                },
+            )
+        )
+        for note in network.notes:
+            console.print(note)

@@ -1,0 +1,272 @@
+"""Config -> :class:`Network`. The manual-transmission template compiles into the general network.
+
+Reading of the paper (Yoon & Lee 2013, Fig 1, Eqs 2-19): each gear pair has a wheel fixed to one
+shaft and a loose wheel on the other; the engaged gear's synchronizer welds its loose wheel to its
+shaft, and every other loose wheel is a DOF of its own, driven only through its mesh. Fixed
+wheels are lumped into their shafts (Table 2 gives no inertia for them). The tire inertia is
+lumped with the vehicle, I_v + I_t (Eq 3), and each axle is differential -k_j- CV joint -k_v-
+vehicle (Eqs 11-12, 18-19).
+"""
+
+from __future__ import annotations
+
+from ..errors import ConfigError, ModelError
+from ..model import GearMesh, Inertia, Network, Shaft, Weld
+from ..model.elements import Coupling
+from ..model.variants import with_dmf
+from .schema import DrivetrainConfig, NetworkSpec, Transmission
+
+NEUTRAL = {"N", "n", "neutral"}
+REVERSE = {"R", "r", "reverse"}
+SURGING = "axles / vehicle"
+
+
+def build_network(config: DrivetrainConfig, name: str, *, dmf: bool = False) -> Network:
+    """The network a config describes; ``dmf`` swaps in the dual-mass flywheel of ``dmf:``.
+
+    Raises ConfigError with the field path (no file or line; the loader adds them).
+    """
+    if config.transmission is not None:
+        network = transmission_network(config.transmission, name)
+    else:
+        assert config.network is not None
+        network = general_network(config.network, name)
+    if dmf:
+        spec = config.dmf
+        if spec is None:
+            raise ConfigError("--dmf needs a 'dmf:' section in the config", field="dmf")
+        base = network.inertia(network.role("engine")).inertia
+        primary = spec.primary_inertia or base * (spec.primary_fraction or 0.0)
+        secondary = spec.secondary_inertia or base * (spec.secondary_fraction or 0.0)
+        try:
+            network = with_dmf(
+                network, primary, secondary, spec.stiffness, spec.clutch_stiffness, spec.damping
+            )
+        except ModelError as exc:
+            raise ConfigError(str(exc), field="dmf") from None
+    return network
+
+
+def engaged_gear(tm: Transmission, engaged: str | None = None) -> str:
+    """Normalised engaged gear: a key of ``gears``, ``'R'`` or ``'N'``."""
+    gear = tm.engaged if engaged is None else engaged
+    if gear in NEUTRAL:
+        return "N"
+    if gear in REVERSE:
+        if tm.reverse is None:
+            raise ConfigError(
+                "reverse is engaged but the transmission has no 'reverse' gear",
+                field="transmission.engaged",
+            )
+        return "R"
+    if gear not in tm.gears:
+        allowed = ", ".join([*tm.gears, *(["R"] if tm.reverse else []), "N"])
+        raise ConfigError(
+            f"gear {gear!r} is not defined; allowed: {allowed}", field="transmission.engaged"
+        )
+    return gear
+
+
+def transmission_network(tm: Transmission, name: str, engaged: str | None = None) -> Network:
+    """Compile the manual-transmission template (paper Fig 1) into a network.
+
+    DOF order for third gear follows paper Eq 2: f, h, i, o, loose wheels on the output shaft,
+    reverse idler and wheel, loose wheels on the input shaft, d, jl, jr, v.
+    """
+    gear = engaged_gear(tm, engaged)
+    shaft_node = {"input": "i", "output": "o"}
+    inertias = [
+        Inertia("f", tm.flywheel.inertia, "flywheel"),
+        Inertia("h", tm.clutch.hub_inertia, "clutch hub"),
+        Inertia("i", tm.input_shaft.inertia, "input shaft"),
+        Inertia("o", tm.output_shaft.inertia, "output shaft"),
+    ]
+    couplings: list[Coupling] = [
+        Shaft("clutch", "f", "h", tm.clutch.stiffness, tm.clutch.damping, "clutch spring"),
+        Shaft(
+            "input shaft", "h", "i", tm.input_shaft.stiffness, tm.input_shaft.damping, "input shaft"
+        ),
+    ]
+    fixed: list[Inertia] = []
+    loose_by_shaft: dict[str, list[Inertia]] = {"output": [], "input": []}
+    meshes: list[Coupling] = []
+    loose_names: list[str] = []
+    for key, pair in tm.gears.items():
+        side = pair.loose_on
+        other = "input" if side == "output" else "output"
+        inertia = {"input": pair.input_inertia, "output": pair.output_inertia}
+        loose = f"{shaft_node[side]}{key}"
+        held = f"{shaft_node[other]}{key}"
+        loose_inertia = Inertia(loose, inertia[side], f"gear {key} loose wheel")
+        fixed.append(Inertia(held, inertia[other], f"gear {key} fixed wheel"))
+        if key == gear:
+            fixed.append(loose_inertia)
+            couplings.append(Weld(f"synchro {key}", shaft_node[side], loose))
+        else:
+            loose_by_shaft[side].append(loose_inertia)
+            loose_names.append(loose)
+        couplings.append(Weld(f"fixed {key}", shaft_node[other], held))
+        kg = pair.mesh_stiffness or tm.mesh_stiffness
+        meshes.append(
+            GearMesh(
+                f"mesh {key}",
+                f"i{key}",
+                f"o{key}",
+                pair.input_radius,
+                pair.output_radius,
+                kg,
+                group=f"mesh: {loose if key != gear else f'gear {key}'}",
+            )
+        )
+    reverse_nodes: list[Inertia] = []
+    if tm.reverse is not None:
+        rv = tm.reverse
+        side = rv.loose_on
+        other = "input" if side == "output" else "output"
+        inertia = {"input": rv.input_inertia, "output": rv.output_inertia}
+        loose = f"{shaft_node[side]}r"
+        held = f"{shaft_node[other]}r"
+        loose_inertia = Inertia(loose, inertia[side], "reverse loose wheel")
+        reverse_nodes.append(Inertia("ri", rv.idler_inertia, "reverse idler"))
+        fixed.append(Inertia(held, inertia[other], "reverse fixed wheel"))
+        if gear == "R":
+            fixed.append(loose_inertia)
+            couplings.append(Weld("synchro R", shaft_node[side], loose))
+        else:
+            reverse_nodes.append(loose_inertia)
+            loose_names.append(loose)
+        couplings.append(Weld("fixed R", shaft_node[other], held))
+        kg = rv.mesh_stiffness or tm.mesh_stiffness
+        meshes.append(
+            GearMesh("mesh R1", "ir", "ri", rv.input_radius, rv.idler_radius, kg, group="mesh: ri")
+        )
+        meshes.append(
+            GearMesh(
+                "mesh R2",
+                "ri",
+                "or",
+                rv.idler_radius,
+                rv.output_radius,
+                kg,
+                group="mesh: ri" if gear == "R" else f"mesh: {loose}",
+            )
+        )
+        loose_names.append("ri")
+    inertias += loose_by_shaft["output"] + reverse_nodes + loose_by_shaft["input"]
+    fd, left, right = tm.final_drive, tm.axles.left, tm.axles.right
+    inertias += [
+        Inertia("d", tm.differential.inertia, "differential"),
+        Inertia("jl", left.joint_inertia, "left CV joint"),
+        Inertia("jr", right.joint_inertia, "right CV joint"),
+        Inertia("v", tm.vehicle.inertia, "vehicle"),
+    ]
+    fixed.append(Inertia("t", tm.vehicle.tire_inertia, "tires and rotors"))
+    fixed.append(Inertia("od", 0.0, "final drive pinion"))
+    couplings += meshes
+    couplings += [
+        Weld("tires", "v", "t"),
+        Weld("pinion", "o", "od"),
+        GearMesh(
+            "final drive",
+            "od",
+            "d",
+            fd.pinion_radius,
+            fd.ring_radius,
+            fd.mesh_stiffness,
+            group="final drive",
+        ),
+        Shaft("left joint", "d", "jl", left.joint_stiffness, group=SURGING),
+        Shaft("right joint", "d", "jr", right.joint_stiffness, group=SURGING),
+        Shaft("left drive shaft", "jl", "v", left.shaft_stiffness, group=SURGING),
+        Shaft("right drive shaft", "jr", "v", right.shaft_stiffness, group=SURGING),
+    ]
+    watch = []
+    for key in tm.watch:
+        if key not in tm.gears:
+            raise ConfigError(f"watched gear {key!r} is not defined", field="transmission.watch")
+        pair = tm.gears[key]
+        if key != gear:
+            watch.append(f"{shaft_node[pair.loose_on]}{key}")
+    path = (
+        "neutral: no gear carries power; input and output shafts turn freely"
+        if gear == "N"
+        else f"power path: f -clutch- h -k_i- i -gear {gear}- o -final drive- d -axles- v"
+    )
+    notes = (
+        f"engaged: {gear}",
+        path,
+        "loose (unloaded) wheels: " + (", ".join(loose_names) or "none"),
+    )
+    roles = {"engine": "f", "gearbox": "i", "output": "o", "vehicle": "v", "watch": ",".join(watch)}
+    return Network(name, tuple(inertias + fixed), tuple(couplings), roles, notes)
+
+
+def general_network(spec: NetworkSpec, name: str) -> Network:
+    """The ``network:`` section as a network, with field paths on reference errors."""
+    names = [i.name for i in spec.inertias]
+    seen: set[str] = set()
+    for k, item in enumerate(spec.inertias):
+        if item.name in seen:
+            raise ConfigError(
+                f"duplicate DOF name {item.name!r}", field=f"network.inertias.{k}.name"
+            )
+        seen.add(item.name)
+    couplings: list[Coupling] = []
+    used: set[str] = set()
+    for k, c in enumerate(spec.couplings):
+        for end, node in enumerate(c.between):
+            if node not in seen:
+                raise ConfigError(
+                    f"unknown DOF {node!r}; known DOFs: {', '.join(names)}",
+                    field=f"network.couplings.{k}.between.{end}",
+                )
+        a, b = c.between
+        if a == b:
+            raise ConfigError(
+                f"coupling joins {a!r} to itself", field=f"network.couplings.{k}.between"
+            )
+        label = c.name or f"{c.type} {a}-{b}"
+        if label in used:
+            raise ConfigError(
+                f"duplicate coupling name {label!r}", field=f"network.couplings.{k}.name"
+            )
+        used.add(label)
+        if c.type == "shaft":
+            couplings.append(Shaft(label, a, b, c.stiffness, c.damping, c.group or label))
+        elif c.type == "mesh":
+            couplings.append(
+                GearMesh(
+                    label, a, b, c.radii[0], c.radii[1], c.stiffness, c.damping, c.group or label
+                )
+            )
+        else:
+            couplings.append(Weld(label, a, b))
+    connected = {n for c in couplings for n in (c.a, c.b)}
+    if len(names) > 1:
+        for k, n in enumerate(names):
+            if n not in connected:
+                raise ConfigError(
+                    f"DOF {n!r} is not connected to anything; add a coupling or remove it",
+                    field=f"network.inertias.{k}",
+                )
+    roles_spec = spec.roles
+    roles: dict[str, str] = {}
+    for role in ("engine", "gearbox", "output", "vehicle"):
+        value = getattr(roles_spec, role)
+        if value is not None:
+            if value not in seen:
+                raise ConfigError(
+                    f"unknown DOF {value!r}; known DOFs: {', '.join(names)}",
+                    field=f"network.roles.{role}",
+                )
+            roles[role] = value
+    for k, w in enumerate(roles_spec.watch):
+        if w not in seen:
+            raise ConfigError(f"unknown DOF {w!r}", field=f"network.roles.watch.{k}")
+    roles["watch"] = ",".join(roles_spec.watch)
+    roles.setdefault("engine", names[0])
+    inertias = tuple(Inertia(i.name, i.inertia, i.label) for i in spec.inertias)
+    try:
+        return Network(name, inertias, tuple(couplings), roles)
+    except ModelError as exc:
+        raise ConfigError(str(exc), field="network") from None

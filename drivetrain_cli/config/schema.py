@@ -1,0 +1,329 @@
+"""The config schema: every section a driveline YAML file may hold. Unknown keys are rejected.
+
+Values are SI numbers or strings with units (``"18.30 mm"``); see :mod:`drivetrain_cli.units`.
+"""
+
+from __future__ import annotations
+
+import itertools
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from .quantities import (
+    Angle,
+    Fraction,
+    Hz,
+    InertiaOrZero,
+    InertiaQ,
+    Length,
+    LinearDamping,
+    LinearStiffness,
+    Ratio,
+    Rpm,
+    Torque,
+    TorsionalDamping,
+    TorsionalStiffness,
+)
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+# --- manual transmission template -------------------------------------------------------------
+
+
+class Flywheel(Strict):
+    inertia: InertiaQ = Field(description="flywheel inertia I_f")
+
+
+class ClutchStage(Strict):
+    """One stage of the multi-stage clutch damper curve (paper Fig 9), symmetric about 0."""
+
+    label: str = Field(description="stage name, e.g. '3'")
+    stiffness: TorsionalStiffness
+    end_angle: Angle | None = Field(
+        None, description="relative angle where this stage ends (None: the last stage)"
+    )
+
+
+class Clutch(Strict):
+    hub_inertia: InertiaQ = Field(description="clutch hub inertia I_h")
+    stiffness: TorsionalStiffness = Field(description="linear clutch stiffness k_C")
+    damping: TorsionalDamping = 0.0
+    stages: list[ClutchStage] | None = Field(
+        None, description="multi-stage torque-angle curve, softest stage first"
+    )
+
+    @field_validator("stages")
+    @classmethod
+    def _angles_increase(cls, stages: list[ClutchStage] | None) -> list[ClutchStage] | None:
+        if stages is None:
+            return None
+        if len(stages) < 2:
+            raise ValueError("a multi-stage clutch needs at least two stages")
+        ends = [s.end_angle for s in stages]
+        if any(e is None for e in ends[:-1]):
+            raise ValueError("every stage but the last needs an end_angle")
+        inner = [e for e in ends[:-1] if e is not None]
+        if any(b <= a for a, b in itertools.pairwise(inner)):
+            raise ValueError("stage end angles must increase")
+        if ends[-1] is not None and ends[-1] <= inner[-1]:
+            raise ValueError("stage end angles must increase")
+        labels = [s.label for s in stages]
+        if len(set(labels)) != len(labels):
+            raise ValueError("stage labels must be unique")
+        return stages
+
+
+class InputShaft(Strict):
+    inertia: InertiaQ = Field(description="input shaft inertia I_i (fixed wheels lumped in)")
+    stiffness: TorsionalStiffness = Field(description="hub to input shaft stiffness k_i")
+    damping: TorsionalDamping = 0.0
+
+
+class OutputShaft(Strict):
+    inertia: InertiaQ = Field(description="output shaft inertia I_o (fixed wheels lumped in)")
+
+
+class GearPair(Strict):
+    input_radius: Length
+    output_radius: Length
+    input_inertia: InertiaOrZero = 0.0
+    output_inertia: InertiaOrZero = 0.0
+    loose_on: Literal["input", "output"] = Field(
+        description="shaft that carries the loose wheel (the one a synchronizer locks)"
+    )
+    mesh_stiffness: LinearStiffness | None = Field(None, description="overrides the common k_g")
+
+
+class ReverseGear(Strict):
+    input_radius: Length
+    idler_radius: Length
+    output_radius: Length
+    input_inertia: InertiaOrZero = 0.0
+    idler_inertia: InertiaQ
+    output_inertia: InertiaOrZero = 0.0
+    loose_on: Literal["input", "output"] = "output"
+    mesh_stiffness: LinearStiffness | None = None
+
+
+class FinalDrive(Strict):
+    pinion_radius: Length = Field(description="R_od, on the output shaft")
+    ring_radius: Length = Field(description="R_d, on the differential")
+    mesh_stiffness: LinearStiffness = Field(description="k_d")
+
+
+class Differential(Strict):
+    inertia: InertiaQ
+
+
+class Axle(Strict):
+    joint_inertia: InertiaQ = Field(description="CV joint inertia I_jl / I_jr")
+    joint_stiffness: TorsionalStiffness = Field(description="differential to joint, k_jl / k_jr")
+    shaft_stiffness: TorsionalStiffness = Field(description="joint to wheel, k_v1 / k_v2")
+
+
+class Axles(Strict):
+    left: Axle
+    right: Axle
+
+
+class Vehicle(Strict):
+    inertia: InertiaQ = Field(description="vehicle inertia at the wheels, I_v")
+    tire_inertia: InertiaOrZero = Field(0.0, description="tires and rotors, I_t")
+
+
+GearName = Annotated[str, Field(pattern=r"^[1-9][0-9]?$")]
+
+
+class Transmission(Strict):
+    flywheel: Flywheel
+    clutch: Clutch
+    input_shaft: InputShaft
+    output_shaft: OutputShaft
+    mesh_stiffness: LinearStiffness = Field(description="gear mesh stiffness k_g")
+    gears: dict[GearName, GearPair] = Field(min_length=1)
+    reverse: ReverseGear | None = None
+    final_drive: FinalDrive
+    differential: Differential
+    axles: Axles
+    vehicle: Vehicle
+    engaged: str = Field(description="a forward gear ('3'), 'R' for reverse, or 'N' for neutral")
+    watch: list[str] = Field(
+        default_factory=list, description="unloaded gears to keep in a reduction, e.g. ['5']"
+    )
+
+    @field_validator("engaged", mode="before")
+    @classmethod
+    def _engaged_text(cls, value: object) -> object:
+        return str(value) if isinstance(value, int) and not isinstance(value, bool) else value
+
+    @field_validator("gears", mode="before")
+    @classmethod
+    def _gear_keys(cls, value: object) -> object:
+        if isinstance(value, dict):
+            return {str(k) if isinstance(k, int) else k: v for k, v in value.items()}
+        return value
+
+    @field_validator("watch", mode="before")
+    @classmethod
+    def _watch_text(cls, value: object) -> object:
+        if isinstance(value, list):
+            return [str(v) if isinstance(v, int) else v for v in value]
+        return value
+
+
+# --- general network ----------------------------------------------------------------------------
+
+
+class NetInertia(Strict):
+    name: str = Field(pattern=r"^[A-Za-z_][A-Za-z0-9_.-]*$")
+    inertia: InertiaQ
+    label: str = ""
+
+
+class NetShaft(Strict):
+    type: Literal["shaft"]
+    name: str | None = None
+    between: tuple[str, str]
+    stiffness: TorsionalStiffness
+    damping: TorsionalDamping = 0.0
+    group: str | None = Field(None, description="name used to describe modes, e.g. 'clutch'")
+
+
+class NetMesh(Strict):
+    type: Literal["mesh"]
+    name: str | None = None
+    between: tuple[str, str]
+    radii: tuple[Length, Length]
+    stiffness: LinearStiffness | None = Field(None, description="linear mesh stiffness")
+    rigid: bool = False
+    damping: LinearDamping = 0.0
+    group: str | None = None
+
+    @model_validator(mode="after")
+    def _stiff_or_rigid(self) -> NetMesh:
+        if self.rigid == (self.stiffness is not None):
+            raise ValueError("a mesh needs either a stiffness or 'rigid: true', not both")
+        return self
+
+
+class NetWeld(Strict):
+    type: Literal["weld"]
+    name: str | None = None
+    between: tuple[str, str]
+
+
+NetCoupling = Annotated[NetShaft | NetMesh | NetWeld, Field(discriminator="type")]
+
+
+class Roles(Strict):
+    engine: str | None = Field(None, description="excited DOF, engine side of rattle criteria")
+    gearbox: str | None = Field(None, description="gearbox side of the rattle criterion")
+    output: str | None = None
+    vehicle: str | None = None
+    watch: list[str] = Field(default_factory=list, description="loose gears to keep in reduction")
+
+
+class NetworkSpec(Strict):
+    inertias: list[NetInertia] = Field(min_length=1)
+    couplings: list[NetCoupling] = Field(default_factory=list)
+    roles: Roles = Roles()
+
+
+# --- studies ------------------------------------------------------------------------------------
+
+
+class DMF(Strict):
+    """Dual-mass flywheel (paper Sec. 3.3, Fig 6): the flywheel splits into two masses."""
+
+    primary_fraction: Fraction | None = Field(None, description="I_fa as a fraction of I_f")
+    primary_inertia: InertiaQ | None = None
+    secondary_fraction: Fraction | None = Field(None, description="I_fb as a fraction of I_f")
+    secondary_inertia: InertiaQ | None = None
+    stiffness: TorsionalStiffness = Field(description="DMF spring k_f")
+    damping: TorsionalDamping = 0.0
+    clutch_stiffness: TorsionalStiffness = Field(description="clutch stiffness used with a DMF")
+
+    @model_validator(mode="after")
+    def _one_of_each(self) -> DMF:
+        for side in ("primary", "secondary"):
+            given = [getattr(self, f"{side}_fraction"), getattr(self, f"{side}_inertia")]
+            if sum(v is not None for v in given) != 1:
+                raise ValueError(f"give exactly one of {side}_fraction and {side}_inertia")
+        return self
+
+
+class Rayleigh(Strict):
+    alpha: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.0
+    beta: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.0
+
+
+class DampingSpec(Strict):
+    """Paper Eq 29: 5 % modal damping on every elastic mode unless told otherwise."""
+
+    modal: Ratio | list[Ratio] | None = 0.05
+    rayleigh: Rayleigh | None = None
+
+    @model_validator(mode="after")
+    def _one_model(self) -> DampingSpec:
+        if self.rayleigh is not None and self.modal not in (None, 0.05):
+            raise ValueError("give either modal or rayleigh damping, not both")
+        return self
+
+
+class FrfSpec(Strict):
+    excite: str | None = Field(None, description="DOF that takes the unit torque (engine role)")
+    responses: list[str] | None = None
+    fmin: Hz = 0.5
+    fmax: Hz = 500.0
+    points: Annotated[int, Field(ge=2, le=1_000_000)] = 2000
+    log: bool = False
+
+
+class Harmonic(Strict):
+    order: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+    amplitude: Torque | None = Field(None, description="0-peak torque at every speed")
+    table: list[tuple[Rpm, Torque]] | None = Field(
+        None, description="0-peak torque against rpm, as [rpm, torque] rows"
+    )
+
+
+class Engine(Strict):
+    cylinders: Annotated[int, Field(ge=1, le=24)] = 4
+    strokes: Literal[2, 4] = 4
+    idle_rpm: Rpm = 800.0
+    max_rpm: Rpm = 6000.0
+    operating_rpm: list[Rpm] = Field(default_factory=lambda: [1800.0])
+    harmonics: list[Harmonic] = Field(default_factory=list)
+
+    @model_validator(mode="after")
+    def _range(self) -> Engine:
+        if self.max_rpm <= self.idle_rpm:
+            raise ValueError("max_rpm must exceed idle_rpm")
+        return self
+
+
+AnalysisName = Literal["modes", "frf", "reduce", "clutch-sweep", "campbell", "orders"]
+
+
+class DrivetrainConfig(Strict):
+    """A driveline: a manual-transmission template or a general network, and its studies."""
+
+    name: str | None = Field(None, description="model name; defaults to the file name")
+    description: str = ""
+    transmission: Transmission | None = None
+    network: NetworkSpec | None = None
+    dmf: DMF | None = None
+    damping: DampingSpec = DampingSpec()
+    frf: FrfSpec = FrfSpec()
+    engine: Engine | None = None
+    analyses: list[AnalysisName] | None = None
+
+    @model_validator(mode="after")
+    def _one_driveline(self) -> DrivetrainConfig:
+        if (self.transmission is None) == (self.network is None):
+            raise ValueError("give exactly one of 'transmission' and 'network'")
+        return self

@@ -1,0 +1,71 @@
+"""A driveline as a network of named inertias and couplings."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from ..errors import ModelError
+from .elements import Coupling, Inertia
+
+
+@dataclass(frozen=True)
+class Network:
+    """Named inertias joined by shafts, gear meshes and welds.
+
+    ``roles`` names the DOFs that analyses look for: ``engine`` (excitation and the engine side of
+    rattle criteria), ``gearbox`` (input shaft), ``output``, ``vehicle``, and ``watch`` (a
+    comma-separated list of unloaded loose gears to keep in a reduction). ``notes`` holds lines for
+    ``drivetrain validate``, such as the power path of the engaged gear.
+    """
+
+    name: str
+    inertias: tuple[Inertia, ...]
+    couplings: tuple[Coupling, ...]
+    roles: Mapping[str, str] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        names = [i.name for i in self.inertias]
+        seen: set[str] = set()
+        for name in names:
+            if name in seen:
+                raise ModelError(f"duplicate DOF name {name!r}")
+            seen.add(name)
+        for inertia in self.inertias:
+            if not inertia.inertia >= 0.0 or inertia.inertia == float("inf"):
+                raise ModelError(f"inertia {inertia.name!r} must be finite and >= 0")
+        coupling_names: set[str] = set()
+        for c in self.couplings:
+            if c.name in coupling_names:
+                raise ModelError(f"duplicate coupling name {c.name!r}")
+            coupling_names.add(c.name)
+            for end in (c.a, c.b):
+                if end not in seen:
+                    raise ModelError(
+                        f"coupling {c.name!r} refers to unknown DOF {end!r}; "
+                        f"known DOFs: {', '.join(names)}"
+                    )
+            if c.a == c.b:
+                raise ModelError(f"coupling {c.name!r} joins {c.a!r} to itself")
+        connected = {c.a for c in self.couplings} | {c.b for c in self.couplings}
+        if len(self.inertias) > 1:
+            lonely = [n for n in names if n not in connected]
+            if lonely:
+                raise ModelError(
+                    f"DOF {lonely[0]!r} is not connected to anything; add a coupling or remove it"
+                )
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(i.name for i in self.inertias)
+
+    def inertia(self, name: str) -> Inertia:
+        for item in self.inertias:
+            if item.name == name:
+                return item
+        raise ModelError(f"no DOF named {name!r}; known DOFs: {', '.join(self.names)}")
+
+    def role(self, role: str, default: str | None = None) -> str:
+        """DOF name that plays ``role``; falls back to ``default`` or the first DOF."""
+        return self.roles.get(role) or default or self.inertias[0].name

@@ -1,0 +1,36 @@
+"""Rich tables for the terminal. Column names carry units."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+from rich.table import Table
+
+
+def table(title: str, columns: Mapping[str, Sequence[object]], *, digits: int = 4) -> Table:
+    """A rich table from named columns; floats shown with ``digits`` significant digits."""
+    out = Table(title=title, title_justify="left", header_style="bold")
+    names = list(columns)
+    for n in names:
+        out.add_column(n, justify="left" if _is_text(columns[n]) else "right")
+    rows = len(next(iter(columns.values()))) if columns else 0
+    for r in range(rows):
+        out.add_row(*(_show(columns[n][r], digits) for n in names))
+    return out
+
+
+def _is_text(values: Sequence[object]) -> bool:
+    return bool(len(values)) and isinstance(values[0], str)
+
+
+def _show(value: object, digits: int) -> str:
+    if isinstance(value, str):
+        return value
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return str(value)
+    v = float(value)  # type: ignore[arg-type]
+    if v == 0.0:
+        return "0"
+    return f"{v:.{digits}g}" if abs(v) < 1e-3 or abs(v) >= 1e5 else f"{v:.{max(digits - 1, 1)}f}"

@@ -1,0 +1,110 @@
+"""Physical quantities written as strings in configs, e.g. ``"18.30 mm"`` or ``"1838 N*m/rad"``.
+
+A deliberately small parser: SI base dimensions (kg, m, s) plus the plane angle (rad) kept as a
+dimension of its own, so that a torque (N·m) is never taken for a torsional stiffness (N·m/rad).
+It replaces pint for one reason: pint costs ~0.3 s of import on every CLI start.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+# dimension exponents: (kg, m, s, rad)
+Dim = tuple[int, int, int, int]
+
+_UNITS: dict[str, tuple[float, Dim]] = {
+    "kg": (1.0, (1, 0, 0, 0)),
+    "g": (1e-3, (1, 0, 0, 0)),
+    "t": (1e3, (1, 0, 0, 0)),
+    "m": (1.0, (0, 1, 0, 0)),
+    "cm": (1e-2, (0, 1, 0, 0)),
+    "mm": (1e-3, (0, 1, 0, 0)),
+    "um": (1e-6, (0, 1, 0, 0)),
+    "km": (1e3, (0, 1, 0, 0)),
+    "s": (1.0, (0, 0, 1, 0)),
+    "ms": (1e-3, (0, 0, 1, 0)),
+    "min": (60.0, (0, 0, 1, 0)),
+    "N": (1.0, (1, 1, -2, 0)),
+    "kN": (1e3, (1, 1, -2, 0)),
+    "MN": (1e6, (1, 1, -2, 0)),
+    "J": (1.0, (1, 2, -2, 0)),
+    "rad": (1.0, (0, 0, 0, 1)),
+    "mrad": (1e-3, (0, 0, 0, 1)),
+    "deg": (math.pi / 180.0, (0, 0, 0, 1)),
+    "rev": (2.0 * math.pi, (0, 0, 0, 1)),
+    "Hz": (1.0, (0, 0, -1, 0)),
+    "rpm": (2.0 * math.pi / 60.0, (0, 0, -1, 1)),
+}
+
+# Named dimensions that config fields ask for, with the SI unit they are stored in.
+DIMENSIONS: dict[str, tuple[Dim, str]] = {
+    "inertia": ((1, 2, 0, 0), "kg*m^2"),
+    "length": ((0, 1, 0, 0), "m"),
+    "torsional_stiffness": ((1, 2, -2, -1), "N*m/rad"),
+    "linear_stiffness": ((1, 0, -2, 0), "N/m"),
+    "torsional_damping": ((1, 2, -1, -1), "N*m*s/rad"),
+    "linear_damping": ((1, 0, -1, 0), "N*s/m"),
+    "torque": ((1, 2, -2, 0), "N*m"),
+    "angle": ((0, 0, 0, 1), "rad"),
+    "frequency": ((0, 0, -1, 0), "Hz"),
+    "dimensionless": ((0, 0, 0, 0), "1"),
+}
+
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
+_TOKEN = re.compile(r"([*/]?)\s*([A-Za-z]+)(?:\^?(-?\d+))?")
+_SUPERSCRIPT = str.maketrans({"²": "^2", "³": "^3", "·": "*", "⁻": "-", "¹": "1"})
+
+
+class UnitError(ValueError):
+    """A quantity string cannot be parsed or has the wrong dimension."""
+
+
+def _parse_unit(text: str) -> tuple[float, Dim]:
+    """Scale factor to SI and dimension of a unit expression such as ``N*m/rad``."""
+    text = text.translate(_SUPERSCRIPT).replace(" ", "*")
+    scale, dim = 1.0, [0, 0, 0, 0]
+    pos, sign = 0, 1
+    while pos < len(text):
+        match = _TOKEN.match(text, pos)
+        if not match or match.end() == pos:
+            raise UnitError(f"cannot read unit {text!r}")
+        op, name, power = match.groups()
+        if op == "/":
+            sign = -1
+        elif op == "*" and pos == 0:
+            raise UnitError(f"cannot read unit {text!r}")
+        if name not in _UNITS:
+            known = ", ".join(sorted(_UNITS))
+            raise UnitError(f"unknown unit {name!r}; known units: {known}")
+        factor, unit_dim = _UNITS[name]
+        exponent = sign * (int(power) if power else 1)
+        scale *= factor**exponent
+        dim = [d + exponent * u for d, u in zip(dim, unit_dim, strict=True)]
+        pos = match.end()
+    return scale, (dim[0], dim[1], dim[2], dim[3])
+
+
+def parse_quantity(value: object, dimension: str) -> float:
+    """Return ``value`` in SI units of ``dimension`` (a key of :data:`DIMENSIONS`).
+
+    Numbers are taken as already in SI. Strings are ``"<number> <unit>"``.
+    """
+    expected, si = DIMENSIONS[dimension]
+    if isinstance(value, bool):
+        raise UnitError(f"expected a number or a quantity in {si}, got {value!r}")
+    if isinstance(value, int | float):
+        return float(value)
+    if not isinstance(value, str):
+        raise UnitError(f"expected a number or a quantity in {si}, got {type(value).__name__}")
+    match = _QUANTITY.match(value)
+    if not match:
+        raise UnitError(f"expected '<number> <unit>' with a unit of {si}, got {value!r}")
+    number, unit = float(match.group(1)), match.group(2)
+    if not unit:
+        return number
+    scale, dim = _parse_unit(unit)
+    if dim != expected:
+        raise UnitError(f"unit {unit!r} is not a {dimension.replace('_', ' ')} (expected {si})")
+    return number * scale
