@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import typer
 
-from . import core
+from . import batch, core, orders, paper
 
 app = typer.Typer(
     name="drivetrain",
@@ -16,6 +16,9 @@ app = typer.Typer(
 app.command()(core.modes)
 app.command()(core.frf)
 app.command()(core.validate)
+paper.register(app)
+batch.register(app)
+orders.register(app)
 
 
 def main() -> None:

@@ -11,7 +11,9 @@ from typing import Annotated, Any
 
 import typer
 
+from ..config import LoadedConfig, load
 from ..errors import ConfigError, ConfigErrors, DrivetrainError
+from ..model import System, assemble
 from ..report.export import Outputs, json_text
 
 ConfigArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
@@ -24,6 +26,31 @@ EngagedOpt = Annotated[
     str | None, typer.Option("--engaged", help="override the engaged gear: 1..n, R or N")
 ]
 DmfOpt = Annotated[bool, typer.Option("--dmf", help="replace the flywheel by the config's DMF")]
+ReducedOpt = Annotated[
+    bool, typer.Option("--reduced", help="analyse the reduced model (paper Eqs 20-28)")
+]
+
+
+def prepare(
+    config: Path,
+    *,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+) -> tuple[LoadedConfig, System]:
+    """Load ``config`` and assemble the system the options ask for (full or reduced)."""
+    loaded = load(config)
+    network = loaded.network(dmf=dmf, engaged=engaged)
+    if not reduced:
+        return loaded, assemble(network)
+    from ..analysis.reduction import reduce_network
+
+    return loaded, reduce_network(network).reduced
+
+
+def variant_tags(engaged: str | None, dmf: bool, reduced: bool = False) -> tuple[str, ...]:
+    """Suffixes of the default output folder for a model variant."""
+    return (f"gear{engaged}" if engaged else "", "reduced" if reduced else "", "dmf" if dmf else "")
 
 
 def fail(message: str, code: int = 2) -> None:

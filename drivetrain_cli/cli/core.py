@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Annotated
 
 import numpy as np
@@ -18,7 +17,7 @@ from ..analysis import (
 )
 from ..analysis.peaks import resonance_peaks
 from ..config import LoadedConfig, load
-from ..model import System, assemble
+from ..model import assemble
 from ..model.elements import GearMesh, Shaft, Weld
 from ..report.export import Outputs, csv_bytes
 from .common import (
@@ -28,20 +27,13 @@ from .common import (
     JsonOpt,
     NoPlotsOpt,
     OutOpt,
+    ReducedOpt,
     finish,
     guarded,
     output_folder,
+    prepare,
+    variant_tags,
 )
-
-
-def prepare(config: Path, engaged: str | None, dmf: bool) -> tuple[LoadedConfig, System]:
-    """Load ``config`` and assemble the system the options ask for."""
-    loaded = load(config)
-    return loaded, assemble(loaded.network(dmf=dmf, engaged=engaged))
-
-
-def variant_tags(engaged: str | None, dmf: bool) -> tuple[str, ...]:
-    return (f"gear{engaged}" if engaged else "", "dmf" if dmf else "")
 
 
 def modes_payload(modal: ModalResult, shown: int, refer_to: str | None) -> dict:
@@ -74,18 +66,19 @@ def modes(
         str | None, typer.Option("--refer-to", help="refer shapes to this DOF's shaft speed")
     ] = None,
     dmf: DmfOpt = False,
+    reduced: ReducedOpt = False,
     out: OutOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
 ) -> None:
     """Natural frequencies and mode shapes (paper Eqs 1-19, Table 4, Fig 4)."""
     with guarded():
-        loaded, system = prepare(config, engaged, dmf)
+        loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
         modal = solve_modes(system)
         if refer_to is not None:
             system.index(refer_to)
         shown = min(n_modes or system.size, system.size)
-        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf))
+        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
         shapes = modal.scaled_shapes(refer_to)
         outputs = Outputs()
         outputs.add(
@@ -161,13 +154,14 @@ def frf(
     ] = None,
     engaged: EngagedOpt = None,
     dmf: DmfOpt = False,
+    reduced: ReducedOpt = False,
     out: OutOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
 ) -> None:
     """Mobility and transmissibility for a unit harmonic torque (paper Eqs 29-32, Fig 5)."""
     with guarded():
-        loaded, system = prepare(config, engaged, dmf)
+        loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
         spec = loaded.config.frf
         exc = excite or spec.excite or system.roles.get("engine") or system.dofs[0]
         if dmf and excite is None and exc == "f":
@@ -224,7 +218,7 @@ def frf(
                 for r, d in rows.items()
             },
         }
-        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf))
+        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
 
         def show() -> None:
             from rich.console import Console
