@@ -197,7 +197,14 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
         path,
         "loose (unloaded) wheels: " + (", ".join(loose_names) or "none"),
     )
-    roles = {"engine": "f", "gearbox": "i", "output": "o", "vehicle": "v", "watch": ",".join(watch)}
+    roles = {
+        "engine": "f",
+        "hub": "h",
+        "gearbox": "i",
+        "output": "o",
+        "vehicle": "v",
+        "watch": ",".join(watch),
+    }
     return Network(name, tuple(inertias + fixed), tuple(couplings), roles, notes)
 
 

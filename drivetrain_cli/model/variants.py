@@ -53,6 +53,7 @@ def with_dmf(
         raise ModelError("no coupling in group 'clutch spring' for the DMF's clutch stiffness")
     roles = dict(network.roles)
     roles["engine"] = primary_name
+    roles["secondary"] = secondary_name
     return replace(
         network,
         name=f"{network.name} (DMF)",

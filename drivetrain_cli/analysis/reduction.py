@@ -1,0 +1,304 @@
+"""Reduction of a driveline network to a few DOFs (paper Sec. 2.2, Eqs 20-28).
+
+One general reducer, three operations (Den Hartog, Mechanical Vibrations, 1985, pp. 351-353;
+Friswell et al., Dynamics of Rotating Machines, 2010, §2.4):
+
+1. Gear meshes with an end outside the kept set are made rigid: the constraint θb = −(Ra/Rb)·θa
+   reflects inertias and stiffnesses through the gear ratio squared (Eqs 23-24, 27).
+2. A removed DOF that sits between two shafts is condensed statically (springs in series) and its
+   inertia is lumped half and half onto its neighbours (``lumped``, Eqs 25-26, 28a); or all removed
+   DOFs are condensed at once with the Guyan transformation and its consistent mass (``guyan``;
+   Guyan, AIAA J. 3(2), 1965).
+3. Parallel shafts between the same two nodes are merged (Eq 28a: k_eq = Σ k_j·k_v/(k_j + k_v)).
+
+Kept DOFs beyond a rigidized mesh are referred to the shaft upstream of it (Eqs 27b, 28b: the
+vehicle takes (R_od/R_d)²·I_ve and (R_od/R_d)²·k_eq), so a rigid-body motion is flat across
+shafts, while DOFs joined by a flexible mesh keep their own coordinates (Eq 22).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import Literal
+
+import numpy as np
+
+from ..errors import ModelError
+from ..model import GearMesh, Network, Shaft, Spring, System, assemble
+from ..model.elements import Coupling
+
+Method = Literal["lumped", "guyan"]
+METHODS: tuple[str, ...] = ("lumped", "guyan")
+KEEP_ROLES = ("engine", "secondary", "hub", "gearbox", "watch", "output", "vehicle")
+
+
+@dataclass(frozen=True)
+class Reduction:
+    """A full model and its reduction.
+
+    kept : DOF names of ``full`` kept in ``reduced`` (``reduced.dofs == kept``).
+    scale : (len(kept),) θ_full[kept] = scale·θ_reduced (referral through rigidized meshes).
+    """
+
+    full: System
+    reduced: System
+    kept: tuple[str, ...]
+    scale: np.ndarray
+    method: str
+
+    @property
+    def kept_index(self) -> np.ndarray:
+        """Rows of the full model's DOFs that are kept, in reduced order."""
+        return np.array([self.full.dofs.index(k) for k in self.kept])
+
+
+def default_keep(network: Network) -> list[str]:
+    """The DOFs named by the network's roles, in the paper's order (Eq 20): flywheel (and DMF
+    secondary), clutch hub, input shaft, watched unloaded gears, output shaft, vehicle."""
+    keep: list[str] = []
+    for role in KEEP_ROLES:
+        for name in filter(None, network.roles.get(role, "").split(",")):
+            if name not in keep:
+                keep.append(name)
+    return keep
+
+
+def reduce_network(
+    network: Network, keep: Sequence[str] | None = None, method: str = "lumped"
+) -> Reduction:
+    """Reduce ``network`` to the DOFs ``keep`` (default :func:`default_keep`) by ``method``."""
+    if method not in METHODS:
+        raise ModelError(f"unknown reduction method {method!r}; allowed: {', '.join(METHODS)}")
+    full = assemble(network)
+    kept = _kept_dofs(full, list(keep) if keep else default_keep(network))
+    rigid = _rigidize(network, full, kept)
+    scale_of = _referral(rigid, kept)
+    if method == "lumped":
+        reduced_network = _merge_parallel(_condense(rigid, kept))
+        body = assemble(reduced_network)
+    else:
+        body = _guyan(assemble(rigid), kept)
+    reduced = _in_kept_coordinates(body, kept, scale_of, f"{network.name} (reduced)")
+    scale = np.array([scale_of[k] for k in kept])
+    return Reduction(full, reduced, tuple(kept), scale, method)
+
+
+def _kept_dofs(full: System, keep: list[str]) -> list[str]:
+    if len(keep) < 2:
+        raise ModelError(
+            "a reduction needs at least two DOFs to keep; name them with --keep "
+            f"(DOFs: {', '.join(full.dofs)})"
+        )
+    kept: list[str] = []
+    for name in keep:
+        dof = full.dofs[full.index(name)]
+        if dof in kept:
+            raise ModelError(f"DOF {dof!r} is kept twice")
+        kept.append(dof)
+    return kept
+
+
+def _rigidize(network: Network, full: System, kept: list[str]) -> Network:
+    """Make rigid every flexible mesh with an end outside the kept DOFs (step 1).
+
+    A mesh stays flexible where making it rigid would weld two kept DOFs together (the second
+    mesh of a reverse idler whose idler is removed, for instance).
+    """
+    parent = list(range(full.size))
+    holds_kept = [d in kept for d in full.dofs]
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    couplings = []
+    for c in network.couplings:
+        if isinstance(c, GearMesh) and not c.rigid:
+            a, b = root(full.index(c.a)), root(full.index(c.b))
+            both_kept = full.dofs[full.index(c.a)] in kept and full.dofs[full.index(c.b)] in kept
+            if not both_kept and a != b and not (holds_kept[a] and holds_kept[b]):
+                parent[b] = a
+                holds_kept[a] = holds_kept[a] or holds_kept[b]
+                c = replace(c, stiffness=None)
+        couplings.append(c)
+    return replace(network, couplings=tuple(couplings))
+
+
+def _groups(network: Network) -> tuple[System, dict[str, int]]:
+    system = assemble(network)
+    return system, {
+        n: int(np.flatnonzero(row)[0]) for n, row in zip(system.nodes, system.T, strict=True)
+    }
+
+
+def _referral(rigid: Network, kept: list[str]) -> dict[str, float]:
+    """θ_node(kept) = s·θ'_kept: across shafts the rigid-body motion stays flat, across a
+    flexible mesh each side keeps its own coordinate."""
+    system, group = _groups(rigid)
+    ratio = {n: system.T[i, group[n]] for i, n in enumerate(system.nodes)}
+    anchor = {group[k]: k for k in kept}
+    scale: dict[int, float] = {}
+    for start in [group[k] for k in kept] + list(range(system.size)):
+        if start in scale:
+            continue
+        scale[start] = 1.0 / ratio[anchor[start]] if start in anchor else 1.0
+        queue = deque([start])
+        while queue:
+            g = queue.popleft()
+            for c in rigid.couplings:
+                for p, q in ((c.a, c.b), (c.b, c.a)):
+                    if group[p] != g or group[q] == g or group[q] in scale:
+                        continue
+                    if isinstance(c, GearMesh):
+                        scale[group[q]] = (
+                            1.0 / ratio[anchor[group[q]]] if group[q] in anchor else 1.0
+                        )
+                    else:
+                        scale[group[q]] = ratio[p] * scale[g] / ratio[q]
+                    queue.append(group[q])
+    return {k: scale[group[k]] * ratio[k] for k in kept}
+
+
+def _condense(rigid: Network, kept: list[str]) -> Network:
+    """Remove every DOF outside ``kept`` that sits between two shafts (step 2, lumped)."""
+    network = rigid
+    while True:
+        system, group = _groups(network)
+        keep_groups = {group[k] for k in kept}
+        removable = [g for g in range(system.size) if g not in keep_groups]
+        if not removable:
+            return network
+        g = removable[0]
+        members = [n for n in network.names if group[n] == g]
+        springs = [
+            c
+            for c in network.couplings
+            if _flexible(c) and group[c.a] != group[c.b] and g in (group[c.a], group[c.b])
+        ]
+        if (
+            len(members) != 1
+            or len(springs) not in (1, 2)
+            or not all(isinstance(c, Shaft) for c in springs)
+        ):
+            raise ModelError(
+                f"DOF {system.dofs[g]!r} cannot be lumped away (it is not a single inertia "
+                "between at most two shafts); keep it, or use --method guyan"
+            )
+        network = _remove_node(network, members[0], springs)  # type: ignore[arg-type]
+
+
+def _flexible(c: Coupling) -> bool:
+    return isinstance(c, Shaft) or (isinstance(c, GearMesh) and not c.rigid)
+
+
+def _remove_node(network: Network, node: str, springs: list[Shaft]) -> Network:
+    """Series-combine the shafts at ``node`` and lump its inertia on its neighbours (Eqs 25-28)."""
+    ends = [c.b if c.a == node else c.a for c in springs]
+    share = network.inertia(node).inertia / len(ends)
+    inertias = tuple(
+        replace(i, inertia=i.inertia + share * ends.count(i.name))
+        for i in network.inertias
+        if i.name != node
+    )
+    couplings = [c for c in network.couplings if c not in springs]
+    if len(springs) == 2 and ends[0] != ends[1]:
+        k1, k2 = springs[0].stiffness, springs[1].stiffness
+        c1, c2 = springs[0].damping, springs[1].damping
+        series = Shaft(
+            f"{springs[0].name} + {springs[1].name}",
+            ends[0],
+            ends[1],
+            k1 * k2 / (k1 + k2),
+            c1 * c2 / (c1 + c2) if c1 + c2 > 0.0 else 0.0,
+            springs[0].group,
+        )
+        couplings.append(series)
+    return replace(network, inertias=inertias, couplings=tuple(couplings))
+
+
+def _merge_parallel(network: Network) -> Network:
+    """One shaft per node pair: stiffnesses and dampings of parallel shafts add (Eq 28a)."""
+    merged: dict[frozenset[str], Shaft] = {}
+    others: list[Coupling] = []
+    for c in network.couplings:
+        if not isinstance(c, Shaft):
+            others.append(c)
+            continue
+        key = frozenset((c.a, c.b))
+        if key in merged:
+            m = merged[key]
+            merged[key] = replace(
+                m,
+                name=f"{m.name} || {c.name}",
+                stiffness=m.stiffness + c.stiffness,
+                damping=m.damping + c.damping,
+            )
+        else:
+            merged[key] = c
+    return replace(network, couplings=tuple(others + list(merged.values())))
+
+
+def _guyan(system: System, kept: list[str]) -> System:
+    """Static condensation of all removed DOFs with consistent mass (Guyan 1965).
+
+    θ = G·θ_m with G = [I; −K_ss⁻¹·K_sm]; M_r = Gᵀ·M·G, K_r = Gᵀ·K·G, C_r = Gᵀ·C·G.
+    """
+    m = [system.index(k) for k in kept]
+    s = [i for i in range(system.size) if i not in m]
+    G = np.zeros((system.size, len(m)))
+    G[m, np.arange(len(m))] = 1.0
+    if s:
+        Kss = system.K[np.ix_(s, s)]
+        if np.linalg.matrix_rank(Kss) < len(s):
+            raise ModelError(
+                "the removed DOFs include a part with no kept DOF, so it cannot be condensed; "
+                "keep one DOF of every connected part"
+            )
+        G[s] = -np.linalg.solve(Kss, system.K[np.ix_(s, m)])
+    springs = tuple(replace(sp, deflection=sp.deflection @ G) for sp in system.springs)
+    nodes = tuple(system.dofs[i] for i in m)
+    return replace(
+        system,
+        dofs=nodes,
+        M=G.T @ system.M @ G,
+        K=G.T @ system.K @ G,
+        C=G.T @ system.C @ G,
+        T=np.eye(len(m)),
+        nodes=nodes,
+        springs=springs,
+    )
+
+
+def _in_kept_coordinates(
+    body: System, kept: list[str], scale_of: dict[str, float], name: str
+) -> System:
+    """Reorder ``body`` to ``kept`` and change to coordinates θ'_k = θ_k/scale_of[k]."""
+    columns = [body.index(k) for k in kept]
+    ratio = np.array(
+        [
+            body.T[body.nodes.index(k), c] if k in body.nodes else 1.0
+            for k, c in zip(kept, columns, strict=True)
+        ]
+    )
+    S = np.zeros((body.size, len(kept)))
+    S[columns, np.arange(len(kept))] = np.array([scale_of[k] for k in kept]) / ratio
+    springs = tuple(
+        Spring(sp.name, sp.group, sp.stiffness, sp.damping, sp.deflection @ S)
+        for sp in body.springs
+    )
+    roles = {r: v for r, v in body.roles.items() if all(x in kept for x in v.split(",") if x)}
+    return System(
+        name,
+        tuple(kept),
+        S.T @ body.M @ S,
+        S.T @ body.K @ S,
+        S.T @ body.C @ S,
+        np.eye(len(kept)),
+        tuple(kept),
+        springs,
+        roles,
+    )
