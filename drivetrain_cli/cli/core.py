@@ -16,8 +16,8 @@ from ..analysis import (
     solve_modes,
 )
 from ..analysis.peaks import resonance_peaks
-from ..config import LoadedConfig, load
-from ..model import assemble
+from ..config import LoadedConfig
+from ..model import System
 from ..model.elements import GearMesh, Shaft, Weld
 from ..report.export import Outputs, csv_bytes
 from .common import (
@@ -28,6 +28,7 @@ from .common import (
     NoPlotsOpt,
     OutOpt,
     ReducedOpt,
+    Run,
     finish,
     guarded,
     output_folder,
@@ -74,67 +75,78 @@ def modes(
     """Natural frequencies and mode shapes (paper Eqs 1-19, Table 4, Fig 4)."""
     with guarded():
         loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
-        modal = solve_modes(system)
-        if refer_to is not None:
-            system.index(refer_to)
-        shown = min(n_modes or system.size, system.size)
+        run = modes_run(system, n_modes=n_modes, refer_to=refer_to, plots=not no_plots)
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
-        shapes = modal.scaled_shapes(refer_to)
-        outputs = Outputs()
-        outputs.add(
-            "modes.csv",
-            csv_bytes(
-                {
-                    "mode": list(range(system.size)),
-                    "frequency_hz": modal.frequencies_hz,
-                    "omega_rad_s": modal.omega,
-                    "description": list(modal.descriptions),
-                }
-            ),
+        finish(run.outputs, folder, run.payload, as_json, run.show)
+
+
+def modes_run(
+    system: System,
+    *,
+    n_modes: int | None = None,
+    refer_to: str | None = None,
+    plots: bool = True,
+) -> Run:
+    """Solve the modes of ``system`` and stage ``modes.csv``, ``mode_shapes.csv`` and the plot."""
+    modal = solve_modes(system)
+    if refer_to is not None:
+        system.index(refer_to)
+    shown = min(n_modes or system.size, system.size)
+    shapes = modal.scaled_shapes(refer_to)
+    outputs = Outputs()
+    outputs.add(
+        "modes.csv",
+        csv_bytes(
+            {
+                "mode": list(range(system.size)),
+                "frequency_hz": modal.frequencies_hz,
+                "omega_rad_s": modal.omega,
+                "description": list(modal.descriptions),
+            }
+        ),
+    )
+    outputs.add(
+        "mode_shapes.csv",
+        csv_bytes(
+            {
+                "dof": list(system.dofs),
+                **{
+                    f"mode_{k} ({modal.frequencies_hz[k]:.3f} Hz)": shapes[:, k]
+                    for k in range(system.size)
+                },
+            }
+        ),
+    )
+    if plots:
+        from ..report.export import figure_bytes
+        from ..report.plots.modes import ShapeSet, mode_shapes_figure
+
+        shape_set = ShapeSet(
+            system.name, system.dofs, modal.frequencies_hz, shapes, modal.descriptions
         )
-        outputs.add(
-            "mode_shapes.csv",
-            csv_bytes(
-                {
-                    "dof": list(system.dofs),
-                    **{
-                        f"mode_{k} ({modal.frequencies_hz[k]:.3f} Hz)": shapes[:, k]
-                        for k in range(system.size)
-                    },
-                }
-            ),
+        ref = f", referred to {refer_to}" if refer_to else ""
+        figure = mode_shapes_figure(
+            [shape_set], shape_plot_modes(modal, 4), f"{system.name}: mode shapes{ref}"
         )
-        if not no_plots:
-            from ..report.export import figure_bytes
-            from ..report.plots.modes import ShapeSet, mode_shapes_figure
+        outputs.add("mode_shapes.png", figure_bytes(figure))
 
-            shape_set = ShapeSet(
-                system.name, system.dofs, modal.frequencies_hz, shapes, modal.descriptions
+    def show() -> None:
+        from rich.console import Console
+
+        from ..report.tables import table
+
+        Console().print(
+            table(
+                f"{system.name}: {system.size} DOFs, {modal.n_rigid} rigid-body mode(s)",
+                {
+                    "mode": list(range(shown)),
+                    "frequency [Hz]": modal.frequencies_hz[:shown],
+                    "description": list(modal.descriptions[:shown]),
+                },
             )
-            ref = f", referred to {refer_to}" if refer_to else ""
-            figure = mode_shapes_figure(
-                [shape_set], shape_plot_modes(modal, 4), f"{system.name}: mode shapes{ref}"
-            )
-            outputs.add("mode_shapes.png", figure_bytes(figure))
+        )
 
-        def show() -> None:
-            from rich.console import Console
-
-            from ..report.tables import table
-
-            Console().print(
-                table(
-                    f"{system.name}: {system.size} DOFs, {modal.n_rigid} rigid-body mode(s)",
-                    {
-                        "mode": list(range(shown)),
-                        "frequency [Hz]": modal.frequencies_hz[:shown],
-                        "order-1 speed [rpm]": modal.frequencies_hz[:shown] * 60.0,
-                        "description": list(modal.descriptions[:shown]),
-                    },
-                )
-            )
-
-        finish(outputs, folder, modes_payload(modal, shown, refer_to), as_json, show)
+    return Run(outputs, modes_payload(modal, shown, refer_to), show)
 
 
 def frf(
@@ -162,86 +174,113 @@ def frf(
     """Mobility and transmissibility for a unit harmonic torque (paper Eqs 29-32, Fig 5)."""
     with guarded():
         loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
-        spec = loaded.config.frf
-        exc = excite or spec.excite or system.roles.get("engine") or system.dofs[0]
-        if dmf and excite is None and exc == "f":
-            exc = system.roles["engine"]
-        responses = response or spec.responses or list(system.dofs)
-        if dmf and not response:
-            responses = [system.roles["engine"] if r == "f" else r for r in responses]
-        for r in [exc, *responses]:
-            system.index(r)
-        grid = frequency_grid(
-            fmin or spec.fmin, fmax or spec.fmax, points or spec.points, log or spec.log
+        run = frf_run(
+            loaded,
+            system,
+            excite=excite,
+            response=response,
+            fmin=fmin,
+            fmax=fmax,
+            points=points,
+            log=log,
+            damping=damping,
+            dmf=dmf,
+            plots=not no_plots,
         )
-        model = damping_model(loaded, damping)
-        modal = solve_modes(system)
-        result = frequency_response(modal, grid, exc, model)
-        rows = {r: system.dofs[system.index(r)] for r in responses}
-        Y, TR = result.mobility, result.transmissibility()
-        columns: dict[str, object] = {"frequency_hz": grid}
-        for r, dof in rows.items():
-            i = result.row(dof)
-            columns[f"Y_{r}{exc}_abs [rad/s/(N*m)]"] = np.abs(Y[i])
-            columns[f"Y_{r}{exc}_deg [deg]"] = np.degrees(np.angle(Y[i]))
-        for r, dof in rows.items():
-            i = result.row(dof)
-            columns[f"TR_{r}{exc}_abs [-]"] = np.abs(TR[i])
-            columns[f"TR_{r}{exc}_deg [deg]"] = np.degrees(np.angle(TR[i]))
-        outputs = Outputs()
-        outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
-        if not no_plots:
-            from ..report.export import figure_bytes
-            from ..report.plots.frf import Curve, magnitude_figure
-
-            curves = [
-                Curve(f"|Y_{r}{exc}|", grid, np.abs(Y[result.row(d)])) for r, d in rows.items()
-            ]
-            figure = magnitude_figure(
-                curves,
-                "mobility |θ̇/T| [rad/s/(N·m)], 0-peak",
-                f"{system.name}: unit torque at {exc}",
-            )
-            outputs.add("frf.png", figure_bytes(figure))
-        payload = {
-            "excitation": exc,
-            "frequency_hz": grid,
-            "mobility": {
-                r: {"abs": np.abs(Y[result.row(d)]), "deg": np.degrees(np.angle(Y[result.row(d)]))}
-                for r, d in rows.items()
-            },
-            "transmissibility": {
-                r: {
-                    "abs": np.abs(TR[result.row(d)]),
-                    "deg": np.degrees(np.angle(TR[result.row(d)])),
-                }
-                for r, d in rows.items()
-            },
-        }
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
+        finish(run.outputs, folder, run.payload, as_json, run.show)
 
-        def show() -> None:
-            from rich.console import Console
 
-            from ..report.tables import table
+def frf_run(
+    loaded: LoadedConfig,
+    system: System,
+    *,
+    excite: str | None = None,
+    response: list[str] | None = None,
+    fmin: float | None = None,
+    fmax: float | None = None,
+    points: int | None = None,
+    log: bool = False,
+    damping: float | None = None,
+    dmf: bool = False,
+    plots: bool = True,
+) -> Run:
+    """Compute the FRF the config's ``frf:`` section (and the overrides) asks for; stage it."""
+    spec = loaded.config.frf
+    exc = excite or spec.excite or system.roles.get("engine") or system.dofs[0]
+    if dmf and excite is None and exc == "f":
+        exc = system.roles["engine"]
+    responses = response or spec.responses or list(system.dofs)
+    if dmf and not response:
+        responses = [system.roles["engine"] if r == "f" else r for r in responses]
+    for r in [exc, *responses]:
+        system.index(r)
+    grid = frequency_grid(
+        fmin or spec.fmin, fmax or spec.fmax, points or spec.points, log or spec.log
+    )
+    model = damping_model(loaded, damping)
+    modal = solve_modes(system)
+    result = frequency_response(modal, grid, exc, model)
+    rows = {r: system.dofs[system.index(r)] for r in responses}
+    Y, TR = result.mobility, result.transmissibility()
+    columns: dict[str, object] = {"frequency_hz": grid}
+    for r, dof in rows.items():
+        i = result.row(dof)
+        columns[f"Y_{r}{exc}_abs [rad/s/(N*m)]"] = np.abs(Y[i])
+        columns[f"Y_{r}{exc}_deg [deg]"] = np.degrees(np.angle(Y[i]))
+    for r, dof in rows.items():
+        i = result.row(dof)
+        columns[f"TR_{r}{exc}_abs [-]"] = np.abs(TR[i])
+        columns[f"TR_{r}{exc}_deg [deg]"] = np.degrees(np.angle(TR[i]))
+    outputs = Outputs()
+    outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
+    if plots:
+        from ..report.export import figure_bytes
+        from ..report.plots.frf import Curve, magnitude_figure
 
-            peaks = {r: resonance_peaks(grid, np.abs(Y[result.row(d)])) for r, d in rows.items()}
-            Console().print(
-                table(
-                    f"{system.name}: mobility peaks, unit torque at {exc} ({result.method})",
-                    {
-                        "response": [f"Y_{r}{exc}" for r in rows],
-                        "peaks [Hz]": [
-                            ", ".join(f"{f:.1f}" for f in p) or "-" for p in peaks.values()
-                        ],
-                        "max |Y| [rad/s/(N·m)]": [
-                            float(np.abs(Y[result.row(d)]).max()) for d in rows.values()
-                        ],
-                    },
-                )
+        curves = [Curve(f"|Y_{r}{exc}|", grid, np.abs(Y[result.row(d)])) for r, d in rows.items()]
+        figure = magnitude_figure(
+            curves,
+            "mobility |θ̇/T| [rad/s/(N·m)], 0-peak",
+            f"{system.name}: unit torque at {exc}",
+        )
+        outputs.add("frf.png", figure_bytes(figure))
+    payload = {
+        "excitation": exc,
+        "frequency_hz": grid,
+        "mobility": {
+            r: {"abs": np.abs(Y[result.row(d)]), "deg": np.degrees(np.angle(Y[result.row(d)]))}
+            for r, d in rows.items()
+        },
+        "transmissibility": {
+            r: {
+                "abs": np.abs(TR[result.row(d)]),
+                "deg": np.degrees(np.angle(TR[result.row(d)])),
+            }
+            for r, d in rows.items()
+        },
+    }
+
+    def show() -> None:
+        from rich.console import Console
+
+        from ..report.tables import table
+
+        peaks = {r: resonance_peaks(grid, np.abs(Y[result.row(d)])) for r, d in rows.items()}
+        Console().print(
+            table(
+                f"{system.name}: mobility peaks, unit torque at {exc} ({result.method})",
+                {
+                    "response": [f"Y_{r}{exc}" for r in rows],
+                    "peaks [Hz]": [", ".join(f"{f:.1f}" for f in p) or "-" for p in peaks.values()],
+                    "max |Y| [rad/s/(N·m)]": [
+                        float(np.abs(Y[result.row(d)]).max()) for d in rows.values()
+                    ],
+                },
             )
+        )
 
-        finish(outputs, folder, payload, as_json, show)
+    return Run(outputs, payload, show)
 
 
 def damping_model(loaded: LoadedConfig, zeta: float | None) -> ModalDamping | RayleighDamping:
@@ -263,9 +302,8 @@ def damping_model(loaded: LoadedConfig, zeta: float | None) -> ModalDamping | Ra
 def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False) -> None:
     """Check a config and print the model: DOFs, couplings, power path, loose gears."""
     with guarded():
-        loaded = load(config)
+        loaded, system = prepare(config, engaged=engaged, dmf=dmf)
         network = loaded.network(dmf=dmf, engaged=engaged)
-        system = assemble(network)
         from rich.console import Console
 
         from ..report.tables import table
