@@ -1,0 +1,254 @@
+"""Side-by-side comparisons of two models of one driveline (paper Secs 3.2-3.3).
+
+* Full vs reduced (Table 4, Figs 4-5): natural frequencies paired by the modal assurance criterion
+  on the kept DOFs, their relative error, and the largest dB difference of the mobilities at the
+  kept DOFs in a band.
+* Single- vs dual-mass flywheel (Table 5, Figs 7-8): the modes Table 5 names, matched by their
+  description, and the motion transmissibility TR_if = θ̇_i/θ̇_f (Eq 32) of both.
+
+The reduced model lives in its own coordinates: θ_full[kept] = scale·θ_reduced. A torque T at a
+kept DOF j does the virtual work T·scale_j·δθ_reduced,j, so the reduced model's mobility seen in
+full coordinates is scale_k·scale_j·Y_reduced,kj.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from .damping import Damping
+from .frf import frequency_response
+from .mac import mac_matrix, pair_modes
+from .modal import ModalResult, kinematic_ratios, solve_modes
+from .reduction import Reduction
+
+#: Table 5's mode names and the description each one starts with (see analysis.describe).
+TABLE5_MODES: tuple[tuple[str, str], ...] = (
+    ("Driveline surging mode", "driveline surging"),
+    ("Flywheel mode", "flywheel"),
+    ("Clutch spring mode", "clutch spring"),
+)
+
+
+@dataclass(frozen=True)
+class ModePair:
+    """A reduced-model mode and the full-model mode it matches best (largest MAC)."""
+
+    reduced_index: int
+    full_index: int
+    reduced_hz: float
+    full_hz: float
+    mac: float
+    description: str
+
+    @property
+    def relative_error(self) -> float:
+        """(f_reduced − f_full)/f_full [-]; 0 for a pair of rigid-body modes."""
+        if self.full_hz == 0.0:
+            return 0.0 if self.reduced_hz == 0.0 else float("inf")
+        return (self.reduced_hz - self.full_hz) / self.full_hz
+
+
+@dataclass(frozen=True)
+class ReductionComparison:
+    """Full vs reduced model.
+
+    mac : (m_reduced, m_full) MAC on the kept DOFs (Allemang & Brown 1982).
+    frequencies_hz : (f,) band [Hz]. full_mobility, reduced_mobility : (k, f) complex mobility
+    [rad/s/(N·m)] at the kept DOFs, the reduced one in full coordinates.
+    """
+
+    reduction: Reduction
+    full_modes: ModalResult
+    reduced_modes: ModalResult
+    mac: np.ndarray
+    pairs: tuple[ModePair, ...]
+    excitation: str
+    frequencies_hz: np.ndarray
+    full_mobility: np.ndarray
+    reduced_mobility: np.ndarray
+
+    @property
+    def kept(self) -> tuple[str, ...]:
+        return self.reduction.kept
+
+    @property
+    def db_difference(self) -> np.ndarray:
+        """(k, f) 20·log10(|Y_reduced|/|Y_full|) [dB]."""
+        return 20.0 * np.log10(np.abs(self.reduced_mobility) / np.abs(self.full_mobility))
+
+    @property
+    def max_db_difference(self) -> np.ndarray:
+        """(k,) largest |dB difference| over the band at each kept DOF [dB]."""
+        return np.abs(self.db_difference).max(axis=1)
+
+    def elastic_pairs(self, count: int | None = None) -> tuple[ModePair, ...]:
+        """The pairs of elastic modes in ascending order, at most ``count`` of them."""
+        elastic = tuple(p for p in self.pairs if p.reduced_hz > 0.0)
+        return elastic if count is None else elastic[:count]
+
+    def overlay_shapes(
+        self, count: int = 3, refer_to: str | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Shapes of the first ``count`` elastic pairs, ready to overlay (Fig 4).
+
+        Returns the full model's shapes (n_full, c), referred to ``refer_to``'s shaft and scaled
+        to max |φ| = 1, and the reduced model's (k, c) at the kept DOFs in the same coordinates,
+        scaled by least squares onto the full shapes there.
+        """
+        pairs = self.elastic_pairs(count)
+        full = self.reduction.full
+        ratios = kinematic_ratios(full, refer_to) if refer_to else np.ones(full.size)
+        rows = self.reduction.kept_index
+        phi = self.full_modes.shapes[:, [p.full_index for p in pairs]] / ratios[:, None]
+        peak = np.take_along_axis(phi, np.abs(phi).argmax(axis=0)[None, :], axis=0)[0]
+        phi = phi / peak
+        red = self.reduced_modes.shapes[:, [p.reduced_index for p in pairs]]
+        red = self.reduction.scale[:, None] * red / ratios[rows][:, None]
+        fit = np.sum(red * phi[rows], axis=0) / np.sum(red * red, axis=0)
+        return phi, red * fit
+
+
+def compare_reduction(
+    reduction: Reduction,
+    frequencies_hz: np.ndarray,
+    damping: Damping | None = None,
+    excitation: str | None = None,
+) -> ReductionComparison:
+    """Compare ``reduction.full`` with ``reduction.reduced`` (paper Table 4, Figs 4-5).
+
+    excitation : kept DOF taking the unit torque (default: the engine role, Eq 30).
+    damping : applied alike to both models (default 5 % modal, Eq 29).
+    """
+    full, reduced = reduction.full, reduction.reduced
+    exc = excitation or full.roles.get("engine") or reduction.kept[0]
+    exc = full.dofs[full.index(exc)]
+    if exc not in reduction.kept:
+        raise ModelError(f"the excitation DOF {exc!r} must be kept: {', '.join(reduction.kept)}")
+    full_modes, reduced_modes = solve_modes(full), solve_modes(reduced)
+    rows = reduction.kept_index
+    mapped = reduction.scale[:, None] * reduced_modes.shapes
+    mac = mac_matrix(mapped, full_modes.shapes[rows])
+    pairs = tuple(
+        ModePair(
+            r,
+            c,
+            float(reduced_modes.frequencies_hz[r]),
+            float(full_modes.frequencies_hz[c]),
+            float(mac[r, c]),
+            reduced_modes.descriptions[r],
+        )
+        for r, c in pair_modes(mac)
+    )
+    grid = np.asarray(frequencies_hz, dtype=float)
+    y_full = frequency_response(full_modes, grid, exc, damping).mobility[rows]
+    j = reduction.kept.index(exc)
+    y_red = frequency_response(reduced_modes, grid, exc, damping).mobility
+    y_red = reduction.scale[:, None] * reduction.scale[j] * y_red
+    return ReductionComparison(
+        reduction, full_modes, reduced_modes, mac, pairs, exc, grid, y_full, y_red
+    )
+
+
+def firing_frequency_hz(cylinders: int, strokes: int, rpm: float) -> float:
+    """Firing frequency [Hz] of an engine at ``rpm``: order cylinders·2/strokes times rpm/60.
+
+    A four-stroke engine fires each cylinder once every two revolutions (Heywood, Internal
+    Combustion Engine Fundamentals, 1988, §2.2): 4 cylinders at 1800 rpm give 60 Hz (Sec 3.1).
+    """
+    return cylinders * 2.0 / strokes * rpm / 60.0
+
+
+def find_mode(modal: ModalResult, name: str) -> int | None:
+    """Index of the lowest elastic mode whose description starts with ``name``, or None."""
+    for k in range(modal.n_rigid, len(modal.omega)):
+        if modal.descriptions[k].startswith(name):
+            return k
+    return None
+
+
+@dataclass(frozen=True)
+class NamedMode:
+    """One row of Table 5: a mode name and its index and frequency in each model (None: absent)."""
+
+    name: str
+    smf_index: int | None
+    dmf_index: int | None
+    smf_hz: float | None
+    dmf_hz: float | None
+
+
+@dataclass(frozen=True)
+class DmfComparison:
+    """Single- vs dual-mass flywheel (Table 5, Figs 7-8).
+
+    transmissibility_smf, transmissibility_dmf : (f,) complex TR of ``response`` relative to
+    each model's engine DOF (f, or the DMF primary fa), Eq 32. at_hz : the summary frequency.
+    """
+
+    smf: ModalResult
+    dmf: ModalResult
+    named: tuple[NamedMode, ...]
+    response: str
+    reference_smf: str
+    reference_dmf: str
+    frequencies_hz: np.ndarray
+    transmissibility_smf: np.ndarray
+    transmissibility_dmf: np.ndarray
+    at_hz: float
+
+    def at(self, which: str) -> complex:
+        """TR of model ``which`` ('smf' or 'dmf') interpolated at :attr:`at_hz`."""
+        tr = self.transmissibility_smf if which == "smf" else self.transmissibility_dmf
+        f = self.frequencies_hz
+        return complex(np.interp(self.at_hz, f, tr.real) + 1j * np.interp(self.at_hz, f, tr.imag))
+
+
+def compare_dmf(
+    smf: ModalResult,
+    dmf: ModalResult,
+    frequencies_hz: np.ndarray,
+    at_hz: float,
+    response: str | None = None,
+    damping: Damping | None = None,
+) -> DmfComparison:
+    """SMF vs DMF: Table 5's named modes and TR_if of both (paper Sec. 3.3).
+
+    response : DOF whose motion is compared (default: the gearbox role, the input shaft i).
+    Both are excited by a unit torque at their engine DOF (Eq 30) and TR is relative to it.
+    """
+    named = []
+    for title, key in TABLE5_MODES:
+        a, b = find_mode(smf, key), find_mode(dmf, key)
+        named.append(
+            NamedMode(
+                title,
+                a,
+                b,
+                None if a is None else float(smf.frequencies_hz[a]),
+                None if b is None else float(dmf.frequencies_hz[b]),
+            )
+        )
+    resp = response or smf.system.roles.get("gearbox") or smf.dofs[-1]
+    grid = np.asarray(frequencies_hz, dtype=float)
+    curves = []
+    references = []
+    for modal in (smf, dmf):
+        ref = modal.system.roles.get("engine") or modal.dofs[0]
+        result = frequency_response(modal, grid, ref, damping)
+        curves.append(result.transmissibility()[modal.system.index(resp)])
+        references.append(ref)
+    return DmfComparison(
+        smf,
+        dmf,
+        tuple(named),
+        resp,
+        references[0],
+        references[1],
+        grid,
+        curves[0],
+        curves[1],
+        at_hz,
+    )

@@ -1,0 +1,186 @@
+"""`drivetrain reproduce`: the whole paper from one config, written to report.md.
+
+It runs the builders of `reduce`, `dmf` and `clutch-sweep` on the config, checks every printed
+value of Tables 4-6 (analysis.paper_tables), computes the evidence the traced explanations quote,
+and writes the report, its figures and checks.csv.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+from ..config import load
+from ..report.export import Outputs, csv_bytes
+from .paper import (
+    _grid,
+    _png,
+    _shown_responses,
+    clutch_stages,
+    dmf_results,
+    firing_hz,
+    reduce_results,
+    sweep_results,
+)
+
+FIGURES = {
+    "fig4": "fig4_mode_shapes.png",
+    "fig5": "fig5_mobility.png",
+    "fig7": "fig7_dmf_mode_shapes.png",
+    "fig8": "fig8_transmissibility.png",
+    "sweep": "table6_clutch_sweep.png",
+}
+
+
+def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> int:
+    """Reproduce the paper from ``config`` into ``out``; returns the exit code (0 or 1)."""
+    from ..analysis import solve_modes
+    from ..analysis.paper_tables import (
+        READINGS,
+        TABLE6_MEASURED_HZ,
+        TABLE6_SHARES,
+        check,
+        computed_values,
+        rounded,
+    )
+    from ..analysis.sweep import model_solver, share_readings, stiffness_for
+    from ..report.markdown import reproduce_report
+    from ..report.plots import paper as plots
+
+    loaded = load(config)
+    grid = _grid(loaded, None, None, None)
+    network = loaded.network()
+    reduction = reduce_results(loaded, network, None, "lumped", grid)
+    dmf = dmf_results(loaded, None, True, firing_hz(loaded), grid)
+    first, second = clutch_stages(loaded, None)
+    shares = [x for _, x in TABLE6_SHARES]
+    labels = [f"k_c{first.label}:k_c{second.label} = {name}" for name, _ in TABLE6_SHARES]
+    sweep = sweep_results(network, (first, second), shares, labels, TABLE6_MEASURED_HZ, True)
+    checks = check(computed_values(reduction, dmf, sweep))
+
+    soft, stiff = sweep.soft, sweep.stiff
+    readings = share_readings(network, soft, stiff, shares)
+    k_print = stiffness_for(network, 55.55, soft.stiffness, stiff.stiffness, True)
+    f2_full = reduction.elastic_pairs(3)[1].full_hz
+    dmf_network = loaded.network(dmf=True)
+    dmf_full = solve_modes(model_solver(False)(dmf_network))
+    evidence = {
+        "Table 4, 14-DOF f2 [Hz]": f2_full,
+        "... rounded to 0.01 Hz, then to 0.1 Hz [Hz]": float(
+            rounded(float(rounded(f2_full, 2)), 1)
+        ),
+        "Table 5, flywheel mode of the 15-DOF DMF model [Hz]": _mode_hz(dmf_full, "flywheel"),
+        "Table 5, k_f that puts the reduced flywheel mode at 22.85 Hz [N·m/rad]": stiffness_for(
+            dmf_network, 22.85, 100.0, 2000.0, True, group="flywheel (DMF spring)"
+        ),
+        "Table 6, k_eff at 30:70 [N·m/rad]": sweep.rows[2].stiffness,
+        "Table 6, k_eff that puts the reduced clutch mode at 55.55 Hz [N·m/rad]": k_print,
+        f"... as a share in k_c{soft.label} [%]": 100.0
+        * (stiff.stiffness - k_print)
+        / (stiff.stiffness - soft.stiffness),
+    }
+    text_reading = _dmf_with_text_reading(loaded)
+    if text_reading is not None:
+        for name, hz in text_reading.items():
+            evidence[f"Table 5 with I_fb = 0.7 I_f (the text), {name} [Hz]"] = hz
+
+    report = reproduce_report(
+        config=shown or str(config),
+        checks=checks,
+        reduction=reduction,
+        dmf=dmf,
+        sweep=sweep,
+        readings=readings,
+        print_limits=evidence,
+        input_readings=READINGS,
+        figures=FIGURES,
+    )
+    engine = network.role("engine")
+    outputs = Outputs()
+    outputs.add("report.md", report)
+    outputs.add(FIGURES["fig4"], _png(plots.reduction_shapes_figure(reduction)))
+    outputs.add(
+        FIGURES["fig5"],
+        _png(
+            plots.reduction_mobility_figure(
+                reduction, _shown_responses(loaded, reduction.kept, engine)
+            )
+        ),
+    )
+    outputs.add(FIGURES["fig7"], _png(plots.dmf_shapes_figure(dmf)))
+    outputs.add(FIGURES["fig8"], _png(plots.dmf_transmissibility_figure(dmf)))
+    outputs.add(FIGURES["sweep"], _png(plots.sweep_figure(sweep)))
+    outputs.add(
+        "checks.csv",
+        csv_bytes(
+            {
+                "table": [c.printed.table for c in checks],
+                "row": [c.printed.row for c in checks],
+                "column": [c.printed.column for c in checks],
+                "paper_hz": [rounded(c.printed.value, c.printed.decimals) for c in checks],
+                "computed_hz": [float("nan") if c.computed is None else c.computed for c in checks],
+                "status": [c.status for c in checks],
+            }
+        ),
+    )
+    folder = out if out is not None else Path("outputs") / "reproduce"
+    written = outputs.commit(folder)
+    _summary(checks, folder / "report.md", written)
+    return 0 if all(c.ok for c in checks) else 1
+
+
+def _mode_hz(modal, name: str) -> float:
+    from ..analysis.compare import find_mode
+
+    index = find_mode(modal, name)
+    return float("nan") if index is None else float(modal.frequencies_hz[index])
+
+
+def _dmf_with_text_reading(loaded) -> dict[str, float] | None:
+    """Table 5's DMF modes with the text's I_fb = 0.7 I_f (reduced model), None without a DMF."""
+    from ..analysis import solve_modes
+    from ..analysis.compare import TABLE5_MODES
+    from ..analysis.sweep import model_solver
+
+    spec = loaded.config.dmf
+    if spec is None or spec.secondary_fraction is None:
+        return None
+    text = loaded.config.model_copy(
+        update={"dmf": spec.model_copy(update={"secondary_fraction": 0.7})}
+    )
+    modal = solve_modes(model_solver(True)(replace(loaded, config=text).network(dmf=True)))
+    return {title: _mode_hz(modal, key) for title, key in TABLE5_MODES}
+
+
+def _summary(checks, report: Path, written: list[Path]) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    from ..analysis.paper_tables import rounded
+
+    colour = {"match": "green", "traced": "yellow", "unexplained": "red", "stale": "red"}
+    view = Table(title="Yoon & Lee (2013): printed vs computed", title_justify="left")
+    for name in ("table", "cell", "paper [Hz]", "computed [Hz]", "status"):
+        view.add_column(name, justify="right" if "Hz" in name else "left")
+    for c in checks:
+        p = c.printed
+        view.add_row(
+            p.table,
+            f"{p.row}, {p.column}",
+            rounded(p.value, p.decimals),
+            "-" if c.computed is None else f"{c.computed:.3f}",
+            f"[{colour[c.status]}]{c.status}[/]",
+        )
+    console = Console()
+    console.print(view)
+    failed = [c for c in checks if not c.ok]
+    traced = sum(c.status == "traced" for c in checks)
+    if failed:
+        console.print(f"[red]FAIL[/]: {len(failed)} printed value(s) not reproduced, unexplained")
+    else:
+        console.print(
+            f"[green]reproduced[/]: {len(checks) - traced} of {len(checks)} printed values match; "
+            f"{traced} differ for reasons traced to the paper (see the report)"
+        )
+    console.print(f"report: {report}")
+    console.print(f"[dim]wrote {', '.join(str(p) for p in written)}[/dim]")

@@ -1,0 +1,260 @@
+"""Figures of the paper's studies: Figs 4-5 (14 vs 6 DOF), Figs 7-8 (SMF vs DMF), Table 6 sweep."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from . import pyplot
+
+if TYPE_CHECKING:
+    from ...analysis.compare import DmfComparison, ReductionComparison
+    from ...analysis.sweep import ClutchSweep
+
+
+@dataclass(frozen=True)
+class ShapeLine:
+    """One mode shape on a panel: values at the named DOFs (positions looked up by name)."""
+
+    label: str
+    dofs: tuple[str, ...]
+    values: np.ndarray
+    style: str = "-o"
+
+
+@dataclass(frozen=True)
+class ShapePanel:
+    """One panel of overlaid shapes, titled by the mode's name."""
+
+    title: str
+    lines: tuple[ShapeLine, ...]
+
+
+def overlay_shapes_figure(
+    panels: Sequence[ShapePanel],
+    ticks: Sequence[str],
+    position: dict[str, int],
+    title: str = "",
+    ylabel: str = "shape, max |φ| = 1",
+    split: int | None = None,
+) -> Any:
+    """Mode shapes of two models, one panel per named mode, on a common DOF axis (Figs 4, 7).
+
+    ticks : label of each x position. position : x position of every DOF name (two models may
+    put different DOFs at one position, e.g. the SMF flywheel f and the DMF secondary fb).
+    split : positions from ``split`` on are DOFs only one model has; a dotted line marks them.
+    """
+    plt = pyplot()
+    fig, axes = plt.subplots(
+        len(panels), 1, figsize=(7.0, 2.0 * len(panels) + 0.7), sharex=True, squeeze=False
+    )
+    for ax, panel in zip(axes[:, 0], panels, strict=True):
+        for line in panel.lines:
+            xs, ys = _broken(np.array([position[d] for d in line.dofs]), line.values, split)
+            ax.plot(xs, ys, line.style, ms=4, lw=1.2, label=line.label)
+        ax.axhline(0.0, color="0.5", lw=0.6)
+        if split is not None:
+            ax.axvline(split - 0.5, color="0.4", lw=0.8, ls=":")
+        ax.set_ylim(-1.2, 1.2)
+        ax.set_ylabel(ylabel)
+        ax.set_title(panel.title, fontsize=9, loc="left")
+        ax.legend(loc="lower left", fontsize=7)
+    axes[-1, 0].set_xticks(range(len(ticks)), list(ticks))
+    label = "degree of freedom"
+    if split is not None:
+        label += (
+            f" (right of the dotted line: only in the {panels[0].lines[0].label.split(':')[0]})"
+        )
+    axes[-1, 0].set_xlabel(label)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def _broken(x: np.ndarray, y: np.ndarray, split: int | None) -> tuple[np.ndarray, np.ndarray]:
+    """Points sorted by x, with a gap (NaN) where the line would cross ``split``."""
+    order = np.argsort(x, kind="stable")
+    x, y = x[order].astype(float), np.asarray(y, dtype=float)[order]
+    if split is None:
+        return x, y
+    cut = int(np.searchsorted(x, split - 0.5))
+    if 0 < cut < x.size:
+        x, y = np.insert(x, cut, np.nan), np.insert(y, cut, np.nan)
+    return x, y
+
+
+def clutch_sweep_figure(
+    shares: np.ndarray,
+    clutch_hz: np.ndarray,
+    points: Sequence[tuple[str, float, float]],
+    soft_label: str,
+    measured_hz: float | None = None,
+    matching_share: float | None = None,
+    title: str = "",
+) -> Any:
+    """Clutch-mode frequency against the time share in the softer stage (Table 6).
+
+    shares : (p,) [-], clutch_hz : (p,) [Hz]. points : (label, share, frequency [Hz]) of the
+    table's columns, marked and labelled. The measurement is a horizontal line, the share that
+    reproduces it a vertical one.
+    """
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    ax.plot(100.0 * shares, clutch_hz, "-", color="C0", lw=1.4, label="clutch spring mode")
+    for label, share, hz in points:
+        ax.plot(100.0 * share, hz, "o", color="C0", ms=5)
+        ax.annotate(
+            f"{label}\n{hz:.1f} Hz",
+            (100.0 * share, hz),
+            textcoords="offset points",
+            xytext=(6, 4),
+            fontsize=7,
+        )
+    if measured_hz is not None:
+        ax.axhline(measured_hz, color="C3", lw=1.0, ls="--", label=f"measured {measured_hz:g} Hz")
+    if matching_share is not None and measured_hz is not None:
+        ax.axvline(
+            100.0 * matching_share,
+            color="C3",
+            lw=0.8,
+            ls=":",
+            label=f"share matching the measurement: {100.0 * matching_share:.1f} %",
+        )
+        ax.plot(100.0 * matching_share, measured_hz, "D", color="C3", ms=5)
+    ax.set_xlabel(f"time share in the softer stage {soft_label} [%]")
+    ax.set_ylabel("clutch-mode natural frequency [Hz]")
+    ax.set_xlim(-5.0, 110.0)
+    ax.legend(loc="upper right", fontsize=8)
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+# --- the paper's figures from analysis results -------------------------------------------
+
+
+def reduction_shapes_figure(cmp: ReductionComparison) -> Any:
+    """Fig 4: the first three elastic modes, full vs reduced, referred to the engine's shaft."""
+    full = cmp.reduction.full
+    engine = full.roles.get("engine") or full.dofs[0]
+    phi, red = cmp.overlay_shapes(3, engine)
+    names = (f"{full.size}-DOF", f"{cmp.reduction.reduced.size}-DOF")
+    order = list(cmp.kept) + [d for d in full.dofs if d not in cmp.kept]
+    position = {d: i for i, d in enumerate(order)}
+    panels = []
+    for k, p in enumerate(cmp.elastic_pairs(3)):
+        panels.append(
+            ShapePanel(
+                f"{p.description}: {p.full_hz:.2f} Hz ({names[0]}), "
+                f"{p.reduced_hz:.2f} Hz ({names[1]})",
+                (
+                    ShapeLine(f"{names[0]}: {p.full_hz:.2f} Hz", full.dofs, phi[:, k], "C0-o"),
+                    ShapeLine(f"{names[1]}: {p.reduced_hz:.2f} Hz", cmp.kept, red[:, k], "C1--s"),
+                ),
+            )
+        )
+    return overlay_shapes_figure(
+        panels,
+        order,
+        position,
+        f"{full.name}: mode shapes, full vs reduced (referred to {engine}; reduced fitted on "
+        "the kept DOFs)",
+        ylabel="shape [-]",
+        split=len(cmp.kept),
+    )
+
+
+def reduction_mobility_figure(cmp: ReductionComparison, responses: list[str]) -> Any:
+    """Fig 5: |Y_kf| of the full (solid) and the reduced (dashed) model."""
+    from .frf import Curve, magnitude_figure
+
+    f, exc = cmp.frequencies_hz, cmp.excitation
+    n_full, n_red = cmp.reduction.full.size, cmp.reduction.reduced.size
+    curves = []
+    for k, r in enumerate(responses):
+        row = cmp.kept.index(r)
+        curves.append(
+            Curve(f"|Y_{r}{exc}|, {n_full}-DOF", f, np.abs(cmp.full_mobility[row]), f"C{k}-")
+        )
+        curves.append(
+            Curve(f"|Y_{r}{exc}|, {n_red}-DOF", f, np.abs(cmp.reduced_mobility[row]), f"C{k}--")
+        )
+    return magnitude_figure(
+        curves,
+        "mobility |θ̇/T| [rad/s/(N·m)], 0-peak",
+        f"{cmp.reduction.full.name}: unit torque at {exc}, full vs reduced",
+    )
+
+
+def dmf_shapes_figure(cmp: DmfComparison) -> Any:
+    """Fig 7: Table 5's modes, SMF vs DMF, referred to the engine shaft, max |φ| = 1."""
+    smf, dmf_ = cmp.smf, cmp.dmf
+    shapes = {
+        "smf": smf.scaled_shapes(cmp.reference_smf),
+        "dmf": dmf_.scaled_shapes(cmp.reference_dmf),
+    }
+    secondary = dmf_.system.roles.get("secondary") or f"{cmp.reference_smf}b"
+    ticks = [cmp.reference_dmf, f"{cmp.reference_smf} / {secondary}"]
+    position = {cmp.reference_dmf: 0, cmp.reference_smf: 1, secondary: 1}
+    for d in (*dmf_.dofs, *smf.dofs):
+        if d not in position:
+            position[d] = len(ticks)
+            ticks.append(d)
+    panels = []
+    for named in cmp.named:
+        lines = []
+        for key, modal, index, style in (
+            ("SMF", smf, named.smf_index, "C0-o"),
+            ("DMF", dmf_, named.dmf_index, "C3--s"),
+        ):
+            if index is not None:
+                values = shapes[key.lower()][:, index]
+                lines.append(
+                    ShapeLine(
+                        f"{key}: {modal.frequencies_hz[index]:.1f} Hz", modal.dofs, values, style
+                    )
+                )
+        if lines:
+            panels.append(ShapePanel(named.name, tuple(lines)))
+    return overlay_shapes_figure(
+        panels,
+        ticks,
+        position,
+        f"{smf.system.name}: SMF vs DMF mode shapes (Table 5), referred to the engine",
+    )
+
+
+def dmf_transmissibility_figure(cmp: DmfComparison) -> Any:
+    """Fig 8: |TR_if| of the SMF (solid) and DMF (dashed), the summary frequency marked."""
+    from .frf import Curve, magnitude_figure
+
+    f, r = cmp.frequencies_hz, cmp.response
+    return magnitude_figure(
+        [
+            Curve(f"SMF: |TR_{r}{cmp.reference_smf}|", f, np.abs(cmp.transmissibility_smf), "C0-"),
+            Curve(f"DMF: |TR_{r}{cmp.reference_dmf}|", f, np.abs(cmp.transmissibility_dmf), "C3--"),
+        ],
+        f"motion transmissibility |θ̇_{r}/θ̇_engine| [-]",
+        f"{cmp.smf.system.name}: SMF vs DMF",
+        marks_hz=(cmp.at_hz,),
+    )
+
+
+def sweep_figure(result: ClutchSweep) -> Any:
+    """Table 6: the clutch mode against the share, the table's columns and the measurement."""
+    model = "reduced" if result.reduced else "full"
+    return clutch_sweep_figure(
+        result.curve_shares,
+        result.curve_hz,
+        [(r.label.split(" = ")[-1], r.share, r.clutch_hz) for r in result.rows],
+        f"k_c{result.soft.label}",
+        result.measured_hz,
+        result.matching_share,
+        f"clutch mode, k_eff = x·k_c{result.soft.label} + (1 − x)·k_c{result.stiff.label} "
+        f"({model} model)",
+    )
