@@ -1,0 +1,277 @@
+"""Effective stiffness of a multi-stage clutch from its vibration amplitude (paper Sec. 3.4).
+
+The relative angle across the clutch is δ(t) = δ_m + A·sin ψ, ψ = ωt, about a mean angle δ_m
+set by the mean torque on the static curve (Fig 9). Two linearisations of the curve T(δ):
+
+* **time shares** (the paper's assumption behind Table 6): stage j is "on" for the fraction of
+  the period that δ spends in its band, and k_share = Σ_j x_j·k_j. With ψ uniform on [0, 2π),
+  P(sin ψ ≤ s) = 1/2 + asin(s)/π, so the share of a band [lo, hi] is
+  x = (1/π)·[asin(u_hi) − asin(u_lo)], u = clip((edge − δ_m)/A, −1, 1); a band centred on the
+  mean, |δ − δ_m| ≤ a, gets (2/π)·asin(a/A) for A > a.
+* **describing function** (first-harmonic equivalent linearisation; Gelb & Vander Velde,
+  Multiple-Input Describing Functions and Nonlinear System Design, 1968, ch. 2 and the
+  bias-plus-sinusoid input of ch. 5): k_eq(A) = (1/(πA))·∫₀^{2π} T(δ_m + A sin ψ)·sin ψ dψ.
+  Written as T = c + k_N·δ + Σ_b Δk_b·(δ − b)₊, each ramp contributes
+  Δk_b·R(u_b), u_b = (b − δ_m)/A, R(u) = 1/2 − [asin u + u·√(1−u²)]/π for |u| < 1
+  (R = 1 below, 0 above). For a symmetric two-stage spring (k1 for |δ| < a, k2 beyond, δ_m = 0)
+  this is k_eq = k2 + (k1 − k2)·(2/π)·[asin(a/A) + (a/A)·√(1 − (a/A)²)] for A > a, the
+  dead-zone / saturation describing function of Gelb & Vander Velde, ch. 2.
+
+Integrating by parts, k_eq = (1/π)∫T'(δ)·cos²ψ dψ while k_share = (1/2π)∫T'(δ) dψ: both average
+the local slope, the time share uniformly in time (weighting the turning points, where δ dwells),
+the describing function with weight 2cos²ψ (weighting the passages through the mean). Both lie
+between the softest and stiffest stage touched.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from ..model.assembly import System
+from ..model.clutch import ClutchCurve
+from .damping import Damping, ModalDamping
+from .frf import frequency_response
+from .modal import ModalResult, solve_modes
+from .orders import bracketed_root
+
+
+def _asin_cdf(u: np.ndarray) -> np.ndarray:
+    """asin of u clipped to [−1, 1]."""
+    return np.arcsin(np.clip(u, -1.0, 1.0))
+
+
+def stage_shares(curve: ClutchCurve, mean_angle: float, amplitude: np.ndarray) -> np.ndarray:
+    """(N, a) time share of each stage over one period of δ_m + A·sin ψ (sums to 1).
+
+    mean_angle δ_m [rad]; amplitude A [rad], (a,) > 0. Each stage is two bands, ±[a_(j−1), a_j].
+    """
+    A = np.atleast_1d(np.asarray(amplitude, dtype=float))
+    if np.any(A <= 0.0):
+        raise ModelError("clutch amplitudes must be > 0 rad")
+    edges = np.concatenate([[0.0], curve.transitions, [np.inf]])
+
+    def band(lo: float, hi: float) -> np.ndarray:
+        return (_asin_cdf((hi - mean_angle) / A) - _asin_cdf((lo - mean_angle) / A)) / np.pi
+
+    shares = np.array([band(lo, hi) + band(-hi, -lo) for lo, hi in itertools.pairwise(edges)])
+    return shares
+
+
+def share_stiffness(curve: ClutchCurve, mean_angle: float, amplitude: np.ndarray) -> np.ndarray:
+    """(a,) time-share-weighted stiffness Σ_j x_j·k_j [N·m/rad] (paper Table 6's assumption)."""
+    return curve.stiffness @ stage_shares(curve, mean_angle, amplitude)
+
+
+def _ramp(u: np.ndarray) -> np.ndarray:
+    """R(u): describing function of the unit ramp (δ − b)₊ for u = (b − δ_m)/A."""
+    c = np.clip(u, -1.0, 1.0)
+    return 0.5 - (np.arcsin(c) + c * np.sqrt(1.0 - c * c)) / np.pi
+
+
+def describing_stiffness(
+    curve: ClutchCurve, mean_angle: float, amplitude: np.ndarray
+) -> np.ndarray:
+    """(a,) first-harmonic describing function k_eq(A) [N·m/rad] about δ_m [rad]."""
+    A = np.atleast_1d(np.asarray(amplitude, dtype=float))
+    if np.any(A <= 0.0):
+        raise ModelError("clutch amplitudes must be > 0 rad")
+    b, jump = curve.breakpoints()
+    u = (b[:, None] - mean_angle) / A[None, :]
+    return curve.stiffness[-1] + jump @ _ramp(u)
+
+
+def two_stage_describing(k1: float, k2: float, a: float, amplitude: np.ndarray) -> np.ndarray:
+    """k_eq [N·m/rad] of the symmetric two-stage spring (k1 inside ±a [rad], k2 outside), δ_m = 0.
+
+    k_eq = k2 + (k1 − k2)·(2/π)·[asin(a/A) + (a/A)·√(1 − (a/A)²)] for A > a, k1 for A ≤ a
+    (Gelb & Vander Velde 1968, ch. 2).
+    """
+    r = np.clip(a / np.asarray(amplitude, dtype=float), 0.0, 1.0)
+    return k2 + (k1 - k2) * (2.0 / np.pi) * (np.arcsin(r) + r * np.sqrt(1.0 - r * r))
+
+
+def clutch_mode(modal: ModalResult, ends: tuple[str, str]) -> int:
+    """Index of the elastic mode with the largest share of strain energy in the clutch.
+
+    For mass-normalised φ_r the strain energy is ½ω_r², so the clutch's share is
+    k·(φ_a − φ_b)²/ω_r²; the mode that maximises (φ_a − φ_b)²/ω_r² (k is common) is the clutch
+    mode (modal strain energy; Friswell et al., Dynamics of Rotating Machines, 2010, §5.6).
+    """
+    system = modal.system
+    a, b = system.index(ends[0]), system.index(ends[1])
+    elastic = np.flatnonzero(modal.omega > 0.0)
+    if elastic.size == 0:
+        raise ModelError("the model has no elastic mode")
+    rel = (modal.shapes[a, elastic] - modal.shapes[b, elastic]) ** 2 / modal.omega[elastic] ** 2
+    return int(elastic[np.argmax(rel)])
+
+
+SystemFor = Callable[[float], System]
+
+
+@dataclass(frozen=True)
+class AmplitudeSweep:
+    """Both effective stiffnesses of the clutch and the clutch-mode frequencies they give.
+
+    mean_torque [N·m], mean_angle δ_m [rad], amplitude (a,) [rad]; shares (N, a);
+    stiffness_share, stiffness_df (a,) [N·m/rad]; frequency_share_hz, frequency_df_hz (a,) [Hz].
+    """
+
+    curve: ClutchCurve
+    mean_torque: float
+    mean_angle: float
+    amplitude: np.ndarray
+    shares: np.ndarray
+    stiffness_share: np.ndarray
+    stiffness_df: np.ndarray
+    frequency_share_hz: np.ndarray
+    frequency_df_hz: np.ndarray
+
+
+def clutch_frequency(system_for: SystemFor, ends: tuple[str, str], stiffness: float) -> float:
+    """Clutch-mode natural frequency [Hz] of the model built with clutch ``stiffness``."""
+    modal = solve_modes(system_for(float(stiffness)))
+    return float(modal.frequencies_hz[clutch_mode(modal, ends)])
+
+
+def amplitude_sweep(
+    curve: ClutchCurve,
+    mean_torque: float,
+    amplitudes: np.ndarray,
+    system_for: SystemFor,
+    ends: tuple[str, str],
+) -> AmplitudeSweep:
+    """Stage shares, k_share, k_eq and clutch-mode frequencies against amplitude A [rad].
+
+    ``system_for(k)`` builds the driveline with clutch stiffness k [N·m/rad]; ``ends`` names the
+    clutch's two DOFs. δ_m is where the static curve carries ``mean_torque`` [N·m].
+    """
+    A = np.asarray(amplitudes, dtype=float)
+    dm = float(curve.angle(mean_torque))
+    k_share = share_stiffness(curve, dm, A)
+    k_df = describing_stiffness(curve, dm, A)
+    cache: dict[float, float] = {}
+
+    def freq(k: float) -> float:
+        if k not in cache:
+            cache[k] = clutch_frequency(system_for, ends, k)
+        return cache[k]
+
+    return AmplitudeSweep(
+        curve,
+        float(mean_torque),
+        dm,
+        A,
+        stage_shares(curve, dm, A),
+        k_share,
+        k_df,
+        np.array([freq(float(k)) for k in k_share]),
+        np.array([freq(float(k)) for k in k_df]),
+    )
+
+
+@dataclass(frozen=True)
+class FixedPoint:
+    """One self-consistent clutch amplitude: A = |δ from the FRF with k(A)|.
+
+    method : "describing function" or "time share". amplitude [rad]; stiffness [N·m/rad];
+    frequency_hz : clutch-mode frequency with that stiffness [Hz]; shares : (N,) stage shares;
+    slope : dg/dA of g(A) = A_frf(k(A)) − A at the root; stable : slope < 0.
+    """
+
+    method: str
+    amplitude: float
+    stiffness: float
+    frequency_hz: float
+    shares: np.ndarray
+    slope: float
+    stable: bool
+
+
+def relative_amplitude(
+    system: System,
+    ends: tuple[str, str],
+    excitation: str,
+    torque: float,
+    frequency_hz: float,
+    damping: Damping | None = None,
+) -> float:
+    """0-peak |θ_a − θ_b| [rad] across the clutch for torque [N·m, 0-peak] at ``excitation``."""
+    response = frequency_response(
+        solve_modes(system), np.array([frequency_hz]), excitation, damping or ModalDamping()
+    )
+    H = response.receptance[:, 0]
+    return float(abs(H[system.index(ends[0])] - H[system.index(ends[1])]) * torque)
+
+
+def self_consistent_amplitude(
+    curve: ClutchCurve,
+    mean_torque: float,
+    torque: float,
+    frequency_hz: float,
+    system_for: SystemFor,
+    ends: tuple[str, str],
+    excitation: str,
+    damping: Damping | None = None,
+    points: int = 240,
+) -> tuple[FixedPoint, ...]:
+    """Every amplitude A [rad] with A = |δ_FRF(k(A))| for both linearisations.
+
+    torque : 0-peak harmonic torque [N·m] at ``excitation`` and ``frequency_hz`` [Hz]. Each
+    k(A) lies between the softest and stiffest stage, so every root lies between the least and
+    the largest FRF amplitude over that stiffness range; g(A) = A_frf(k(A)) − A is scanned on a
+    log grid of ``points`` there and each sign change refined by a bracketed root search. A root is
+    called stable when g decreases through it (dA/dτ = g(A) attracts it; the middle branch of a
+    jump, where g increases, repels — Nayfeh & Mook, Nonlinear Oscillations, 1979, ch. 4).
+    Roots where g only touches zero can be missed.
+    """
+    if torque <= 0.0:
+        raise ModelError("the self-consistent amplitude needs a harmonic torque > 0 N·m")
+    dm = float(curve.angle(mean_torque))
+    cache: dict[float, float] = {}
+
+    def a_frf(k: float) -> float:
+        if k not in cache:
+            cache[k] = relative_amplitude(
+                system_for(k), ends, excitation, torque, frequency_hz, damping
+            )
+        return cache[k]
+
+    k_span = np.linspace(curve.stiffness.min(), curve.stiffness.max(), 64)
+    span = np.array([a_frf(float(k)) for k in k_span])
+    grid = np.geomspace(0.5 * span.min(), 2.0 * span.max(), points)
+    methods: dict[str, Callable[[np.ndarray], np.ndarray]] = {
+        "describing function": lambda A: describing_stiffness(curve, dm, A),
+        "time share": lambda A: share_stiffness(curve, dm, A),
+    }
+    found: list[FixedPoint] = []
+    for name, stiff in methods.items():
+
+        def g(A: float, stiff: Callable[[np.ndarray], np.ndarray] = stiff) -> float:
+            return a_frf(float(stiff(np.array([A]))[0])) - A
+
+        values = np.array([g(float(A)) for A in grid])
+        for i in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) <= 0.0):
+            if values[i] == 0.0 and i > 0:
+                continue
+            root = bracketed_root(g, float(grid[i]), float(grid[i + 1]), xtol=1e-12)
+            h = 1e-6 * root
+            slope = (g(root + h) - g(root - h)) / (2.0 * h)
+            k = float(stiff(np.array([root]))[0])
+            found.append(
+                FixedPoint(
+                    name,
+                    root,
+                    k,
+                    clutch_frequency(system_for, ends, k),
+                    stage_shares(curve, dm, np.array([root]))[:, 0],
+                    float(slope),
+                    bool(slope < 0.0),
+                )
+            )
+    return tuple(found)

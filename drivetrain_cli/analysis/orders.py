@@ -1,0 +1,183 @@
+"""Engine orders: firing order, Campbell crossings and the steady forced response to an order.
+
+An engine order n excites at f = n·N/60 [Hz] at crankshaft speed N [rpm]. A four-stroke engine
+fires each of its z cylinders once every two revolutions, a two-stroke once a revolution, so the
+firing order is z/2 or z (Heywood, Internal Combustion Engine Fundamentals, 1988, ch. 1; the
+paper's Sec. 3.1: 4 cylinders, four-stroke, 1800 rpm → 60 Hz). A mode of natural frequency f_n
+meets order n at the critical speed N = 60·f_n/n [rpm] (the Campbell diagram: Campbell, "The
+protection of steam-turbine disk wheels from axial vibration", Trans. ASME 46, 1924). The linear
+model's frequencies do not depend on speed, so the modes are horizontal lines on the diagram.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from .damping import Damping, ModalDamping
+from .frf import frequency_response
+from .modal import ModalResult
+
+
+def bracketed_root(
+    f: Callable[[float], float], a: float, b: float, xtol: float = 1e-10, maxiter: int = 200
+) -> float:
+    """Root of ``f`` in [a, b] where f(a), f(b) differ in sign: the Illinois variant of regula
+    falsi (Dowell & Jarratt, BIT 11, 1971), superlinear and always bracketed. Stops when the
+    bracket is narrower than ``xtol``·max(1, |x|). Kept here so that no scipy import is needed.
+    """
+    fa, fb = f(a), f(b)
+    if fa == 0.0:
+        return a
+    if fb == 0.0:
+        return b
+    if (fa > 0.0) == (fb > 0.0):
+        raise ModelError(f"no sign change of the function between {a} and {b}")
+    side = 0
+    for _ in range(maxiter):
+        c = (a * fb - b * fa) / (fb - fa)
+        fc = f(c)
+        if fc == 0.0 or abs(b - a) <= xtol * max(1.0, abs(c)):
+            return c
+        if (fc > 0.0) == (fb > 0.0):
+            b, fb = c, fc
+            if side == -1:
+                fa *= 0.5
+            side = -1
+        else:
+            a, fa = c, fc
+            if side == 1:
+                fb *= 0.5
+            side = 1
+    return c
+
+
+DEFAULT_DAMPING = ModalDamping()  # paper Eq 29: 5 % on every elastic mode
+
+
+def firing_order(cylinders: int, strokes: int) -> float:
+    """Firing order [per rev]: cylinders/2 for a four-stroke engine, cylinders for a two-stroke."""
+    if cylinders < 1 or strokes not in (2, 4):
+        raise ModelError(f"need cylinders >= 1 and 2 or 4 strokes, got {cylinders}, {strokes}")
+    return cylinders / 2.0 if strokes == 4 else float(cylinders)
+
+
+def order_frequency(order: float, rpm: np.ndarray | float) -> np.ndarray:
+    """Excitation frequency f = order·rpm/60 [Hz]."""
+    return order * np.asarray(rpm, dtype=float) / 60.0
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    """Elastic mode ``mode`` (index into the modal result) meets ``order`` at ``rpm``."""
+
+    mode: int
+    description: str
+    frequency_hz: float
+    order: float
+    rpm: float
+
+
+def critical_speeds(
+    modal: ModalResult, orders: list[float] | tuple[float, ...], rpm_range: tuple[float, float]
+) -> tuple[CriticalSpeed, ...]:
+    """Every crossing N = 60·f_n/order inside ``rpm_range`` [rpm], elastic modes only.
+
+    Sorted by rpm, then order.
+    """
+    lo, hi = rpm_range
+    if not 0.0 <= lo < hi:
+        raise ModelError(f"need 0 <= lo < hi for the rpm range, got {lo}:{hi}")
+    found = []
+    for order in orders:
+        if order <= 0.0:
+            raise ModelError(f"engine orders must be > 0, got {order}")
+        for k in np.flatnonzero(modal.omega > 0.0):
+            f = float(modal.frequencies_hz[k])
+            rpm = 60.0 * f / order
+            if lo <= rpm <= hi:
+                found.append(CriticalSpeed(int(k), modal.descriptions[k], f, float(order), rpm))
+    return tuple(sorted(found, key=lambda c: (c.rpm, c.order)))
+
+
+@dataclass(frozen=True)
+class TorqueHarmonic:
+    """0-peak torque [N·m] of one order against speed; a single row is a constant.
+
+    rpm : (p,) ascending [rpm]; torque : (p,) [N·m]. Between rows it is interpolated linearly,
+    beyond the table held at the end values. ``given`` is False for the unit 1 N·m stand-in.
+    """
+
+    order: float
+    rpm: np.ndarray
+    torque: np.ndarray
+    given: bool = True
+
+    @classmethod
+    def constant(cls, order: float, torque: float, given: bool = True) -> TorqueHarmonic:
+        return cls(order, np.array([0.0]), np.array([float(torque)]), given)
+
+    def at(self, rpm: np.ndarray | float) -> np.ndarray:
+        """Torque amplitude [N·m, 0-peak] at ``rpm``."""
+        return np.interp(np.asarray(rpm, dtype=float), self.rpm, self.torque)
+
+
+@dataclass(frozen=True)
+class OrderProblem:
+    """A harmonic engine-order torque at one DOF of a model with given damping."""
+
+    modal: ModalResult
+    harmonic: TorqueHarmonic
+    excitation: str
+    damping: Damping = DEFAULT_DAMPING
+
+    @property
+    def dofs(self) -> tuple[str, ...]:
+        return self.modal.dofs
+
+    def receptance(self, rpm: np.ndarray) -> np.ndarray:
+        """(n, r) θ/T [rad/(N·m)] at f = order·rpm/60."""
+        f = order_frequency(self.harmonic.order, rpm)
+        return frequency_response(self.modal, f, self.excitation, self.damping).receptance
+
+    def acceleration(self, rpm: np.ndarray | float) -> np.ndarray:
+        """(n, r) complex angular acceleration [rad/s², 0-peak]: −ω²·H(ω)·T(rpm)."""
+        rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+        w = 2.0 * np.pi * order_frequency(self.harmonic.order, rpm)
+        return -(w**2) * self.receptance(rpm) * self.harmonic.at(rpm)
+
+
+@dataclass(frozen=True)
+class OrderResponse:
+    """Steady response to an engine order across speed.
+
+    rpm, frequency_hz, torque : (r,) [rpm], [Hz], [N·m 0-peak]; acceleration : (n, r) complex
+    [rad/s², 0-peak], one row per DOF of ``problem.dofs``.
+    """
+
+    problem: OrderProblem
+    rpm: np.ndarray
+    frequency_hz: np.ndarray
+    torque: np.ndarray
+    acceleration: np.ndarray
+
+    def magnitude(self, dof: str) -> np.ndarray:
+        """|θ̈| [rad/s², 0-peak] of ``dof`` against rpm."""
+        return np.abs(self.acceleration[self.problem.modal.system.index(dof)])
+
+
+def order_response(problem: OrderProblem, rpm: np.ndarray) -> OrderResponse:
+    """The forced response of ``problem`` on the speed grid ``rpm`` [rpm] (one batched FRF)."""
+    rpm = np.asarray(rpm, dtype=float)
+    if rpm.ndim != 1 or rpm.size < 2 or np.any(rpm <= 0.0):
+        raise ModelError("the speed grid needs at least two speeds > 0 rpm")
+    return OrderResponse(
+        problem,
+        rpm,
+        order_frequency(problem.harmonic.order, rpm),
+        problem.harmonic.at(rpm),
+        problem.acceleration(rpm),
+    )

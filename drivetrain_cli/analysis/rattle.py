@@ -1,0 +1,133 @@
+"""Rattle risk from the steady response to an engine order.
+
+Two criteria:
+
+* **acceleration ratio** (paper Sec. 3.1, from its measurements in Fig 3): rattle is assumed
+  where the gearbox (input shaft) acceleration exceeds the engine (flywheel; with a DMF the
+  primary mass) acceleration, |θ̈_gearbox| > |θ̈_engine|, both 0-peak at the same order. Both
+  scale with the torque amplitude, so the criterion does not need it.
+* **drag-torque threshold** for each loose (unloaded) wheel: the drag torque T_d [N·m] (oil
+  churning, bearings) holds the wheel against one flank; the mesh must supply its inertia torque
+  I·θ̈, and the wheel leaves the flank — it rattles — where I·|θ̈| > T_d (Singh, Xie & Comparin,
+  "Analysis of automotive neutral gear rattle", J. Sound Vib. 131, 1989, the paper's ref. 11).
+  This needs the real torque amplitude of the order.
+
+Ranges are intervals of speed where a margin m(rpm) is > 0; crossings found on the grid are
+refined on the exact margin (regula falsi, Illinois variant).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from .orders import OrderResponse, bracketed_root
+
+Range = tuple[float, float]
+
+
+def exceedance_ranges(
+    x: np.ndarray, margin: np.ndarray, exact: Callable[[float], float] | None = None
+) -> tuple[Range, ...]:
+    """Intervals of ``x`` (ascending) where ``margin`` > 0.
+
+    Each crossing between two samples is found by linear interpolation, or by a bracketed root
+    search on ``exact(x)`` (the margin as a function) when given. A range open at an end of the
+    grid is closed there.
+    """
+    x, m = np.asarray(x, dtype=float), np.asarray(margin, dtype=float)
+    if x.shape != m.shape or x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0.0):
+        raise ModelError("need an ascending grid and one margin value per grid point")
+    positive = m > 0.0
+
+    def crossing(i: int) -> float:
+        lo, hi = x[i], x[i + 1]
+        if exact is not None:
+            a, b = exact(lo), exact(hi)
+            if (a > 0.0) != (b > 0.0) and a != 0.0 and b != 0.0:
+                return bracketed_root(exact, lo, hi, xtol=1e-12)
+        return float(lo + (hi - lo) * m[i] / (m[i] - m[i + 1]))
+
+    ranges: list[Range] = []
+    start = float(x[0]) if positive[0] else None
+    for i in np.flatnonzero(positive[:-1] != positive[1:]):
+        at = crossing(int(i))
+        if positive[i + 1]:
+            start = at
+        else:
+            assert start is not None
+            ranges.append((start, at))
+            start = None
+    if start is not None:
+        ranges.append((start, float(x[-1])))
+    return tuple(ranges)
+
+
+@dataclass(frozen=True)
+class RatioRattle:
+    """Paper Sec. 3.1: rattle where |θ̈_gearbox|/|θ̈_engine| > 1.
+
+    ratio : (r,) acceleration ratio [-]; ranges : speed intervals [rpm].
+    """
+
+    engine: str
+    gearbox: str
+    ratio: np.ndarray
+    ranges: tuple[Range, ...]
+
+
+def ratio_rattle(response: OrderResponse, engine: str, gearbox: str) -> RatioRattle:
+    """Rattle ranges [rpm] by the acceleration-ratio criterion of paper Sec. 3.1."""
+    system = response.problem.modal.system
+    ie, ig = system.index(engine), system.index(gearbox)
+    ratio = np.abs(response.acceleration[ig]) / np.abs(response.acceleration[ie])
+
+    def exact(rpm: float) -> float:
+        a = response.problem.acceleration(rpm)[:, 0]
+        return float(np.log(abs(a[ig])) - np.log(abs(a[ie])))
+
+    return RatioRattle(
+        engine, gearbox, ratio, exceedance_ranges(response.rpm, np.log(ratio), exact)
+    )
+
+
+@dataclass(frozen=True)
+class DragRattle:
+    """One loose wheel: inertia [kg·m²], drag torque [N·m], inertia torque I·|θ̈| (r,) [N·m]."""
+
+    gear: str
+    inertia: float
+    drag_torque: float
+    inertia_torque: np.ndarray
+    ranges: tuple[Range, ...]
+
+
+def drag_rattle(
+    response: OrderResponse,
+    drag_torques: Mapping[str, float],
+    inertias: Mapping[str, float] | None = None,
+) -> tuple[DragRattle, ...]:
+    """Speed ranges [rpm] where a loose wheel's inertia torque I·|θ̈| exceeds its drag torque.
+
+    drag_torques : DOF name → T_d [N·m] > 0. inertias : DOF name → I [kg·m²]; by default the
+    diagonal of the model's inertia matrix at that DOF.
+    """
+    system = response.problem.modal.system
+    found = []
+    for gear, drag in drag_torques.items():
+        if not drag > 0.0:
+            raise ModelError(f"drag torque of {gear!r} must be > 0 N·m, got {drag}")
+        j = system.index(gear)
+        inertia = (inertias or {}).get(gear, float(system.M[j, j]))
+        torque = inertia * np.abs(response.acceleration[j])
+
+        def exact(rpm: float, j: int = j, inertia: float = inertia, drag: float = drag) -> float:
+            a = response.problem.acceleration(rpm)[j, 0]
+            return float(np.log(inertia * abs(a)) - np.log(drag))
+
+        ranges = exceedance_ranges(response.rpm, np.log(torque) - np.log(drag), exact)
+        found.append(DragRattle(gear, inertia, float(drag), torque, ranges))
+    return tuple(found)
