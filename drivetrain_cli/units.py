@@ -54,7 +54,8 @@ DIMENSIONS: dict[str, tuple[Dim, str]] = {
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
 _TOKEN = re.compile(r"([*/]?)\s*([A-Za-z]+)(?:\^?(-?\d+))?")
-_SUPERSCRIPT = str.maketrans({"²": "^2", "³": "^3", "·": "*", "⁻": "-", "¹": "1"})
+_SUPERSCRIPT = str.maketrans({"²": "2", "³": "3", "·": "*", "⁻": "-", "¹": "1", "⁴": "4"})
+_SPACED_OPERATOR = re.compile(r"\s*([*/^])\s*")
 
 
 class UnitError(ValueError):
@@ -63,24 +64,28 @@ class UnitError(ValueError):
 
 def _parse_unit(text: str) -> tuple[float, Dim]:
     """Scale factor to SI and dimension of a unit expression such as ``N*m/rad``."""
-    text = text.translate(_SUPERSCRIPT).replace(" ", "*")
+    original = text
+    text = _SPACED_OPERATOR.sub(r"\1", text.translate(_SUPERSCRIPT)).replace(" ", "*")
     scale, dim = 1.0, [0, 0, 0, 0]
     pos, sign = 0, 1
     while pos < len(text):
         match = _TOKEN.match(text, pos)
         if not match or match.end() == pos:
-            raise UnitError(f"cannot read unit {text!r}")
+            raise UnitError(f"cannot read unit {original!r}")
         op, name, power = match.groups()
         if op == "/":
             sign = -1
         elif op == "*" and pos == 0:
-            raise UnitError(f"cannot read unit {text!r}")
+            raise UnitError(f"cannot read unit {original!r}")
         if name not in _UNITS:
             known = ", ".join(sorted(_UNITS))
             raise UnitError(f"unknown unit {name!r}; known units: {known}")
         factor, unit_dim = _UNITS[name]
         exponent = sign * (int(power) if power else 1)
-        scale *= factor**exponent
+        try:
+            scale *= factor**exponent
+        except OverflowError:
+            raise UnitError(f"unit {original!r}: exponent {exponent} is out of range") from None
         dim = [d + exponent * u for d, u in zip(dim, unit_dim, strict=True)]
         pos = match.end()
     return scale, (dim[0], dim[1], dim[2], dim[3])

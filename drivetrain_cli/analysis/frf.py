@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from ..model.assembly import System
 from .damping import Damping, ModalDamping, damping_ratios, modal_damping_matrix
 from .modal import ModalResult
 
@@ -48,7 +49,9 @@ class FrequencyResponse:
     def transmissibility(self, reference: str | None = None) -> np.ndarray:
         """θ̇α/θ̇ref, paper Eq 32; the reference defaults to the excitation DOF."""
         ref = self.row(reference or self.excitation)
-        return self.receptance / self.receptance[ref]
+        ratio = self.receptance / self.receptance[ref]
+        ratio[ref] = 1.0  # exactly, not x/x in complex arithmetic
+        return ratio
 
     def row(self, dof: str) -> int:
         if dof not in self.dofs:
@@ -62,6 +65,19 @@ class FrequencyResponse:
         return complex(
             np.interp(frequency_hz, f, row.real) + 1j * np.interp(frequency_hz, f, row.imag)
         )
+
+
+def unit_torque(system: System, name: str) -> np.ndarray:
+    """(n,) generalised force [N·m] of a unit torque at DOF or node ``name``.
+
+    A node folded into a DOF by a rigid link gets Tᵀ·e_node (virtual work, Friswell et al. 2010
+    §2.4): a gear rigidly meshed to its DOF passes the torque on times its speed ratio.
+    """
+    if name in system.dofs or name not in system.nodes:
+        force = np.zeros(system.size)
+        force[system.index(name)] = 1.0
+        return force
+    return system.T[system.nodes.index(name)].copy()
 
 
 def frequency_grid(fmin: float, fmax: float, points: int, log: bool = False) -> np.ndarray:
@@ -86,12 +102,13 @@ def frequency_response(
     if modal.shapes.shape[1] != system.size:
         raise ModelError("the FRF needs every mode of the system; solve without n_modes")
     j = system.index(excitation)
+    force = unit_torque(system, excitation)
     w = 2.0 * np.pi * np.asarray(frequencies_hz, dtype=float)
     zeta = damping_ratios(modal, damping)
     if not system.has_dampers:
         wr = modal.omega
         denominator = wr[:, None] ** 2 - w[None, :] ** 2 + 2j * (zeta * wr)[:, None] * w[None, :]
-        H = modal.shapes @ (modal.shapes[j][:, None] / denominator)
+        H = modal.shapes @ ((modal.shapes.T @ force)[:, None] / denominator)
         method = "modal superposition"
     else:
         C = system.C + modal_damping_matrix(modal, zeta)
@@ -101,7 +118,7 @@ def frequency_response(
             + 1j * w[:, None, None] * C[None, :, :]
         )
         rhs = np.zeros((w.size, system.size, 1), dtype=complex)
-        rhs[:, j, 0] = 1.0
+        rhs[:, :, 0] = force
         H = np.linalg.solve(Z, rhs)[:, :, 0].T
         method = "direct solve"
     return FrequencyResponse(system.dofs, system.dofs[j], np.asarray(frequencies_hz), H, method)

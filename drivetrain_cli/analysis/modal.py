@@ -59,8 +59,10 @@ class ModalResult:
         return shapes / np.where(peak == 0.0, 1.0, peak)
 
     def energy_fractions(self) -> np.ndarray:
-        """(n_springs, m) share of each mode's strain energy held by each spring."""
-        return strain_energy_fractions(self.system, self.shapes)
+        """(n_springs, m) share of each mode's strain energy held by each spring (0 if rigid)."""
+        fractions = strain_energy_fractions(self.system, self.shapes)
+        fractions[:, self.omega == 0.0] = 0.0
+        return fractions
 
 
 def rigid_body_modes(system: System) -> np.ndarray:
@@ -96,6 +98,20 @@ def kinematic_ratios(system: System, reference: str) -> np.ndarray:
     return ratios
 
 
+PRECISION_LIMIT = 1e-6
+"""Relative eigenvalue error above which :func:`solve_modes` warns (frequencies to ~6 digits)."""
+
+
+def eigenvalue_error_bound(lam: float, lam_max: float) -> float:
+    """Relative error bound of eigenvalue ``lam`` from a backward-stable symmetric solver.
+
+    The computed eigenvalues of A are exact for A + E with ‖E‖₂ ≲ ε·‖A‖₂, so
+    |δλ| ≤ ε·λ_max (Weyl; Golub & Van Loan, Matrix Computations, 4th ed., Thm 8.1.5 and §8.4),
+    and |δλ|/λ ≤ ε·λ_max/λ; the natural frequency's relative error is half that.
+    """
+    return float(np.finfo(float).eps * lam_max / max(lam, np.finfo(float).tiny))
+
+
 def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
     """Natural frequencies and mass-normalised mode shapes of ``system``.
 
@@ -123,7 +139,18 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
             PrecisionWarning,
             stacklevel=2,
         )
+    elif r < system.size and eigenvalue_error_bound(lam[r], scale) > PRECISION_LIMIT:
+        warnings.warn(
+            f"{system.name}: badly scaled model (highest/lowest natural frequency "
+            f"{np.sqrt(scale / lam[r]):.3g}); the lowest natural frequencies may carry a relative "
+            f"error up to {eigenvalue_error_bound(lam[r], scale) / 2:.1g}",
+            PrecisionWarning,
+            stacklevel=2,
+        )
     elastic = Linv.T @ Y[:, r:]
+    if r:  # M-orthogonalise against the exact rigid-body modes (eigh only knows approximate ones)
+        elastic = elastic - rigid @ (rigid.T @ (system.M @ elastic))
+        elastic = elastic / np.sqrt(np.einsum("ij,ij->j", elastic, system.M @ elastic))
     omega = np.concatenate([np.zeros(r), np.sqrt(np.clip(lam[r:], 0.0, None))])
     shapes = np.hstack([rigid, elastic])
     peak = np.take_along_axis(shapes, np.abs(shapes).argmax(axis=0)[None, :], axis=0)[0]

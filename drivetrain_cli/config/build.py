@@ -151,7 +151,8 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
                 group="mesh: ri" if gear == "R" else f"mesh: {loose}",
             )
         )
-        loose_names.append("ri")
+        if gear != "R":  # in reverse the idler carries the power
+            loose_names.append("ri")
     inertias += loose_by_shaft["output"] + reverse_nodes + loose_by_shaft["input"]
     fd, left, right = tm.final_drive, tm.axles.left, tm.axles.right
     inertias += [

@@ -127,9 +127,19 @@ def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str]]:
 
 
 def _deflection(c: Coupling, T: np.ndarray, index: dict[str, int]) -> np.ndarray:
+    """d with d·θ the spring's deflection; terms that cancel to round-off are exactly 0.
+
+    A spring whose ends are rigidly tied through another path (both ends in one DOF, at the
+    speed ratio the spring itself imposes) carries no load; without the clean-up its d would be
+    ~1e-18 and hide a rigid-body mode.
+    """
     if isinstance(c, GearMesh):
-        return c.radius_a * T[index[c.a]] + c.radius_b * T[index[c.b]]
-    return T[index[c.a]] - T[index[c.b]]
+        ta, tb = c.radius_a * T[index[c.a]], c.radius_b * T[index[c.b]]
+    else:
+        ta, tb = T[index[c.a]], -T[index[c.b]]
+    d = ta + tb
+    d[np.abs(d) <= 1e-12 * (np.abs(ta) + np.abs(tb))] = 0.0
+    return d
 
 
 def assemble(network: Network) -> System:

@@ -1,0 +1,64 @@
+"""The layering rules, checked in fresh interpreters through sys.modules.
+
+model/ and analysis/ use numpy (and scipy) only; the CLI modules start without scipy or
+matplotlib, which their commands import when they need them.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+LIBRARY_FORBIDDEN = ["yaml", "rich", "typer", "matplotlib", "pydantic", "click"]
+CLI_FORBIDDEN = ["matplotlib", "scipy"]
+
+
+def imported(statement: str, names: list[str]) -> list[str]:
+    """Which of ``names`` (top-level packages) are in sys.modules after ``statement``."""
+    code = (
+        f"import sys, json\n{statement}\n"
+        f"print(json.dumps(sorted({{m.split('.')[0] for m in sys.modules}} & set({names!r}))))"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
+    )
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.parametrize(
+    "statement",
+    [
+        "import drivetrain_cli.model",
+        "import drivetrain_cli.analysis",
+        "import drivetrain_cli.analysis.modal, drivetrain_cli.analysis.frf, "
+        "drivetrain_cli.analysis.damping, drivetrain_cli.analysis.describe, "
+        "drivetrain_cli.analysis.peaks",
+    ],
+)
+def test_library_imports_no_io_or_ui(statement: str) -> None:
+    assert imported(statement, LIBRARY_FORBIDDEN) == []
+
+
+def test_library_solves_without_io_or_ui() -> None:
+    """Not just importing: assembling and solving a model pulls none of them in either."""
+    statement = (
+        "import numpy as np\n"
+        "from drivetrain_cli.model import Inertia, Network, Shaft, GearMesh, assemble\n"
+        "from drivetrain_cli.analysis import solve_modes, frequency_response\n"
+        "net = Network('n', (Inertia('a', 1.0), Inertia('b', 0.1), Inertia('c', 0.2)),\n"
+        "    (Shaft('s', 'a', 'b', 1e3, 0.1), GearMesh('g', 'b', 'c', 0.02, 0.04, 1e8)))\n"
+        "m = solve_modes(assemble(net))\n"
+        "frequency_response(m, np.linspace(1, 100, 10), 'a')\n"
+    )
+    assert imported(statement, LIBRARY_FORBIDDEN) == []
+
+
+def test_cli_starts_without_scipy_or_matplotlib() -> None:
+    assert imported("import drivetrain_cli.cli", CLI_FORBIDDEN) == []
+
+
+def test_package_import_is_light() -> None:
+    assert imported("import drivetrain_cli", LIBRARY_FORBIDDEN + CLI_FORBIDDEN) == []

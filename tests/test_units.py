@@ -1,0 +1,101 @@
+"""The quantity parser of drivetrain_cli.units: SI conversion and dimension checks."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from drivetrain_cli.units import DIMENSIONS, UnitError, parse_quantity
+
+
+@pytest.mark.parametrize(
+    ("text", "dimension", "si"),
+    [
+        ("18.30 mm", "length", 18.30e-3),
+        ("1.8e1mm", "length", 18.0e-3),
+        ("2 cm", "length", 0.02),
+        ("0.5 m", "length", 0.5),
+        ("2.7e8 N/m", "linear_stiffness", 2.7e8),
+        ("270 kN/m", "linear_stiffness", 2.7e5),
+        ("0.138 kg*m^2", "inertia", 0.138),
+        ("0.138 kg·m²", "inertia", 0.138),
+        ("0.138 kg m^2", "inertia", 0.138),
+        ("0.138 kg*m2", "inertia", 0.138),
+        ("138 g*m^2", "inertia", 0.138),
+        ("1380 kg*cm^2", "inertia", 0.138),
+        ("1838 N*m/rad", "torsional_stiffness", 1838.0),
+        ("1838 N m / rad", "torsional_stiffness", 1838.0),
+        ("1838 N·m/rad", "torsional_stiffness", 1838.0),
+        ("1838 J/rad", "torsional_stiffness", 1838.0),
+        ("1 N*m/deg", "torsional_stiffness", 180.0 / math.pi),
+        ("1.838 kN*m/rad", "torsional_stiffness", 1838.0),
+        ("2 N*m*s/rad", "torsional_damping", 2.0),
+        ("2 N*s/m", "linear_damping", 2.0),
+        ("3 kg*m^2/s/rad", "torsional_damping", 3.0),  # everything after '/' divides
+        ("1 kg*m*s⁻²*m/rad", "torsional_stiffness", 1.0),
+        ("5 deg", "angle", math.radians(5.0)),
+        ("1 rev", "angle", 2.0 * math.pi),
+        ("20 mrad", "angle", 0.02),
+        ("60 Hz", "frequency", 60.0),
+        ("120 N*m", "torque", 120.0),
+    ],
+)
+def test_good_strings(text: str, dimension: str, si: float) -> None:
+    assert parse_quantity(text, dimension) == pytest.approx(si, rel=1e-14)
+
+
+@pytest.mark.parametrize("value", [0.138, 7, -2.5, 1e300])
+def test_numbers_are_si(value: float) -> None:
+    assert parse_quantity(value, "inertia") == float(value)
+
+
+def test_bare_number_string_is_si() -> None:
+    assert parse_quantity("  2.5e-3 ", "inertia") == 2.5e-3
+
+
+@pytest.mark.parametrize(
+    ("value", "dimension", "words"),
+    [
+        ("1838 N*m", "torsional_stiffness", "not a torsional stiffness"),  # a torque
+        ("1838 N*m/rad", "torque", "not a torque"),
+        ("18.30 kg", "length", "not a length"),
+        ("60 rpm", "frequency", "not a frequency"),  # an angular speed
+        ("2.7e8 N/m", "torsional_stiffness", "not a torsional stiffness"),
+        ("18 inch", "length", "unknown unit 'inch'"),
+        ("1 Nm/rad", "torsional_stiffness", "unknown unit 'Nm'"),
+        ("18 mm^", "length", "cannot read unit"),
+        ("18 mm/", "length", "cannot read unit"),
+        ("18 *mm", "length", "cannot read unit"),
+        ("18 N//m", "linear_stiffness", "cannot read unit"),
+        ("1.5.3 mm", "length", "cannot read unit"),
+        ("1 km^400", "length", "out of range"),
+        ("mm", "length", "expected '<number> <unit>'"),
+        ("", "length", "expected '<number> <unit>'"),
+        ("nan", "length", "expected '<number> <unit>'"),
+        ("inf mm", "length", "expected '<number> <unit>'"),
+        (True, "length", "expected a number"),
+        (None, "length", "expected a number"),
+        ([1.0], "length", "expected a number"),
+    ],
+)
+def test_bad_strings(value: object, dimension: str, words: str) -> None:
+    with pytest.raises(UnitError, match=words.replace("*", r"\*").replace("^", r"\^")):
+        parse_quantity(value, dimension)
+
+
+def test_error_names_the_unit_as_written() -> None:
+    with pytest.raises(UnitError, match=r"'N m / rad'"):
+        parse_quantity("1 N m / rad", "torque")
+
+
+def test_unit_error_is_a_value_error() -> None:
+    assert issubclass(UnitError, ValueError)
+
+
+@pytest.mark.parametrize("dimension", sorted(DIMENSIONS))
+def test_every_si_unit_reads_back(dimension: str) -> None:
+    """The SI unit each dimension is stored in parses to scale 1 (dimensionless is '1')."""
+    si = DIMENSIONS[dimension][1]
+    text = "4.5" if si == "1" else f"4.5 {si}"
+    assert parse_quantity(text, dimension) == 4.5
