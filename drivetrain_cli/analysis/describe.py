@@ -1,7 +1,8 @@
 """Names for modes from where their strain energy sits (modal strain energy, Friswell et al.
 2010 §5.6): the spring group holding the largest share names the mode, as the paper's Table 5 does
-("clutch spring mode", "driveline surging mode"). In a driveline with a vehicle, the lowest
-elastic mode is the surging mode: the powertrain swinging against the vehicle on the axles."""
+("clutch spring mode", "driveline surging mode"). In a connected driveline with a vehicle, the
+lowest elastic mode is the surging mode: the powertrain swinging against the vehicle on the axles
+(in neutral nothing drives the vehicle, so no mode is called so)."""
 
 from __future__ import annotations
 
@@ -32,7 +33,7 @@ def describe_modes(system: System, shapes: np.ndarray, omega: np.ndarray) -> tup
         ]
     ).reshape(len(groups), shapes.shape[1])
     names = []
-    surging = "vehicle" in system.roles
+    surging = "vehicle" in system.roles and len(system.components()) == 1
     for mode in range(shapes.shape[1]):
         if omega[mode] == 0.0:
             names.append("rigid body")

@@ -1,9 +1,259 @@
-"""Commands of this group; filled in as the issues land."""
+"""`batch`, `check` and `schema`: drivetrain in CI, design checks, and the config's JSON Schema."""
 
 from __future__ import annotations
 
+import glob
+import json
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Annotated
+
 import typer
+
+from ..errors import DrivetrainError
+from ..report.export import Outputs, json_text
+from .common import ConfigArg, JsonOpt, NoPlotsOpt, guarded, safe_name
+
+JunitOpt = Annotated[
+    Path | None, typer.Option("--junit", help="also write the check results as JUnit XML")
+]
 
 
 def register(app: typer.Typer) -> None:
     """Add this module's commands to ``app``."""
+    app.command()(batch)
+    app.command()(check)
+    app.command()(schema)
+
+
+def find_configs(patterns: list[str]) -> list[str]:
+    """Config files named by files, folders (their *.yaml, *.yml) and globs; sorted, unique.
+
+    A name that matches nothing is kept, so that it is reported as a missing file.
+    """
+    found: set[str] = set()
+    for pattern in patterns:
+        path = Path(pattern)
+        if any(c in pattern for c in "*?["):
+            matches = [m for m in glob.glob(pattern, recursive=True) if Path(m).is_file()]
+            found.update(matches or [pattern])
+        elif path.is_dir():
+            found.update(str(p) for p in path.iterdir() if p.suffix in (".yaml", ".yml"))
+        else:
+            found.add(pattern)
+    return sorted(found)
+
+
+def batch(
+    paths: Annotated[
+        list[str], typer.Argument(help="config files, folders and globs", show_default=False)
+    ],
+    out: Annotated[
+        Path, typer.Option("--out", help="output folder; one sub-folder per config")
+    ] = Path("outputs/batch"),
+    jobs: Annotated[int, typer.Option("--jobs", min=1, help="parallel worker processes")] = 1,
+    junit: JunitOpt = None,
+    as_json: JsonOpt = False,
+    no_plots: NoPlotsOpt = False,
+) -> None:
+    """Run every config's analyses and checks; exit 0 all passed, 1 a check failed, 2 invalid."""
+    from .runner import ConfigReport
+
+    configs = find_configs(paths)
+    if out.exists() and not out.is_dir():
+        _fail(f"error: {out}: --out names a file, not a folder")
+    if junit is not None and junit.is_dir():
+        _fail(f"error: {junit}: --junit names a folder, not a file")
+    reports: list[ConfigReport] = []
+    folders: dict[str, str] = {}
+    unwritten: list[str] = []
+    for report in _progress(_reports(configs, jobs, not no_plots), len(configs), as_json):
+        reports.append(report)
+        for line in report.errors:
+            sys.stderr.write(f"error: {line}\n")
+        for line in report.warnings:
+            sys.stderr.write(f"warning: {report.path}: {line}\n")
+        if report.files:
+            folder = _unique(safe_name(report.name), folders.values())
+            folders[report.path] = folder
+            staged = Outputs()
+            for name, content in report.files.items():
+                staged.add(name, content)
+            try:
+                staged.commit(out / folder)
+            except (OSError, DrivetrainError) as exc:
+                sys.stderr.write(f"error: {report.path}: nothing written: {exc}\n")
+                unwritten.append(report.path)
+    code = max((r.exit_code for r in reports), default=2)
+    if unwritten:
+        code = 2
+    summary = {
+        "exit_code": code,
+        "configs": [{**r.as_dict(), "folder": folders.get(r.path)} for r in reports],
+    }
+    outputs = Outputs()
+    outputs.add("summary.json", json_text(summary))
+    outputs.commit(out)
+    if junit is not None:
+        _write_junit(junit, reports)
+    if as_json:
+        sys.stdout.write(json_text(summary))
+    else:
+        _show_summary(reports, out)
+    raise typer.Exit(code)
+
+
+def _reports(configs: list[str], jobs: int, plots: bool) -> Iterator:
+    """Each config's :class:`ConfigReport`, in the order of ``configs``."""
+    from .runner import run_config
+
+    if jobs == 1 or len(configs) < 2:
+        for path in configs:
+            yield run_config(path, plots)
+        return
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(min(jobs, len(configs)), mp_context=context) as pool:
+        yield from pool.map(run_config, configs, [plots] * len(configs))
+
+
+def _progress(reports: Iterator, total: int, quiet: bool) -> Iterator:
+    """Pass ``reports`` through, showing progress: a bar on a terminal, plain lines otherwise."""
+    if sys.stderr.isatty() and not quiet:
+        from rich.console import Console
+        from rich.progress import Progress
+
+        with Progress(console=Console(stderr=True), transient=True) as bar:
+            task = bar.add_task("configs", total=total)
+            for report in reports:
+                bar.advance(task)
+                bar.console.print(f"{report.status:>8}  {report.path}")
+                yield report
+        return
+    for k, report in enumerate(reports, start=1):
+        sys.stderr.write(f"[{k}/{total}] {report.status}: {report.path}\n")
+        yield report
+
+
+def _unique(name: str, taken: object) -> str:
+    used = set(taken)  # type: ignore[call-overload]
+    if name not in used:
+        return name
+    k = 2
+    while f"{name}-{k}" in used:
+        k += 1
+    return f"{name}-{k}"
+
+
+def _show_summary(reports: list, out: Path) -> None:
+    from rich.console import Console
+
+    from ..report.tables import table
+
+    def checks(r: object) -> str:
+        cs = r.checks  # type: ignore[attr-defined]
+        return f"{sum(c.status == 'passed' for c in cs)}/{len(cs)}" if cs else "-"
+
+    def note(r: object) -> str:
+        failing = [c.message for c in r.checks if c.status != "passed"]  # type: ignore[attr-defined]
+        return (failing or list(r.errors) or [""])[0]  # type: ignore[attr-defined]
+
+    Console().print(
+        table(
+            f"batch: {len(reports)} config(s), written to {out}",
+            {
+                "config": [r.path for r in reports],
+                "status": [r.status for r in reports],
+                "checks passed": [checks(r) for r in reports],
+                "first problem": [note(r) for r in reports],
+            },
+        )
+    )
+
+
+def check(
+    config: ConfigArg,
+    junit: JunitOpt = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Evaluate the design checks of the config's checks: section; exit 1 when one fails."""
+    from ..config import load
+    from .runner import ConfigReport, Models, evaluate_checks
+
+    code = 0
+    with guarded():
+        loaded = load(config)
+        outcomes = evaluate_checks(Models(loaded))
+        statuses = {o.status for o in outcomes}
+        code = 2 if "error" in statuses else 1 if "failed" in statuses else 0
+        status = {0: "passed", 1: "failed", 2: "error"}[code]
+        report = ConfigReport(loaded.path, loaded.name, status, checks=tuple(outcomes))
+        if junit is not None:
+            _write_junit(junit, [report])
+        if as_json:
+            sys.stdout.write(json_text(report.as_dict()))
+        else:
+            _show_checks(loaded.path, outcomes)
+    raise typer.Exit(code)
+
+
+def _show_checks(path: str, outcomes: list) -> None:
+    from rich.console import Console
+
+    from ..report.tables import table
+
+    console = Console()
+    if not outcomes:
+        console.print(f"{path}: no checks (add a 'checks:' section)")
+        return
+    console.print(
+        table(
+            f"{path}: {sum(o.status == 'passed' for o in outcomes)}/{len(outcomes)} checks passed",
+            {
+                "check": [o.name for o in outcomes],
+                "status": [o.status for o in outcomes],
+                "value": [o.value for o in outcomes],
+                "limit": [o.limit for o in outcomes],
+                "margin": [o.margin for o in outcomes],
+                "unit": [o.unit for o in outcomes],
+            },
+        )
+    )
+    for o in outcomes:
+        console.print(f"{o.status}: {o.name}: {o.message}", highlight=False, soft_wrap=True)
+
+
+def _write_junit(target: Path, reports: list) -> None:
+    """One suite per config: its checks, or one case for the config itself."""
+    from ..report.export import junit_xml
+
+    suites = []
+    for r in reports:
+        cases = [(c.name, c.status, c.message) for c in r.checks]
+        if r.status in ("invalid", "error") and not cases:
+            cases = [("config", r.status, "\n".join(r.errors))]
+        elif not cases:
+            cases = [("analyses", "passed", "")]
+        suites.append((r.path, cases))
+    outputs = Outputs()
+    outputs.add(target.name, junit_xml(suites))
+    outputs.commit(target.parent)
+
+
+def schema() -> None:
+    """Print the JSON Schema of a config (for editors: the YAML language server)."""
+    from ..config import DrivetrainConfig
+
+    document = {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        **DrivetrainConfig.model_json_schema(),
+    }
+    sys.stdout.write(json.dumps(document, indent=2, ensure_ascii=False) + "\n")
+
+
+def _fail(message: str) -> None:
+    sys.stderr.write(message + "\n")
+    raise typer.Exit(2)

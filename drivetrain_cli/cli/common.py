@@ -2,17 +2,20 @@
 
 from __future__ import annotations
 
+import re
 import sys
 import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
 from ..config import LoadedConfig, load
-from ..errors import ConfigError, ConfigErrors, DrivetrainError
+from ..config.loader import locate_model_error
+from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
 from ..model import System, assemble
 from ..report.export import Outputs, json_text
 
@@ -40,12 +43,22 @@ def prepare(
 ) -> tuple[LoadedConfig, System]:
     """Load ``config`` and assemble the system the options ask for (full or reduced)."""
     loaded = load(config)
-    network = loaded.network(dmf=dmf, engaged=engaged)
-    if not reduced:
-        return loaded, assemble(network)
-    from ..analysis.reduction import reduce_network
+    return loaded, variant_system(loaded, engaged=engaged, dmf=dmf, reduced=reduced)
 
-    return loaded, reduce_network(network).reduced
+
+def variant_system(
+    loaded: LoadedConfig, *, engaged: str | None = None, dmf: bool = False, reduced: bool = False
+) -> System:
+    """The assembled system of one model variant; model errors point at the config file."""
+    network = loaded.network(dmf=dmf, engaged=engaged)
+    try:
+        if not reduced:
+            return assemble(network)
+        from ..analysis.reduction import reduce_network
+
+        return reduce_network(network).reduced
+    except ModelError as exc:
+        raise locate_model_error(loaded, exc) from None
 
 
 def variant_tags(engaged: str | None, dmf: bool, reduced: bool = False) -> tuple[str, ...]:
@@ -86,7 +99,25 @@ def output_folder(out: Path | None, name: str, *tags: str) -> Path:
             raise ConfigError("--out names a file, not a folder", file=str(out))
         return out
     suffix = "".join(f"-{t}" for t in tags if t)
-    return Path("outputs") / f"{name}{suffix}"
+    return Path("outputs") / f"{safe_name(name)}{suffix}"
+
+
+def safe_name(name: str) -> str:
+    """``name`` as one plain folder name: no separators, no leading dot, never '.' or '..'."""
+    cleaned = re.sub(r"[^A-Za-z0-9_.+-]+", "_", name).lstrip(".")
+    return cleaned or "config"
+
+
+@dataclass(frozen=True)
+class Run:
+    """What one analysis of a config produced, before anything is written.
+
+    outputs : the staged files. payload : the ``--json`` document. show : prints the human view.
+    """
+
+    outputs: Outputs
+    payload: dict[str, Any]
+    show: Callable[[], Any]
 
 
 def finish(

@@ -9,18 +9,31 @@ from __future__ import annotations
 
 import difflib
 import os
+import re
+import types
 import typing
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from ..errors import ConfigError, ConfigErrors
+from ..errors import ConfigError, ConfigErrors, DrivetrainError
 from .schema import DrivetrainConfig
+
+if TYPE_CHECKING:
+    from . import LoadedConfig
 
 MAX_BYTES = 5_000_000
 MAX_NODES = 200_000
 MAX_DEPTH = 64
+
+MAX_INT = 10**300
+PLAIN_TAGS = {
+    f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "seq", "map")
+} | {"tag:yaml.org,2002:timestamp"}
+MERGE_TAG = "tag:yaml.org,2002:merge"
+GEAR_KEY = r"^[1-9][0-9]?$"
 
 Path_ = tuple[str, ...]
 
@@ -56,14 +69,18 @@ class _Converter:
         if len(path) > MAX_DEPTH:
             raise self.error(node, path, f"nesting is deeper than {MAX_DEPTH} levels")
         self.lines.setdefault(path, node.start_mark.line + 1)
+        self.check_tag(node, path)
         if isinstance(node, yaml.MappingNode):
             out: dict[object, object] = {}
             for key_node, value_node in node.value:
                 if not isinstance(key_node, yaml.ScalarNode):
                     raise self.error(key_node, path, "keys must be plain names")
+                if key_node.tag == MERGE_TAG or key_node.value == "<<":
+                    raise self.error(
+                        key_node, path, "YAML merge keys ('<<') are not supported; write it out"
+                    )
+                self.check_tag(key_node, path)
                 key = self.constructor.construct_object(key_node)
-                if key == "<<":
-                    raise self.error(key_node, path, "YAML merge keys ('<<') are not supported")
                 if isinstance(key, bool) or not isinstance(key, str | int):
                     raise self.error(key_node, path, f"key {key_node.value!r} is not a name")
                 if key in out:
@@ -74,7 +91,21 @@ class _Converter:
             return out
         if isinstance(node, yaml.SequenceNode):
             return [self.convert(v, (*path, str(i))) for i, v in enumerate(node.value)]
-        return self.constructor.construct_object(node)
+        value = self.constructor.construct_object(node)
+        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > MAX_INT:
+            raise self.error(node, path, f"the number {node.value[:20]}... is too large")
+        return value
+
+    def check_tag(self, node: yaml.Node, path: Path_) -> None:
+        """Refuse tags beyond plain YAML values (e.g. ``!!python/object``); they build objects."""
+        if node.tag not in PLAIN_TAGS:
+            shown = node.tag.replace("tag:yaml.org,2002:", "!!")
+            raise self.error(
+                node,
+                path,
+                f"YAML tag {shown!r} is not allowed: a config holds plain values "
+                "(numbers, text, lists and mappings)",
+            )
 
 
 def _check_events(text: str, file: str) -> None:
@@ -93,14 +124,22 @@ def _check_events(text: str, file: str) -> None:
             elif isinstance(event, yaml.CollectionEndEvent):
                 depth -= 1
     except yaml.YAMLError as exc:
-        raise _yaml_error(exc, file) from None
+        raise _yaml_error(exc, file, text) from None
 
 
-def _yaml_error(exc: yaml.YAMLError, file: str) -> ConfigError:
+def _yaml_error(exc: yaml.YAMLError, file: str, text: str = "") -> ConfigError:
+    if isinstance(exc, yaml.reader.ReaderError):
+        return ConfigError(
+            f"character #x{exc.character:04x} is not allowed in YAML (a control character)",
+            file=file,
+            line=text[: exc.position].count("\n") + 1,
+        )
     mark = getattr(exc, "problem_mark", None)
     problem = getattr(exc, "problem", None) or str(exc)
-    if "\t" in problem or "tab" in problem:
-        problem += " (indent with spaces, not tabs)"
+    lines = text.splitlines()
+    bad_line = lines[mark.line] if mark is not None and mark.line < len(lines) else ""
+    if "\t" in problem or "\t" in bad_line:
+        problem += " (a tab: indent with spaces, not tabs)"
     return ConfigError(
         f"YAML syntax error: {problem}",
         file=file,
@@ -140,14 +179,14 @@ def parse_yaml(text: str, file: str) -> tuple[object, dict[Path_, int]]:
     try:
         node = yaml.compose(text, Loader=_Loader)
     except yaml.YAMLError as exc:
-        raise _yaml_error(exc, file) from None
+        raise _yaml_error(exc, file, text) from None
     if node is None:
         raise ConfigError("the file is empty; a config is a YAML mapping", file=file, line=1)
     converter = _Converter(file)
     try:
         data = converter.convert(node)
     except yaml.YAMLError as exc:
-        raise _yaml_error(exc, file) from None
+        raise _yaml_error(exc, file, text) from None
     if not isinstance(data, dict):
         raise ConfigError(
             f"the top level is a {type(data).__name__}; a config is a mapping of sections",
@@ -164,47 +203,103 @@ def _line(lines: dict[Path_, int], loc: Path_) -> int | None:
     return None
 
 
-def _model_at(model: type[BaseModel], loc: Path_) -> type[BaseModel] | None:
-    """The schema class that holds the mapping at ``loc`` (best effort, for suggestions)."""
-    current: object = model
-    for part in loc:
-        current = _unwrap(current)
-        if isinstance(current, type) and issubclass(current, BaseModel):
-            field = current.model_fields.get(part)
-            if field is None:
-                return None
-            current = field.annotation
-        else:
-            args = typing.get_args(current)
-            if not args:
-                return None
-            current = args[-1]
-    current = _unwrap(current)
-    return current if isinstance(current, type) and issubclass(current, BaseModel) else None
+def _child(node: object, part: object) -> object:
+    """The value at key or index ``part`` of plain data ``node`` (``_MISSING`` if absent)."""
+    if isinstance(node, dict):
+        for key in (part, str(part)):
+            if key in node:
+                return node[key]
+        if isinstance(part, str) and part.isdigit() and int(part) in node:
+            return node[int(part)]
+    if isinstance(node, list) and isinstance(part, int | str) and str(part).isdigit():
+        index = int(part)
+        if index < len(node):
+            return node[index]
+    return _MISSING
 
 
-def _unwrap(tp: object) -> object:
-    """Strip Optional/Annotated/list wrappers down to one class where there is one."""
-    for _ in range(6):
+_MISSING = object()
+
+
+def _data_loc(data: object, loc: tuple, kind: str) -> Path_:
+    """Pydantic's error location as a path in the data: union tags and internal names dropped."""
+    out: list[str] = []
+    node = data
+    for k, part in enumerate(loc):
+        child = _child(node, part)
+        if child is not _MISSING:
+            out.append(str(part))
+            node = child
+        elif k == len(loc) - 1 and kind == "missing":
+            out.append(str(part))
+    return tuple(out)
+
+
+def _strip(tp: object) -> object:
+    """``tp`` without Annotated and Optional wrappers."""
+    for _ in range(8):
         origin = typing.get_origin(tp)
         args = [a for a in typing.get_args(tp) if a is not type(None)]
-        if (
-            origin is typing.Annotated
-            or origin in (list, tuple)
-            or (args and origin is not dict and len(args) == 1)
-        ):
+        if origin is typing.Annotated:
+            tp = typing.get_args(tp)[0]
+        elif origin in (typing.Union, types.UnionType) and len(args) == 1:
             tp = args[0]
         else:
             break
     return tp
 
 
-def _message(error: dict, loc: Path_) -> str:
+def _pick(tp: object, node: object) -> object:
+    """A union of models narrowed to the member whose ``type`` matches the data."""
+    tp = _strip(tp)
+    if typing.get_origin(tp) not in (typing.Union, types.UnionType):
+        return tp
+    models = [
+        m
+        for m in map(_strip, typing.get_args(tp))
+        if isinstance(m, type) and issubclass(m, BaseModel)
+    ]
+    if isinstance(node, dict):
+        for m in models:
+            field = m.model_fields.get("type")
+            if field is not None and node.get("type") in typing.get_args(field.annotation):
+                return m
+    return models[0] if len(models) == 1 else tp
+
+
+def _model_at(loc: Path_, data: object) -> type[BaseModel] | None:
+    """The schema class of the mapping at ``loc`` of the data (for 'did you mean')."""
+    current: object = DrivetrainConfig
+    node = data
+    for part in loc:
+        tp = _pick(current, node)
+        if isinstance(tp, type) and issubclass(tp, BaseModel):
+            field = tp.model_fields.get(part)
+            if field is None:
+                return None
+            current = field.annotation
+        else:
+            origin, args = typing.get_origin(tp), typing.get_args(tp)
+            if origin is list and args:
+                current = args[0]
+            elif origin is dict and len(args) == 2:
+                current = args[1]
+            elif origin is tuple and args and part.isdigit() and int(part) < len(args):
+                current = args[int(part)]
+            else:
+                return None
+        node = _child(node, part)
+    tp = _pick(current, node)
+    return tp if isinstance(tp, type) and issubclass(tp, BaseModel) else None
+
+
+def _message(error: dict, loc: Path_, data: object) -> str:
     kind = error["type"]
+    ctx = error.get("ctx") or {}
     if kind == "missing":
         return "missing required value"
     if kind == "extra_forbidden":
-        owner = _model_at(DrivetrainConfig, loc[:-1])
+        owner = _model_at(loc[:-1], data)
         allowed = sorted(owner.model_fields) if owner else []
         text = f"unknown key {loc[-1]!r}"
         close = difflib.get_close_matches(loc[-1], allowed, n=1)
@@ -213,8 +308,26 @@ def _message(error: dict, loc: Path_) -> str:
         if allowed:
             text += f" Allowed: {', '.join(allowed)}"
         return text
+    if kind in ("union_tag_invalid", "union_tag_not_found"):
+        expected = [t.strip(" '") for t in str(ctx.get("expected_tags", "")).split(",")]
+        tag = ctx.get("tag")
+        text = f"unknown type {tag!r}" if kind == "union_tag_invalid" else "missing 'type'"
+        close = difflib.get_close_matches(str(tag), expected, n=1) if tag else []
+        if close:
+            text += f"; did you mean {close[0]!r}?"
+        return text + f"; allowed types: {', '.join(expected)}"
+    if kind == "string_pattern_mismatch":
+        if loc == ("name",):
+            return (
+                f"{error.get('input')!r} cannot be a name: it names the output folder, so it "
+                "must start with a letter, digit or '_' and hold only letters, digits, spaces "
+                "and '_', '.', '+', '-'"
+            )
+        if ctx.get("pattern") == GEAR_KEY:
+            return f"gears are numbered 1-99 (reverse is 'reverse:'), got {error.get('input')!r}"
+        return f"{error.get('input')!r} is not allowed here; it must match {ctx.get('pattern')}"
     msg = error["msg"].removeprefix("Value error, ")
-    if kind.endswith("_type") or kind.endswith("_parsing") or kind == "literal_error":
+    if kind.endswith(("_type", "_parsing")) or kind in ("literal_error", "finite_number"):
         msg += f" (got {error.get('input')!r})"
     return msg
 
@@ -224,12 +337,18 @@ def validate(data: object, lines: dict[Path_, int], file: str) -> DrivetrainConf
     try:
         return DrivetrainConfig.model_validate(data)
     except ValidationError as exc:
-        errors = []
+        by_loc: dict[Path_, list[dict]] = {}
         for error in exc.errors():
-            loc = tuple(str(p) for p in error["loc"] if not (isinstance(p, str) and p in _TAGS))
+            by_loc.setdefault(_data_loc(data, error["loc"], error["type"]), []).append(error)
+        errors = []
+        for loc, found in by_loc.items():
+            # a value that fits no alternative of a union: keep the alternatives' real complaints
+            if len(found) > 1:
+                found = [e for e in found if not e["type"].endswith("_type")] or found
+            messages = list(dict.fromkeys(_message(e, loc, data) for e in found))
             errors.append(
                 ConfigError(
-                    _message(error, loc),
+                    "; or ".join(messages),
                     file=file,
                     line=_line(lines, loc),
                     field=".".join(loc) or None,
@@ -240,4 +359,49 @@ def validate(data: object, lines: dict[Path_, int], file: str) -> DrivetrainConf
         raise ConfigErrors(errors) from None
 
 
-_TAGS = {"shaft", "mesh", "weld", "function-after", "function-before", "list[...]"}
+def locate_model_error(loaded: LoadedConfig, exc: DrivetrainError) -> ConfigError:
+    """A model error (found while assembling) as a ConfigError at the field that caused it."""
+    message = str(exc)
+    config = loaded.config
+    named = re.search(r"DOF '([^']+)'", message)
+    if config.network is not None:
+        inertias = config.network.inertias
+        names = [i.name for i in inertias]
+        name = named.group(1) if named else None
+        if name is None and "mass matrix" in message:
+            smallest = min(inertias, key=lambda i: i.inertia)
+            name = smallest.name
+            message += f"; the smallest inertia is {name!r} ({smallest.inertia:g} kg*m^2)"
+        field = "network"
+        if name in names:
+            field = f"network.inertias.{names.index(name)}"
+            field += ".inertia" if "inertia" in message else ""
+    else:
+        field = _template_field(named.group(1)) if named else "transmission"
+    return loaded.locate(ConfigError(message, field=field))
+
+
+_TEMPLATE_FIELDS = {
+    "f": "flywheel.inertia",
+    "h": "clutch.hub_inertia",
+    "i": "input_shaft.inertia",
+    "o": "output_shaft.inertia",
+    "d": "differential.inertia",
+    "jl": "axles.left.joint_inertia",
+    "jr": "axles.right.joint_inertia",
+    "v": "vehicle.inertia",
+    "ri": "reverse.idler_inertia",
+    "ir": "reverse.input_inertia",
+    "or": "reverse.output_inertia",
+}
+
+
+def _template_field(dof: str) -> str:
+    """Field of the transmission template that gives DOF ``dof`` its inertia."""
+    if dof in _TEMPLATE_FIELDS:
+        return f"transmission.{_TEMPLATE_FIELDS[dof]}"
+    match = re.fullmatch(r"([io])([1-9][0-9]?)", dof)
+    if match:
+        side = "input" if match.group(1) == "i" else "output"
+        return f"transmission.gears.{match.group(2)}.{side}_inertia"
+    return "transmission"

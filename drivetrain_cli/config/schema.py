@@ -10,6 +10,8 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from .checks import Check
+from .engine import Rattle
 from .quantities import (
     Angle,
     Fraction,
@@ -290,6 +292,14 @@ class Harmonic(Strict):
         None, description="0-peak torque against rpm, as [rpm, torque] rows"
     )
 
+    @model_validator(mode="after")
+    def _one_form(self) -> Harmonic:
+        if (self.amplitude is None) == (self.table is None):
+            raise ValueError("give exactly one of 'amplitude' and 'table'")
+        if self.table is not None and any(b[0] <= a[0] for a, b in itertools.pairwise(self.table)):
+            raise ValueError("table rpm values must increase")
+        return self
+
 
 class Engine(Strict):
     cylinders: Annotated[int, Field(ge=1, le=24)] = 4
@@ -312,7 +322,11 @@ AnalysisName = Literal["modes", "frf", "reduce", "clutch-sweep", "campbell", "or
 class DrivetrainConfig(Strict):
     """A driveline: a manual-transmission template or a general network, and its studies."""
 
-    name: str | None = Field(None, description="model name; defaults to the file name")
+    name: str | None = Field(
+        None,
+        description="model name and output folder; defaults to the file name",
+        pattern=r"^[A-Za-z0-9_][A-Za-z0-9_ .+-]{0,79}$",
+    )
     description: str = ""
     transmission: Transmission | None = None
     network: NetworkSpec | None = None
@@ -320,7 +334,11 @@ class DrivetrainConfig(Strict):
     damping: DampingSpec = DampingSpec()
     frf: FrfSpec = FrfSpec()
     engine: Engine | None = None
+    rattle: Rattle | None = None
     analyses: list[AnalysisName] | None = None
+    checks: list[Check] = Field(
+        default_factory=list, description="design checks (config/checks.py)"
+    )
 
     @model_validator(mode="after")
     def _one_driveline(self) -> DrivetrainConfig:

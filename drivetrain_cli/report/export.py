@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import DrivetrainError
+
 
 def fmt(value: float) -> str:
     """Shortest text that reads back to the same float (``repr``), 'nan' and 'inf' spelled out."""
@@ -100,18 +102,75 @@ class Outputs:
         self.files[name] = content.encode() if isinstance(content, str) else content
 
     def commit(self, folder: Path) -> list[Path]:
-        """Write every staged file into ``folder`` atomically; returns the paths written."""
+        """Write every staged file into ``folder`` atomically; returns the paths written.
+
+        Two phases: every file goes to a temporary name first, then all are renamed into place,
+        so a failure while writing (disk full, permissions) leaves the folder as it was. Only the
+        staged names are touched; a name held by a folder or a link stops the run before anything
+        is written. The folder is created only here.
+        """
+        targets = [folder / name for name in self.files]
+        for target in targets:
+            if target.is_symlink() or (target.exists() and not target.is_file()):
+                raise DrivetrainError(
+                    f"{target} exists and is not a regular file; not replacing it"
+                )
         folder.mkdir(parents=True, exist_ok=True)
-        written = []
-        for name, content in self.files.items():
-            target = folder / name
-            fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}.", suffix=".tmp")
-            try:
+        mode = 0o666 & ~_umask()
+        staged: list[str] = []
+        try:
+            for name, content in self.files.items():
+                fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}.", suffix=".tmp")
+                staged.append(tmp)
+                os.fchmod(fd, mode)  # mkstemp makes 0600; give the usual permissions
                 with os.fdopen(fd, "wb") as handle:
                     handle.write(content)
+            for tmp, target in zip(staged, targets, strict=True):
                 os.replace(tmp, target)
-            except BaseException:
+        finally:
+            for tmp in staged:
                 Path(tmp).unlink(missing_ok=True)
-                raise
-            written.append(target)
-        return written
+        return targets
+
+
+def _umask() -> int:
+    """The process umask (reading it means setting it; it is put back at once)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def junit_xml(suites: Sequence[tuple[str, Sequence[tuple[str, str, str]]]]) -> bytes:
+    """JUnit XML for CI systems: one test suite per config, one test case per check.
+
+    ``suites`` holds (suite name, cases), each case (name, status, message) with status
+    'passed', 'failed' (a ``<failure>``) or anything else (an ``<error>``). No timestamps, so
+    the bytes repeat from run to run.
+    """
+    import xml.etree.ElementTree as ET
+
+    root = ET.Element("testsuites", name="drivetrain")
+    totals = {"tests": 0, "failures": 0, "errors": 0}
+    for suite_name, cases in suites:
+        failures = sum(status == "failed" for _, status, _ in cases)
+        errors = sum(status not in ("passed", "failed") for _, status, _ in cases)
+        suite = ET.SubElement(
+            root,
+            "testsuite",
+            name=suite_name,
+            tests=str(len(cases)),
+            failures=str(failures),
+            errors=str(errors),
+        )
+        for name, status, message in cases:
+            case = ET.SubElement(suite, "testcase", classname=suite_name, name=name)
+            if status == "failed":
+                ET.SubElement(case, "failure", message=message, type="design check").text = message
+            elif status != "passed":
+                ET.SubElement(case, "error", message=message, type=status).text = message
+        totals["tests"] += len(cases)
+        totals["failures"] += failures
+        totals["errors"] += errors
+    root.attrib.update({k: str(v) for k, v in totals.items()})
+    ET.indent(root)
+    return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"

@@ -1,0 +1,241 @@
+"""Design checks on computed results: pass or fail, the measured value, the limit, and the margin.
+
+Every function is pure: it takes results (modes, FRFs) and limits, and returns a
+:class:`CheckResult`. A check that cannot be evaluated (a mode that does not exist) raises
+:class:`~drivetrain_cli.errors.ModelError`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from .damping import Damping
+from .frf import frequency_response
+from .mac import mac_matrix
+from .mac import pair_modes as greedy_pairs
+from .modal import ModalResult
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """Outcome of one design check.
+
+    value : the measured quantity (a frequency [Hz], a transmissibility [-], a deviation [%]).
+    limit : the limit it was held against, same unit. margin : signed distance to the limit in
+    ``unit``, > 0 when the check passes and < 0 when it fails (by how much). message : one line
+    that says what was measured, against what, and by how much it passed or failed.
+    """
+
+    kind: str
+    passed: bool
+    value: float
+    limit: float
+    margin: float
+    unit: str
+    message: str
+
+
+def order_band_hz(
+    order: float, rpm_low: float, rpm_high: float, margin: float
+) -> tuple[float, ...]:
+    """Band [Hz] swept by ±``margin`` (a fraction) around engine order ``order`` over a speed range.
+
+    The order line of a Campbell diagram is f = order·N/60 [Hz] for N [rpm] (e.g. order 2 of a
+    four-cylinder four-stroke engine at 1800 rpm excites 60 Hz, paper Sec 3.1). A natural
+    frequency f_n is "within ±m of the order" at some speed of the range when
+    (1 - m)·f(N) ≤ f_n ≤ (1 + m)·f(N), so the forbidden band is
+    [(1 - m)·order·N_low/60, (1 + m)·order·N_high/60].
+    """
+    return (1.0 - margin) * order * rpm_low / 60.0, (1.0 + margin) * order * rpm_high / 60.0
+
+
+def order_clearance(
+    modal: ModalResult, order: float, rpm_low: float, rpm_high: float, margin: float
+) -> CheckResult:
+    """No elastic natural frequency in the band of :func:`order_band_hz`.
+
+    The margin is the distance [Hz] of the nearest mode outside the band to the band's edge, or,
+    when modes lie inside, minus the shift the worst of them needs to leave the band.
+    """
+    lo, hi = order_band_hz(order, rpm_low, rpm_high, margin)
+    band = (
+        f"{lo:.2f}-{hi:.2f} Hz (order {order:g} ±{100 * margin:g} % over "
+        f"{rpm_low:g}-{rpm_high:g} rpm)"
+    )
+    f = modal.frequencies_hz
+    elastic = list(range(modal.n_rigid, f.size))
+    if not elastic:
+        return CheckResult("order-clearance", True, np.nan, lo, np.inf, "Hz", "no elastic modes")
+    inside = [k for k in elastic if lo <= f[k] <= hi]
+    if inside:
+        shift = {k: min(f[k] - lo, hi - f[k]) for k in inside}
+        worst = max(inside, key=lambda k: (shift[k], -k))
+        edge = lo if f[worst] - lo <= hi - f[worst] else hi
+        rpm = 60.0 * f[worst] / order
+        others = f"; {len(inside) - 1} more mode(s) inside" if len(inside) > 1 else ""
+        message = (
+            f"mode {worst} ({modal.descriptions[worst]}) at {f[worst]:.2f} Hz lies in {band}, "
+            f"resonant with the order at {rpm:.0f} rpm; it must move {shift[worst]:.2f} Hz "
+            f"({100 * shift[worst] / f[worst]:.1f} %) to clear the band{others}"
+        )
+        return CheckResult("order-clearance", False, f[worst], edge, -shift[worst], "Hz", message)
+    distance = {k: (lo - f[k]) if f[k] < lo else (f[k] - hi) for k in elastic}
+    nearest = min(elastic, key=lambda k: (distance[k], k))
+    side, edge = ("below", lo) if f[nearest] < lo else ("above", hi)
+    message = (
+        f"clear: nearest mode {nearest} ({modal.descriptions[nearest]}) at {f[nearest]:.2f} Hz is "
+        f"{distance[nearest]:.2f} Hz ({100 * distance[nearest] / edge:.1f} %) {side} {band}"
+    )
+    return CheckResult("order-clearance", True, f[nearest], edge, distance[nearest], "Hz", message)
+
+
+def select_modes(modal: ModalResult, selector: int | str) -> list[int]:
+    """Indices of the modes ``selector`` names: an index, or a description substring (any case).
+
+    A substring is looked for in each description's main part first (before ' + ', the spring
+    group holding most strain energy), then anywhere in it.
+    """
+    if isinstance(selector, int):
+        if not 0 <= selector < modal.omega.size:
+            raise ModelError(f"mode {selector} does not exist; modes are 0..{modal.omega.size - 1}")
+        return [selector]
+    wanted = selector.strip().lower()
+    main = [k for k, d in enumerate(modal.descriptions) if wanted in d.split(" + ")[0].lower()]
+    found = main or [k for k, d in enumerate(modal.descriptions) if wanted in d.lower()]
+    if not found:
+        known = "; ".join(f"{k}: {d}" for k, d in enumerate(modal.descriptions))
+        raise ModelError(f"no mode is described as {selector!r}; the modes are {known}")
+    return found
+
+
+def mode_frequency(
+    modal: ModalResult,
+    selector: int | str,
+    below: float | None = None,
+    above: float | None = None,
+) -> CheckResult:
+    """The selected mode(s) below ``below`` [Hz] and/or above ``above`` [Hz]; the worst counts."""
+    if below is None and above is None:
+        raise ModelError("a mode-frequency check needs 'below', 'above' or both")
+    f = modal.frequencies_hz
+    rows = []
+    for k in select_modes(modal, selector):
+        for limit, margin, word in (
+            (below, None if below is None else below - f[k], "below"),
+            (above, None if above is None else f[k] - above, "above"),
+        ):
+            if limit is not None and margin is not None:
+                rows.append((margin, k, limit, word))
+    margin, k, limit, word = min(rows)
+    matched = len({r[1] for r in rows})
+    which = f" (worst of {matched} modes matching {selector!r})" if matched > 1 else ""
+    verdict = "passes" if margin >= 0.0 else "fails"
+    message = (
+        f"mode {k} ({modal.descriptions[k]}) at {f[k]:.2f} Hz {verdict} '{word} {limit:g} Hz' "
+        f"by {abs(margin):.2f} Hz ({100 * abs(margin) / limit:.1f} %){which}"
+    )
+    return CheckResult("mode-frequency", margin >= 0.0, f[k], limit, margin, "Hz", message)
+
+
+def transmissibility_limit(
+    modal: ModalResult,
+    damping: Damping,
+    excite: str,
+    response: str,
+    below: float,
+    at: float | None = None,
+    band: tuple[float, float] | None = None,
+    points: int = 2001,
+) -> CheckResult:
+    """|TR_αj| = |θ̇α/θ̇j| for a unit torque at j (paper Eq 32) below ``below``.
+
+    At one frequency ``at`` [Hz] it is evaluated exactly; over ``band`` [Hz] it is the maximum
+    over ``points`` equally spaced frequencies plus every natural frequency inside the band.
+    """
+    if (at is None) == (band is None):
+        raise ModelError("give exactly one of 'at' and 'band'")
+    if at is not None:
+        grid = np.array([at])
+        where = f"at {at:g} Hz"
+    else:
+        assert band is not None
+        f = modal.frequencies_hz
+        grid = np.union1d(np.linspace(band[0], band[1], points), f[(f > band[0]) & (f < band[1])])
+        where = f"over {band[0]:g}-{band[1]:g} Hz"
+    result = frequency_response(modal, grid, excite, damping)
+    j = result.excitation
+    tr = np.abs(result.transmissibility()[result.row(modal.dofs[modal.system.index(response)])])
+    peak = int(np.argmax(tr))
+    value = float(tr[peak])
+    peak_at = "" if at is not None else f" (max at {grid[peak]:.2f} Hz)"
+    margin = below - value
+    verdict = "below" if margin >= 0.0 else "above"
+    message = (
+        f"|TR_{response}{j}| {where} is {value:.4g}{peak_at}, {abs(margin):.4g} "
+        f"({100 * abs(margin) / below:.1f} %) {verdict} the limit {below:g}"
+    )
+    return CheckResult("transmissibility", margin >= 0.0, value, below, margin, "-", message)
+
+
+def pair_modes(
+    full: ModalResult, reduced: ModalResult, scale: Sequence[float] | np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Full-model partner of each elastic mode of a reduced model, and their MAC.
+
+    ``reduced.dofs`` name full-model DOFs, with θ_full[kept] = scale·θ_reduced. Partners are
+    paired one to one by descending MAC on the kept DOFs (:mod:`drivetrain_cli.analysis.mac`,
+    as ``drivetrain reduce`` pairs them). Returns the partner indices (into ``full``) and the MAC
+    values, one per reduced elastic mode.
+    """
+    kept = [full.system.index(d) for d in reduced.dofs]
+    a = np.asarray(scale, dtype=float)[:, None] * reduced.shapes[:, reduced.n_rigid :]
+    mac = mac_matrix(a, full.shapes[kept, full.n_rigid :])
+    partner = dict(greedy_pairs(mac))
+    rows = [r for r in range(mac.shape[0]) if r in partner]
+    if len(rows) < mac.shape[0]:
+        raise ModelError("the reduced model has more elastic modes than the full model")
+    return (
+        np.array([full.n_rigid + partner[r] for r in rows], dtype=int),
+        np.array([mac[r, partner[r]] for r in rows]),
+    )
+
+
+def reduction_agreement(
+    full: ModalResult,
+    reduced: ModalResult,
+    scale: Sequence[float] | np.ndarray,
+    tolerance: float,
+    n_modes: int | None = None,
+) -> CheckResult:
+    """Reduced-model frequencies within ``tolerance`` (a fraction) of the full model's.
+
+    Each elastic mode of the reduced model (the lowest ``n_modes``, default all) is compared with
+    its partner of :func:`pair_modes`. The measured value is the largest relative deviation [%].
+    """
+    count = reduced.omega.size - reduced.n_rigid
+    if n_modes is not None:
+        count = min(count, n_modes)
+    if count == 0:
+        raise ModelError("the reduced model has no elastic modes to compare")
+    pairs, mac = pair_modes(full, reduced, scale)
+    pairs, mac = pairs[:count], mac[:count]
+    f_full = full.frequencies_hz[pairs]
+    f_red = reduced.frequencies_hz[reduced.n_rigid :][:count]
+    deviation = 100.0 * np.abs(f_red - f_full) / f_full
+    worst = int(np.argmax(deviation))
+    limit = 100.0 * tolerance
+    value = float(deviation[worst])
+    margin = limit - value
+    verdict = "within" if margin >= 0.0 else "outside"
+    k_red = reduced.n_rigid + worst
+    match = mac[worst]
+    message = (
+        f"worst of {count} reduced modes: mode {k_red} at {f_red[worst]:.3f} Hz against full "
+        f"mode {pairs[worst]} at {f_full[worst]:.3f} Hz (MAC {match:.2f}), "
+        f"{value:.3f} % apart, {abs(margin):.3f} % {verdict} the {limit:g} % limit"
+    )
+    return CheckResult("reduction", margin >= 0.0, value, limit, margin, "%", message)

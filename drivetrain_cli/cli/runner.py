@@ -1,0 +1,337 @@
+"""Runs what a config asks for: the analyses named in ``analyses:`` and the ``checks:``.
+
+The analyses are a registry keyed by name. Each entry takes a :class:`Models` (the loaded config
+and its solved model variants) and whether to draw plots, and returns a :class:`Run`, built by
+the very functions the commands of the same name use. Adding an analysis is one entry.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..config import LoadedConfig, load
+from ..config.loader import locate_model_error
+from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
+from ..model import System
+from ..report.export import Outputs, json_text
+from .common import Run, variant_system
+
+DEFAULT_ANALYSES = ("modes", "frf")
+
+Variant = tuple[str | None, bool, bool]  # engaged, dmf, reduced
+
+
+class Models:
+    """A loaded config and its model variants, assembled and solved once each."""
+
+    def __init__(self, loaded: LoadedConfig) -> None:
+        self.loaded = loaded
+        self._systems: dict[Variant, System] = {}
+        self._modal: dict[Variant, Any] = {}
+        self._reductions: dict[tuple, Any] = {}
+
+    def system(
+        self, engaged: str | None = None, dmf: bool = False, reduced: bool = False
+    ) -> System:
+        key = (engaged, dmf, reduced)
+        if key not in self._systems:
+            if reduced:
+                self._systems[key] = self.reduction(engaged, dmf).reduced
+            else:
+                self._systems[key] = variant_system(self.loaded, engaged=engaged, dmf=dmf)
+        return self._systems[key]
+
+    def modal(self, engaged: str | None = None, dmf: bool = False, reduced: bool = False) -> Any:
+        from ..analysis import solve_modes
+
+        key = (engaged, dmf, reduced)
+        if key not in self._modal:
+            self._modal[key] = solve_modes(self.system(engaged, dmf, reduced))
+        return self._modal[key]
+
+    def reduction(
+        self,
+        engaged: str | None = None,
+        dmf: bool = False,
+        keep: tuple[str, ...] | None = None,
+        method: str = "lumped",
+    ) -> Any:
+        """:func:`~drivetrain_cli.analysis.reduction.reduce_network` of a variant (Eqs 20-28)."""
+        key = (engaged, dmf, keep, method)
+        if key not in self._reductions:
+            try:
+                from ..analysis.reduction import reduce_network
+            except ImportError:
+                raise DrivetrainError(
+                    "model reduction is not available in this version of drivetrain"
+                ) from None
+            network = self.loaded.network(engaged=engaged, dmf=dmf)
+            self._reductions[key] = reduce_network(network, keep, method)
+        return self._reductions[key]
+
+
+def _modes(models: Models, plots: bool) -> Run:
+    from .core import modes_run
+
+    return modes_run(models.system(), plots=plots)
+
+
+def _frf(models: Models, plots: bool) -> Run:
+    from .core import frf_run
+
+    return frf_run(models.loaded, models.system(), plots=plots)
+
+
+def _reduce(models: Models, plots: bool) -> Run:
+    """``drivetrain reduce``'s computation and JSON document, as ``reduce.json``."""
+    from .paper import _grid, reduce_payload, reduce_results
+
+    loaded = models.loaded
+    cmp = reduce_results(loaded, loaded.network(), None, "lumped", _grid(loaded, None, None, None))
+    outputs = Outputs()
+    payload = reduce_payload(cmp)
+    outputs.add("reduce.json", json_text(payload))
+    return Run(outputs, payload, lambda: None)
+
+
+ANALYSES: dict[str, Callable[[Models, bool], Run]] = {
+    "modes": _modes,
+    "frf": _frf,
+    "reduce": _reduce,
+}
+
+
+def analysis_names(loaded: LoadedConfig) -> list[str]:
+    """The analyses a config asks for (or the default set), each checked against the registry."""
+    names = list(loaded.config.analyses or DEFAULT_ANALYSES)
+    for k, name in enumerate(names):
+        if name not in ANALYSES:
+            raise loaded.locate(
+                ConfigError(
+                    f"analysis {name!r} cannot be run by batch yet; available: "
+                    f"{', '.join(ANALYSES)}",
+                    field=f"analyses.{k}",
+                )
+            )
+    return names
+
+
+def run_analyses(models: Models, names: list[str], plots: bool = True) -> tuple[Outputs, dict]:
+    """Run ``names`` in order; one set of staged files and the payload of each analysis."""
+    outputs = Outputs()
+    payloads: dict[str, Any] = {}
+    for name in names:
+        run = ANALYSES[name](models, plots)
+        for file, content in run.outputs.files.items():
+            if file in outputs.files:
+                raise DrivetrainError(f"analyses {name!r} and another both write {file!r}")
+            outputs.add(file, content)
+        payloads[name] = run.payload
+    return outputs, payloads
+
+
+@dataclass(frozen=True)
+class CheckOutcome:
+    """One check of a config as reported: ``status`` is 'passed', 'failed' or 'error'."""
+
+    name: str
+    kind: str
+    status: str
+    value: float
+    limit: float
+    margin: float
+    unit: str
+    message: str
+    line: int | None
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "type": self.kind,
+            "status": self.status,
+            "value": _finite(self.value),
+            "limit": _finite(self.limit),
+            "margin": _finite(self.margin),
+            "unit": self.unit,
+            "message": self.message,
+            "line": self.line,
+        }
+
+
+def _finite(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+def check_label(check: Any) -> str:
+    """A readable name for a check without a ``name:``."""
+    if check.name:
+        return check.name
+    variant = "".join(
+        f", {t}"
+        for t, on in (("DMF", check.dmf), ("reduced", getattr(check, "reduced", False)))
+        if on
+    ) + (f", gear {check.engaged}" if check.engaged else "")
+    if check.type == "order-clearance":
+        text = (
+            f"no mode within ±{check.margin_percent:g} % of order {check.order:g} "
+            f"over {check.rpm[0]:g}-{check.rpm[1]:g} rpm"
+        )
+    elif check.type == "mode-frequency":
+        limits = [
+            f"{word} {value:g} Hz"
+            for word, value in (("above", check.above), ("below", check.below))
+            if value is not None
+        ]
+        text = f"mode {check.mode!r} {' and '.join(limits)}"
+    elif check.type == "transmissibility":
+        where = (
+            f"at {check.at:g} Hz"
+            if check.at is not None
+            else (f"over {check.band[0]:g}-{check.band[1]:g} Hz")
+        )
+        text = f"|TR_{check.response}{check.excite or ''}| {where} below {check.below:g}"
+    else:
+        text = f"reduced-model frequencies within {check.within_percent:g} % of the full model"
+    return text + (f" ({variant[2:]})" if variant else "")
+
+
+def evaluate_check(models: Models, check: Any) -> Any:
+    """The :class:`~drivetrain_cli.analysis.checks.CheckResult` of one check of the config."""
+    from ..analysis import checks as rules
+    from ..analysis import solve_modes
+    from .core import damping_model
+
+    engaged, dmf = check.engaged, check.dmf
+    if check.type == "reduction":
+        keep = tuple(check.keep) if check.keep else None
+        reduction = models.reduction(engaged, dmf, keep, check.method)
+        return rules.reduction_agreement(
+            solve_modes(reduction.full),
+            solve_modes(reduction.reduced),
+            reduction.scale,
+            check.within_percent / 100.0,
+            check.modes,
+        )
+    modal = models.modal(engaged, dmf, check.reduced)
+    if check.type == "order-clearance":
+        return rules.order_clearance(
+            modal, check.order, check.rpm[0], check.rpm[1], check.margin_percent / 100.0
+        )
+    if check.type == "mode-frequency":
+        return rules.mode_frequency(modal, check.mode, below=check.below, above=check.above)
+    system = modal.system
+    excite = check.excite or models.loaded.config.frf.excite or system.roles.get("engine")
+    if dmf and check.excite is None:
+        excite = system.roles["engine"]
+    return rules.transmissibility_limit(
+        modal,
+        damping_model(models.loaded, None),
+        excite or system.dofs[0],
+        check.response,
+        check.below,
+        at=check.at,
+        band=check.band,
+    )
+
+
+def evaluate_checks(models: Models) -> list[CheckOutcome]:
+    """Every check of the config; one that cannot be evaluated is an 'error' at its line."""
+    outcomes = []
+    for k, check in enumerate(models.loaded.config.checks):
+        line = models.loaded.lines.get(("checks", str(k)))
+        label = check_label(check)
+        try:
+            r = evaluate_check(models, check)
+        except DrivetrainError as exc:
+            located = models.loaded.locate(ConfigError(str(exc), field=f"checks.{k}"))
+            nan = float("nan")
+            outcomes.append(
+                CheckOutcome(label, check.type, "error", nan, nan, nan, "", str(located), line)
+            )
+            continue
+        status = "passed" if r.passed else "failed"
+        outcomes.append(
+            CheckOutcome(label, r.kind, status, r.value, r.limit, r.margin, r.unit, r.message, line)
+        )
+    return outcomes
+
+
+@dataclass(frozen=True)
+class ConfigReport:
+    """Everything one config produced in a batch; picklable, so workers can return it.
+
+    status : 'passed', 'failed' (a check failed), 'invalid' (bad config) or 'error' (a check or
+    analysis could not be evaluated). files : staged outputs, written by the parent process.
+    """
+
+    path: str
+    name: str
+    status: str
+    analyses: tuple[str, ...] = ()
+    checks: tuple[CheckOutcome, ...] = ()
+    errors: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
+    files: dict[str, bytes] = field(default_factory=dict)
+
+    @property
+    def exit_code(self) -> int:
+        return {"passed": 0, "failed": 1}.get(self.status, 2)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "path": self.path,
+            "name": self.name,
+            "status": self.status,
+            "analyses": list(self.analyses),
+            "files": sorted(self.files),
+            "checks": [c.as_dict() for c in self.checks],
+            "errors": list(self.errors),
+            "warnings": list(self.warnings),
+        }
+
+
+def run_config(path: str, plots: bool = True) -> ConfigReport:
+    """Load, analyse and check one config; nothing is written, and no exception escapes."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        report = _run_config(path, plots)
+    seen = list(dict.fromkeys(str(w.message) for w in caught))
+    return ConfigReport(**{**report.__dict__, "warnings": tuple(seen)})
+
+
+def _run_config(path: str, plots: bool) -> ConfigReport:
+    name = Path(path).stem
+    try:
+        loaded = load(path)
+        name = loaded.name
+        names = analysis_names(loaded)
+        models = Models(loaded)
+        try:
+            outputs, _ = run_analyses(models, names, plots)
+        except ModelError as exc:
+            located = locate_model_error(loaded, exc)
+            return ConfigReport(path, name, "error", tuple(names), errors=(str(located),))
+        outcomes = evaluate_checks(models)
+    except ConfigErrors as exc:
+        return ConfigReport(path, name, "invalid", errors=tuple(str(e) for e in exc.errors))
+    except ConfigError as exc:
+        return ConfigReport(path, name, "invalid", errors=(str(exc),))
+    except DrivetrainError as exc:
+        return ConfigReport(path, name, "error", errors=(f"{path}: {exc}",))
+    except Exception as exc:  # a bug must not stop the other configs of a batch
+        return ConfigReport(
+            path, name, "error", errors=(f"{path}: internal error: {type(exc).__name__}: {exc}",)
+        )
+    if outcomes:
+        outputs.add("checks.json", json_text([c.as_dict() for c in outcomes]))
+    statuses = {c.status for c in outcomes}
+    status = "error" if "error" in statuses else "failed" if "failed" in statuses else "passed"
+    errors = tuple(c.message for c in outcomes if c.status == "error")
+    return ConfigReport(
+        path, name, status, tuple(names), tuple(outcomes), errors, (), outputs.files
+    )

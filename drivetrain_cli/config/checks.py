@@ -1,0 +1,184 @@
+"""The ``checks:`` section: design rules that ``drivetrain check`` and ``drivetrain batch`` enforce.
+
+Each check is one mapping with a ``type``::
+
+    checks:
+      - type: order-clearance      # no natural frequency within ±10 % of engine order 2
+        order: 2                   #   anywhere between 1000 and 3000 rpm
+        rpm: [1000, 3000]
+        margin_percent: 10
+      - type: mode-frequency       # the clutch mode below 45 Hz
+        mode: clutch               #   description substring, or the index of the modes table
+        below: 45 Hz
+      - type: transmissibility     # |TR_if| at 60 Hz below 1 (paper Eq 32)
+        response: i
+        at: 60 Hz
+        below: 1
+      - type: reduction            # reduced-model frequencies within 1 % of the full model
+        within_percent: 1
+
+``engaged``, ``dmf`` and (except for ``reduction``) ``reduced`` pick the model variant a check
+runs on, as the command-line options of the same names do.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
+
+from ..units import UnitError, parse_quantity
+
+
+def _frequency(value: object) -> float:
+    """Hz from a number or a string with a frequency unit, e.g. ``"45 Hz"``."""
+    try:
+        hz = parse_quantity(value, "frequency")
+    except UnitError as exc:
+        raise ValueError(str(exc)) from None
+    if not (math.isfinite(hz) and hz > 0.0):
+        raise ValueError(f"must be a finite frequency > 0 Hz, got {value!r}")
+    return hz
+
+
+def _rpm(value: object) -> float:
+    """rpm from a number or a string such as ``"1000 rpm"``."""
+    if isinstance(value, str):
+        match = re.fullmatch(r"\s*([-+0-9.eE]+)\s*(?:rpm|1/min)?\s*", value)
+        if not match:
+            raise ValueError(f"expected a speed in rpm, e.g. '1000 rpm', got {value!r}")
+        value = match.group(1)
+    return _positive(value, "rpm")
+
+
+def _percent(value: object) -> float:
+    """A percentage from a number or a string such as ``"10 %"``."""
+    if isinstance(value, str):
+        match = re.fullmatch(r"\s*([-+0-9.eE]+)\s*%?\s*", value)
+        if not match:
+            raise ValueError(f"expected a percentage, e.g. '10 %', got {value!r}")
+        value = match.group(1)
+    return _positive(value, "%")
+
+
+def _positive(value: object, unit: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        raise ValueError(f"expected a number in {unit}, got {value!r}")
+    try:
+        number = float(value)
+    except (ValueError, OverflowError):
+        raise ValueError(f"expected a number in {unit}, got {value!r}") from None
+    if not (math.isfinite(number) and number > 0.0):
+        raise ValueError(f"must be a finite number > 0 {unit}, got {value!r}")
+    return number
+
+
+def _number_or_text(description: str) -> dict:
+    return {"anyOf": [{"type": "number"}, {"type": "string"}], "description": description}
+
+
+FrequencyQ = Annotated[
+    float,
+    BeforeValidator(_frequency),
+    WithJsonSchema(_number_or_text("frequency in Hz, or a string with a unit ('45 Hz')")),
+]
+RpmQ = Annotated[
+    float, BeforeValidator(_rpm), WithJsonSchema(_number_or_text("engine speed in rpm"))
+]
+Percent = Annotated[
+    float, BeforeValidator(_percent), WithJsonSchema(_number_or_text("percent, e.g. 10 or '10 %'"))
+]
+
+
+def _gear_text(value: object) -> object:
+    return str(value) if isinstance(value, int) and not isinstance(value, bool) else value
+
+
+class _Check(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    name: str | None = Field(None, description="label in reports; made from the check if absent")
+    engaged: Annotated[str | None, BeforeValidator(_gear_text)] = Field(
+        None, description="run on this engaged gear instead of the config's"
+    )
+    dmf: bool = Field(False, description="run on the dual-mass-flywheel variant")
+
+
+class OrderClearance(_Check):
+    """No natural frequency within ±margin of an engine order line over a speed range."""
+
+    type: Literal["order-clearance"]
+    order: Annotated[float, Field(gt=0.0, le=1000.0, description="engine order, e.g. 2")]
+    rpm: tuple[RpmQ, RpmQ] = Field(description="speed range [low, high] in rpm")
+    margin_percent: Percent = Field(10.0, description="half-width of the band around the order")
+    reduced: bool = False
+
+    @model_validator(mode="after")
+    def _range(self) -> OrderClearance:
+        if self.rpm[1] <= self.rpm[0]:
+            raise ValueError("rpm must be [low, high] with high > low")
+        if self.margin_percent >= 100.0:
+            raise ValueError("margin_percent must be below 100")
+        return self
+
+
+class ModeFrequency(_Check):
+    """A mode, chosen by description substring or index, below and/or above a frequency."""
+
+    type: Literal["mode-frequency"]
+    mode: Annotated[int, Field(ge=0)] | str = Field(
+        description="substring of the mode description ('clutch') or index in the modes table"
+    )
+    below: FrequencyQ | None = None
+    above: FrequencyQ | None = None
+    reduced: bool = False
+
+    @model_validator(mode="after")
+    def _limits(self) -> ModeFrequency:
+        if self.below is None and self.above is None:
+            raise ValueError("give 'below', 'above' or both")
+        if self.below is not None and self.above is not None and self.above >= self.below:
+            raise ValueError("'above' must be lower than 'below'")
+        if isinstance(self.mode, str) and not self.mode.strip():
+            raise ValueError("'mode' must name a mode")
+        return self
+
+
+class Transmissibility(_Check):
+    """|TR_αj| = |θ̇α/θ̇j| for a torque at j (paper Eq 32), at a frequency or over a band."""
+
+    type: Literal["transmissibility"]
+    response: str = Field(description="DOF α")
+    excite: str | None = Field(None, description="DOF j taking the torque (default: engine)")
+    at: FrequencyQ | None = None
+    band: tuple[FrequencyQ, FrequencyQ] | None = Field(None, description="[low, high] in Hz")
+    below: Annotated[float, Field(gt=0.0, description="limit on |TR| [-]")]
+    reduced: bool = False
+
+    @model_validator(mode="after")
+    def _where(self) -> Transmissibility:
+        if (self.at is None) == (self.band is None):
+            raise ValueError("give exactly one of 'at' and 'band'")
+        if self.band is not None and self.band[1] <= self.band[0]:
+            raise ValueError("band must be [low, high] with high > low")
+        return self
+
+
+class ReductionAgreement(_Check):
+    """Reduced-model natural frequencies within a percentage of the full model's."""
+
+    type: Literal["reduction"]
+    within_percent: Percent
+    keep: list[str] | None = Field(None, description="DOFs to keep (default: the roles)")
+    method: Literal["lumped", "guyan"] = "lumped"
+    modes: Annotated[int, Field(ge=1)] | None = Field(
+        None, description="compare the lowest N elastic modes of the reduced model (default all)"
+    )
+
+
+Check = Annotated[
+    OrderClearance | ModeFrequency | Transmissibility | ReductionAgreement,
+    Field(discriminator="type"),
+]

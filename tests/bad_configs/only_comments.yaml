@@ -1,0 +1,2 @@
+# a config
+# nothing here

@@ -1,0 +1,5 @@
+name: t
+network:
+  inertias:
+    - name: a
+      inertia: !!python/name:os.getcwd

@@ -1,0 +1,4 @@
+network:
+  inertias:
+    - name: a
+   inertia: 1

@@ -1,0 +1,2 @@
+network:
+  inertias: [{name: a, inertia: 1}

@@ -1,0 +1,150 @@
+"""The YAML loader: lines and fields of errors, refused YAML features, and safe output folders."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from drivetrain_cli.cli.common import output_folder, safe_name
+from drivetrain_cli.config import load
+from drivetrain_cli.config.loader import locate_model_error, parse_yaml, validate
+from drivetrain_cli.errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
+from drivetrain_cli.report.export import Outputs
+
+ROOT = Path(__file__).parents[1]
+NET = """network:
+  inertias:
+    - name: a
+      inertia: 1.0
+    - name: b
+      inertia: 2.0
+  couplings:
+    - type: shaft
+      between: [a, b]
+      stiffness: 1000
+"""
+
+
+def error_of(text: str) -> ConfigError:
+    with pytest.raises(ConfigError) as info:
+        data, lines = parse_yaml(text, "x.yaml")
+        validate(data, lines, "x.yaml")
+    return info.value
+
+
+def test_every_key_has_its_line() -> None:
+    _, lines = parse_yaml(NET, "x.yaml")
+    assert lines[("network", "inertias", "1", "inertia")] == 6
+    assert lines[("network", "couplings", "0", "stiffness")] == 10
+
+
+def test_error_in_a_union_member_has_its_own_field_and_suggestion() -> None:
+    error = error_of(NET.replace("      stiffness: 1000", "      stiffness: 1000\n      dampin: 3"))
+    assert isinstance(error, ConfigError)
+    assert (error.line, error.field) == (11, "network.couplings.0.dampin")
+    assert "did you mean 'damping'?" in error.message
+
+
+def test_several_errors_are_reported_together() -> None:
+    with pytest.raises(ConfigErrors) as info:
+        data, lines = parse_yaml(
+            NET.replace("inertia: 1.0", "inertia: -1").replace("1000", "'1 kg'"), "x.yaml"
+        )
+        validate(data, lines, "x.yaml")
+    fields = [e.field for e in info.value.errors]
+    assert fields == ["network.inertias.0.inertia", "network.couplings.0.stiffness"]
+    assert [e.line for e in info.value.errors] == [4, 10]
+
+
+@pytest.mark.parametrize(
+    ("text", "says"),
+    [
+        ("a: !!python/object:os.system {}\n", "'!!python/object:os.system' is not allowed"),
+        ("a: !!binary aGk=\n", "'!!binary' is not allowed"),
+        ("a: &x {b: 1}\nc:\n  <<: *x\n", "merge keys"),
+        ("a: 1\na: 2\n", "duplicate key"),
+        ("a: " + "9" * 400 + "\n", "too large"),
+        ("[" * 100 + "]" * 100, "nesting is deeper than 64"),
+    ],
+)
+def test_refused_yaml(text: str, says: str) -> None:
+    with pytest.raises(ConfigError, match=says.replace("(", r"\(")) as info:
+        parse_yaml(text, "x.yaml")
+    assert info.value.line is not None
+
+
+def test_byte_order_mark_is_fine(tmp_path: Path) -> None:
+    path = tmp_path / "bom.yaml"
+    path.write_bytes("\ufeff".encode() + NET.encode())
+    assert load(path).name == "bom"
+
+
+def test_model_errors_point_at_the_template_field() -> None:
+    loaded = load(ROOT / "configs" / "paper.yaml")
+    located = locate_model_error(loaded, ModelError("DOF 'o1' has zero inertia"))
+    assert located.field == "transmission.gears.1.output_inertia"
+    assert located.line == loaded.lines[("transmission", "gears", "1", "output_inertia")]
+    assert (
+        locate_model_error(loaded, ModelError("DOF 'v' x")).field == "transmission.vehicle.inertia"
+    )
+
+
+@pytest.mark.parametrize(
+    ("name", "safe"),
+    [("paper", "paper"), ("../x", "_x"), ("/etc/passwd", "_etc_passwd"), ("..", "config")],
+)
+def test_safe_name(name: str, safe: str) -> None:
+    assert safe_name(name) == safe
+    assert output_folder(None, name).parent == Path("outputs")
+
+
+def test_outputs_commit_is_all_or_nothing(tmp_path: Path) -> None:
+    outputs = Outputs()
+    outputs.add("a.csv", "1\n")
+    outputs.add("b.csv", "2\n")
+    (tmp_path / "b.csv").mkdir()  # a folder where an output goes: refuse before writing
+    with pytest.raises(DrivetrainError, match="not a regular file"):
+        outputs.commit(tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["b.csv"]
+
+
+def test_outputs_commit_replaces_and_keeps_permissions(tmp_path: Path) -> None:
+    outputs = Outputs()
+    outputs.add("a.csv", "new\n")
+    (tmp_path / "a.csv").write_text("old\n")
+    (tmp_path / "other.txt").write_text("mine\n")
+    outputs.commit(tmp_path)
+    assert (tmp_path / "a.csv").read_text() == "new\n"
+    assert (tmp_path / "other.txt").read_text() == "mine\n"
+    mask = os.umask(0)
+    os.umask(mask)
+    assert (tmp_path / "a.csv").stat().st_mode & 0o777 == 0o666 & ~mask
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+
+
+@pytest.mark.parametrize("bad", ["../a.csv", ".hidden", "sub/a.csv"])
+def test_output_names_are_plain(bad: str) -> None:
+    with pytest.raises(ValueError, match="plain file name"):
+        Outputs().add(bad, "x")
+
+
+def test_schema_command_validates_a_config() -> None:
+    import json
+
+    import yaml
+    from typer.testing import CliRunner
+
+    from drivetrain_cli.cli import app
+
+    jsonschema = pytest.importorskip("jsonschema")
+    result = CliRunner().invoke(app, ["schema"])
+    assert result.exit_code == 0
+    schema = json.loads(result.stdout)
+    assert schema["additionalProperties"] is False
+    path = ROOT / "configs" / "checks_example.yaml"
+    data = json.loads(json.dumps(yaml.safe_load(path.read_text())))  # YAML keys as JSON text
+    jsonschema.validate(data, schema)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({"netwrok": {}}, schema)
