@@ -374,3 +374,31 @@ def test_validate_lists_the_unloaded_wheels(gear: str, loose: str) -> None:
     result = run("validate", PAPER, "--engaged", gear)
     assert result.exit_code == 0, result.stderr
     assert f"loose (unloaded) wheels: {loose}" in result.stdout
+
+
+def test_frf_response_at_a_rigidly_geared_node(tmp_path: Path) -> None:
+    # In rwd_propshaft.yaml the main shaft 'os' is folded into the countershaft DOF 'cs' by a
+    # rigid mesh c3-m3: it moves as θ_os = -(R_c3/R_m3)·θ_cs, and its mobility must say so.
+    from drivetrain_cli.config import load
+    from drivetrain_cli.model import GearMesh
+
+    config = ROOT / "configs" / "rwd_propshaft.yaml"
+    (mesh,) = [c for c in load(config).network().couplings if isinstance(c, GearMesh) and c.rigid]
+    result = run(
+        "frf",
+        config,
+        "--response",
+        "os",
+        "--response",
+        "cs",
+        "--json",
+        "--no-plots",
+        "--out",
+        tmp_path,
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    ratio = np.array(data["mobility"]["os"]["abs"]) / np.array(data["mobility"]["cs"]["abs"])
+    np.testing.assert_allclose(ratio, mesh.radius_a / mesh.radius_b, rtol=1e-12)
+    phase = np.array(data["transmissibility"]["os"]["deg"]) - data["transmissibility"]["cs"]["deg"]
+    np.testing.assert_allclose(np.abs(np.remainder(phase, 360.0) - 180.0), 0.0, atol=1e-9)

@@ -143,8 +143,8 @@ def test_schema_command_validates_a_config() -> None:
     assert result.exit_code == 0
     schema = json.loads(result.stdout)
     assert schema["additionalProperties"] is False
-    path = ROOT / "configs" / "checks_example.yaml"
-    data = json.loads(json.dumps(yaml.safe_load(path.read_text())))  # YAML keys as JSON text
-    jsonschema.validate(data, schema)
+    for path in sorted((ROOT / "configs").glob("*.yaml")):
+        data = json.loads(json.dumps(yaml.safe_load(path.read_text())))  # YAML keys as JSON text
+        jsonschema.validate(data, schema)
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate({"netwrok": {}}, schema)

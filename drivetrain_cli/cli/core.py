@@ -15,6 +15,7 @@ from ..analysis import (
     frequency_response,
     solve_modes,
 )
+from ..analysis.frf import unit_torque
 from ..analysis.peaks import resonance_peaks
 from ..config import LoadedConfig
 from ..model import System
@@ -221,24 +222,26 @@ def frf_run(
     model = damping_model(loaded, damping)
     modal = solve_modes(system)
     result = frequency_response(modal, grid, exc, model)
-    rows = {r: system.dofs[system.index(r)] for r in responses}
-    Y, TR = result.mobility, result.transmissibility()
+    # a response at a node folded into a DOF moves as θ_node = T_node·θ (same map as its torque)
+    reference = unit_torque(system, exc) @ result.receptance
+    receptance = {r: unit_torque(system, r) @ result.receptance for r in responses}
+    Y = {r: 1j * result.omega * h for r, h in receptance.items()}
+    # complex division is not exact, so the reference itself is set to exactly 1
+    TR = {r: np.ones_like(h) if r == exc else h / reference for r, h in receptance.items()}
     columns: dict[str, object] = {"frequency_hz": grid}
-    for r, dof in rows.items():
-        i = result.row(dof)
-        columns[f"Y_{r}{exc}_abs [rad/s/(N*m)]"] = np.abs(Y[i])
-        columns[f"Y_{r}{exc}_deg [deg]"] = np.degrees(np.angle(Y[i]))
-    for r, dof in rows.items():
-        i = result.row(dof)
-        columns[f"TR_{r}{exc}_abs [-]"] = np.abs(TR[i])
-        columns[f"TR_{r}{exc}_deg [deg]"] = np.degrees(np.angle(TR[i]))
+    for r, y in Y.items():
+        columns[f"Y_{r}{exc}_abs [rad/s/(N*m)]"] = np.abs(y)
+        columns[f"Y_{r}{exc}_deg [deg]"] = np.degrees(np.angle(y))
+    for r, tr in TR.items():
+        columns[f"TR_{r}{exc}_abs [-]"] = np.abs(tr)
+        columns[f"TR_{r}{exc}_deg [deg]"] = np.degrees(np.angle(tr))
     outputs = Outputs()
     outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
     if plots:
         from ..report.export import figure_bytes
         from ..report.plots.frf import Curve, magnitude_figure
 
-        curves = [Curve(f"|Y_{r}{exc}|", grid, np.abs(Y[result.row(d)])) for r, d in rows.items()]
+        curves = [Curve(f"|Y_{r}{exc}|", grid, np.abs(y)) for r, y in Y.items()]
         figure = magnitude_figure(
             curves,
             "mobility |θ̇/T| [rad/s/(N·m)], 0-peak",
@@ -248,16 +251,9 @@ def frf_run(
     payload = {
         "excitation": exc,
         "frequency_hz": grid,
-        "mobility": {
-            r: {"abs": np.abs(Y[result.row(d)]), "deg": np.degrees(np.angle(Y[result.row(d)]))}
-            for r, d in rows.items()
-        },
+        "mobility": {r: {"abs": np.abs(y), "deg": np.degrees(np.angle(y))} for r, y in Y.items()},
         "transmissibility": {
-            r: {
-                "abs": np.abs(TR[result.row(d)]),
-                "deg": np.degrees(np.angle(TR[result.row(d)])),
-            }
-            for r, d in rows.items()
+            r: {"abs": np.abs(tr), "deg": np.degrees(np.angle(tr))} for r, tr in TR.items()
         },
     }
 
@@ -266,16 +262,14 @@ def frf_run(
 
         from ..report.tables import table
 
-        peaks = {r: resonance_peaks(grid, np.abs(Y[result.row(d)])) for r, d in rows.items()}
+        peaks = {r: resonance_peaks(grid, np.abs(y)) for r, y in Y.items()}
         Console().print(
             table(
                 f"{system.name}: mobility peaks, unit torque at {exc} ({result.method})",
                 {
-                    "response": [f"Y_{r}{exc}" for r in rows],
+                    "response": [f"Y_{r}{exc}" for r in Y],
                     "peaks [Hz]": [", ".join(f"{f:.1f}" for f in p) or "-" for p in peaks.values()],
-                    "max |Y| [rad/s/(N·m)]": [
-                        float(np.abs(Y[result.row(d)]).max()) for d in rows.values()
-                    ],
+                    "max |Y| [rad/s/(N·m)]": [float(np.abs(y).max()) for y in Y.values()],
                 },
             )
         )

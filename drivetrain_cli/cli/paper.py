@@ -23,6 +23,7 @@ from .common import (
     NoPlotsOpt,
     OutOpt,
     ReducedOpt,
+    Run,
     finish,
     guarded,
     output_folder,
@@ -454,6 +455,79 @@ def sweep_payload(result: ClutchSweep) -> dict[str, Any]:
     }
 
 
+def clutch_sweep_run(
+    loaded: LoadedConfig,
+    *,
+    stages: tuple[str, str] | None = None,
+    shares: str = DEFAULT_SHARES,
+    measured: float | None = 60.0,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+    plots: bool = True,
+) -> Run:
+    """Table 6's sweep, staged as clutch_sweep.csv/png with its JSON document and table."""
+    pair = clutch_stages(loaded, stages)
+    xs, labels = parse_shares(shares, *pair)
+    network = loaded.network(dmf=dmf, engaged=engaged)
+    result = sweep_results(network, pair, xs, labels, measured, reduced)
+    if measured is not None and result.matching_share is None:
+        import warnings
+
+        warnings.warn(
+            f"no time share between k_c{pair[0].label} and k_c{pair[1].label} gives a clutch "
+            f"mode at {measured:g} Hz",
+            stacklevel=1,
+        )
+    n = max(r.frequencies_hz.size for r in result.rows)
+    outputs = Outputs()
+    outputs.add(
+        "clutch_sweep.csv",
+        csv_bytes(
+            {
+                "label": [r.label for r in result.rows],
+                f"share_in_k_c{result.soft.label} [-]": [r.share for r in result.rows],
+                "stiffness [N*m/rad]": [r.stiffness for r in result.rows],
+                "clutch_mode_hz": [r.clutch_hz for r in result.rows],
+                **{f"f{k}_hz": [r.frequencies_hz[k] for r in result.rows] for k in range(n)},
+            }
+        ),
+    )
+    if plots:
+        from ..report.plots import paper as plots
+
+        outputs.add("clutch_sweep.png", _png(plots.sweep_figure(result)))
+
+    def show() -> None:
+        from ..report.tables import table
+
+        console = _console()
+        console.print(
+            table(
+                f"{network.name}: clutch stages k_c{pair[0].label}, k_c{pair[1].label} "
+                f"({'reduced' if reduced else 'full'} model)",
+                {
+                    "column": [r.label for r in result.rows],
+                    f"in k_c{result.soft.label} [%]": [f"{100.0 * r.share:g}" for r in result.rows],
+                    "k_eff [N·m/rad]": [f"{r.stiffness:.2f}" for r in result.rows],
+                    "clutch mode [Hz]": [r.clutch_hz for r in result.rows],
+                    "lowest modes [Hz]": [
+                        ", ".join(f"{f:.1f}" for f in r.frequencies_hz[:4]) + ", ..."
+                        for r in result.rows
+                    ],
+                },
+            )
+        )
+        if result.matching_share is not None:
+            console.print(
+                f"measured {result.measured_hz:g} Hz: share in k_c{result.soft.label} = "
+                f"{100 * result.matching_share:.2f} % (k_eff = "
+                f"{result.matching_stiffness:.1f} N·m/rad)"
+            )
+
+    return Run(outputs, sweep_payload(result), show)
+
+
 def clutch_sweep(
     config: ConfigArg,
     reduced: ReducedOpt = False,
@@ -500,70 +574,20 @@ def clutch_sweep(
             )
             return
         loaded = load(config)
-        pair = clutch_stages(loaded, stages)
-        xs, labels = parse_shares(shares, *pair)
-        network = loaded.network(dmf=dmf, engaged=engaged)
-        result = sweep_results(network, pair, xs, labels, measured, reduced)
-        if measured is not None and result.matching_share is None:
-            import warnings
-
-            warnings.warn(
-                f"no time share between k_c{pair[0].label} and k_c{pair[1].label} gives a clutch "
-                f"mode at {measured:g} Hz",
-                stacklevel=1,
-            )
+        run = clutch_sweep_run(
+            loaded,
+            stages=stages,
+            shares=shares,
+            measured=measured,
+            engaged=engaged,
+            dmf=dmf,
+            reduced=reduced,
+            plots=not no_plots,
+        )
         folder = output_folder(
             out, loaded.name, *variant_tags(engaged, dmf, reduced), "clutch-sweep"
         )
-        n = max(r.frequencies_hz.size for r in result.rows)
-        outputs = Outputs()
-        outputs.add(
-            "clutch_sweep.csv",
-            csv_bytes(
-                {
-                    "label": [r.label for r in result.rows],
-                    f"share_in_k_c{result.soft.label} [-]": [r.share for r in result.rows],
-                    "stiffness [N*m/rad]": [r.stiffness for r in result.rows],
-                    "clutch_mode_hz": [r.clutch_hz for r in result.rows],
-                    **{f"f{k}_hz": [r.frequencies_hz[k] for r in result.rows] for k in range(n)},
-                }
-            ),
-        )
-        if not no_plots:
-            from ..report.plots import paper as plots
-
-            outputs.add("clutch_sweep.png", _png(plots.sweep_figure(result)))
-
-        def show() -> None:
-            from ..report.tables import table
-
-            console = _console()
-            console.print(
-                table(
-                    f"{network.name}: clutch stages k_c{pair[0].label}, k_c{pair[1].label} "
-                    f"({'reduced' if reduced else 'full'} model)",
-                    {
-                        "column": [r.label for r in result.rows],
-                        f"in k_c{result.soft.label} [%]": [
-                            f"{100.0 * r.share:g}" for r in result.rows
-                        ],
-                        "k_eff [N·m/rad]": [f"{r.stiffness:.2f}" for r in result.rows],
-                        "clutch mode [Hz]": [r.clutch_hz for r in result.rows],
-                        "lowest modes [Hz]": [
-                            ", ".join(f"{f:.1f}" for f in r.frequencies_hz[:4]) + ", ..."
-                            for r in result.rows
-                        ],
-                    },
-                )
-            )
-            if result.matching_share is not None:
-                console.print(
-                    f"measured {result.measured_hz:g} Hz: share in k_c{result.soft.label} = "
-                    f"{100 * result.matching_share:.2f} % (k_eff = "
-                    f"{result.matching_stiffness:.1f} N·m/rad)"
-                )
-
-        finish(outputs, folder, sweep_payload(result), as_json, show)
+        finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
 # --- reproduce --------------------------------------------------------------------------------

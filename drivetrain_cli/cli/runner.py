@@ -99,10 +99,35 @@ def _reduce(models: Models, plots: bool) -> Run:
     return Run(outputs, payload, lambda: None)
 
 
+def _clutch_sweep(models: Models, plots: bool) -> Run:
+    """Table 6's stage and time-share sweep on the reduced model (paper Sec 3.4)."""
+    from .paper import clutch_sweep_run
+
+    return clutch_sweep_run(models.loaded, reduced=True, plots=plots)
+
+
+def _campbell(models: Models, plots: bool) -> Run:
+    from .orders import campbell_run
+
+    return campbell_run(models.loaded, models.system(), plots=plots)
+
+
+def _orders(models: Models, plots: bool) -> Run:
+    """Forced response to the firing order from idle to maximum speed, with rattle ranges."""
+    from .orders import engine_of, orders_run
+
+    engine, _ = engine_of(models.loaded)
+    span = (engine.idle_rpm, engine.max_rpm)
+    return orders_run(models.loaded, [models.system()], [False], None, span, plots=plots)
+
+
 ANALYSES: dict[str, Callable[[Models, bool], Run]] = {
     "modes": _modes,
     "frf": _frf,
     "reduce": _reduce,
+    "clutch-sweep": _clutch_sweep,
+    "campbell": _campbell,
+    "orders": _orders,
 }
 
 

@@ -136,6 +136,12 @@ def _yaml_error(exc: yaml.YAMLError, file: str, text: str = "") -> ConfigError:
         )
     mark = getattr(exc, "problem_mark", None)
     problem = getattr(exc, "problem", None) or str(exc)
+    if "nesting depth" in problem:  # libyaml >= 0.2.6 (PyYAML 6.0.4 wheels) stops deep nesting
+        return ConfigError(
+            f"nesting is deeper than {MAX_DEPTH} levels",
+            file=file,
+            line=mark.line + 1 if mark is not None else None,
+        )
     lines = text.splitlines()
     bad_line = lines[mark.line] if mark is not None and mark.line < len(lines) else ""
     if "\t" in problem or "\t" in bad_line:

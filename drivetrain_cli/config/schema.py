@@ -8,7 +8,14 @@ from __future__ import annotations
 import itertools
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    WithJsonSchema,
+    field_validator,
+    model_validator,
+)
 
 from .checks import Check
 from .engine import Rattle
@@ -138,6 +145,10 @@ class Vehicle(Strict):
 
 
 GearName = Annotated[str, Field(pattern=r"^[1-9][0-9]?$")]
+# YAML users write `engaged: 3` and `watch: [5]`; the validators turn the integers into text.
+GearText = Annotated[
+    str, WithJsonSchema({"anyOf": [{"type": "string"}, {"type": "integer", "minimum": 1}]})
+]
 
 
 class Transmission(Strict):
@@ -152,8 +163,10 @@ class Transmission(Strict):
     differential: Differential
     axles: Axles
     vehicle: Vehicle
-    engaged: str = Field(description="a forward gear ('3'), 'R' for reverse, or 'N' for neutral")
-    watch: list[str] = Field(
+    engaged: GearText = Field(
+        description="a forward gear ('3'), 'R' for reverse, or 'N' for neutral"
+    )
+    watch: list[GearText] = Field(
         default_factory=list, description="unloaded gears to keep in a reduction, e.g. ['5']"
     )
 
