@@ -1,4 +1,4 @@
-"""Every analysis a config may name in `analyses:` runs through batch, the same code as its command."""
+"""Every analysis a config may name in `analyses:` runs in batch through its command's code."""
 
 from __future__ import annotations
 
@@ -53,7 +53,6 @@ def test_batch_runs_all_analyses_of_the_paper(tmp_path: Path) -> None:
     assert (out / "all" / "clutch_sweep.csv").read_bytes() == (
         tmp_path / "single" / "clutch_sweep.csv"
     ).read_bytes()
-    assert (
-        json.loads(single.stdout)["rows"][1]["frequency_hz"][2]
-        == json.loads(single.stdout)["rows"][1]["frequency_hz"][2]
-    )
+    rows = json.loads(single.stdout)["rows"]
+    assert rows[1]["stiffness"] == 1838.0  # k_c4 alone (Table 6): the clutch mode at 60.603 Hz
+    assert abs(rows[1]["frequency_hz"][2] - 60.6026) < 5e-4
