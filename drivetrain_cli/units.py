@@ -111,5 +111,7 @@ def parse_quantity(value: object, dimension: str) -> float:
         return number
     scale, dim = _parse_unit(unit)
     if dim != expected:
-        raise UnitError(f"unit {unit!r} is not a {dimension.replace('_', ' ')} (expected {si})")
+        what = dimension.replace("_", " ")
+        article = "an" if what[0] in "aeiou" else "a"
+        raise UnitError(f"unit {unit!r} is not {article} {what} (expected {si})")
     return number * scale

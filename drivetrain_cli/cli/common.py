@@ -21,7 +21,7 @@ from ..report.export import Outputs, json_text
 
 ConfigArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
 OutOpt = Annotated[
-    Path | None, typer.Option("--out", help="output folder [default: outputs/<config name>/]")
+    Path | None, typer.Option("--out", help="output folder (default: outputs/<config name>/)")
 ]
 JsonOpt = Annotated[bool, typer.Option("--json", help="print JSON results on stdout, nothing else")]
 NoPlotsOpt = Annotated[bool, typer.Option("--no-plots", help="skip the PNG figures")]

@@ -596,10 +596,10 @@ def clutch_sweep(
 def reproduce(
     config: Annotated[
         Path | None,
-        typer.Argument(help="driveline YAML config [default: the bundled paper config]"),
+        typer.Argument(help="driveline YAML config (default: the bundled paper config)"),
     ] = None,
     out: Annotated[
-        Path | None, typer.Option("--out", help="output folder [default: outputs/reproduce/]")
+        Path | None, typer.Option("--out", help="output folder (default: outputs/reproduce/)")
     ] = None,
 ) -> None:
     """Run the whole paper and write report.md: Tables 4-6, Figs 4, 5, 7, 8 and the sweep.

@@ -57,15 +57,15 @@ def _quote(text: str) -> str:
 
 
 def to_jsonable(value: object) -> object:
-    """numpy arrays and scalars to lists and floats, recursively."""
+    """numpy arrays and scalars to lists and floats, recursively; NaN and ±inf become null."""
     if isinstance(value, np.ndarray):
         return [to_jsonable(v) for v in value.tolist()]
     if isinstance(value, Mapping):
         return {str(k): to_jsonable(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
         return [to_jsonable(v) for v in value]
-    if isinstance(value, np.floating):
-        return float(value)
+    if isinstance(value, float | np.floating):
+        return float(value) if math.isfinite(value) else None
     if isinstance(value, np.integer):
         return int(value)
     return value
@@ -73,7 +73,7 @@ def to_jsonable(value: object) -> object:
 
 def json_text(value: object) -> str:
     """JSON with full float precision (repr), stable key order as given."""
-    return json.dumps(to_jsonable(value), indent=2, allow_nan=True) + "\n"
+    return json.dumps(to_jsonable(value), indent=2, allow_nan=False) + "\n"
 
 
 def figure_bytes(figure: object, fmt_: str = "png") -> bytes:
