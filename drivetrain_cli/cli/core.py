@@ -13,6 +13,7 @@ from ..analysis import (
     RayleighDamping,
     frequency_grid,
     frequency_response,
+    kinematic_ratios,
     solve_modes,
 )
 from ..analysis.frf import unit_torque
@@ -307,13 +308,16 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
         for node, row in zip(system.nodes, system.T, strict=True):
             members[system.dofs[int(np.flatnonzero(row)[0])]].append(node)
         labels = {i.name: i.label for i in network.inertias}
+        engine = system.roles.get("engine", system.dofs[0])
+        parts = len(system.components())
         console.print(
             table(
-                f"{loaded.path}: valid. {system.size} DOFs",
+                f"{loaded.path}: valid. {system.size} DOFs in {parts} connected part(s)",
                 {
                     "DOF": list(system.dofs),
                     "label": [labels[d] for d in system.dofs],
                     "inertia [kg·m²]": np.diag(system.M),
+                    f"speed ratio to {engine} [-]": kinematic_ratios(system, engine),
                     "rigidly carries": [
                         ", ".join(m for m in members[d] if m != d) or "-" for d in system.dofs
                     ],
@@ -344,5 +348,6 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
                 },
             )
         )
-        for note in network.notes:
+        roles = ", ".join(f"{k} = {v}" for k, v in network.roles.items() if v)
+        for note in (*network.notes, f"roles: {roles}"):
             console.print(note)

@@ -4,18 +4,19 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
+from rich.markup import escape
 from rich.table import Table
 
 
 def table(title: str, columns: Mapping[str, Sequence[object]], *, digits: int = 4) -> Table:
     """A rich table from named columns; floats shown with ``digits`` significant digits."""
-    out = Table(title=title, title_justify="left", header_style="bold")
+    out = Table(title=escape(title), title_justify="left", header_style="bold")
     names = list(columns)
     for n in names:
-        out.add_column(n, justify="left" if _is_text(columns[n]) else "right")
+        out.add_column(escape(n), justify="left" if _is_text(columns[n]) else "right")
     rows = len(next(iter(columns.values()))) if columns else 0
     for r in range(rows):
-        out.add_row(*(_show(columns[n][r], digits) for n in names))
+        out.add_row(*(escape(_show(columns[n][r], digits)) for n in names))
     return out
 
 
@@ -33,4 +34,6 @@ def _show(value: object, digits: int) -> str:
     v = float(value)  # type: ignore[arg-type]
     if v == 0.0:
         return "0"
-    return f"{v:.{digits}g}" if abs(v) < 1e-3 or abs(v) >= 1e5 else f"{v:.{max(digits - 1, 1)}f}"
+    if 1.0 <= abs(v) < 1e5:  # frequencies, stiffnesses: a fixed number of decimals
+        return f"{v:.{max(digits - 1, 0)}f}"
+    return f"{v:.{digits}g}"  # inertias and the like keep their significant digits
