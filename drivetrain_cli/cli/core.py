@@ -123,10 +123,16 @@ def modes_run(
         from ..report.export import figure_bytes
         from ..report.plots.modes import ShapeSet, mode_shapes_figure
 
+        # referred to a shaft, a geared mode shape reads like a chain (rigid motion is flat)
+        plot_ref = refer_to or system.roles.get("engine")
         shape_set = ShapeSet(
-            system.name, system.dofs, modal.frequencies_hz, shapes, modal.descriptions
+            system.name,
+            system.dofs,
+            modal.frequencies_hz,
+            modal.scaled_shapes(plot_ref),
+            modal.descriptions,
         )
-        ref = f", referred to {refer_to}" if refer_to else ""
+        ref = f", referred to {plot_ref} (each DOF over its speed ratio)" if plot_ref else ""
         figure = mode_shapes_figure(
             [shape_set], shape_plot_modes(modal, 4), f"{system.name}: mode shapes{ref}"
         )
