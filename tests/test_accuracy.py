@@ -106,4 +106,5 @@ def test_mesh_1e6_times_the_clutch_warns_and_stays_within_its_bound(paper: Netwo
     bound = np.array([eigenvalue_error_bound(x, lam[-1]) for x in lam])
     assert bound[0] > PRECISION_LIMIT
     assert np.all(errors <= bound)  # what the warning states holds
-    assert errors[:3].max() <= 1e-6  # and the low frequencies are still right to 6 digits
+    # the Rayleigh quotient from spring energies keeps the low frequencies to 8 digits (5.6e-10)
+    assert errors[:3].max() <= 1e-8

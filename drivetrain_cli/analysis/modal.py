@@ -112,6 +112,20 @@ def eigenvalue_error_bound(lam: float, lam_max: float) -> float:
     return float(np.finfo(float).eps * lam_max / max(lam, np.finfo(float).tiny))
 
 
+def _rayleigh_quotients(system: System, shapes: np.ndarray) -> np.ndarray:
+    """ω² = Σ k·(d·φ)² / φᵀ·M·φ [rad²/s²] from the spring energies, a sum of positive terms.
+
+    With an eigenvector error δ the quotient errs by O(δ²) (Parlett, The Symmetric Eigenvalue
+    Problem, 1998, §4.6), and it does not suffer the cancellation of K·φ in a badly scaled model.
+    """
+    if not system.springs:
+        return np.zeros(shapes.shape[1])
+    D = np.array([s.deflection for s in system.springs])
+    k = np.array([s.stiffness for s in system.springs])
+    energy = k @ (D @ shapes) ** 2
+    return energy / np.einsum("ij,ij->j", shapes, system.M @ shapes)
+
+
 def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
     """Natural frequencies and mass-normalised mode shapes of ``system``.
 
@@ -151,7 +165,10 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
     if r:  # M-orthogonalise against the exact rigid-body modes (eigh only knows approximate ones)
         elastic = elastic - rigid @ (rigid.T @ (system.M @ elastic))
         elastic = elastic / np.sqrt(np.einsum("ij,ij->j", elastic, system.M @ elastic))
-    omega = np.concatenate([np.zeros(r), np.sqrt(np.clip(lam[r:], 0.0, None))])
+    refined = _rayleigh_quotients(system, elastic)
+    order = np.argsort(refined, kind="stable")  # repeated roots may swap by an ulp
+    elastic = elastic[:, order]
+    omega = np.concatenate([np.zeros(r), np.sqrt(refined[order])])
     shapes = np.hstack([rigid, elastic])
     peak = np.take_along_axis(shapes, np.abs(shapes).argmax(axis=0)[None, :], axis=0)[0]
     shapes = shapes * np.sign(peak)
