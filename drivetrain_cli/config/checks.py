@@ -174,7 +174,9 @@ class ReductionAgreement(_Check):
     keep: list[str] | None = Field(None, description="DOFs to keep (default: the roles)")
     method: Literal["lumped", "guyan"] = "lumped"
     modes: Annotated[int, Field(ge=1)] | None = Field(
-        None, description="compare the lowest N elastic modes of the reduced model (default all)"
+        3,
+        description="compare the lowest N elastic modes of the reduced model (default 3, as "
+        "Table 4 does; null for all)",
     )
 
 
