@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import typer
 
-from . import batch, core, orders, paper
+from . import batch, campbell, core, dmf, orders, reduce, reproduce, sweep
 
 app = typer.Typer(
     name="drivetrain",
@@ -13,12 +13,19 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
+# registered in the order `drivetrain --help` lists them
 app.command()(core.modes)
 app.command()(core.frf)
 app.command()(core.validate)
-paper.register(app)
-batch.register(app)
-orders.register(app)
+app.command()(reduce.reduce)
+app.command()(dmf.dmf)
+app.command("clutch-sweep")(sweep.clutch_sweep)
+app.command()(reproduce.reproduce)
+app.command()(batch.batch)
+app.command()(batch.check)
+app.command()(batch.schema)
+app.command()(campbell.campbell)
+app.command()(orders.orders)
 
 
 def main() -> None:

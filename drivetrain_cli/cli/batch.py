@@ -13,18 +13,11 @@ import typer
 
 from ..errors import DrivetrainError
 from ..report.export import Outputs, json_text
-from .common import ConfigArg, JsonOpt, NoPlotsOpt, guarded, safe_name
+from .common import ConfigArg, JsonOpt, NoPlotsOpt, fail, guarded, rich_console, safe_name
 
 JunitOpt = Annotated[
     Path | None, typer.Option("--junit", help="also write the check results as JUnit XML")
 ]
-
-
-def register(app: typer.Typer) -> None:
-    """Add this module's commands to ``app``."""
-    app.command()(batch)
-    app.command()(check)
-    app.command()(schema)
 
 
 def find_configs(patterns: list[str]) -> list[str]:
@@ -62,9 +55,9 @@ def batch(
 
     configs = find_configs(paths)
     if out.exists() and not out.is_dir():
-        _fail(f"error: {out}: --out names a file, not a folder")
+        fail(f"error: {out}: --out names a file, not a folder")
     if junit is not None and junit.is_dir():
-        _fail(f"error: {junit}: --junit names a folder, not a file")
+        fail(f"error: {junit}: --junit names a folder, not a file")
     reports: list[ConfigReport] = []
     folders: dict[str, str] = {}
     unwritten: list[str] = []
@@ -149,8 +142,6 @@ def _unique(name: str, taken: object) -> str:
 
 
 def _show_summary(reports: list, out: Path) -> None:
-    from rich.console import Console
-
     from ..report.tables import table
 
     def checks(r: object) -> str:
@@ -161,7 +152,7 @@ def _show_summary(reports: list, out: Path) -> None:
         failing = [c.message for c in r.checks if c.status != "passed"]  # type: ignore[attr-defined]
         return (failing or list(r.errors) or [""])[0]  # type: ignore[attr-defined]
 
-    Console().print(
+    rich_console().print(
         table(
             f"batch: {len(reports)} config(s), written to {out}",
             {
@@ -201,11 +192,9 @@ def check(
 
 
 def _show_checks(path: str, outcomes: list) -> None:
-    from rich.console import Console
-
     from ..report.tables import table
 
-    console = Console()
+    console = rich_console()
     if not outcomes:
         console.print(f"{path}: no checks (add a 'checks:' section)")
         return
@@ -252,8 +241,3 @@ def schema() -> None:
         **DrivetrainConfig.model_json_schema(),
     }
     sys.stdout.write(json.dumps(document, indent=2, ensure_ascii=False) + "\n")
-
-
-def _fail(message: str) -> None:
-    sys.stderr.write(message + "\n")
-    raise typer.Exit(2)

@@ -1,7 +1,8 @@
-"""What every command shares: loading, error handling, output folders and printing."""
+"""What every command shares: options, loading, damping and grid, errors, output and printing."""
 
 from __future__ import annotations
 
+import math
 import re
 import sys
 import warnings
@@ -9,8 +10,9 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
+import numpy as np
 import typer
 
 from ..config import LoadedConfig, load
@@ -18,6 +20,11 @@ from ..config.loader import locate_model_error
 from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
 from ..model import System, assemble
 from ..report.export import Outputs, json_text
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from ..analysis import ModalDamping, RayleighDamping
 
 ConfigArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
 OutOpt = Annotated[
@@ -32,6 +39,9 @@ DmfOpt = Annotated[bool, typer.Option("--dmf", help="replace the flywheel by the
 ReducedOpt = Annotated[
     bool, typer.Option("--reduced", help="analyse the reduced model (paper Eqs 20-28)")
 ]
+FminOpt = Annotated[float | None, typer.Option("--fmin", help="band: lowest frequency [Hz]")]
+FmaxOpt = Annotated[float | None, typer.Option("--fmax", help="band: highest frequency [Hz]")]
+PointsOpt = Annotated[int | None, typer.Option("--points", help="frequencies in the band")]
 
 
 def prepare(
@@ -59,6 +69,57 @@ def variant_system(
         return reduce_network(network).reduced
     except ModelError as exc:
         raise locate_model_error(loaded, exc) from None
+
+
+def damping_model(loaded: LoadedConfig, zeta: float | None) -> ModalDamping | RayleighDamping:
+    """The damping of the config, or one modal ratio from the command line."""
+    from ..analysis import ModalDamping, RayleighDamping
+
+    if zeta is not None:
+        if not 0.0 <= zeta < 1.0:
+            raise ConfigError(f"--damping must be in [0, 1), got {zeta}")
+        return ModalDamping((zeta,))
+    spec = loaded.config.damping
+    if spec.rayleigh is not None:
+        return RayleighDamping(spec.rayleigh.alpha, spec.rayleigh.beta)
+    if isinstance(spec.modal, list):
+        return ModalDamping(tuple(spec.modal))
+    return ModalDamping((spec.modal if spec.modal is not None else 0.0,))
+
+
+def frf_grid(
+    loaded: LoadedConfig,
+    fmin: float | None = None,
+    fmax: float | None = None,
+    points: int | None = None,
+    log: bool = False,
+) -> np.ndarray:
+    """Frequencies [Hz] of the config's ``frf:`` band; each given option overrides its entry."""
+    from ..analysis import frequency_grid
+
+    spec = loaded.config.frf
+    return frequency_grid(
+        fmin or spec.fmin, fmax or spec.fmax, points or spec.points, log or spec.log
+    )
+
+
+def parse_span(text: str, option: str, unit: str | None = None) -> tuple[float, float, int | None]:
+    """'LO:HI' or 'LO:HI:N' → (lo, hi, n); with ``unit`` (a dimension) values may carry units."""
+    from ..units import UnitError, parse_quantity
+
+    parts = text.split(":")
+    if len(parts) not in (2, 3):
+        raise ConfigError(f"{option} must be LO:HI or LO:HI:N, got {text!r}")
+    try:
+        lo, hi = (parse_quantity(p, unit) if unit else float(p) for p in parts[:2])
+        n = int(parts[2]) if len(parts) == 3 else None
+    except (UnitError, ValueError) as exc:
+        raise ConfigError(f"{option}: cannot read {text!r} ({exc})") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi) or (
+        n is not None and n < 2
+    ):
+        raise ConfigError(f"{option} needs 0 <= LO < HI (and N >= 2), got {text!r}")
+    return lo, hi, n
 
 
 def variant_tags(engaged: str | None, dmf: bool, reduced: bool = False) -> tuple[str, ...]:
@@ -120,6 +181,13 @@ class Run:
     show: Callable[[], Any]
 
 
+def rich_console() -> Console:
+    """The terminal the human views print on (rich is imported only when one is shown)."""
+    from rich.console import Console
+
+    return Console()
+
+
 def finish(
     outputs: Outputs, folder: Path, payload: object, as_json: bool, show: Callable[[], Any]
 ) -> None:
@@ -129,6 +197,4 @@ def finish(
         sys.stdout.write(json_text(payload))
         return
     show()
-    from rich.console import Console
-
-    Console().print(f"[dim]wrote {', '.join(str(p) for p in written)}[/dim]")
+    rich_console().print(f"[dim]wrote {', '.join(str(p) for p in written)}[/dim]")

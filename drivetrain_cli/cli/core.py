@@ -7,21 +7,13 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from ..analysis import (
-    ModalDamping,
-    ModalResult,
-    RayleighDamping,
-    frequency_grid,
-    frequency_response,
-    kinematic_ratios,
-    solve_modes,
-)
+from ..analysis import ModalResult, frequency_response, kinematic_ratios, solve_modes
 from ..analysis.frf import unit_torque
 from ..analysis.peaks import resonance_peaks
 from ..config import LoadedConfig
 from ..model import System
 from ..model.elements import GearMesh, Shaft, Weld
-from ..report.export import Outputs, csv_bytes
+from ..report.export import Outputs, csv_bytes, figure_bytes
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -31,10 +23,13 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
+    damping_model,
     finish,
+    frf_grid,
     guarded,
     output_folder,
     prepare,
+    rich_console,
     variant_tags,
 )
 
@@ -120,7 +115,6 @@ def modes_run(
         ),
     )
     if plots:
-        from ..report.export import figure_bytes
         from ..report.plots.modes import ShapeSet, mode_shapes_figure
 
         # referred to a shaft, a geared mode shape reads like a chain (rigid motion is flat)
@@ -139,11 +133,9 @@ def modes_run(
         outputs.add("mode_shapes.png", figure_bytes(figure))
 
     def show() -> None:
-        from rich.console import Console
-
         from ..report.tables import table
 
-        Console().print(
+        rich_console().print(
             table(
                 f"{system.name}: {system.size} DOFs, {modal.n_rigid} rigid-body mode(s)",
                 {
@@ -223,9 +215,7 @@ def frf_run(
         responses = [system.roles["engine"] if r == "f" else r for r in responses]
     for r in [exc, *responses]:
         system.index(r)
-    grid = frequency_grid(
-        fmin or spec.fmin, fmax or spec.fmax, points or spec.points, log or spec.log
-    )
+    grid = frf_grid(loaded, fmin, fmax, points, log)
     model = damping_model(loaded, damping)
     modal = solve_modes(system)
     result = frequency_response(modal, grid, exc, model)
@@ -245,7 +235,6 @@ def frf_run(
     outputs = Outputs()
     outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
     if plots:
-        from ..report.export import figure_bytes
         from ..report.plots.frf import Curve, magnitude_figure
 
         curves = [Curve(f"|Y_{r}{exc}|", grid, np.abs(y)) for r, y in Y.items()]
@@ -265,12 +254,10 @@ def frf_run(
     }
 
     def show() -> None:
-        from rich.console import Console
-
         from ..report.tables import table
 
         peaks = {r: resonance_peaks(grid, np.abs(y)) for r, y in Y.items()}
-        Console().print(
+        rich_console().print(
             table(
                 f"{system.name}: mobility peaks, unit torque at {exc} ({result.method})",
                 {
@@ -284,32 +271,14 @@ def frf_run(
     return Run(outputs, payload, show)
 
 
-def damping_model(loaded: LoadedConfig, zeta: float | None) -> ModalDamping | RayleighDamping:
-    """The damping of the config, or one modal ratio from the command line."""
-    if zeta is not None:
-        if not 0.0 <= zeta < 1.0:
-            from ..errors import ConfigError
-
-            raise ConfigError(f"--damping must be in [0, 1), got {zeta}")
-        return ModalDamping((zeta,))
-    spec = loaded.config.damping
-    if spec.rayleigh is not None:
-        return RayleighDamping(spec.rayleigh.alpha, spec.rayleigh.beta)
-    if isinstance(spec.modal, list):
-        return ModalDamping(tuple(spec.modal))
-    return ModalDamping((spec.modal if spec.modal is not None else 0.0,))
-
-
 def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False) -> None:
     """Check a config and print the model: DOFs, couplings, power path, loose gears."""
     with guarded():
         loaded, system = prepare(config, engaged=engaged, dmf=dmf)
         network = loaded.network(dmf=dmf, engaged=engaged)
-        from rich.console import Console
-
         from ..report.tables import table
 
-        console = Console()
+        console = rich_console()
         members = {d: [] for d in system.dofs}
         for node, row in zip(system.nodes, system.T, strict=True):
             members[system.dofs[int(np.flatnonzero(row)[0])]].append(node)

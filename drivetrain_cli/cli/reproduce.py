@@ -1,4 +1,4 @@
-"""`drivetrain reproduce`: the whole paper from one config, written to report.md.
+"""`reproduce`: the whole paper from one config, written to report.md.
 
 It runs the builders of `reduce`, `dmf` and `clutch-sweep` on the config, checks every printed
 value of Tables 4-6 (analysis.paper_tables), computes the evidence the traced explanations quote,
@@ -9,19 +9,17 @@ from __future__ import annotations
 
 from dataclasses import replace
 from pathlib import Path
+from typing import Annotated
+
+import typer
 
 from ..config import load
-from ..report.export import Outputs, csv_bytes
-from .paper import (
-    _grid,
-    _png,
-    _shown_responses,
-    clutch_stages,
-    dmf_results,
-    firing_hz,
-    reduce_results,
-    sweep_results,
-)
+from ..report.export import Outputs, csv_bytes, figure_bytes
+from .common import frf_grid, guarded, rich_console
+from .dmf import dmf_results
+from .engine import firing_hz
+from .reduce import reduce_results, shown_responses
+from .sweep import clutch_stages, sweep_results
 
 FIGURES = {
     "fig4": "fig4_mode_shapes.png",
@@ -30,6 +28,31 @@ FIGURES = {
     "fig8": "fig8_transmissibility.png",
     "sweep": "table6_clutch_sweep.png",
 }
+
+
+def reproduce(
+    config: Annotated[
+        Path | None,
+        typer.Argument(help="driveline YAML config (default: the bundled paper config)"),
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="output folder (default: outputs/reproduce/)")
+    ] = None,
+) -> None:
+    """Run the whole paper and write report.md: Tables 4-6, Figs 4, 5, 7, 8 and the sweep.
+
+    Exits 0 only if every printed value of Tables 4-6 is reproduced or its difference is traced.
+    """
+    from importlib.resources import as_file, files
+
+    with guarded():
+        if config is not None:
+            code = run_reproduce(config, out)
+        else:
+            with as_file(files("drivetrain_cli") / "data" / "paper.yaml") as bundled:
+                code = run_reproduce(bundled, out, shown="drivetrain_cli/data/paper.yaml")
+    if code:
+        raise typer.Exit(code)
 
 
 def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> int:
@@ -48,7 +71,7 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
     from ..report.plots import paper as plots
 
     loaded = load(config)
-    grid = _grid(loaded, None, None, None)
+    grid = frf_grid(loaded)
     network = loaded.network()
     reduction = reduce_results(loaded, network, None, "lumped", grid)
     dmf = dmf_results(loaded, None, True, firing_hz(loaded), grid)
@@ -98,18 +121,18 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
     engine = network.role("engine")
     outputs = Outputs()
     outputs.add("report.md", report)
-    outputs.add(FIGURES["fig4"], _png(plots.reduction_shapes_figure(reduction)))
+    outputs.add(FIGURES["fig4"], figure_bytes(plots.reduction_shapes_figure(reduction)))
     outputs.add(
         FIGURES["fig5"],
-        _png(
+        figure_bytes(
             plots.reduction_mobility_figure(
-                reduction, _shown_responses(loaded, reduction.kept, engine)
+                reduction, shown_responses(loaded, reduction.kept, engine)
             )
         ),
     )
-    outputs.add(FIGURES["fig7"], _png(plots.dmf_shapes_figure(dmf)))
-    outputs.add(FIGURES["fig8"], _png(plots.dmf_transmissibility_figure(dmf)))
-    outputs.add(FIGURES["sweep"], _png(plots.sweep_figure(sweep)))
+    outputs.add(FIGURES["fig7"], figure_bytes(plots.dmf_shapes_figure(dmf)))
+    outputs.add(FIGURES["fig8"], figure_bytes(plots.dmf_transmissibility_figure(dmf)))
+    outputs.add(FIGURES["sweep"], figure_bytes(plots.sweep_figure(sweep)))
     outputs.add(
         "checks.csv",
         csv_bytes(
@@ -153,7 +176,6 @@ def _dmf_with_text_reading(loaded) -> dict[str, float] | None:
 
 
 def _summary(checks, report: Path, written: list[Path]) -> None:
-    from rich.console import Console
     from rich.table import Table
 
     from ..analysis.paper_tables import rounded
@@ -171,7 +193,7 @@ def _summary(checks, report: Path, written: list[Path]) -> None:
             "-" if c.computed is None else f"{c.computed:.3f}",
             f"[{colour[c.status]}]{c.status}[/]",
         )
-    console = Console()
+    console = rich_console()
     console.print(view)
     failed = [c for c in checks if not c.ok]
     traced = sum(c.status == "traced" for c in checks)

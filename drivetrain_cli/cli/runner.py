@@ -19,7 +19,7 @@ from ..config.loader import locate_model_error
 from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
 from ..model import System
 from ..report.export import Outputs, json_text
-from .common import Run, variant_system
+from .common import Run, damping_model, frf_grid, variant_system
 
 DEFAULT_ANALYSES = ("modes", "frf")
 
@@ -89,10 +89,10 @@ def _frf(models: Models, plots: bool) -> Run:
 
 def _reduce(models: Models, plots: bool) -> Run:
     """``drivetrain reduce``'s computation and JSON document, as ``reduce.json``."""
-    from .paper import _grid, reduce_payload, reduce_results
+    from .reduce import reduce_payload, reduce_results
 
     loaded = models.loaded
-    cmp = reduce_results(loaded, loaded.network(), None, "lumped", _grid(loaded, None, None, None))
+    cmp = reduce_results(loaded, loaded.network(), None, "lumped", frf_grid(loaded))
     outputs = Outputs()
     payload = reduce_payload(cmp)
     outputs.add("reduce.json", json_text(payload))
@@ -101,20 +101,21 @@ def _reduce(models: Models, plots: bool) -> Run:
 
 def _clutch_sweep(models: Models, plots: bool) -> Run:
     """Table 6's stage and time-share sweep on the reduced model (paper Sec 3.4)."""
-    from .paper import clutch_sweep_run
+    from .sweep import clutch_sweep_run
 
     return clutch_sweep_run(models.loaded, reduced=True, plots=plots)
 
 
 def _campbell(models: Models, plots: bool) -> Run:
-    from .orders import campbell_run
+    from .campbell import campbell_run
 
     return campbell_run(models.loaded, models.system(), plots=plots)
 
 
 def _orders(models: Models, plots: bool) -> Run:
     """Forced response to the firing order from idle to maximum speed, with rattle ranges."""
-    from .orders import engine_of, orders_run
+    from .engine import engine_of
+    from .orders import orders_run
 
     engine, _ = engine_of(models.loaded)
     span = (engine.idle_rpm, engine.max_rpm)
@@ -229,7 +230,6 @@ def evaluate_check(models: Models, check: Any) -> Any:
     """The :class:`~drivetrain_cli.analysis.checks.CheckResult` of one check of the config."""
     from ..analysis import checks as rules
     from ..analysis import solve_modes
-    from .core import damping_model
 
     engaged, dmf = check.engaged, check.dmf
     if check.type == "reduction":

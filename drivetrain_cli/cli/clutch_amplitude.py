@@ -1,0 +1,277 @@
+"""`clutch-sweep --amplitude`: the clutch's effective stiffness from its vibration amplitude.
+
+The multi-stage clutch (paper Fig 9) swept over amplitude by time shares and by the describing
+function, and the self-consistent amplitude at the operating point.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..config import LoadedConfig, load
+from ..errors import ConfigError
+from ..report.export import Outputs, csv_bytes, figure_bytes
+from .common import (
+    Run,
+    damping_model,
+    finish,
+    output_folder,
+    parse_span,
+    rich_console,
+    variant_tags,
+)
+from .engine import engine_of, firing, torque_harmonic
+
+if TYPE_CHECKING:
+    from ..model import System
+
+
+def clutch_amplitude(
+    config: Path,
+    amplitude: str,
+    mean_torque: str,
+    *,
+    reduced: bool = False,
+    engaged: str | None = None,
+    dmf: bool = False,
+    measured: float | None = None,
+    out: Path | None = None,
+    as_json: bool = False,
+    no_plots: bool = False,
+) -> None:
+    """`clutch-sweep --amplitude A1:A2[:N] --mean-torque T`: k_share(A), k_eq(A), frequencies,
+    and the self-consistent amplitude at the operating point. Call inside ``guarded()``."""
+    from ..units import UnitError, parse_quantity
+
+    loaded = load(config)
+    if dmf:
+        raise ConfigError(
+            "--amplitude sweeps the multi-stage clutch of the SMF driveline; drop --dmf"
+        )
+    lo, hi, n = parse_span(amplitude, "--amplitude", "angle")
+    if lo <= 0.0:
+        raise ConfigError("--amplitude needs LO > 0 (the grid is logarithmic)")
+    try:
+        tm = parse_quantity(mean_torque, "torque")
+    except UnitError as exc:
+        raise ConfigError(f"--mean-torque: {exc}") from None
+    if not math.isfinite(tm):
+        raise ConfigError(f"--mean-torque must be finite, got {mean_torque!r}")
+    run = clutch_amplitude_run(
+        loaded, (lo, hi, n or 60), tm, reduced, engaged, measured, plots=not no_plots
+    )
+    folder = output_folder(out, loaded.name, *variant_tags(engaged, False, reduced), "clutch-sweep")
+    finish(run.outputs, folder, run.payload, as_json, run.show)
+
+
+def clutch_curve_of(loaded: LoadedConfig):
+    """The config's multi-stage clutch (paper Fig 9) as a :class:`ClutchCurve`."""
+    from ..model.clutch import ClutchCurve
+
+    tm = loaded.config.transmission
+    if tm is None or tm.clutch.stages is None:
+        raise loaded.locate(
+            ConfigError(
+                "the amplitude sweep needs a multi-stage clutch: transmission.clutch.stages",
+                field="transmission.clutch",
+            )
+        )
+    stages = tm.clutch.stages
+    return ClutchCurve(
+        np.array([s.stiffness for s in stages]),
+        np.array([s.end_angle for s in stages[:-1]]),
+        tuple(s.label for s in stages),
+    )
+
+
+def clutch_system_factory(loaded: LoadedConfig, engaged: str | None, reduced: bool):
+    """k [N·m/rad] → the model with that clutch stiffness; and the clutch's two DOF names."""
+    from ..analysis.sweep import CLUTCH_GROUP, model_solver
+    from ..model import Shaft
+    from ..model.variants import with_stiffness
+
+    network = loaded.network(engaged=engaged)
+    clutch = [c for c in network.couplings if isinstance(c, Shaft) and c.group == CLUTCH_GROUP]
+    if len(clutch) != 1:
+        raise ConfigError(f"the model needs exactly one shaft in group {CLUTCH_GROUP!r}")
+    ends = (clutch[0].a, clutch[0].b)
+    solve = model_solver(reduced)
+
+    def system_for(k: float) -> System:
+        return solve(with_stiffness(network, CLUTCH_GROUP, k))
+
+    return system_for, ends
+
+
+def clutch_amplitude_run(
+    loaded: LoadedConfig,
+    grid: tuple[float, float, int],
+    mean_torque: float,
+    reduced: bool = False,
+    engaged: str | None = None,
+    measured: float | None = None,
+    plots: bool = True,
+) -> Run:
+    """Stage the amplitude sweep (CSV, PNG) and the self-consistent fixed points."""
+    from ..analysis.clutch import amplitude_sweep, self_consistent_amplitude
+
+    curve = clutch_curve_of(loaded)
+    system_for, ends = clutch_system_factory(loaded, engaged, reduced)
+    A = np.geomspace(grid[0], grid[1], grid[2])
+    sweep = amplitude_sweep(curve, mean_torque, A, system_for, ends)
+    engine, _ = engine_of(loaded)
+    fo = firing(engine)
+    harmonic = torque_harmonic(engine, fo)
+    operating = engine.operating_rpm[0] if engine.operating_rpm else None
+    fixed: tuple = ()
+    point_note = ""
+    if operating is None or not harmonic.given:
+        point_note = (
+            f"no torque harmonic for the firing order {fo:g} in engine.harmonics: "
+            "no self-consistent amplitude"
+        )
+    else:
+        torque = float(harmonic.at(operating))
+        f_exc = fo * operating / 60.0
+        excitation = system_for(float(curve.stiffness[-1])).roles.get("engine", ends[0])
+        fixed = self_consistent_amplitude(
+            curve,
+            mean_torque,
+            torque,
+            f_exc,
+            system_for,
+            ends,
+            excitation,
+            damping_model(loaded, None),
+        )
+        point_note = (
+            f"operating point {operating:g} rpm: order {fo:g} at {f_exc:g} Hz, "
+            f"{torque:g} N·m 0-peak at {excitation}"
+        )
+    labels = list(curve.labels)
+    columns: dict[str, Any] = {"amplitude_rad": A, "amplitude_deg": np.degrees(A)}
+    for j, lab in enumerate(labels):
+        columns[f"share_stage_{lab} [-]"] = sweep.shares[j]
+    columns["k_share [N*m/rad]"] = sweep.stiffness_share
+    columns["k_df [N*m/rad]"] = sweep.stiffness_df
+    columns["f_clutch_share_hz"] = sweep.frequency_share_hz
+    columns["f_clutch_df_hz"] = sweep.frequency_df_hz
+    outputs = Outputs()
+    outputs.add("clutch_amplitude.csv", csv_bytes(columns))
+    fp_rows = [_fixed_row(p, labels, measured) for p in fixed]
+    if fp_rows:
+        outputs.add("clutch_fixed_points.csv", csv_bytes(_fixed_view(fp_rows)))
+    if plots:
+        from ..report.plots.clutch import amplitude_figure
+
+        bounds = np.concatenate([curve.transitions, -curve.transitions])
+        edges = sorted({float(abs(b - sweep.mean_angle)) for b in bounds})
+        figure = amplitude_figure(
+            A,
+            {
+                "time share Σx_j·k_j": sweep.stiffness_share,
+                "describing function": sweep.stiffness_df,
+            },
+            {"time share": sweep.frequency_share_hz, "describing function": sweep.frequency_df_hz},
+            [(lab, float(k)) for lab, k in zip(labels, curve.stiffness, strict=True)],
+            edges,
+            measured,
+            [(p.method, p.amplitude, p.frequency_hz) for p in fixed],
+            f"{loaded.name}: clutch at mean torque {mean_torque:g} N·m "
+            f"(δ_m = {np.degrees(sweep.mean_angle):.3g}°)",
+        )
+        outputs.add("clutch_amplitude.png", figure_bytes(figure))
+    payload = {
+        "mean_torque": mean_torque,
+        "mean_angle": sweep.mean_angle,
+        "amplitude": A,
+        "shares": {lab: sweep.shares[j] for j, lab in enumerate(labels)},
+        "stiffness_share": sweep.stiffness_share,
+        "stiffness_df": sweep.stiffness_df,
+        "frequency_share_hz": sweep.frequency_share_hz,
+        "frequency_df_hz": sweep.frequency_df_hz,
+        "measured_hz": measured,
+        "fixed_points": fp_rows,
+    }
+
+    def show() -> None:
+        from ..report.tables import table
+
+        console = rich_console()
+        pick = np.unique(np.linspace(0, A.size - 1, min(A.size, 12)).round().astype(int))
+        view: dict[str, list] = {"A [deg]": [float(np.degrees(A[i])) for i in pick]}
+        for j, lab in enumerate(labels):
+            view[f"x_{lab}"] = [float(sweep.shares[j, i]) for i in pick]
+        view["k_share"] = [float(sweep.stiffness_share[i]) for i in pick]
+        view["k_df"] = [float(sweep.stiffness_df[i]) for i in pick]
+        view["f_share [Hz]"] = [float(sweep.frequency_share_hz[i]) for i in pick]
+        view["f_df [Hz]"] = [float(sweep.frequency_df_hz[i]) for i in pick]
+        console.print(
+            table(
+                f"{loaded.name}: clutch stiffness [N·m/rad] against amplitude A (0-peak), "
+                f"T_m = {mean_torque:g} N·m, δ_m = {np.degrees(sweep.mean_angle):.4g}°; "
+                "x_j: time share of stage j",
+                view,
+            )
+        )
+        console.print(point_note)
+        if fp_rows:
+            console.print(
+                table(
+                    "self-consistent amplitudes (every branch)"
+                    + (f", beside measured {measured:g} Hz" if measured else ""),
+                    dict(zip(_FIXED_HEADS, _fixed_view(fp_rows).values(), strict=True)),
+                )
+            )
+
+    return Run(outputs, payload, show)
+
+
+_FIXED_KEYS = (
+    "method",
+    "amplitude_deg",
+    "stiffness",
+    "frequency_hz",
+    "minus_measured_hz",
+    "stable",
+    "shares",
+)
+_FIXED_HEADS = (
+    "method",
+    "A [deg]",
+    "k [N·m/rad]",
+    "f_clutch [Hz]",
+    "f - measured [Hz]",
+    "branch",
+    "stage shares",
+)
+
+
+def _fixed_view(rows: list[dict[str, Any]]) -> dict[str, list]:
+    """Columns of the fixed-point table (CSV and terminal)."""
+    view = {k: [r[k] for r in rows] for k in _FIXED_KEYS}
+    view["stable"] = ["stable" if s else "unstable" for s in view["stable"]]
+    view["minus_measured_hz"] = [
+        float("nan") if v is None else v for v in view["minus_measured_hz"]
+    ]
+    return view
+
+
+def _fixed_row(p, labels: list[str], measured: float | None) -> dict[str, Any]:
+    return {
+        "method": p.method,
+        "amplitude_rad": p.amplitude,
+        "amplitude_deg": math.degrees(p.amplitude),
+        "stiffness": p.stiffness,
+        "frequency_hz": p.frequency_hz,
+        "minus_measured_hz": p.frequency_hz - measured if measured is not None else None,
+        "stable": p.stable,
+        "shares": " ".join(
+            f"{lab}:{x:.3f}" for lab, x in zip(labels, p.shares, strict=True) if x > 0.0
+        ),
+        "share_by_stage": dict(zip(labels, p.shares.tolist(), strict=True)),
+    }

@@ -1,0 +1,175 @@
+"""`dmf`: single- against dual-mass flywheel (paper Sec 3.3, Table 5, Figs 7-8).
+
+:func:`dmf_results` computes and :func:`dmf_payload` is its JSON document; `reproduce` calls
+:func:`dmf_results` too.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Annotated, Any
+
+import numpy as np
+import typer
+
+from ..config import LoadedConfig, load
+from ..errors import ConfigError
+from ..report.export import Outputs, csv_bytes, figure_bytes
+from .common import (
+    ConfigArg,
+    EngagedOpt,
+    FmaxOpt,
+    FminOpt,
+    JsonOpt,
+    NoPlotsOpt,
+    OutOpt,
+    PointsOpt,
+    ReducedOpt,
+    damping_model,
+    finish,
+    frf_grid,
+    guarded,
+    output_folder,
+    rich_console,
+    variant_tags,
+)
+from .engine import firing_hz
+
+if TYPE_CHECKING:
+    from ..analysis.compare import DmfComparison
+
+
+def dmf_results(
+    loaded: LoadedConfig, engaged: str | None, reduced: bool, at_hz: float, grid: np.ndarray
+) -> DmfComparison:
+    """SMF and DMF models of the config, their named modes and TR_if (Table 5, Figs 7-8)."""
+    from ..analysis import solve_modes
+    from ..analysis.compare import compare_dmf
+    from ..analysis.sweep import model_solver
+
+    solve = model_solver(reduced)
+    smf = solve_modes(solve(loaded.network(engaged=engaged)))
+    dmf_ = solve_modes(solve(loaded.network(dmf=True, engaged=engaged)))
+    return compare_dmf(smf, dmf_, grid, at_hz, damping=damping_model(loaded, None))
+
+
+def _hz(value: float | None) -> str:
+    """A Table 5 cell [Hz]: three decimals, or '-' where the model has no such mode."""
+    return "-" if value is None else f"{value:.3f}"
+
+
+def dmf_payload(cmp: DmfComparison, reduced: bool) -> dict[str, Any]:
+    """The `dmf --json` document."""
+
+    def model(modal: Any) -> dict[str, Any]:
+        return {
+            "model": modal.system.name,
+            "dofs": list(modal.dofs),
+            "frequency_hz": modal.frequencies_hz,
+            "descriptions": list(modal.descriptions),
+        }
+
+    return {
+        "reduced": reduced,
+        "modes": [
+            {
+                "name": n.name,
+                "smf_index": n.smf_index,
+                "smf_hz": n.smf_hz,
+                "dmf_index": n.dmf_index,
+                "dmf_hz": n.dmf_hz,
+            }
+            for n in cmp.named
+        ],
+        "smf": model(cmp.smf),
+        "dmf": model(cmp.dmf),
+        "response": cmp.response,
+        "reference": {"smf": cmp.reference_smf, "dmf": cmp.reference_dmf},
+        "at_hz": cmp.at_hz,
+        "transmissibility_at": {"smf": abs(cmp.at("smf")), "dmf": abs(cmp.at("dmf"))},
+        "frequency_hz": cmp.frequencies_hz,
+        "transmissibility": {
+            key: {"abs": np.abs(tr), "deg": np.degrees(np.angle(tr))}
+            for key, tr in (("smf", cmp.transmissibility_smf), ("dmf", cmp.transmissibility_dmf))
+        },
+    }
+
+
+def dmf(
+    config: ConfigArg,
+    reduced: ReducedOpt = False,
+    at: Annotated[
+        float | None,
+        typer.Option("--at", help="summary frequency [Hz] (default: firing frequency)"),
+    ] = None,
+    engaged: EngagedOpt = None,
+    fmin: FminOpt = None,
+    fmax: FmaxOpt = None,
+    points: PointsOpt = None,
+    out: OutOpt = None,
+    as_json: JsonOpt = False,
+    no_plots: NoPlotsOpt = False,
+) -> None:
+    """Single- vs dual-mass flywheel: Table 5 modes, Fig 7 shapes, Fig 8 TR_if (paper Sec 3.3)."""
+    with guarded():
+        loaded = load(config)
+        at_hz = firing_hz(loaded) if at is None else at
+        if not at_hz > 0.0:
+            raise ConfigError(f"--at must be a positive frequency in Hz, got {at_hz}")
+        cmp = dmf_results(loaded, engaged, reduced, at_hz, frf_grid(loaded, fmin, fmax, points))
+        folder = output_folder(out, loaded.name, *variant_tags(engaged, False, reduced), "dmf")
+        r = cmp.response
+        outputs = Outputs()
+        outputs.add(
+            "dmf.csv",
+            csv_bytes(
+                {
+                    "frequency_hz": cmp.frequencies_hz,
+                    f"TR_{r}{cmp.reference_smf}_smf_abs [-]": np.abs(cmp.transmissibility_smf),
+                    f"TR_{r}{cmp.reference_smf}_smf_deg [deg]": np.degrees(
+                        np.angle(cmp.transmissibility_smf)
+                    ),
+                    f"TR_{r}{cmp.reference_dmf}_dmf_abs [-]": np.abs(cmp.transmissibility_dmf),
+                    f"TR_{r}{cmp.reference_dmf}_dmf_deg [deg]": np.degrees(
+                        np.angle(cmp.transmissibility_dmf)
+                    ),
+                }
+            ),
+        )
+        outputs.add(
+            "dmf_modes.csv",
+            csv_bytes(
+                {
+                    "mode": [n.name for n in cmp.named],
+                    "smf_hz": [np.nan if n.smf_hz is None else n.smf_hz for n in cmp.named],
+                    "dmf_hz": [np.nan if n.dmf_hz is None else n.dmf_hz for n in cmp.named],
+                }
+            ),
+        )
+        if not no_plots:
+            from ..report.plots import paper as plots
+
+            outputs.add("dmf.png", figure_bytes(plots.dmf_transmissibility_figure(cmp)))
+            outputs.add("dmf_shapes.png", figure_bytes(plots.dmf_shapes_figure(cmp)))
+
+        def show() -> None:
+            from ..report.tables import table
+
+            console = rich_console()
+            console.print(
+                table(
+                    f"{cmp.smf.system.name}: SMF vs DMF ({'reduced' if reduced else 'full'} model)",
+                    {
+                        "mode (Table 5)": [n.name for n in cmp.named],
+                        "SMF [Hz]": [_hz(n.smf_hz) for n in cmp.named],
+                        "DMF [Hz]": [_hz(n.dmf_hz) for n in cmp.named],
+                    },
+                )
+            )
+            smf_at, dmf_at = abs(cmp.at("smf")), abs(cmp.at("dmf"))
+            console.print(
+                f"|TR_{r}f| at {cmp.at_hz:g} Hz: SMF {smf_at:.4g} (rel. {cmp.reference_smf}), "
+                f"DMF {dmf_at:.4g} (rel. {cmp.reference_dmf}), "
+                f"{20 * np.log10(dmf_at / smf_at):+.1f} dB"
+            )
+
+        finish(outputs, folder, dmf_payload(cmp, reduced), as_json, show)

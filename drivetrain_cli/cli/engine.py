@@ -1,0 +1,73 @@
+"""The engine of a config: its firing order and frequency, orders, torque harmonics, --rpm."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+from ..config import LoadedConfig
+from ..config.schema import Engine
+from ..errors import ConfigError
+
+if TYPE_CHECKING:
+    from ..analysis.orders import TorqueHarmonic
+
+RpmOpt = Annotated[
+    str | None,
+    typer.Option("--rpm", help="speed range LO:HI in rpm (campbell: 0:max, orders: idle:max)"),
+]
+
+
+def engine_of(loaded: LoadedConfig) -> tuple[Engine, str]:
+    """The config's engine, or the schema's default one, and a note saying which."""
+    if loaded.config.engine is not None:
+        e = loaded.config.engine
+        return e, f"{e.cylinders}-cylinder {e.strokes}-stroke engine"
+    return Engine(), "no 'engine:' section: assuming a 4-cylinder four-stroke, 800-6000 rpm"
+
+
+def firing(engine: Engine) -> float:
+    """The engine's firing order [per rev]: cylinders/2 (four-stroke) or cylinders (two-stroke)."""
+    from ..analysis.orders import firing_order
+
+    return firing_order(engine.cylinders, engine.strokes)
+
+
+def firing_hz(loaded: LoadedConfig) -> float:
+    """Firing frequency [Hz] at the config's first operating speed (paper Sec 3.1)."""
+    from ..analysis.compare import firing_frequency_hz
+
+    engine = loaded.config.engine
+    if engine is None or not engine.operating_rpm:
+        raise ConfigError(
+            "no 'engine:' section with operating_rpm to take the firing frequency from; "
+            "give --at HZ",
+            file=loaded.path,
+            field="engine",
+        )
+    return firing_frequency_hz(engine.cylinders, engine.strokes, engine.operating_rpm[0])
+
+
+def default_orders(engine: Engine) -> list[float]:
+    """Order 1 (unbalance, cylinder-to-cylinder scatter), the firing order and twice it, plus
+    every order the config gives a torque harmonic for."""
+    fo = firing(engine)
+    return sorted({1.0, fo, 2.0 * fo, *(h.order for h in engine.harmonics)})
+
+
+def torque_harmonic(engine: Engine, order: float) -> TorqueHarmonic:
+    """The config's 0-peak torque of ``order`` [N·m], or a unit 1 N·m marked as not given."""
+    import numpy as np
+
+    from ..analysis.orders import TorqueHarmonic
+
+    for h in engine.harmonics:
+        if math.isclose(h.order, order, rel_tol=1e-9):
+            if h.table is not None:
+                rows = np.array(h.table, dtype=float)
+                return TorqueHarmonic(order, rows[:, 0], rows[:, 1])
+            assert h.amplitude is not None
+            return TorqueHarmonic.constant(order, h.amplitude)
+    return TorqueHarmonic.constant(order, 1.0, given=False)

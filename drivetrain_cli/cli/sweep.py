@@ -1,0 +1,246 @@
+"""`clutch-sweep`: clutch stages and time shares, k_eff and natural frequencies (Sec 3.4, Table 6).
+
+:func:`clutch_sweep_run` stages the sweep for the command and for `batch`; `reproduce` calls
+:func:`clutch_stages` and :func:`sweep_results`. With ``--amplitude`` the command hands over to
+:mod:`.clutch_amplitude`.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+
+from ..config import LoadedConfig, load
+from ..errors import ConfigError
+from ..report.export import Outputs, csv_bytes, figure_bytes
+from .clutch_amplitude import clutch_amplitude
+from .common import (
+    ConfigArg,
+    DmfOpt,
+    EngagedOpt,
+    JsonOpt,
+    NoPlotsOpt,
+    OutOpt,
+    ReducedOpt,
+    Run,
+    finish,
+    guarded,
+    output_folder,
+    rich_console,
+    variant_tags,
+)
+
+if TYPE_CHECKING:
+    from ..analysis.sweep import ClutchSweep, Stage
+    from ..model import Network
+
+DEFAULT_SHARES = "30:70,20:80,10:90"
+
+
+def clutch_stages(loaded: LoadedConfig, names: tuple[str, str] | None) -> tuple[Stage, Stage]:
+    """The two stages to combine: ``names`` from transmission.clutch.stages (default: last two)."""
+    from ..analysis.sweep import Stage
+
+    tm = loaded.config.transmission
+    stages = tm.clutch.stages if tm is not None else None
+    if not stages:
+        raise ConfigError(
+            "clutch-sweep needs the clutch's stages (transmission.clutch.stages)",
+            file=loaded.path,
+            field="transmission.clutch.stages",
+        )
+    by_label = {s.label: s for s in stages}
+    chosen = names or (stages[-2].label, stages[-1].label)
+    for name in chosen:
+        if name not in by_label:
+            raise ConfigError(
+                f"no clutch stage {name!r}; stages: {', '.join(by_label)}",
+                file=loaded.path,
+                field="transmission.clutch.stages",
+            )
+    a, b = (Stage(n, by_label[n].stiffness) for n in chosen)
+    return a, b
+
+
+def parse_shares(text: str, first: Stage, second: Stage) -> tuple[list[float], list[str]]:
+    """'30:70,20:80' -> shares in the softer stage and labels; numbers go with first:second."""
+    shares, labels = [], []
+    for item in filter(None, (t.strip() for t in text.split(","))):
+        try:
+            a, b = (float(v) for v in item.split(":"))
+        except ValueError:
+            raise ConfigError(
+                f"--shares item {item!r} is not 'a:b' (time in k_c{first.label} : time in "
+                f"k_c{second.label}), e.g. 30:70"
+            ) from None
+        if a < 0.0 or b < 0.0 or a + b <= 0.0:
+            raise ConfigError(f"--shares item {item!r} needs two non-negative parts, not both 0")
+        x_first = a / (a + b)
+        shares.append(x_first if first.stiffness <= second.stiffness else 1.0 - x_first)
+        labels.append(f"k_c{first.label}:k_c{second.label} = {item}")
+    return shares, labels
+
+
+def sweep_results(
+    network: Network,
+    stages: tuple[Stage, Stage],
+    shares: list[float],
+    labels: list[str],
+    measured: float | None,
+    reduced: bool,
+) -> ClutchSweep:
+    """Table 6: each stage alone and each share, and the share matching ``measured``."""
+    from ..analysis.sweep import clutch_sweep as sweep
+
+    return sweep(network, stages[0], stages[1], shares, labels, measured, reduced)
+
+
+def sweep_payload(result: ClutchSweep) -> dict[str, Any]:
+    """The `clutch-sweep --json` document."""
+    return {
+        "rows": [
+            {
+                "label": r.label,
+                "share": r.share,
+                "stiffness": r.stiffness,
+                "frequency_hz": r.frequencies_hz,
+            }
+            for r in result.rows
+        ],
+        "measured_hz": result.measured_hz,
+        "matching_share": result.matching_share,
+    }
+
+
+def clutch_sweep_run(
+    loaded: LoadedConfig,
+    *,
+    stages: tuple[str, str] | None = None,
+    shares: str = DEFAULT_SHARES,
+    measured: float | None = 60.0,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+    plots: bool = True,
+) -> Run:
+    """Table 6's sweep, staged as clutch_sweep.csv/png with its JSON document and table."""
+    pair = clutch_stages(loaded, stages)
+    xs, labels = parse_shares(shares, *pair)
+    network = loaded.network(dmf=dmf, engaged=engaged)
+    result = sweep_results(network, pair, xs, labels, measured, reduced)
+    if measured is not None and result.matching_share is None:
+        import warnings
+
+        warnings.warn(
+            f"no time share between k_c{pair[0].label} and k_c{pair[1].label} gives a clutch "
+            f"mode at {measured:g} Hz",
+            stacklevel=1,
+        )
+    n = max(r.frequencies_hz.size for r in result.rows)
+    outputs = Outputs()
+    outputs.add(
+        "clutch_sweep.csv",
+        csv_bytes(
+            {
+                "label": [r.label for r in result.rows],
+                f"share_in_k_c{result.soft.label} [-]": [r.share for r in result.rows],
+                "stiffness [N*m/rad]": [r.stiffness for r in result.rows],
+                "clutch_mode_hz": [r.clutch_hz for r in result.rows],
+                **{f"f{k}_hz": [r.frequencies_hz[k] for r in result.rows] for k in range(n)},
+            }
+        ),
+    )
+    if plots:
+        from ..report.plots import paper as plots
+
+        outputs.add("clutch_sweep.png", figure_bytes(plots.sweep_figure(result)))
+
+    def show() -> None:
+        from ..report.tables import table
+
+        console = rich_console()
+        console.print(
+            table(
+                f"{network.name}: clutch stages k_c{pair[0].label}, k_c{pair[1].label} "
+                f"({'reduced' if reduced else 'full'} model)",
+                {
+                    "column": [r.label for r in result.rows],
+                    f"in k_c{result.soft.label} [%]": [f"{100.0 * r.share:g}" for r in result.rows],
+                    "k_eff [N·m/rad]": [f"{r.stiffness:.2f}" for r in result.rows],
+                    "clutch mode [Hz]": [r.clutch_hz for r in result.rows],
+                    "lowest modes [Hz]": [
+                        ", ".join(f"{f:.1f}" for f in r.frequencies_hz[:4]) + ", ..."
+                        for r in result.rows
+                    ],
+                },
+            )
+        )
+        if result.matching_share is not None:
+            console.print(
+                f"measured {result.measured_hz:g} Hz: share in k_c{result.soft.label} = "
+                f"{100 * result.matching_share:.2f} % (k_eff = "
+                f"{result.matching_stiffness:.1f} N·m/rad)"
+            )
+
+    return Run(outputs, sweep_payload(result), show)
+
+
+def clutch_sweep(
+    config: ConfigArg,
+    reduced: ReducedOpt = False,
+    stages: Annotated[
+        tuple[str, str] | None,
+        typer.Option("--stages", help="two clutch stage labels, e.g. --stages 3 4"),
+    ] = None,
+    shares: Annotated[
+        str, typer.Option("--shares", help="time shares first:second stage, comma-separated")
+    ] = DEFAULT_SHARES,
+    measured: Annotated[
+        float | None,
+        typer.Option("--measured", help="measured clutch-mode frequency [Hz] (paper Table 6)"),
+    ] = 60.0,
+    engaged: EngagedOpt = None,
+    dmf: DmfOpt = False,
+    out: OutOpt = None,
+    as_json: JsonOpt = False,
+    no_plots: NoPlotsOpt = False,
+    amplitude: Annotated[
+        str | None,
+        typer.Option("--amplitude", help="clutch angle amplitudes A1:A2[:N], e.g. 0.1deg:8deg"),
+    ] = None,
+    mean_torque: Annotated[
+        str, typer.Option("--mean-torque", help="mean clutch torque for --amplitude, N*m")
+    ] = "0",
+) -> None:
+    """Clutch stages and time shares: k_eff and natural frequencies (paper Sec 3.4, Table 6)."""
+    with guarded():
+        if amplitude is not None:  # stiffness from amplitude (issue 5)
+            clutch_amplitude(
+                config,
+                amplitude,
+                mean_torque,
+                reduced=reduced,
+                engaged=engaged,
+                dmf=dmf,
+                measured=measured,
+                out=out,
+                as_json=as_json,
+                no_plots=no_plots,
+            )
+            return
+        loaded = load(config)
+        run = clutch_sweep_run(
+            loaded,
+            stages=stages,
+            shares=shares,
+            measured=measured,
+            engaged=engaged,
+            dmf=dmf,
+            reduced=reduced,
+            plots=not no_plots,
+        )
+        folder = output_folder(
+            out, loaded.name, *variant_tags(engaged, dmf, reduced), "clutch-sweep"
+        )
+        finish(run.outputs, folder, run.payload, as_json, run.show)
