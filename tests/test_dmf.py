@@ -11,7 +11,8 @@ import pytest
 from typer.testing import CliRunner
 
 from drivetrain_cli.analysis import ModalDamping, solve_modes
-from drivetrain_cli.analysis.compare import compare_dmf, find_mode, firing_frequency_hz
+from drivetrain_cli.analysis.compare import compare_dmf, find_mode
+from drivetrain_cli.analysis.orders import firing_order, order_frequency
 from drivetrain_cli.analysis.reduction import reduce_network
 from drivetrain_cli.cli import app
 from drivetrain_cli.config import load
@@ -30,9 +31,9 @@ def table5():
 
 
 def test_firing_frequency_of_the_operating_point() -> None:
-    assert firing_frequency_hz(4, 4, 1800.0) == pytest.approx(60.0)  # Sec 3.1
-    assert firing_frequency_hz(6, 4, 1800.0) == pytest.approx(90.0)
-    assert firing_frequency_hz(2, 2, 600.0) == pytest.approx(20.0)
+    assert order_frequency(firing_order(4, 4), 1800.0) == pytest.approx(60.0)  # Sec 3.1
+    assert order_frequency(firing_order(6, 4), 1800.0) == pytest.approx(90.0)
+    assert order_frequency(firing_order(2, 2), 600.0) == pytest.approx(20.0)
 
 
 def test_table5_modes_matched_by_description(table5) -> None:

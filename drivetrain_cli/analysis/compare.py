@@ -152,15 +152,6 @@ def compare_reduction(
     )
 
 
-def firing_frequency_hz(cylinders: int, strokes: int, rpm: float) -> float:
-    """Firing frequency [Hz] of an engine at ``rpm``: order cylinders·2/strokes times rpm/60.
-
-    A four-stroke engine fires each cylinder once every two revolutions (Heywood, Internal
-    Combustion Engine Fundamentals, 1988, §2.2): 4 cylinders at 1800 rpm give 60 Hz (Sec 3.1).
-    """
-    return cylinders * 2.0 / strokes * rpm / 60.0
-
-
 def find_mode(modal: ModalResult, name: str) -> int | None:
     """Index of the lowest elastic mode whose description starts with ``name``, or None."""
     for k in range(modal.n_rigid, len(modal.omega)):

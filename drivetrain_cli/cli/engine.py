@@ -37,7 +37,7 @@ def firing(engine: Engine) -> float:
 
 def firing_hz(loaded: LoadedConfig) -> float:
     """Firing frequency [Hz] at the config's first operating speed (paper Sec 3.1)."""
-    from ..analysis.compare import firing_frequency_hz
+    from ..analysis.orders import firing_order, order_frequency
 
     engine = loaded.config.engine
     if engine is None or not engine.operating_rpm:
@@ -47,7 +47,8 @@ def firing_hz(loaded: LoadedConfig) -> float:
             file=loaded.path,
             field="engine",
         )
-    return firing_frequency_hz(engine.cylinders, engine.strokes, engine.operating_rpm[0])
+    order = firing_order(engine.cylinders, engine.strokes)
+    return float(order_frequency(order, engine.operating_rpm[0]))
 
 
 def default_orders(engine: Engine) -> list[float]:

@@ -64,12 +64,8 @@ class Models:
         """:func:`~drivetrain_cli.analysis.reduction.reduce_network` of a variant (Eqs 20-28)."""
         key = (engaged, dmf, keep, method)
         if key not in self._reductions:
-            try:
-                from ..analysis.reduction import reduce_network
-            except ImportError:
-                raise DrivetrainError(
-                    "model reduction is not available in this version of drivetrain"
-                ) from None
+            from ..analysis.reduction import reduce_network
+
             network = self.loaded.network(engaged=engaged, dmf=dmf)
             self._reductions[key] = reduce_network(network, keep, method)
         return self._reductions[key]
