@@ -1,12 +1,20 @@
 """All figures. matplotlib is imported here only, and only when a figure is drawn.
 
 Each function takes computed arrays and returns a matplotlib Figure; rendering to bytes is
-:func:`drivetrain_cli.report.export.figure_bytes`.
+:func:`drivetrain_cli.report.export.figure_bytes`. House conventions: units in brackets on every
+axis, amplitudes 0-peak, log axes labelled with plain numbers, and every curve that must be told
+from another has its own line style as well as its colour (figures are often printed in grey).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
+
+import numpy as np
+
+#: line styles cycled with the colours, so that curves stay apart in greyscale
+LINESTYLES: tuple[Any, ...] = ("-", "--", "-.", ":", (0, (6, 1.5, 1, 1.5, 1, 1.5)), (0, (9, 3)))
 
 
 def pyplot() -> Any:
@@ -23,8 +31,61 @@ def pyplot() -> Any:
             "grid.alpha": 0.3,
             "axes.spines.top": False,
             "axes.spines.right": False,
-            "legend.frameon": False,
+            "axes.titlesize": 10,
+            "figure.titlesize": 10,
+            "legend.frameon": True,
+            "legend.framealpha": 0.85,
+            "legend.edgecolor": "none",
             "font.size": 9,
         }
     )
     return plt
+
+
+def plain_log_ticks(axis: Any) -> None:
+    """Label a log ``axis`` with plain numbers (0.01, 1, 100) while its view lies within
+    [1e-3, 1e5], powers of ten beyond; when it spans less than two decades the 2 and 5 minor
+    ticks are labelled too."""
+    from matplotlib.ticker import FuncFormatter, LogLocator
+
+    def view() -> tuple[float, float]:
+        lo, hi = sorted(abs(float(v)) for v in axis.get_view_interval())
+        return lo, hi
+
+    def plain() -> bool:
+        lo, hi = view()
+        return lo >= 0.999e-3 and hi <= 1.001e5
+
+    def major(value: float, _pos: int) -> str:
+        if plain():
+            return f"{value:.10g}"
+        return f"$10^{{{round(np.log10(value))}}}$"
+
+    def minor(value: float, _pos: int) -> str:
+        lo, hi = view()
+        narrow = lo > 0.0 and np.log10(hi / lo) < 2.0
+        lead = round(value / 10.0 ** np.floor(np.log10(value) + 1e-9))
+        return f"{value:.10g}" if narrow and lead in (2, 5) else ""
+
+    axis.set_minor_locator(LogLocator(subs=np.arange(2, 10)))
+    axis.set_major_formatter(FuncFormatter(major))
+    axis.set_minor_formatter(FuncFormatter(minor))
+
+
+def spread(positions: Sequence[float], gap: float, lo: float, hi: float) -> list[float]:
+    """Label positions moved apart to at least ``gap`` (same units), kept in order within
+    [lo, hi]; used to keep stacked text labels from overlapping."""
+    order = sorted(range(len(positions)), key=lambda k: positions[k])
+    placed = [float(positions[k]) for k in order]
+    for k in range(1, len(placed)):
+        placed[k] = max(placed[k], placed[k - 1] + gap)
+    overflow = placed[-1] - hi if placed else 0.0
+    if overflow > 0.0:
+        placed[-1] -= overflow
+        for k in range(len(placed) - 2, -1, -1):
+            placed[k] = min(placed[k], placed[k + 1] - gap)
+    placed = [max(p, lo) for p in placed]
+    out = [0.0] * len(placed)
+    for k, p in zip(order, placed, strict=True):
+        out[k] = p
+    return out

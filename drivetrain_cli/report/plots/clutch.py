@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from . import pyplot
+from . import LINESTYLES, plain_log_ticks, pyplot
 
 
 def amplitude_figure(
@@ -24,32 +24,39 @@ def amplitude_figure(
     stiffness, frequency_hz : method label → (a,) arrays [N·m/rad], [Hz].
     transitions_from_mean_rad : |a_j − δ_m| where a stage boundary is first reached [rad].
     fixed_points : (method label, A [rad], f [Hz]) of the self-consistent solutions; a label that
-    is a key of ``frequency_hz`` takes that curve's colour.
+    is a key of ``frequency_hz`` takes that curve's colour. Stage stiffnesses are dotted lines
+    named at the left, stage boundaries dash-dotted vertical lines.
     """
     plt = pyplot()
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True)
     deg = np.degrees(amplitude_rad)
-    styles = ["-", "--", ":"]
     for k, (label, values) in enumerate(stiffness.items()):
-        top.plot(deg, values, styles[k % 3], lw=1.4, label=label)
+        top.plot(deg, values, f"C{k}", ls=LINESTYLES[k % len(LINESTYLES)], lw=1.4, label=label)
+    stiffest = max((k for _, k in stage_stiffness), default=0.0)
     for name, k in stage_stiffness:
         top.axhline(k, color="0.6", lw=0.7, ls=":")
+        # the stiffest stage tops the axes (the small-amplitude curves lie on it): label below
+        below = k == stiffest
         top.annotate(
-            f"stage {name}: {k:g}",
-            (1.0, k),
+            f"stage {name}: {k:g} N·m/rad",
+            (0.01, k),
             xycoords=("axes fraction", "data"),
-            ha="right",
-            va="bottom",
+            xytext=(0, -1.5 if below else 1.5),
+            textcoords="offset points",
+            ha="left",
+            va="top" if below else "bottom",
             fontsize=7,
-            color="0.4",
+            color="0.35",
         )
     colors = {}
     for k, (label, values) in enumerate(frequency_hz.items()):
-        colors[label] = bottom.plot(deg, values, styles[k % 3], lw=1.4, label=label)[0].get_color()
+        style = {"ls": LINESTYLES[k % len(LINESTYLES)], "lw": 1.4, "label": label}
+        colors[label] = bottom.plot(deg, values, f"C{k}", **style)[0].get_color()
+    shown = [np.degrees(a) for a in transitions_from_mean_rad if deg[0] <= np.degrees(a) <= deg[-1]]
     for ax in (top, bottom):
-        for a in transitions_from_mean_rad:
-            if deg[0] <= np.degrees(a) <= deg[-1]:
-                ax.axvline(np.degrees(a), color="0.5", lw=0.7, ls="-.")
+        for k, a in enumerate(shown):
+            label = "stage boundary reached: A = |a_j − δ_m|" if k == 0 and ax is top else None
+            ax.axvline(a, color="0.5", lw=0.7, ls="-.", label=label)
     if measured_hz is not None:
         bottom.axhline(
             measured_hz, color="tab:red", lw=0.9, ls="--", label=f"measured {measured_hz:g} Hz"
@@ -65,11 +72,13 @@ def amplitude_figure(
             label=f"self-consistent, {label}",
         )
     top.set_xscale("log")
+    plain_log_ticks(top.xaxis)
+    top.set_xlim(float(deg[0]), float(deg[-1]))
     top.set_ylabel("effective stiffness [N·m/rad]")
-    top.legend(fontsize=7)
+    top.legend(fontsize=7, loc="center left")
     bottom.set_ylabel("clutch-mode frequency [Hz]")
     bottom.set_xlabel("relative angle amplitude A across the clutch [deg, 0-peak]")
-    bottom.legend(fontsize=7)
+    bottom.legend(fontsize=7, loc="lower left")
     if title:
         fig.suptitle(title)
     fig.tight_layout()

@@ -27,7 +27,9 @@ class ShapeSet:
 def mode_shapes_figure(sets: list[ShapeSet], modes: list[int], title: str = "") -> Any:
     """One panel per mode index, every set overlaid on a common axis of DOF names.
 
-    DOFs missing from a set (a reduced model) are left out of its line.
+    Each panel is titled with the mode's number, frequency [Hz] and name; with several sets the
+    legend tells them apart (line style and marker as well as colour). DOFs missing from a set
+    (a reduced model) are left out of its line.
     """
     plt = pyplot()
     order: list[str] = []
@@ -35,29 +37,39 @@ def mode_shapes_figure(sets: list[ShapeSet], modes: list[int], title: str = "") 
         order += [d for d in s.dofs if d not in order]
     x = {d: i for i, d in enumerate(order)}
     fig, axes = plt.subplots(
-        len(modes), 1, figsize=(7.0, 1.9 * len(modes) + 0.6), sharex=True, squeeze=False
+        len(modes), 1, figsize=(7.0, 1.9 * len(modes) + 0.7), sharex=True, squeeze=False
     )
     styles = ["-o", "--s", ":^", "-.d"]
+    single = len(sets) == 1
     for ax, mode in zip(axes[:, 0], modes, strict=True):
         for k, s in enumerate(sets):
             if mode >= s.shapes.shape[1]:
                 continue
-            xs = [x[d] for d in s.dofs]
             ax.plot(
-                xs,
+                [x[d] for d in s.dofs],
                 s.shapes[:, mode],
                 styles[k % len(styles)],
-                ms=4,
+                ms=4 if k == 0 else 6,
+                mfc=None if k == 0 else "none",
                 lw=1.2,
-                label=f"{s.label}: {s.frequencies_hz[mode]:.1f} Hz, {s.descriptions[mode]}",
+                label=f"{s.label}: {s.frequencies_hz[mode]:.2f} Hz, {s.descriptions[mode]}",
             )
         ax.axhline(0.0, color="0.5", lw=0.6)
         ax.set_ylim(-1.15, 1.15)
-        ax.set_ylabel("shape (max |φ| = 1)")
-        ax.legend(loc="lower left", fontsize=7)
-        ax.set_title(f"mode {mode}", fontsize=8, loc="right")
+        if single and mode < sets[0].shapes.shape[1]:
+            s = sets[0]
+            ax.set_title(
+                f"mode {mode}: {s.frequencies_hz[mode]:.2f} Hz, {s.descriptions[mode]}",
+                loc="left",
+                fontsize=9,
+            )
+        else:
+            ax.set_title(f"mode {mode}", loc="left", fontsize=9)
+            ax.legend(loc="best", fontsize=7)
     axes[-1, 0].set_xticks(range(len(order)), order)
-    axes[-1, 0].set_xlabel("degree of freedom")
+    sizes = " / ".join(f"{len(s.dofs)}" for s in sets)
+    axes[-1, 0].set_xlabel(f"degree of freedom ({sizes} DOFs)")
+    fig.supylabel("mode shape [-], max |φ| = 1", fontsize=9)
     if title:
         fig.suptitle(title)
     fig.tight_layout()

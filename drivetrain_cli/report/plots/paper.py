@@ -17,12 +17,16 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class ShapeLine:
-    """One mode shape on a panel: values at the named DOFs (positions looked up by name)."""
+    """One mode shape on a panel: values at the named DOFs (positions looked up by name).
+
+    hollow : open, larger markers, so the line stays visible where it lies on another.
+    """
 
     label: str
     dofs: tuple[str, ...]
     values: np.ndarray
     style: str = "-o"
+    hollow: bool = False
 
 
 @dataclass(frozen=True)
@@ -38,7 +42,7 @@ def overlay_shapes_figure(
     ticks: Sequence[str],
     position: dict[str, int],
     title: str = "",
-    ylabel: str = "shape, max |φ| = 1",
+    ylabel: str = "mode shape [-], max |φ| = 1",
     split: int | None = None,
 ) -> Any:
     """Mode shapes of two models, one panel per named mode, on a common DOF axis (Figs 4, 7).
@@ -49,19 +53,20 @@ def overlay_shapes_figure(
     """
     plt = pyplot()
     fig, axes = plt.subplots(
-        len(panels), 1, figsize=(7.0, 2.0 * len(panels) + 0.7), sharex=True, squeeze=False
+        len(panels), 1, figsize=(7.0, 2.0 * len(panels) + 0.8), sharex=True, squeeze=False
     )
     for ax, panel in zip(axes[:, 0], panels, strict=True):
         for line in panel.lines:
             xs, ys = _broken(np.array([position[d] for d in line.dofs]), line.values, split)
-            ax.plot(xs, ys, line.style, ms=4, lw=1.2, label=line.label)
+            marker = {"mfc": "none", "ms": 7, "mew": 1.2} if line.hollow else {"ms": 4}
+            ax.plot(xs, ys, line.style, lw=1.2, label=line.label, **marker)
         ax.axhline(0.0, color="0.5", lw=0.6)
         if split is not None:
             ax.axvline(split - 0.5, color="0.4", lw=0.8, ls=":")
         ax.set_ylim(-1.2, 1.2)
-        ax.set_ylabel(ylabel)
-        ax.set_title(panel.title, fontsize=9, loc="left")
-        ax.legend(loc="lower left", fontsize=7)
+        ax.set_title(panel.title, loc="left", fontsize=9)
+        ax.legend(loc="best", fontsize=7)
+    fig.supylabel(ylabel, fontsize=9)
     axes[-1, 0].set_xticks(range(len(ticks)), list(ticks))
     label = "degree of freedom"
     if split is not None:
@@ -99,36 +104,52 @@ def clutch_sweep_figure(
     """Clutch-mode frequency against the time share in the softer stage (Table 6).
 
     shares : (p,) [-], clutch_hz : (p,) [Hz]. points : (label, share, frequency [Hz]) of the
-    table's columns, marked and labelled. The measurement is a horizontal line, the share that
-    reproduces it a vertical one.
+    table's columns, marked and labelled beside the descending curve (below it, so that no label
+    meets the measurement). The measurement is a horizontal line, the share that reproduces it a
+    diamond with a drop line to the share axis.
     """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.0, 4.2))
     ax.plot(100.0 * shares, clutch_hz, "-", color="C0", lw=1.4, label="clutch spring mode")
+    levels = [float(np.min(clutch_hz)), float(np.max(clutch_hz))]
+    if measured_hz is not None:
+        levels.append(measured_hz)
+    span = max(levels) - min(levels) or 1.0
+    bottom, top = min(levels) - 0.16 * span, max(levels) + 0.16 * span
+    left, right = -5.0, 110.0
+    first = min(share for _, share, _ in points) if points else 0.0
+    last = max(share for _, share, _ in points) if points else 1.0
     for label, share, hz in points:
         ax.plot(100.0 * share, hz, "o", color="C0", ms=5)
+        # the stiff end (share 0) sits at the top left, above its neighbours: label it above
+        above = share == first and (measured_hz is None or not hz < measured_hz < hz + 0.15 * span)
         ax.annotate(
             f"{label}\n{hz:.1f} Hz",
             (100.0 * share, hz),
             textcoords="offset points",
-            xytext=(6, 4),
+            xytext=(-5 if share == last else 5, 5 if above else -7),
+            ha="right" if share == last else "left",
+            va="bottom" if above else "top",
             fontsize=7,
         )
     if measured_hz is not None:
         ax.axhline(measured_hz, color="C3", lw=1.0, ls="--", label=f"measured {measured_hz:g} Hz")
     if matching_share is not None and measured_hz is not None:
-        ax.axvline(
-            100.0 * matching_share,
+        x = 100.0 * matching_share
+        ax.plot(
+            [x, x],
+            [bottom, measured_hz],
             color="C3",
             lw=0.8,
             ls=":",
-            label=f"share matching the measurement: {100.0 * matching_share:.1f} %",
+            label=f"share matching the measurement: {x:.1f} %",
         )
-        ax.plot(100.0 * matching_share, measured_hz, "D", color="C3", ms=5)
+        ax.plot(x, measured_hz, "D", color="C3", ms=5)
     ax.set_xlabel(f"time share in the softer stage {soft_label} [%]")
     ax.set_ylabel("clutch-mode natural frequency [Hz]")
-    ax.set_xlim(-5.0, 110.0)
-    ax.legend(loc="upper right", fontsize=8)
+    ax.set_xlim(left, right)
+    ax.set_ylim(bottom, top)
+    ax.legend(loc="lower left", fontsize=8)
     if title:
         ax.set_title(title)
     fig.tight_layout()
@@ -151,10 +172,10 @@ def reduction_shapes_figure(cmp: ReductionComparison) -> Any:
         panels.append(
             ShapePanel(
                 f"{p.description}: {p.full_hz:.2f} Hz ({names[0]}), "
-                f"{p.reduced_hz:.2f} Hz ({names[1]})",
+                f"{p.reduced_hz:.2f} Hz ({names[1]}), MAC {p.mac:.4f}",
                 (
-                    ShapeLine(f"{names[0]}: {p.full_hz:.2f} Hz", full.dofs, phi[:, k], "C0-o"),
-                    ShapeLine(f"{names[1]}: {p.reduced_hz:.2f} Hz", cmp.kept, red[:, k], "C1--s"),
+                    ShapeLine(names[0], full.dofs, phi[:, k], "C0-o"),
+                    ShapeLine(names[1], cmp.kept, red[:, k], "C1--s", hollow=True),
                 ),
             )
         )
@@ -162,9 +183,9 @@ def reduction_shapes_figure(cmp: ReductionComparison) -> Any:
         panels,
         order,
         position,
-        f"{full.name}: mode shapes, full vs reduced (referred to {engine}; reduced fitted on "
-        "the kept DOFs)",
-        ylabel="shape [-]",
+        f"{full.name}: mode shapes, {names[0]} vs {names[1]} (Fig 4), referred to {engine}\n"
+        f"{names[1]} shapes scaled to fit the {names[0]} ones at the shared DOFs",
+        ylabel="mode shape [-]",
         split=len(cmp.kept),
     )
 
@@ -187,7 +208,8 @@ def reduction_mobility_figure(cmp: ReductionComparison, responses: list[str]) ->
     return magnitude_figure(
         curves,
         "mobility |θ̇/T| [rad/s/(N·m)], 0-peak",
-        f"{cmp.reduction.full.name}: unit torque at {exc}, full vs reduced",
+        f"{cmp.reduction.full.name}: mobility for a unit torque at {exc}, "
+        f"{n_full}-DOF (solid) vs {n_red}-DOF (dashed) (Fig 5)",
     )
 
 
@@ -205,49 +227,57 @@ def dmf_shapes_figure(cmp: DmfComparison) -> Any:
         if d not in position:
             position[d] = len(ticks)
             ticks.append(d)
+    names = {"SMF": f"SMF ({smf.system.size}-DOF)", "DMF": f"DMF ({dmf_.system.size}-DOF)"}
     panels = []
     for named in cmp.named:
-        lines = []
+        lines, parts = [], []
         for key, modal, index, style in (
             ("SMF", smf, named.smf_index, "C0-o"),
             ("DMF", dmf_, named.dmf_index, "C3--s"),
         ):
-            if index is not None:
-                values = shapes[key.lower()][:, index]
-                lines.append(
-                    ShapeLine(
-                        f"{key}: {modal.frequencies_hz[index]:.1f} Hz", modal.dofs, values, style
-                    )
-                )
+            if index is None:
+                parts.append(f"no {key} mode")
+                continue
+            values = shapes[key.lower()][:, index]
+            lines.append(ShapeLine(names[key], modal.dofs, values, style, hollow=key == "DMF"))
+            parts.append(f"{modal.frequencies_hz[index]:.2f} Hz ({key})")
         if lines:
-            panels.append(ShapePanel(named.name, tuple(lines)))
+            panels.append(ShapePanel(f"{named.name}: {', '.join(parts)}", tuple(lines)))
     return overlay_shapes_figure(
         panels,
         ticks,
         position,
-        f"{smf.system.name}: SMF vs DMF mode shapes (Table 5), referred to the engine",
+        f"{smf.system.name}: mode shapes, {names['SMF']} vs {names['DMF']} (Fig 7, Table 5)\n"
+        f"referred to the engine ({cmp.reference_smf} in the SMF, {cmp.reference_dmf} in the DMF)",
     )
 
 
 def dmf_transmissibility_figure(cmp: DmfComparison) -> Any:
-    """Fig 8: |TR_if| of the SMF (solid) and DMF (dashed), the summary frequency marked."""
+    """Fig 8: |TR_if| of the SMF (solid) and DMF (dashed), the summary frequency marked with
+    both models' |TR| there."""
     from .frf import Curve, magnitude_figure
 
     f, r = cmp.frequencies_hz, cmp.response
+    n_smf, n_dmf = cmp.smf.system.size, cmp.dmf.system.size
+    at = f"{cmp.at_hz:g} Hz: |TR| = {abs(cmp.at('smf')):.4g} (SMF), {abs(cmp.at('dmf')):.4g} (DMF)"
     return magnitude_figure(
         [
             Curve(f"SMF: |TR_{r}{cmp.reference_smf}|", f, np.abs(cmp.transmissibility_smf), "C0-"),
             Curve(f"DMF: |TR_{r}{cmp.reference_dmf}|", f, np.abs(cmp.transmissibility_dmf), "C3--"),
         ],
         f"motion transmissibility |θ̇_{r}/θ̇_engine| [-]",
-        f"{cmp.smf.system.name}: SMF vs DMF",
+        f"{cmp.smf.system.name}: motion transmissibility, SMF ({n_smf}-DOF, solid) vs "
+        f"DMF ({n_dmf}-DOF, dashed) (Fig 8)",
         marks_hz=(cmp.at_hz,),
+        mark_labels=(at,),
     )
 
 
-def sweep_figure(result: ClutchSweep) -> Any:
-    """Table 6: the clutch mode against the share, the table's columns and the measurement."""
+def sweep_figure(result: ClutchSweep, name: str = "") -> Any:
+    """Table 6: the clutch mode against the share, the table's columns and the measurement;
+    ``name`` (the config's) leads the title."""
     model = "reduced" if result.reduced else "full"
+    size = f" {result.rows[0].frequencies_hz.size}-DOF" if result.rows else ""
     return clutch_sweep_figure(
         result.curve_shares,
         result.curve_hz,
@@ -255,6 +285,7 @@ def sweep_figure(result: ClutchSweep) -> Any:
         f"k_c{result.soft.label}",
         result.measured_hz,
         result.matching_share,
-        f"clutch mode, k_eff = x·k_c{result.soft.label} + (1 − x)·k_c{result.stiff.label} "
-        f"({model} model)",
+        f"{name + ': ' if name else ''}clutch mode against the time share (Table 6), "
+        f"{model}{size} model\n"
+        f"k_eff = x·k_c{result.soft.label} + (1 − x)·k_c{result.stiff.label}",
     )
