@@ -28,6 +28,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model import GearMesh, Network, Shaft, Spring, System, assemble
 from ..model.elements import Coupling
+from ..model.network import tagged
 
 Method = Literal["lumped", "guyan"]
 METHODS: tuple[str, ...] = ("lumped", "guyan")
@@ -80,7 +81,7 @@ def reduce_network(
         body = assemble(reduced_network)
     else:
         body = _guyan(assemble(rigid), kept)
-    reduced = _in_kept_coordinates(body, kept, scale_of, f"{network.name} (reduced)")
+    reduced = _in_kept_coordinates(body, kept, scale_of, tagged(network.name, "reduced"))
     scale = np.array([scale_of[k] for k in kept])
     return Reduction(full, reduced, tuple(kept), scale, method)
 

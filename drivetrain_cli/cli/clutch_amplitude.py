@@ -181,7 +181,8 @@ def clutch_amplitude_run(
             edges,
             measured,
             [(p.method, p.amplitude, p.frequency_hz) for p in fixed],
-            f"{loaded.name}: clutch at mean torque {mean_torque:g} N·m "
+            f"{loaded.name} ({'reduced' if reduced else 'full'} model): clutch at mean torque "
+            f"{mean_torque:g} N·m "
             f"(δ_m = {np.degrees(sweep.mean_angle):.3g}°)",
         )
         outputs.add("clutch_amplitude.png", figure_bytes(figure))

@@ -172,7 +172,8 @@ def orders_run(
             "rattle_ranges": [[lo, hi] for lo, hi in ratio.ranges],
         }
     if plots:
-        outputs.add("orders.png", _orders_figure(loaded, engine, names, results, torque_note))
+        figure = _orders_figure(systems[0].name, engine, names, results, torque_note)
+        outputs.add("orders.png", figure)
     payload = payloads[names[0].lower()] if len(systems) == 1 else payloads
 
     def show() -> None:
@@ -181,7 +182,7 @@ def orders_run(
     return Run(outputs, payload, show)
 
 
-def _orders_figure(loaded, engine, names, results, torque_note) -> bytes:
+def _orders_figure(model: str, engine, names, results, torque_note) -> bytes:
     from ..report.plots.orders import AccelCurve, Band, order_response_figure
 
     curves, ratios, bands, drags = [], [], [], []
@@ -226,7 +227,7 @@ def _orders_figure(loaded, engine, names, results, torque_note) -> bytes:
             for d in drag
         ]
     order = results[0][0].problem.harmonic.order
-    title = f"{loaded.name}: order {order:g} response" + (", SMF vs DMF" if compare else "")
+    title = f"{model}: order {order:g} response" + (", SMF vs DMF" if compare else "")
     figure = order_response_figure(
         curves,
         ratios,

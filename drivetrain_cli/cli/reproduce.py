@@ -132,7 +132,7 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
     )
     outputs.add(FIGURES["fig7"], figure_bytes(plots.dmf_shapes_figure(dmf)))
     outputs.add(FIGURES["fig8"], figure_bytes(plots.dmf_transmissibility_figure(dmf)))
-    outputs.add(FIGURES["sweep"], figure_bytes(plots.sweep_figure(sweep)))
+    outputs.add(FIGURES["sweep"], figure_bytes(plots.sweep_figure(sweep, name=loaded.name)))
     outputs.add(
         "checks.csv",
         csv_bytes(

@@ -154,7 +154,7 @@ def clutch_sweep_run(
     if plots:
         from ..report.plots import paper as plots
 
-        outputs.add("clutch_sweep.png", figure_bytes(plots.sweep_figure(result)))
+        outputs.add("clutch_sweep.png", figure_bytes(plots.sweep_figure(result, name=loaded.name)))
 
     def show() -> None:
         from ..report.tables import table

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ..errors import ConfigError
 from ..model import Network
+from ..model.network import tagged
 from .build import build_network
 from .loader import parse_yaml, read_text, validate
 from .schema import DrivetrainConfig
@@ -31,8 +32,9 @@ class LoadedConfig:
                 raise ConfigError("--engaged needs a 'transmission:' config", file=self.path)
             tm = config.transmission.model_copy(update={"engaged": engaged})
             config = config.model_copy(update={"transmission": tm})
+        name = self.name if engaged is None else tagged(self.name, f"gear {engaged}")
         try:
-            return build_network(config, self.name, dmf=dmf)
+            return build_network(config, name, dmf=dmf)
         except ConfigError as exc:
             raise self.locate(exc) from None
 

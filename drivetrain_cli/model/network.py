@@ -9,6 +9,13 @@ from ..errors import ModelError
 from .elements import Coupling, Inertia
 
 
+def tagged(name: str, tag: str) -> str:
+    """``name`` with a variant tag: ``paper`` -> ``paper (DMF)`` -> ``paper (DMF, reduced)``."""
+    if name.endswith(")") and " (" in name:
+        return f"{name[:-1]}, {tag})"
+    return f"{name} ({tag})"
+
+
 @dataclass(frozen=True)
 class Network:
     """Named inertias joined by shafts, gear meshes and welds.

@@ -6,7 +6,7 @@ from dataclasses import replace
 
 from ..errors import ModelError
 from .elements import Inertia, Shaft
-from .network import Network
+from .network import Network, tagged
 
 
 def with_dmf(
@@ -56,7 +56,7 @@ def with_dmf(
     roles["secondary"] = secondary_name
     return replace(
         network,
-        name=f"{network.name} (DMF)",
+        name=tagged(network.name, "DMF"),
         inertias=tuple(inertias),
         couplings=tuple(couplings),
         roles=roles,
