@@ -97,3 +97,19 @@ def test_reproduce_with_an_explicit_config(tmp_path) -> None:
     result = runner.invoke(app, ["reproduce", "configs/paper.yaml", "--out", str(tmp_path)])
     assert result.exit_code == 0, result.output
     assert "`configs/paper.yaml`" in (tmp_path / "report.md").read_text()
+
+
+def test_explanations_quote_computed_numbers_only(tmp_path) -> None:
+    # the traced explanations are templates: every number in them is filled from the computation
+    import string
+
+    from drivetrain_cli.analysis.paper_tables import READINGS
+
+    for text in [t.explanation for t in TRACED] + [r for _, r in READINGS]:
+        fields = [f for _, f, _, _ in string.Formatter().parse(text) if f]
+        assert all(f.isidentifier() for f in fields)
+    result = runner.invoke(app, ["reproduce", "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    report = (tmp_path / "report.md").read_text()
+    assert "{" not in report and "}" not in report
+    assert "60.747 -> 60.75 -> 60.8" in report  # Table 4's f2, rounded twice, from the model

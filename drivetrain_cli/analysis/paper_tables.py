@@ -59,52 +59,81 @@ class Traced:
     """A printed value the computation does not round to, with the reason found in the paper.
 
     expected : what the computed value rounds to (at the printed digits) under our reading.
+    explanation : a template whose fields are computed quantities (:data:`EVIDENCE`), filled by
+    :meth:`text`, so that no computed number is written into the explanation by hand.
     """
 
     key: str
     expected: str
     explanation: str
 
+    def text(self, evidence: Mapping[str, object] | None = None) -> str:
+        """The explanation with the computed ``evidence`` filled in (the template without)."""
+        return self.explanation if evidence is None else self.explanation.format_map(evidence)
+
 
 TRACED: tuple[Traced, ...] = (
     Traced(
         "table4.14dof.f2",
         "60.7",
-        "The 14-DOF model gives 60.747 Hz, which rounds to 60.7. The printed 60.8 is what rounding "
-        "twice gives (60.747 -> 60.75 -> 60.8). Rounding twice leaves every other cell of Table 4 "
-        "as printed (7.600 -> 7.60 -> 7.6, 272.465 -> 272.47 -> 272, 7.609 -> 7.61 -> 7.6, "
-        "60.603 -> 60.60 -> 60.6, 272.806 -> 272.81 -> 273), so the paper most likely rounded a "
-        "two-decimal value once more.",
+        "The 14-DOF model gives {t4_f2:.3f} Hz, which rounds to {t4_f2:.1f}. The printed 60.8 is "
+        "what rounding twice gives ({t4_f2:.3f} -> {t4_f2:.2f} -> {t4_f2_twice:.1f}). Rounding "
+        "twice leaves every other cell of Table 4 as printed ({t4_twice_others}), so the paper "
+        "most likely rounded a two-decimal value once more.",
     ),
     Traced(
         "table5.dmf.flywheel",
         "22.8",
-        "The 7-DOF DMF model gives 22.839 Hz (the 15-DOF model with the DMF 22.842 Hz), which "
-        "rounds to 22.8, and rounding twice does not lift it (22.839 -> 22.84 -> 22.8). No reading "
-        "of the DMF data that keeps 7.1 and 124 Hz prints 22.9: it needs k_f >= 562.85 N*m/rad "
-        "(printed 562.1) or I_fb <= 0.2995 I_f (0.3 I_f). The paper itself calls the mode 23 Hz "
-        "in its Fig 8 discussion; we take 22.9 for a rounding slip of 22.84.",
+        "The 7-DOF DMF model gives {t5_fly:.3f} Hz (the full DMF model {t5_fly_full:.3f} Hz), "
+        "which rounds to {t5_fly:.1f}, and rounding twice does not lift it ({t5_fly:.3f} -> "
+        "{t5_fly:.2f} -> {t5_fly_twice:.1f}). Keeping the other two cells of Table 5, the printed "
+        "22.9 needs k_f >= {t5_kf_needed:.2f} N*m/rad (printed 562.1). The paper itself calls the "
+        "mode 23 Hz in its Fig 8 discussion; we take 22.9 for a rounding slip of {t5_fly:.2f}.",
     ),
     Traced(
         "table6.30:70",
         "55.5",
-        "k_eff = 0.3 k_c3 + 0.7 k_c4 = 1465.34 N*m/rad gives 55.542 Hz, which rounds to 55.5. The "
-        "same reading reproduces the 20:80 and 10:90 columns (57.296, 58.981 Hz); the 14-DOF model "
-        "(55.67, 57.43, 59.12 Hz), a compliance average (50.42 Hz), a frequency average (54.59 Hz) "
-        "and a period average (52.78 Hz) miss every column. The printed 55.6 needs "
-        "k_eff >= 1465.90 N*m/rad (a share of 29.95 % in k_c3), e.g. k_eff rounded up to "
-        "1466 N*m/rad; we take it for a rounding slip of 55.54.",
+        "k_eff = 0.3 k_c3 + 0.7 k_c4 = {t6_k30:.2f} N*m/rad gives {t6_f30:.3f} Hz, which rounds "
+        "to {t6_f30:.1f}. The same reading reproduces the 20:80 and 10:90 columns ({t6_f20:.3f}, "
+        "{t6_f10:.3f} Hz); the 14-DOF model ({t6_full}), a compliance average "
+        "({t6_compliance30:.2f} Hz), a frequency average ({t6_frequency30:.2f} Hz) and a period "
+        "average ({t6_period30:.2f} Hz) miss every column. The printed 55.6 needs "
+        "k_eff >= {t6_k_needed:.2f} N*m/rad (a share of {t6_share_needed:.2f} % in k_c3); we take "
+        "it for a rounding slip of {t6_f30:.2f}.",
     ),
 )
+
+#: Computed quantities the explanations quote, with the label the report's evidence table shows.
+EVIDENCE: Mapping[str, str] = {
+    "t4_f2": "Table 4, 14-DOF f2 [Hz]",
+    "t4_f2_twice": "... rounded to 0.01 Hz, then to 0.1 Hz [Hz]",
+    "t5_fly": "Table 5, DMF flywheel mode, reduced model [Hz]",
+    "t5_fly_full": "Table 5, DMF flywheel mode, full model [Hz]",
+    "t5_kf_needed": "Table 5, k_f that puts the reduced flywheel mode at 22.85 Hz [N·m/rad]",
+    "t6_k30": "Table 6, k_eff at 30:70 [N·m/rad]",
+    "t6_f30": "Table 6, clutch mode at 30:70 [Hz]",
+    "t6_k_needed": "Table 6, k_eff that puts the reduced clutch mode at 55.55 Hz [N·m/rad]",
+    "t6_share_needed": "... as a share in k_c3 [%]",
+    "text_surging": "Table 5 with I_fb = 0.7 I_f (the text), driveline surging mode [Hz]",
+    "text_flywheel": "Table 5 with I_fb = 0.7 I_f (the text), flywheel mode [Hz]",
+    "text_clutch": "Table 5 with I_fb = 0.7 I_f (the text), clutch spring mode [Hz]",
+}
+
+
+def twice_rounded(value: float, decimals: int) -> float:
+    """``value`` rounded to ``decimals`` + 1 digits, then to ``decimals`` (as a float)."""
+    return float(f"{float(f'{value:.{decimals + 1}f}'):.{decimals}f}")
+
 
 #: Readings of the paper's inputs (not of its results) that the tables force on us.
 READINGS: tuple[tuple[str, str], ...] = (
     (
         "DMF inertias (Sec 3.3)",
         "The text gives I_fa = 0.7 I_f and I_fb = 0.7 I_f. With the second mass at 0.7 I_f the "
-        "7-DOF model gives 6.5, 17.9 and 115 Hz; with I_fb = 0.3 I_f (the two masses summing to "
-        "I_f) it gives 7.1, 22.8 and 124 Hz, Table 5's 7.1, 22.9 and 124 Hz but for the traced "
-        "22.9. configs/paper.yaml carries 0.3.",
+        "7-DOF model gives {text_surging:.1f}, {text_flywheel:.1f} and {text_clutch:.0f} Hz; with "
+        "I_fb = 0.3 I_f (the two masses summing to I_f) it gives {dmf_surging:.1f}, "
+        "{t5_fly:.1f} and {dmf_clutch:.0f} Hz against Table 5's 7.1, 22.9 and 124 Hz (the 22.9 "
+        "is traced below). configs/paper.yaml carries 0.3.",
     ),
     (
         "Clutch stages (Sec 3.4, Fig 9)",
@@ -151,8 +180,13 @@ def rounded(value: float | None, decimals: int) -> str:
     return "-" if value is None else f"{value:.{decimals}f}"
 
 
-def check(computed: Mapping[str, float | None]) -> tuple[Check, ...]:
-    """Check every printed value; a key missing from ``computed`` is 'unexplained'."""
+def check(
+    computed: Mapping[str, float | None], evidence: Mapping[str, object] | None = None
+) -> tuple[Check, ...]:
+    """Check every printed value; a key missing from ``computed`` is 'unexplained'.
+
+    ``evidence`` fills the traced explanations (:data:`EVIDENCE`); without it they stay templates.
+    """
     traced = {t.key: t for t in TRACED}
     out = []
     for p in PRINTED:
@@ -162,9 +196,9 @@ def check(computed: Mapping[str, float | None]) -> tuple[Check, ...]:
         t = traced.get(p.key)
         if agrees:
             status: Status = "stale" if t else "match"
-            text = f"explained as a difference, but now matches: {t.explanation}" if t else ""
+            text = f"explained as a difference, but now matches: {t.text(evidence)}" if t else ""
         elif t is not None and rounded(value, p.decimals) == t.expected:
-            status, text = "traced", t.explanation
+            status, text = "traced", t.text(evidence)
         else:
             status = "unexplained"
             text = "not computed" if missing else "differs from the print; no explanation"

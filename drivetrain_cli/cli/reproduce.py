@@ -57,8 +57,8 @@ def reproduce(
 
 def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> int:
     """Reproduce the paper from ``config`` into ``out``; returns the exit code (0 or 1)."""
-    from ..analysis import solve_modes
     from ..analysis.paper_tables import (
+        EVIDENCE,
         READINGS,
         TABLE6_MEASURED_HZ,
         TABLE6_SHARES,
@@ -66,7 +66,7 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
         computed_values,
         rounded,
     )
-    from ..analysis.sweep import model_solver, share_readings, stiffness_for
+    from ..analysis.sweep import share_readings
     from ..report.markdown import reproduce_report
     from ..report.plots import paper as plots
 
@@ -79,33 +79,10 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
     shares = [x for _, x in TABLE6_SHARES]
     labels = [f"k_c{first.label}:k_c{second.label} = {name}" for name, _ in TABLE6_SHARES]
     sweep = sweep_results(network, (first, second), shares, labels, TABLE6_MEASURED_HZ, True)
-    checks = check(computed_values(reduction, dmf, sweep))
-
-    soft, stiff = sweep.soft, sweep.stiff
-    readings = share_readings(network, soft, stiff, shares)
-    k_print = stiffness_for(network, 55.55, soft.stiffness, stiff.stiffness, True)
-    f2_full = reduction.elastic_pairs(3)[1].full_hz
-    dmf_network = loaded.network(dmf=True)
-    dmf_full = solve_modes(model_solver(False)(dmf_network))
-    evidence = {
-        "Table 4, 14-DOF f2 [Hz]": f2_full,
-        "... rounded to 0.01 Hz, then to 0.1 Hz [Hz]": float(
-            rounded(float(rounded(f2_full, 2)), 1)
-        ),
-        "Table 5, flywheel mode of the 15-DOF DMF model [Hz]": _mode_hz(dmf_full, "flywheel"),
-        "Table 5, k_f that puts the reduced flywheel mode at 22.85 Hz [N·m/rad]": stiffness_for(
-            dmf_network, 22.85, 100.0, 2000.0, True, group="flywheel (DMF spring)"
-        ),
-        "Table 6, k_eff at 30:70 [N·m/rad]": sweep.rows[2].stiffness,
-        "Table 6, k_eff that puts the reduced clutch mode at 55.55 Hz [N·m/rad]": k_print,
-        f"... as a share in k_c{soft.label} [%]": 100.0
-        * (stiff.stiffness - k_print)
-        / (stiff.stiffness - soft.stiffness),
-    }
-    text_reading = _dmf_with_text_reading(loaded)
-    if text_reading is not None:
-        for name, hz in text_reading.items():
-            evidence[f"Table 5 with I_fb = 0.7 I_f (the text), {name} [Hz]"] = hz
+    values = computed_values(reduction, dmf, sweep)
+    readings = share_readings(network, sweep.soft, sweep.stiff, shares)
+    evidence = _evidence(loaded, network, values, sweep, readings)
+    checks = check(values, evidence)
 
     report = reproduce_report(
         config=shown or str(config),
@@ -114,8 +91,8 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
         dmf=dmf,
         sweep=sweep,
         readings=readings,
-        print_limits=evidence,
-        input_readings=READINGS,
+        print_limits={label: evidence[key] for key, label in EVIDENCE.items()},
+        input_readings=[(name, text.format_map(evidence)) for name, text in READINGS],
         figures=FIGURES,
     )
     engine = network.role("engine")
@@ -150,6 +127,57 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
     written = outputs.commit(folder)
     _summary(checks, folder / "report.md", written)
     return 0 if all(c.ok for c in checks) else 1
+
+
+def _evidence(loaded, network, values, sweep, share_readings) -> dict[str, object]:
+    """The computed quantities that the traced explanations and readings quote (EVIDENCE)."""
+    from ..analysis import solve_modes
+    from ..analysis.compare import TABLE5_MODES
+    from ..analysis.paper_tables import PRINTED, twice_rounded
+    from ..analysis.sweep import model_solver, stiffness_for
+
+    soft, stiff = sweep.soft, sweep.stiff
+    readings = {(r.reading, r.share): r.clutch_hz for r in share_readings}
+    shares = sorted({r.share for r in share_readings}, reverse=True)
+    k_needed = stiffness_for(network, 55.55, soft.stiffness, stiff.stiffness, True)
+    dmf_network = loaded.network(dmf=True)
+    t4 = [p for p in PRINTED if p.table == "Table 4" and p.key != "table4.14dof.f2"]
+    evidence: dict[str, object] = {
+        "t4_f2": values["table4.14dof.f2"],
+        "t4_f2_twice": twice_rounded(values["table4.14dof.f2"], 1),
+        "t4_twice_others": ", ".join(
+            f"{values[p.key]:.3f} -> {values[p.key]:.{p.decimals + 1}f} -> "
+            f"{twice_rounded(values[p.key], p.decimals):.{p.decimals}f}"
+            for p in t4
+        ),
+        "t5_fly": values["table5.dmf.flywheel"],
+        "t5_fly_twice": twice_rounded(values["table5.dmf.flywheel"], 1),
+        "t5_fly_full": _mode_hz(solve_modes(model_solver(False)(dmf_network)), "flywheel"),
+        "t5_kf_needed": stiffness_for(
+            dmf_network, 22.85, 100.0, 2000.0, True, group="flywheel (DMF spring)"
+        ),
+        "dmf_surging": values["table5.dmf.surging"],
+        "dmf_clutch": values["table5.dmf.clutch"],
+        "t6_k30": sweep.rows[2].stiffness,
+        "t6_f30": values["table6.30:70"],
+        "t6_f20": values["table6.20:80"],
+        "t6_f10": values["table6.10:90"],
+        "t6_full": ", ".join(f"{readings[('stiffness average, full', x)]:.2f}" for x in shares)
+        + " Hz",
+        "t6_compliance30": readings[("compliance average, reduced", shares[0])],
+        "t6_frequency30": readings[("frequency average, reduced", shares[0])],
+        "t6_period30": readings[("period average, reduced", shares[0])],
+        "t6_k_needed": k_needed,
+        "t6_share_needed": 100.0
+        * (stiff.stiffness - k_needed)
+        / (stiff.stiffness - soft.stiffness),
+    }
+    text = _dmf_with_text_reading(loaded) or {}
+    for key, (title, _) in zip(
+        ("text_surging", "text_flywheel", "text_clutch"), TABLE5_MODES, strict=True
+    ):
+        evidence[key] = text.get(title, float("nan"))
+    return evidence
 
 
 def _mode_hz(modal, name: str) -> float:
