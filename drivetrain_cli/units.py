@@ -63,7 +63,12 @@ class UnitError(ValueError):
 
 
 def _parse_unit(text: str) -> tuple[float, Dim]:
-    """Scale factor to SI and dimension of a unit expression such as ``N*m/rad``."""
+    """Scale factor to SI and dimension of a unit expression such as ``N*m/rad``.
+
+    Factors join with ``*``, a space or ``·``; powers are ``^2``, ``2`` or ``²``. Every factor
+    after a ``/`` is in the denominator (``N*m/rad*s`` is N·m/(rad·s), not N·m·s/rad), and the
+    dimension check of :func:`parse_quantity` refuses such a misreading rather than scaling it.
+    """
     original = text
     text = _SPACED_OPERATOR.sub(r"\1", text.translate(_SUPERSCRIPT)).replace(" ", "*")
     scale, dim = 1.0, [0, 0, 0, 0]

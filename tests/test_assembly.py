@@ -209,3 +209,42 @@ def test_spring_across_a_rigid_path_carries_no_load() -> None:
     np.testing.assert_array_equal(s.K, 0.0)
     modal = solve_modes(s)
     assert modal.n_rigid == 1 and modal.omega[0] == 0.0
+
+
+@pytest.mark.parametrize(
+    "coupling, message",
+    [
+        (Shaft("s", "a", "b", 0.0), "stiffness .* must be finite and > 0"),
+        (Shaft("s", "a", "b", -5.0), "stiffness .* must be finite and > 0"),
+        (Shaft("s", "a", "b", float("nan")), "stiffness .* must be finite and > 0"),
+        (Shaft("s", "a", "b", 5.0, -1.0), "damping must be finite and >= 0"),
+        (GearMesh("g", "a", "b", 0.02, 0.0, None), "radius_b .* must be finite and > 0"),
+        (GearMesh("g", "a", "b", -0.02, 0.05, 1e8), "radius_a .* must be finite and > 0"),
+        (GearMesh("g", "a", "b", 0.02, 0.05, 0.0), "stiffness .* must be finite and > 0"),
+    ],
+)
+def test_impossible_couplings_are_model_errors(coupling, message) -> None:
+    """Before: a zero radius raised ZeroDivisionError, a negative spring a misleading precision
+    warning and NaN frequencies, a NaN spring NaN frequencies without a word."""
+    with pytest.raises(ModelError, match=message):
+        Network("bad", (Inertia("a", 1.0), Inertia("b", 1.0)), (coupling,))
+
+
+def test_an_empty_network_is_a_model_error() -> None:
+    with pytest.raises(ModelError, match="has no inertia"):
+        Network("empty", (), ())
+
+
+def test_selector_reads_a_node_through_its_rigid_links() -> None:
+    """θ_node = T[node]·θ: 1 for a DOF, −Ra/Rb for a gear rigidly meshed to it (paper's mesh
+    convention Ra·θa + Rb·θb = 0)."""
+    net = Network(
+        "geared",
+        (Inertia("a", 1.0), Inertia("g", 0.5), Inertia("b", 2.0)),
+        (Shaft("s", "a", "g", 100.0), GearMesh("m", "g", "b", 0.02, 0.06, None)),
+    )
+    system = assemble(net)
+    np.testing.assert_array_equal(system.selector("a"), [1.0, 0.0])
+    np.testing.assert_allclose(system.selector("b"), [0.0, -1.0 / 3.0], rtol=1e-15)
+    with pytest.raises(ModelError, match="no DOF named 'x'"):
+        system.selector("x")

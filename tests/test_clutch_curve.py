@@ -16,7 +16,6 @@ from drivetrain_cli.analysis.clutch import (
     self_consistent_amplitude,
     share_stiffness,
     stage_shares,
-    two_stage_describing,
 )
 from drivetrain_cli.analysis.modal import solve_modes
 from drivetrain_cli.errors import ModelError
@@ -29,6 +28,16 @@ PAPER = ClutchCurve(
     np.array([60.0, 180.0, 595.8, 1838.0]), np.array([1.0, 3.0, 6.0]) * DEG, ("1", "2", "3", "4")
 )
 PSI = np.linspace(0.0, 2.0 * np.pi, 400_001)
+
+
+def two_stage_describing(k1: float, k2: float, a: float, amplitude: np.ndarray) -> np.ndarray:
+    """k_eq [N·m/rad] of the symmetric two-stage spring (k1 inside ±a [rad], k2 outside), δ_m = 0.
+
+    k_eq = k2 + (k1 − k2)·(2/π)·[asin(a/A) + (a/A)·√(1 − (a/A)²)] for A > a, k1 for A ≤ a
+    (Gelb & Vander Velde 1968, ch. 2).
+    """
+    r = np.clip(a / np.asarray(amplitude, dtype=float), 0.0, 1.0)
+    return k2 + (k1 - k2) * (2.0 / np.pi) * (np.arcsin(r) + r * np.sqrt(1.0 - r * r))
 
 
 def periodic_mean(values: np.ndarray) -> float:
@@ -177,3 +186,21 @@ def test_self_consistent_jump_has_three_branches() -> None:
 def test_self_consistent_needs_a_torque() -> None:
     with pytest.raises(ModelError):
         self_consistent_amplitude(PAPER, 0.0, 0.0, 60.0, system_for, ("f", "h"), "f")
+
+
+def test_self_consistent_amplitude_refuses_nan_and_an_undeflected_clutch() -> None:
+    """NaN passed the old `torque <= 0` test; a torque on a part that does not reach the clutch
+    gave geomspace(0, ...) a zero and numpy's error instead of a message."""
+    with pytest.raises(ModelError, match="torque > 0"):
+        self_consistent_amplitude(PAPER, 0.0, float("nan"), 60.0, system_for, ("f", "h"), "f")
+
+    def cut_off(k: float):
+        network = Network(
+            "apart",
+            (Inertia("f", 0.1), Inertia("h", 0.01), Inertia("x", 0.1), Inertia("y", 0.1)),
+            (Shaft("clutch", "f", "h", k, group="clutch spring"), Shaft("s", "x", "y", 500.0)),
+        )
+        return assemble(network)
+
+    with pytest.raises(ModelError, match="does not deflect the clutch f-h"):
+        self_consistent_amplitude(PAPER, 0.0, 5.0, 10.0, cut_off, ("f", "h"), "x")

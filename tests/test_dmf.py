@@ -117,3 +117,22 @@ def test_the_printed_22_9_needs_a_stiffer_dmf_spring() -> None:
     network = load(PAPER).network(dmf=True)
     k_f = stiffness_for(network, 22.85, 100.0, 2000.0, True, group="flywheel (DMF spring)")
     assert k_f == pytest.approx(562.85, abs=0.01)
+
+
+def test_transmissibility_at_a_frequency_off_the_grid_is_exact() -> None:
+    """The summary TR is computed at at_hz, not read off the grid: np.interp held the grid's
+    end value outside it and cut the resonance between samples inside it."""
+    J1, J2, k = 0.1, 0.02, 1000.0
+    network = Network(
+        "two",
+        (Inertia("f", J1), Inertia("i", J2)),
+        (Shaft("clutch", "f", "i", k, group="clutch spring"),),
+        {"engine": "f", "gearbox": "i"},
+    )
+    modal = solve_modes(assemble(network))
+    for at in (33.0, 80.0):  # between the samples, beyond the last one
+        grid = np.array([5.0, 20.0, 50.0])
+        cmp = compare_dmf(modal, modal, grid, at, damping=ModalDamping((0.0,)))
+        expected = k / (k - (2 * math.pi * at) ** 2 * J2)
+        assert cmp.at("smf") == pytest.approx(expected, rel=1e-12)
+        assert cmp.at("dmf") == cmp.at("smf")

@@ -208,8 +208,9 @@ def test_excitation_at_a_welded_node_is_its_dof(paper_modal) -> None:
     f = np.array([10.0, 100.0])
     at_t = frequency_response(paper_modal, f, "t")  # tires welded to the vehicle
     at_v = frequency_response(paper_modal, f, "v")
-    assert at_t.excitation == "v"
+    assert at_t.excitation == "t"  # the name asked for; it acts on DOF v
     np.testing.assert_array_equal(at_t.receptance, at_v.receptance)
+    np.testing.assert_array_equal(at_t.transmissibility(), at_v.transmissibility())
 
 
 def test_torque_on_a_rigidly_geared_node_is_scaled_by_the_ratio() -> None:
@@ -290,3 +291,96 @@ def test_frequency_grid() -> None:
 def test_frequency_grid_rejects(fmin: float, fmax: float, points: int) -> None:
     with pytest.raises(ModelError, match="fmin < fmax"):
         frequency_grid(fmin, fmax, points)
+
+
+# --- review: unbounded receptance, undefined transmissibility, nodes --------------------------
+
+
+def test_undamped_frf_at_a_natural_frequency_is_an_error_not_noise() -> None:
+    """Without damping H → ∞ at ω = ωn; the modal sum used to return round-off noise (~1e13)."""
+    modal = solve_modes(assemble(two_disks(1.0, 1.0, 0.5 * TWO_PI**2)))  # f_n = 1 Hz
+    fn = float(modal.frequencies_hz[1])
+    with pytest.raises(ModelError, match=r"unbounded at 1 Hz.*undamped natural frequency"):
+        frequency_response(modal, np.array([0.5, fn]), "a", ModalDamping((0.0,)))
+    damped = frequency_response(modal, np.array([fn]), "a", ModalDamping((0.05,)))
+    assert np.all(np.isfinite(damped.receptance))
+
+
+def test_frf_at_0_hz_of_a_free_driveline_is_an_error() -> None:
+    """The rigid-body mode is never damped, so H(0) of a free driveline is unbounded, with or
+    without dampers on the couplings (they act on relative motion only)."""
+    for c in (0.0, 3.0):
+        modal = solve_modes(assemble(two_disks(1.0, 2.0, 100.0, c)))
+        with pytest.raises(ModelError, match=r"unbounded at 0 Hz.*free driveline"):
+            frequency_response(modal, np.array([0.0, 1.0]), "a")
+
+
+@pytest.mark.parametrize("bad", [[np.nan], [-1.0], [[1.0, 2.0]]])
+def test_frf_frequencies_must_be_finite_and_non_negative(bad) -> None:
+    modal = solve_modes(assemble(two_disks(1.0, 2.0, 100.0)))
+    with pytest.raises(ModelError, match="finite values >= 0"):
+        frequency_response(modal, np.array(bad), "a")
+
+
+def test_transmissibility_to_a_dof_the_torque_does_not_reach_is_an_error() -> None:
+    """Two separate parts (neutral gear): θ̇ of the other part is exactly 0, so TR against it
+    is undefined; the DOFs of the other part still read exactly 0 against the excitation."""
+    net = Network(
+        "neutral",
+        tuple(Inertia(n, 1.0) for n in "abcd"),
+        (Shaft("s", "a", "b", 1.0), Shaft("t", "c", "d", 1.0)),
+    )
+    response = frequency_response(solve_modes(assemble(net)), np.array([0.5, 2.0]), "a")
+    np.testing.assert_array_equal(response.transmissibility()[2:], 0.0)
+    with pytest.raises(ModelError, match="relative to 'c' is undefined"):
+        response.transmissibility("c")
+
+
+def test_response_and_transmissibility_at_a_rigidly_geared_node() -> None:
+    """θ_b = −(Ra/Rb)·θ_a for gear b folded into DOF a; TR relative to the excited node b is 1
+    at b, and the other DOFs move against b, not against a (paper Eq 32)."""
+    Ra, Rb = 0.025, 0.085
+    net = Network(
+        "geared",
+        (Inertia("m", 0.05), Inertia("a", 2e-3), Inertia("b", 9e-3), Inertia("l", 1.2)),
+        (
+            Shaft("k1", "m", "a", 4000.0),
+            GearMesh("g", "a", "b", Ra, Rb, None),
+            Shaft("k2", "b", "l", 25_000.0),
+        ),
+    )
+    system = assemble(net)
+    assert "b" not in system.dofs
+    response = frequency_response(solve_modes(system), np.array([3.0, 30.0, 300.0]), "b")
+    H = response.receptance
+    np.testing.assert_allclose(response.response(H, "b"), -(Ra / Rb) * H[system.index("a")])
+    tr = response.transmissibility()
+    np.testing.assert_allclose(response.response(tr, "b"), 1.0, rtol=1e-12)
+    m = system.index("m")
+    np.testing.assert_allclose(tr[m], H[m] / (-(Ra / Rb) * H[system.index("a")]), rtol=1e-12)
+
+
+def test_interpolation_outside_the_grid_is_an_error(paper_modal) -> None:
+    """np.interp would hold the end value; a value outside the grid is not known."""
+    H = frequency_response(paper_modal, np.array([10.0, 20.0]), "f")
+    assert H.at(H.receptance, "f", 15.0) == pytest.approx(H.receptance[0].mean())
+    with pytest.raises(ModelError, match="cannot interpolate to 25 Hz"):
+        H.at(H.receptance, "f", 25.0)
+
+
+def test_peaks_of_a_curve_the_torque_does_not_reach() -> None:
+    """|Y| = 0 everywhere (a DOF cut off by neutral) has no peak and raises no warning."""
+    assert resonance_peaks(np.linspace(1.0, 10.0, 10), np.zeros(10)) == []
+    # a zero next to a peak: log|Y| = −inf there, so the peak is left on its sample
+    assert resonance_peaks(np.arange(5.0), np.array([1.0, 0.0, 3.0, 1.0, 0.5])) == [2.0]
+
+
+@pytest.mark.parametrize(
+    "damping",
+    [ModalDamping((-0.05,)), ModalDamping((float("nan"),)), ModalDamping(()),
+     RayleighDamping(-1.0, 0.0), RayleighDamping(0.0, float("inf"))],
+)  # fmt: skip
+def test_impossible_damping_is_a_model_error(paper_modal, damping) -> None:
+    """A negative ratio made an unstable "damped" FRF and NaN spread through every result."""
+    with pytest.raises(ModelError, match="must be finite and >= 0"):
+        damping_ratios(paper_modal, damping)

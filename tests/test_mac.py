@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -42,3 +43,11 @@ def test_mac_is_bounded_and_transposes(a: np.ndarray, b: np.ndarray) -> None:
 def test_pairing_is_one_to_one_by_largest_mac() -> None:
     mac = np.array([[0.9, 0.95, 0.0], [0.1, 0.99, 0.2]])
     assert pair_modes(mac) == [(0, 0), (1, 1)]
+
+
+def test_mismatched_shapes_are_a_model_error() -> None:
+    """A ModelError (which the CLI turns into one message), not a bare ValueError."""
+    from drivetrain_cli.errors import ModelError
+
+    with pytest.raises(ModelError, match="MAC needs shapes"):
+        mac_matrix(np.ones((3, 2)), np.ones((4, 2)))

@@ -110,3 +110,18 @@ def test_bracketed_root_finds_cubic_roots(shift: float) -> None:
 def test_bracketed_root_needs_a_sign_change() -> None:
     with pytest.raises(ModelError):
         bracketed_root(math.exp, 0.0, 1.0)
+
+
+@pytest.mark.parametrize(
+    "rpm, torque",
+    [
+        ([2000.0, 1000.0], [1.0, 2.0]),
+        ([1000.0, 2000.0], [1.0]),
+        ([1000.0], [np.nan]),
+        ([0.0], [-1.0]),
+    ],
+)
+def test_torque_tables_np_interp_cannot_read_are_refused(rpm, torque) -> None:
+    """np.interp needs ascending speeds and silently returns nonsense otherwise."""
+    with pytest.raises(ModelError, match="torque table"):
+        TorqueHarmonic(2.0, np.array(rpm), np.array(torque))

@@ -9,7 +9,7 @@ from drivetrain_cli.analysis import ModalDamping, solve_modes
 from drivetrain_cli.analysis.orders import OrderProblem, TorqueHarmonic, order_response
 from drivetrain_cli.analysis.rattle import drag_rattle, exceedance_ranges, ratio_rattle
 from drivetrain_cli.errors import ModelError
-from drivetrain_cli.model import Inertia, Network, Shaft, assemble
+from drivetrain_cli.model import GearMesh, Inertia, Network, Shaft, assemble
 
 I_F, I_H, K = 0.1, 0.01, 1000.0
 
@@ -82,3 +82,52 @@ def test_drag_torque_must_be_positive() -> None:
     response = order_response(two_mass_problem(), np.linspace(100.0, 200.0, 3))
     with pytest.raises(ModelError):
         drag_rattle(response, {"h": 0.0})
+
+
+def geared_problem(torque: float = 10.0) -> tuple[OrderProblem, float]:
+    """Engine f -k- gear a, rigidly meshed to loose-ish wheel w (θw = −(Ra/Rb)·θa), -k- load."""
+    Ra, Rb = 0.02, 0.05
+    network = Network(
+        "geared",
+        (Inertia("f", I_F), Inertia("a", 1e-3), Inertia("w", 4e-3), Inertia("l", 0.5)),
+        (
+            Shaft("clutch", "f", "a", K, group="clutch spring"),
+            GearMesh("g", "a", "w", Ra, Rb, None),
+            Shaft("out", "w", "l", 5 * K),
+        ),
+        {"engine": "f", "gearbox": "a"},
+    )
+    modal = solve_modes(assemble(network))
+    return OrderProblem(modal, TorqueHarmonic.constant(2.0, torque), "f"), -Ra / Rb
+
+
+def test_rattle_reads_a_rigidly_geared_node_at_its_own_acceleration() -> None:
+    """A node folded into DOF a by a rigid mesh moves as θw = r·θa: its own acceleration is
+    |r|·|θ̈a|, not |θ̈a| (the old code read the DOF row), and its own inertia is not M[a, a]."""
+    problem, r = geared_problem()
+    response = order_response(problem, np.linspace(500.0, 6000.0, 60))
+    a = np.abs(response.acceleration[problem.modal.system.index("a")])
+    np.testing.assert_allclose(response.magnitude("w"), abs(r) * a, rtol=1e-12)
+    ratio = ratio_rattle(response, "f", "w")
+    np.testing.assert_allclose(ratio.ratio, ratio_rattle(response, "f", "a").ratio * abs(r))
+    with pytest.raises(ModelError, match="give it in 'inertias'"):
+        drag_rattle(response, {"w": 0.1})
+    (result,) = drag_rattle(response, {"w": 0.1}, {"w": 4e-3})
+    np.testing.assert_allclose(result.inertia_torque, 4e-3 * abs(r) * a, rtol=1e-12)
+
+
+def test_rattle_of_a_wheel_the_torque_does_not_reach() -> None:
+    """A part cut off from the engine (neutral) has θ̈ = 0: no drag-torque range and no
+    warning; the ratio criterion against it is refused with a message."""
+    network = Network(
+        "neutral",
+        (Inertia("f", I_F), Inertia("h", I_H), Inertia("o", 0.01), Inertia("w", 1e-3)),
+        (Shaft("clutch", "f", "h", K), Shaft("k", "o", "w", K)),
+        {"engine": "f", "gearbox": "h"},
+    )
+    problem = OrderProblem(solve_modes(assemble(network)), TorqueHarmonic.constant(2.0, 10.0), "f")
+    response = order_response(problem, np.linspace(500.0, 6000.0, 30))
+    (result,) = drag_rattle(response, {"w": 0.1})
+    assert result.ranges == () and np.all(result.inertia_torque == 0.0)
+    with pytest.raises(ModelError, match="stands still"):
+        ratio_rattle(response, "f", "w")

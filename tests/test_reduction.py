@@ -146,3 +146,21 @@ def test_stiff_mesh_converges_to_rigid():
     ]
     assert errors[0] > errors[1] > errors[2]
     assert errors[2] < 1e-6
+
+
+@pytest.mark.parametrize("c1, c2", [(0.0, 4.0), (2.0, 0.0), (1.0, 3.0), (0.5, 1.5)])
+def test_lumped_series_dampers_are_condensed_like_the_springs(c1, c2):
+    """J0 -(k1, c1)- J1 -(k2, c2)- J2 without J1: the node follows the static split of the twist,
+    so C = c1·(k2/(k1+k2))² + c2·(k1/(k1+k2))², the same Gᵀ·C·G as Guyan's. The dashpot series
+    c1·c2/(c1+c2) used before gave 0 for c1 = 0 and missed every case but c ∝ k."""
+    k1, k2 = 100.0, 300.0
+    network = Network(
+        "damped",
+        (Inertia("n0", 1.0), Inertia("n1", 0.2), Inertia("n2", 3.0)),
+        (Shaft("s0", "n0", "n1", k1, c1), Shaft("s1", "n1", "n2", k2, c2)),
+    )
+    lumped = reduce_network(network, keep=["n0", "n2"]).reduced
+    guyan = reduce_network(network, keep=["n0", "n2"], method="guyan").reduced
+    c = c1 * (k2 / (k1 + k2)) ** 2 + c2 * (k1 / (k1 + k2)) ** 2
+    np.testing.assert_allclose(lumped.C, [[c, -c], [-c, c]], rtol=1e-14)
+    np.testing.assert_allclose(lumped.C, guyan.C, rtol=1e-12)

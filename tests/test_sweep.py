@@ -144,3 +144,12 @@ def test_cli_bad_input_exits_2(tmp_path, extra) -> None:
     )
     assert result.exit_code == 2
     assert "Traceback" not in result.output
+
+
+def test_stiffness_for_an_unreachable_frequency_is_a_model_error(network) -> None:
+    """The clutch mode spans about 40.6-60.6 Hz over [k_c3, k_c4]: 80 Hz is out of reach, which
+    used to surface as scipy's 'f(a) and f(b) must have different signs'."""
+    from drivetrain_cli.errors import ModelError
+
+    with pytest.raises(ModelError, match=r"no stiffness in \[595.8, 1838\] N·m/rad"):
+        stiffness_for(network, 80.0, 595.8, 1838.0, reduced=True)

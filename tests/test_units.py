@@ -99,3 +99,12 @@ def test_every_si_unit_reads_back(dimension: str) -> None:
     si = DIMENSIONS[dimension][1]
     text = "4.5" if si == "1" else f"4.5 {si}"
     assert parse_quantity(text, dimension) == 4.5
+
+
+def test_everything_after_a_slash_is_in_the_denominator() -> None:
+    """N*m/rad*s reads N·m/(rad·s); asked for a torsional damping it is refused, not rescaled."""
+    with pytest.raises(UnitError, match="is not a torsional damping"):
+        parse_quantity("2 N*m/rad*s", "torsional_damping")
+    assert parse_quantity("2 N*m*s/rad", "torsional_damping") == 2.0
+    with pytest.raises(UnitError, match="is not a linear stiffness"):
+        parse_quantity("3 kg/m/s^2", "linear_stiffness")  # kg/(m·s²); N/m is kg/s²

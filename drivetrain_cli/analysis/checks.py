@@ -15,8 +15,7 @@ import numpy as np
 from ..errors import ModelError
 from .damping import Damping
 from .frf import frequency_response
-from .mac import mac_matrix
-from .mac import pair_modes as greedy_pairs
+from .mac import mac_matrix, pair_modes
 from .modal import ModalResult
 
 
@@ -168,7 +167,7 @@ def transmissibility_limit(
         where = f"over {band[0]:g}-{band[1]:g} Hz"
     result = frequency_response(modal, grid, excite, damping)
     j = result.excitation
-    tr = np.abs(result.transmissibility()[result.row(modal.dofs[modal.system.index(response)])])
+    tr = np.abs(result.response(result.transmissibility(), response))
     peak = int(np.argmax(tr))
     value = float(tr[peak])
     peak_at = "" if at is not None else f" (max at {grid[peak]:.2f} Hz)"
@@ -181,7 +180,7 @@ def transmissibility_limit(
     return CheckResult("transmissibility", margin >= 0.0, value, below, margin, "-", message)
 
 
-def pair_modes(
+def partner_modes(
     full: ModalResult, reduced: ModalResult, scale: Sequence[float] | np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Full-model partner of each elastic mode of a reduced model, and their MAC.
@@ -194,7 +193,7 @@ def pair_modes(
     kept = [full.system.index(d) for d in reduced.dofs]
     a = np.asarray(scale, dtype=float)[:, None] * reduced.shapes[:, reduced.n_rigid :]
     mac = mac_matrix(a, full.shapes[kept, full.n_rigid :])
-    partner = dict(greedy_pairs(mac))
+    partner = dict(pair_modes(mac))
     rows = [r for r in range(mac.shape[0]) if r in partner]
     if len(rows) < mac.shape[0]:
         raise ModelError("the reduced model has more elastic modes than the full model")
@@ -214,14 +213,14 @@ def reduction_agreement(
     """Reduced-model frequencies within ``tolerance`` (a fraction) of the full model's.
 
     Each elastic mode of the reduced model (the lowest ``n_modes``, default all) is compared with
-    its partner of :func:`pair_modes`. The measured value is the largest relative deviation [%].
+    its partner of :func:`partner_modes`. The measured value is the largest relative deviation [%].
     """
     count = reduced.omega.size - reduced.n_rigid
     if n_modes is not None:
         count = min(count, n_modes)
     if count == 0:
         raise ModelError("the reduced model has no elastic modes to compare")
-    pairs, mac = pair_modes(full, reduced, scale)
+    pairs, mac = partner_modes(full, reduced, scale)
     pairs, mac = pairs[:count], mac[:count]
     f_full = full.frequencies_hz[pairs]
     f_red = reduced.frequencies_hz[reduced.n_rigid :][:count]

@@ -1,7 +1,10 @@
 """Effective stiffness of a multi-stage clutch from its vibration amplitude (paper Sec. 3.4).
 
-The relative angle across the clutch is δ(t) = δ_m + A·sin ψ, ψ = ωt, about a mean angle δ_m
-set by the mean torque on the static curve (Fig 9). Two linearisations of the curve T(δ):
+The relative angle across the clutch is δ(t) = δ_m + A·sin ψ, ψ = ωt [rad], about a mean angle
+δ_m set by the mean torque on the static curve (Fig 9), δ_m = T⁻¹(T_mean). δ_m is held there for
+every A: once the swing crosses stages unevenly, the cycle mean of T(δ_m + A·sin ψ) drifts from
+T_mean, and the bias describing function would re-solve δ_m from it (Gelb & Vander Velde 1968,
+ch. 5); that is not done. Two linearisations of the curve T(δ):
 
 * **time shares** (the paper's assumption behind Table 6): stage j is "on" for the fraction of
   the period that δ spends in its band, and k_share = Σ_j x_j·k_j. With ψ uniform on [0, 2π),
@@ -85,16 +88,6 @@ def describing_stiffness(
     return curve.stiffness[-1] + jump @ _ramp(u)
 
 
-def two_stage_describing(k1: float, k2: float, a: float, amplitude: np.ndarray) -> np.ndarray:
-    """k_eq [N·m/rad] of the symmetric two-stage spring (k1 inside ±a [rad], k2 outside), δ_m = 0.
-
-    k_eq = k2 + (k1 − k2)·(2/π)·[asin(a/A) + (a/A)·√(1 − (a/A)²)] for A > a, k1 for A ≤ a
-    (Gelb & Vander Velde 1968, ch. 2).
-    """
-    r = np.clip(a / np.asarray(amplitude, dtype=float), 0.0, 1.0)
-    return k2 + (k1 - k2) * (2.0 / np.pi) * (np.arcsin(r) + r * np.sqrt(1.0 - r * r))
-
-
 def clutch_mode(modal: ModalResult, ends: tuple[str, str]) -> int:
     """Index of the elastic mode with the largest share of strain energy in the clutch.
 
@@ -103,11 +96,11 @@ def clutch_mode(modal: ModalResult, ends: tuple[str, str]) -> int:
     mode (modal strain energy; Friswell et al., Dynamics of Rotating Machines, 2010, §5.6).
     """
     system = modal.system
-    a, b = system.index(ends[0]), system.index(ends[1])
+    d = system.selector(ends[0]) - system.selector(ends[1])
     elastic = np.flatnonzero(modal.omega > 0.0)
     if elastic.size == 0:
         raise ModelError("the model has no elastic mode")
-    rel = (modal.shapes[a, elastic] - modal.shapes[b, elastic]) ** 2 / modal.omega[elastic] ** 2
+    rel = (d @ modal.shapes[:, elastic]) ** 2 / modal.omega[elastic] ** 2
     return int(elastic[np.argmax(rel)])
 
 
@@ -181,7 +174,8 @@ class FixedPoint:
 
     method : "describing function" or "time share". amplitude [rad]; stiffness [N·m/rad];
     frequency_hz : clutch-mode frequency with that stiffness [Hz]; shares : (N,) stage shares;
-    slope : dg/dA of g(A) = A_frf(k(A)) − A at the root; stable : slope < 0.
+    slope : dg/dA [-] of g(A) = A_frf(k(A)) − A at the root; stable : slope < 0, the
+    turning-point criterion (necessary, not sufficient; see :func:`self_consistent_amplitude`).
     """
 
     method: str
@@ -205,8 +199,8 @@ def relative_amplitude(
     response = frequency_response(
         solve_modes(system), np.array([frequency_hz]), excitation, damping or ModalDamping()
     )
-    H = response.receptance[:, 0]
-    return float(abs(H[system.index(ends[0])] - H[system.index(ends[1])]) * torque)
+    d = system.selector(ends[0]) - system.selector(ends[1])
+    return float(abs(d @ response.receptance[:, 0]) * torque)
 
 
 def self_consistent_amplitude(
@@ -225,12 +219,17 @@ def self_consistent_amplitude(
     torque : 0-peak harmonic torque [N·m] at ``excitation`` and ``frequency_hz`` [Hz]. Each
     k(A) lies between the softest and stiffest stage, so every root lies between the least and
     the largest FRF amplitude over that stiffness range; g(A) = A_frf(k(A)) − A is scanned on a
-    log grid of ``points`` there and each sign change refined by a bracketed root search. A root is
-    called stable when g decreases through it (dA/dτ = g(A) attracts it; the middle branch of a
-    jump, where g increases, repels — Nayfeh & Mook, Nonlinear Oscillations, 1979, ch. 4).
-    Roots where g only touches zero can be missed.
+    log grid of ``points`` there and each sign change refined by a bracketed root search. The
+    FRF amplitude is sampled at 64 stiffnesses only: a resonance sharper than that spacing (very
+    light damping) can lift the true maximum above the scanned range. Roots where g only touches
+    zero can be missed.
+
+    ``stable`` is the turning-point (jump) criterion of harmonic balance: the branch between
+    two vertical tangents, where the FRF amplitude grows faster than A (g' > 0), is unstable
+    (Nayfeh & Mook, Nonlinear Oscillations, 1979, ch. 4, the Duffing primary resonance);
+    g' < 0 is necessary for stability, not sufficient (no slow-flow or Floquet analysis).
     """
-    if torque <= 0.0:
+    if not torque > 0.0:
         raise ModelError("the self-consistent amplitude needs a harmonic torque > 0 N·m")
     dm = float(curve.angle(mean_torque))
     cache: dict[float, float] = {}
@@ -244,6 +243,11 @@ def self_consistent_amplitude(
 
     k_span = np.linspace(curve.stiffness.min(), curve.stiffness.max(), 64)
     span = np.array([a_frf(float(k)) for k in k_span])
+    if not span.min() > 0.0:
+        raise ModelError(
+            f"a torque at {excitation!r} does not deflect the clutch {ends[0]}-{ends[1]} at "
+            f"{frequency_hz:g} Hz; there is no amplitude to make self-consistent"
+        )
     grid = np.geomspace(0.5 * span.min(), 2.0 * span.max(), points)
     methods: dict[str, Callable[[np.ndarray], np.ndarray]] = {
         "describing function": lambda A: describing_stiffness(curve, dm, A),

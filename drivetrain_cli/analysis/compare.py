@@ -21,7 +21,7 @@ from ..errors import ModelError
 from .damping import Damping
 from .frf import frequency_response
 from .mac import mac_matrix, pair_modes
-from .modal import ModalResult, kinematic_ratios, solve_modes
+from .modal import ModalResult, kinematic_ratios, peak_entries, solve_modes
 from .reduction import Reduction
 
 #: Table 5's mode names and the description each one starts with (see analysis.describe).
@@ -103,8 +103,7 @@ class ReductionComparison:
         ratios = kinematic_ratios(full, refer_to) if refer_to else np.ones(full.size)
         rows = self.reduction.kept_index
         phi = self.full_modes.shapes[:, [p.full_index for p in pairs]] / ratios[:, None]
-        peak = np.take_along_axis(phi, np.abs(phi).argmax(axis=0)[None, :], axis=0)[0]
-        phi = phi / peak
+        phi = phi / peak_entries(phi)
         red = self.reduced_modes.shapes[:, [p.reduced_index for p in pairs]]
         red = self.reduction.scale[:, None] * red / ratios[rows][:, None]
         fit = np.sum(red * phi[rows], axis=0) / np.sum(red * red, axis=0)
@@ -176,7 +175,9 @@ class DmfComparison:
     """Single- vs dual-mass flywheel (Table 5, Figs 7-8).
 
     transmissibility_smf, transmissibility_dmf : (f,) complex TR of ``response`` relative to
-    each model's engine DOF (f, or the DMF primary fa), Eq 32. at_hz : the summary frequency.
+    each model's engine DOF (f, or the DMF primary fa), Eq 32. at_hz : the summary frequency
+    [Hz]; exact : (2,) complex TR of the SMF and the DMF there, computed at that frequency (not
+    interpolated from the grid, which need not contain it).
     """
 
     smf: ModalResult
@@ -189,12 +190,13 @@ class DmfComparison:
     transmissibility_smf: np.ndarray
     transmissibility_dmf: np.ndarray
     at_hz: float
+    exact: tuple[complex, complex]
 
     def at(self, which: str) -> complex:
-        """TR of model ``which`` ('smf' or 'dmf') interpolated at :attr:`at_hz`."""
-        tr = self.transmissibility_smf if which == "smf" else self.transmissibility_dmf
-        f = self.frequencies_hz
-        return complex(np.interp(self.at_hz, f, tr.real) + 1j * np.interp(self.at_hz, f, tr.imag))
+        """TR [-] of model ``which`` ('smf' or 'dmf') at :attr:`at_hz`."""
+        if which not in ("smf", "dmf"):
+            raise ModelError(f"unknown model {which!r}; allowed: smf, dmf")
+        return self.exact[0 if which == "smf" else 1]
 
 
 def compare_dmf(
@@ -226,10 +228,12 @@ def compare_dmf(
     grid = np.asarray(frequencies_hz, dtype=float)
     curves = []
     references = []
+    exact = []
     for modal in (smf, dmf):
         ref = modal.system.roles.get("engine") or modal.dofs[0]
-        result = frequency_response(modal, grid, ref, damping)
-        curves.append(result.transmissibility()[modal.system.index(resp)])
+        for frequencies, out in ((grid, curves), (np.array([at_hz]), exact)):
+            result = frequency_response(modal, frequencies, ref, damping)
+            out.append(result.response(result.transmissibility(), resp))
         references.append(ref)
     return DmfComparison(
         smf,
@@ -242,4 +246,5 @@ def compare_dmf(
         curves[0],
         curves[1],
         at_hz,
+        (complex(exact[0][0]), complex(exact[1][0])),
     )

@@ -21,36 +21,59 @@ from .modal import ModalResult
 
 @dataclass(frozen=True)
 class FrequencyResponse:
-    """Receptance of every DOF to a unit torque at ``excitation``.
+    """Receptance of every DOF of ``system`` to a unit torque at ``excitation``.
 
-    frequencies_hz : (f,) [Hz]. receptance : (n, f) complex [rad/(N·m)].
+    excitation : the DOF or node (folded into a DOF by a rigid link) that takes the torque.
+    frequencies_hz : (f,) [Hz]. receptance : (n, f) complex [rad/(N·m)], one row per DOF.
+    A node's response is ``system.selector(node) @ quantity`` (:meth:`response`).
     """
 
-    dofs: tuple[str, ...]
+    system: System
     excitation: str
     frequencies_hz: np.ndarray
     receptance: np.ndarray
     method: str
 
     @property
+    def dofs(self) -> tuple[str, ...]:
+        return self.system.dofs
+
+    @property
     def omega(self) -> np.ndarray:
+        """Circular frequencies ω = 2π·f [rad/s], shape (f,)."""
         return 2.0 * np.pi * self.frequencies_hz
 
     @property
     def mobility(self) -> np.ndarray:
-        """θ̇/T [rad/s per N·m], paper Eq 31."""
+        """(n, f) θ̇/T = iω·H [rad/s per N·m], paper Eq 31."""
         return 1j * self.omega * self.receptance
 
     @property
     def accelerance(self) -> np.ndarray:
-        """θ̈/T [rad/s² per N·m]."""
+        """(n, f) θ̈/T = −ω²·H [rad/s² per N·m]."""
         return -(self.omega**2) * self.receptance
 
+    def response(self, quantity: np.ndarray, name: str) -> np.ndarray:
+        """(f,) ``quantity`` (one of the (n, f) arrays) at DOF or node ``name``."""
+        return self.system.selector(name) @ quantity
+
     def transmissibility(self, reference: str | None = None) -> np.ndarray:
-        """θ̇α/θ̇ref, paper Eq 32; the reference defaults to the excitation DOF."""
-        ref = self.row(reference or self.excitation)
-        ratio = self.receptance / self.receptance[ref]
-        ratio[ref] = 1.0  # exactly, not x/x in complex arithmetic
+        """(n, f) TR = θ̇α/θ̇ref = Hα/Href [-], paper Eq 32; ``reference`` defaults to the excitation.
+
+        The reference may be a node; where its receptance vanishes (a DOF the torque does not
+        reach, as across neutral) the ratio is undefined and a ModelError says so.
+        """
+        name = reference or self.excitation
+        ref = self.response(self.receptance, name)
+        if np.any(ref == 0.0):
+            at = float(self.frequencies_hz[np.flatnonzero(ref == 0.0)[0]])
+            raise ModelError(
+                f"the transmissibility relative to {name!r} is undefined: {name!r} does not move "
+                f"at {at:g} Hz under a torque at {self.excitation!r}"
+            )
+        ratio = self.receptance / ref
+        if name in self.dofs:
+            ratio[self.dofs.index(name)] = 1.0  # exactly, not x/x in complex arithmetic
         return ratio
 
     def row(self, dof: str) -> int:
@@ -60,24 +83,33 @@ class FrequencyResponse:
 
     def at(self, quantity: np.ndarray, dof: str, frequency_hz: float) -> complex:
         """``quantity`` (one of the (n, f) arrays) at ``dof``, interpolated to ``frequency_hz``."""
-        row = quantity[self.row(dof)]
-        f = self.frequencies_hz
-        return complex(
-            np.interp(frequency_hz, f, row.real) + 1j * np.interp(frequency_hz, f, row.imag)
+        return interpolate(self.frequencies_hz, self.response(quantity, dof), frequency_hz)
+
+
+def interpolate(frequencies_hz: np.ndarray, values: np.ndarray, frequency_hz: float) -> complex:
+    """Complex ``values`` (f,) on an ascending grid [Hz], linearly interpolated to one frequency.
+
+    A frequency outside the grid is a ModelError rather than the end value np.interp would hold.
+    """
+    f = np.asarray(frequencies_hz, dtype=float)
+    if f.size < 1 or np.any(np.diff(f) <= 0.0) or not f[0] <= frequency_hz <= f[-1]:
+        raise ModelError(
+            f"cannot interpolate to {frequency_hz:g} Hz: it must lie on an ascending grid "
+            f"that spans it ({f[0] if f.size else float('nan'):g}-"
+            f"{f[-1] if f.size else float('nan'):g} Hz)"
         )
+    v = np.asarray(values)
+    return complex(np.interp(frequency_hz, f, v.real) + 1j * np.interp(frequency_hz, f, v.imag))
 
 
 def unit_torque(system: System, name: str) -> np.ndarray:
     """(n,) generalised force [N·m] of a unit torque at DOF or node ``name``.
 
     A node folded into a DOF by a rigid link gets Tᵀ·e_node (virtual work, Friswell et al. 2010
-    §2.4): a gear rigidly meshed to its DOF passes the torque on times its speed ratio.
+    §2.4): a gear rigidly meshed to its DOF passes the torque on times its speed ratio. The same
+    row reads the node's response (:meth:`System.selector`).
     """
-    if name in system.dofs or name not in system.nodes:
-        force = np.zeros(system.size)
-        force[system.index(name)] = 1.0
-        return force
-    return system.T[system.nodes.index(name)].copy()
+    return system.selector(name)
 
 
 def frequency_grid(fmin: float, fmax: float, points: int, log: bool = False) -> np.ndarray:
@@ -93,22 +125,47 @@ def frequency_response(
     excitation: str,
     damping: Damping | None = None,
 ) -> FrequencyResponse:
-    """Receptance of all DOFs to a unit torque at ``excitation`` over ``frequencies_hz``.
+    """Receptance of all DOFs to a unit torque at ``excitation`` over ``frequencies_hz`` (f,) [Hz].
 
     ``modal`` must hold all modes of its system; ``damping`` defaults to 5 % modal (Eq 29).
+    Frequencies must be finite and >= 0. Where the receptance is unbounded (0 Hz on a free
+    driveline, whose rigid-body modes are undamped, or an undamped natural frequency) a
+    ModelError names the frequency instead of returning inf or round-off noise.
     """
     damping = damping or ModalDamping()
     system = modal.system
     if modal.shapes.shape[1] != system.size:
         raise ModelError("the FRF needs every mode of the system; solve without n_modes")
-    j = system.index(excitation)
     force = unit_torque(system, excitation)
-    w = 2.0 * np.pi * np.asarray(frequencies_hz, dtype=float)
+    f = np.asarray(frequencies_hz, dtype=float)
+    if f.ndim != 1 or not np.all(np.isfinite(f)) or np.any(f < 0.0):
+        raise ModelError("FRF frequencies must be a 1-D array of finite values >= 0 Hz")
+    w = 2.0 * np.pi * f
     zeta = damping_ratios(modal, damping)
+    wr = modal.omega
+    denominator = wr[:, None] ** 2 - w[None, :] ** 2 + 2j * (zeta * wr)[:, None] * w[None, :]
+    participation = modal.shapes.T @ force
+    excited = np.abs(participation) > 0.0
+    singular = excited[:, None] & (
+        np.abs(denominator) <= 1e-12 * np.maximum(wr[:, None] ** 2, w[None, :] ** 2)
+    )
+    if system.has_dampers:  # dampers may damp an elastic mode; relative ones never a rigid one
+        singular &= (wr == 0.0)[:, None]
+    if np.any(singular):
+        r, k = (int(v[0]) for v in np.nonzero(singular))
+        what = "0 Hz on a free driveline" if wr[r] == 0.0 else "an undamped natural frequency"
+        raise ModelError(
+            f"the receptance is unbounded at {f[k]:g} Hz ({what}, mode {r}); "
+            "add damping or leave that frequency out of the grid"
+        )
     if not system.has_dampers:
-        wr = modal.omega
-        denominator = wr[:, None] ** 2 - w[None, :] ** 2 + 2j * (zeta * wr)[:, None] * w[None, :]
-        H = modal.shapes @ ((modal.shapes.T @ force)[:, None] / denominator)
+        weights = np.divide(
+            participation[:, None],
+            denominator,
+            out=np.zeros_like(denominator),
+            where=excited[:, None],
+        )
+        H = modal.shapes @ weights
         method = "modal superposition"
     else:
         C = system.C + modal_damping_matrix(modal, zeta)
@@ -119,6 +176,12 @@ def frequency_response(
         )
         rhs = np.zeros((w.size, system.size, 1), dtype=complex)
         rhs[:, :, 0] = force
-        H = np.linalg.solve(Z, rhs)[:, :, 0].T
+        try:
+            H = np.linalg.solve(Z, rhs)[:, :, 0].T
+        except np.linalg.LinAlgError:
+            raise ModelError(
+                "the dynamic stiffness K − ω²M + iωC is singular on the grid (0 Hz on a free "
+                "driveline, or an undamped mode); leave that frequency out"
+            ) from None
         method = "direct solve"
-    return FrequencyResponse(system.dofs, system.dofs[j], np.asarray(frequencies_hz), H, method)
+    return FrequencyResponse(system, excitation, f, H, method)

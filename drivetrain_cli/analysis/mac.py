@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ModelError
+
 
 def mac_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """MAC of every column of ``a`` (n, p) against every column of ``b`` (n, q): shape (p, q).
@@ -17,7 +19,7 @@ def mac_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a = np.asarray(a)
     b = np.asarray(b)
     if a.ndim != 2 or b.ndim != 2 or a.shape[0] != b.shape[0]:
-        raise ValueError(f"shapes must be (n, p) and (n, q), got {a.shape} and {b.shape}")
+        raise ModelError(f"MAC needs shapes (n, p) and (n, q), got {a.shape} and {b.shape}")
     cross = np.abs(a.conj().T @ b) ** 2
     norms = np.outer(np.sum(np.abs(a) ** 2, axis=0), np.sum(np.abs(b) ** 2, axis=0))
     return np.divide(cross, norms, out=np.zeros_like(cross, dtype=float), where=norms > 0.0)

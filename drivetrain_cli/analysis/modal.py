@@ -55,7 +55,7 @@ class ModalResult:
         shapes = self.shapes.copy()
         if refer_to is not None:
             shapes = shapes / kinematic_ratios(self.system, refer_to)[:, None]
-        peak = np.take_along_axis(shapes, np.abs(shapes).argmax(axis=0)[None, :], axis=0)[0]
+        peak = peak_entries(shapes)
         return shapes / np.where(peak == 0.0, 1.0, peak)
 
     def energy_fractions(self) -> np.ndarray:
@@ -63,6 +63,11 @@ class ModalResult:
         fractions = strain_energy_fractions(self.system, self.shapes)
         fractions[:, self.omega == 0.0] = 0.0
         return fractions
+
+
+def peak_entries(shapes: np.ndarray) -> np.ndarray:
+    """(m,) the entry of largest modulus of each column of ``shapes`` (n, m), with its sign."""
+    return np.take_along_axis(shapes, np.abs(shapes).argmax(axis=0)[None, :], axis=0)[0]
 
 
 def rigid_body_modes(system: System) -> np.ndarray:
@@ -170,8 +175,7 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
     elastic = elastic[:, order]
     omega = np.concatenate([np.zeros(r), np.sqrt(refined[order])])
     shapes = np.hstack([rigid, elastic])
-    peak = np.take_along_axis(shapes, np.abs(shapes).argmax(axis=0)[None, :], axis=0)[0]
-    shapes = shapes * np.sign(peak)
+    shapes = shapes * np.sign(peak_entries(shapes))
     if n_modes is not None:
         omega, shapes = omega[:n_modes], shapes[:, :n_modes]
     descriptions = describe_modes(system, shapes, omega)

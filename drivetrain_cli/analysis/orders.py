@@ -116,6 +116,24 @@ class TorqueHarmonic:
     torque: np.ndarray
     given: bool = True
 
+    def __post_init__(self) -> None:
+        rpm = np.atleast_1d(np.asarray(self.rpm, dtype=float))
+        torque = np.atleast_1d(np.asarray(self.torque, dtype=float))
+        if (
+            rpm.ndim != 1
+            or rpm.shape != torque.shape
+            or not np.all(np.isfinite(rpm))
+            or not np.all(np.isfinite(torque))
+            or np.any(np.diff(rpm) <= 0.0)
+            or np.any(torque < 0.0)
+        ):
+            raise ModelError(
+                f"order {self.order:g} torque table: need one finite torque >= 0 N·m per speed "
+                "and strictly ascending speeds [rpm]"
+            )
+        object.__setattr__(self, "rpm", rpm)
+        object.__setattr__(self, "torque", torque)
+
     @classmethod
     def constant(cls, order: float, torque: float, given: bool = True) -> TorqueHarmonic:
         return cls(order, np.array([0.0]), np.array([float(torque)]), given)
@@ -165,8 +183,8 @@ class OrderResponse:
     acceleration: np.ndarray
 
     def magnitude(self, dof: str) -> np.ndarray:
-        """|θ̈| [rad/s², 0-peak] of ``dof`` against rpm."""
-        return np.abs(self.acceleration[self.problem.modal.system.index(dof)])
+        """(r,) |θ̈| [rad/s², 0-peak] of DOF or node ``dof`` against rpm."""
+        return np.abs(self.problem.modal.system.selector(dof) @ self.acceleration)
 
 
 def order_response(problem: OrderProblem, rpm: np.ndarray) -> OrderResponse:

@@ -82,12 +82,18 @@ class RatioRattle:
 def ratio_rattle(response: OrderResponse, engine: str, gearbox: str) -> RatioRattle:
     """Rattle ranges [rpm] by the acceleration-ratio criterion of paper Sec. 3.1."""
     system = response.problem.modal.system
-    ie, ig = system.index(engine), system.index(gearbox)
-    ratio = np.abs(response.acceleration[ig]) / np.abs(response.acceleration[ie])
+    se, sg = system.selector(engine), system.selector(gearbox)
+    a_engine, a_gearbox = np.abs(se @ response.acceleration), np.abs(sg @ response.acceleration)
+    if np.any(a_engine == 0.0) or np.any(a_gearbox == 0.0):
+        raise ModelError(
+            f"the acceleration ratio needs {engine!r} and {gearbox!r} both to move under the "
+            "engine torque; one of them stands still (is it cut off, as in neutral?)"
+        )
+    ratio = a_gearbox / a_engine
 
     def exact(rpm: float) -> float:
         a = response.problem.acceleration(rpm)[:, 0]
-        return float(np.log(abs(a[ig])) - np.log(abs(a[ie])))
+        return float(np.log(abs(sg @ a)) - np.log(abs(se @ a)))
 
     return RatioRattle(
         engine, gearbox, ratio, exceedance_ranges(response.rpm, np.log(ratio), exact)
@@ -112,22 +118,43 @@ def drag_rattle(
 ) -> tuple[DragRattle, ...]:
     """Speed ranges [rpm] where a loose wheel's inertia torque I·|θ̈| exceeds its drag torque.
 
-    drag_torques : DOF name → T_d [N·m] > 0. inertias : DOF name → I [kg·m²]; by default the
-    diagonal of the model's inertia matrix at that DOF.
+    The wheel's own inertia I and its own absolute acceleration θ̈ (0-peak) count: the mesh must
+    supply I·θ̈ to keep the wheel on its drive flank against T_d (Singh et al. 1989).
+
+    drag_torques : DOF or node name → T_d [N·m] > 0. inertias : name → I [kg·m²]. By default I
+    is the model's inertia matrix at that DOF, M[j, j], which is the wheel's own inertia when the
+    wheel is a DOF of its own, as every loose wheel of the transmission template is. It is not
+    for a node folded into another DOF (M[j, j] holds every inertia welded or rigidly meshed
+    there, reflected), so such a node needs its inertia in ``inertias``; and in a reduced model
+    it holds only where the wheel keeps its own coordinate (scale 1; a loose wheel does, being
+    joined by its flexible mesh alone).
     """
     system = response.problem.modal.system
     found = []
     for gear, drag in drag_torques.items():
         if not drag > 0.0:
             raise ModelError(f"drag torque of {gear!r} must be > 0 N·m, got {drag}")
+        s = system.selector(gear)
+        given = (inertias or {}).get(gear)
+        if given is None and gear not in system.dofs:
+            raise ModelError(
+                f"{gear!r} is folded into DOF {system.dofs[system.index(gear)]!r} by a rigid "
+                "link, so its own inertia is not in the model's matrix; give it in 'inertias'"
+            )
         j = system.index(gear)
-        inertia = (inertias or {}).get(gear, float(system.M[j, j]))
-        torque = inertia * np.abs(response.acceleration[j])
+        inertia = float(system.M[j, j]) if given is None else float(given)
+        if not inertia > 0.0:
+            raise ModelError(f"inertia of {gear!r} must be > 0 kg·m², got {inertia}")
+        torque = inertia * np.abs(s @ response.acceleration)
+        with np.errstate(divide="ignore"):  # a wheel the torque does not reach: log 0 = −inf
+            margin = np.log(torque) - np.log(drag)
 
-        def exact(rpm: float, j: int = j, inertia: float = inertia, drag: float = drag) -> float:
-            a = response.problem.acceleration(rpm)[j, 0]
-            return float(np.log(inertia * abs(a)) - np.log(drag))
+        def exact(
+            rpm: float, s: np.ndarray = s, inertia: float = inertia, drag: float = drag
+        ) -> float:
+            a = response.problem.acceleration(rpm)[:, 0]
+            return float(np.log(inertia * abs(s @ a)) - np.log(drag))
 
-        ranges = exceedance_ranges(response.rpm, np.log(torque) - np.log(drag), exact)
+        ranges = exceedance_ranges(response.rpm, margin, exact)
         found.append(DragRattle(gear, inertia, float(drag), torque, ranges))
     return tuple(found)

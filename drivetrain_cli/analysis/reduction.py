@@ -197,7 +197,14 @@ def _flexible(c: Coupling) -> bool:
 
 
 def _remove_node(network: Network, node: str, springs: list[Shaft]) -> Network:
-    """Series-combine the shafts at ``node`` and lump its inertia on its neighbours (Eqs 25-28)."""
+    """Series-combine the shafts at ``node`` and lump its inertia on its neighbours (Eqs 25-28).
+
+    Springs in series: k = k1·k2/(k1 + k2) [N·m/rad] (Eq 28a). The node is condensed statically,
+    θ_n = (k1·θ_1 + k2·θ_2)/(k1 + k2), so each shaft takes the share k_other/(k1 + k2) of the
+    twist, and its dashpot dissipates accordingly: c = c1·(k2/(k1 + k2))² + c2·(k1/(k1 + k2))²
+    [N·m·s/rad], the projection Gᵀ·C·G that Guyan's method makes (not the dashpot series
+    c1·c2/(c1 + c2), which would drop c2 when c1 = 0). Both agree for c ∝ k.
+    """
     ends = [c.b if c.a == node else c.a for c in springs]
     share = network.inertia(node).inertia / len(ends)
     inertias = tuple(
@@ -214,7 +221,7 @@ def _remove_node(network: Network, node: str, springs: list[Shaft]) -> Network:
             ends[0],
             ends[1],
             k1 * k2 / (k1 + k2),
-            c1 * c2 / (c1 + c2) if c1 + c2 > 0.0 else 0.0,
+            (c1 * k2**2 + c2 * k1**2) / (k1 + k2) ** 2,
             springs[0].group,
         )
         couplings.append(series)

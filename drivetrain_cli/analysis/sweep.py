@@ -236,4 +236,14 @@ def stiffness_for(
         modal = solve_modes(solve(with_stiffness(network, group, k)))
         return float(modal.frequencies_hz[clutch_mode(modal, group)]) - target_hz
 
+    e_low, e_high = error(low), error(high)
+    if e_low == 0.0:
+        return float(low)
+    if e_high == 0.0:
+        return float(high)
+    if (e_low > 0.0) == (e_high > 0.0):
+        raise ModelError(
+            f"no stiffness in [{low:g}, {high:g}] N·m/rad puts the {group} mode at {target_hz:g} "
+            f"Hz (it spans {e_low + target_hz:.4g}-{e_high + target_hz:.4g} Hz there)"
+        )
     return float(brentq(error, low, high, xtol=1e-10, rtol=1e-12))

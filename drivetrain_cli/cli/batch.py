@@ -13,7 +13,18 @@ import typer
 
 from ..errors import DrivetrainError
 from ..report.export import Outputs, json_text
-from .common import ConfigArg, JsonOpt, NoPlotsOpt, fail, guarded, rich_console, safe_name
+from .common import (
+    ConfigArg,
+    JsonOpt,
+    NoPlotsOpt,
+    OptionError,
+    check_parents,
+    commit,
+    guarded,
+    rich_console,
+    safe_name,
+    writable_folder,
+)
 
 JunitOpt = Annotated[
     Path | None, typer.Option("--junit", help="also write the check results as JUnit XML")
@@ -54,10 +65,12 @@ def batch(
     from .runner import ConfigReport
 
     configs = find_configs(paths)
-    if out.exists() and not out.is_dir():
-        fail(f"error: {out}: --out names a file, not a folder")
-    if junit is not None and junit.is_dir():
-        fail(f"error: {junit}: --junit names a folder, not a file")
+    with guarded():
+        writable_folder(out, "--out")
+        if junit is not None:
+            junit_target(junit)
+        for line in _empty_folders_or_stop(paths, configs):
+            sys.stderr.write(f"warning: {line}\n")
     reports: list[ConfigReport] = []
     folders: dict[str, str] = {}
     unwritten: list[str] = []
@@ -87,14 +100,47 @@ def batch(
     }
     outputs = Outputs()
     outputs.add("summary.json", json_text(summary))
-    outputs.commit(out)
-    if junit is not None:
-        _write_junit(junit, reports)
+    with guarded():
+        commit(outputs, out)
+        if junit is not None:
+            _write_junit(junit, reports)
     if as_json:
         sys.stdout.write(json_text(summary))
     else:
         _show_summary(reports, out)
     raise typer.Exit(code)
+
+
+def _empty_folders_or_stop(patterns: list[str], configs: list[str]) -> list[str]:
+    """The folders among ``patterns`` that hold no config; an :class:`OptionError` if no name of
+    ``configs`` is a file (nothing to run: the run stops before anything is written)."""
+    empty = [
+        f"folder {p} holds no config (*.yaml, *.yml)"
+        for p in patterns
+        if not any(c in p for c in "*?[")
+        and Path(p).is_dir()
+        and not any(q.suffix in (".yaml", ".yml") for q in Path(p).iterdir())
+    ]
+    if any(Path(c).is_file() for c in configs):
+        return empty
+    missing = [
+        f"glob {c} matches no file" if any(g in c for g in "*?[") else f"{c}: no such file"
+        for c in configs
+        if not Path(c).exists()
+    ]
+    raise OptionError(
+        "batch found no config to run: "
+        + "; ".join(empty + missing or ["nothing named"])
+        + ". Name config files (*.yaml, *.yml), folders that hold them, or globs that match them"
+    )
+
+
+def junit_target(junit: Path) -> Path:
+    """``--junit``: a file name whose folder is, or can be made, a folder."""
+    if junit.is_dir():
+        raise OptionError(f"--junit {junit} names a folder, not a file")
+    check_parents(junit, f"--junit {junit}")
+    return junit
 
 
 def _reports(configs: list[str], jobs: int, plots: bool) -> Iterator:
@@ -176,6 +222,8 @@ def check(
 
     code = 0
     with guarded():
+        if junit is not None:
+            junit_target(junit)
         loaded = load(config)
         outcomes = evaluate_checks(Models(loaded))
         statuses = {o.status for o in outcomes}
@@ -229,7 +277,7 @@ def _write_junit(target: Path, reports: list) -> None:
         suites.append((r.path, cases))
     outputs = Outputs()
     outputs.add(target.name, junit_xml(suites))
-    outputs.commit(target.parent)
+    commit(outputs, target.parent)
 
 
 def schema() -> None:

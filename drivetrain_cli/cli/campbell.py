@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from ..config import LoadedConfig
 from ..config.schema import Engine
-from ..errors import ConfigError
 from ..report.export import Outputs, csv_bytes, figure_bytes
 from .common import (
     ConfigArg,
@@ -17,18 +15,18 @@ from .common import (
     EngagedOpt,
     JsonOpt,
     NoPlotsOpt,
+    OptionError,
     OutOpt,
     ReducedOpt,
     Run,
     finish,
     guarded,
     output_folder,
-    parse_span,
     prepare,
     rich_console,
     variant_tags,
 )
-from .engine import RpmOpt, default_orders, engine_of, firing
+from .engine import RpmOpt, check_order, default_orders, engine_of, firing, parse_rpm
 
 if TYPE_CHECKING:
     from ..model import System
@@ -43,14 +41,14 @@ OrdersOpt = Annotated[
 
 
 def parse_orders(text: str) -> list[float]:
-    """'1,2,4' → [1.0, 2.0, 4.0]; every order > 0."""
+    """'1,2,4' → [1.0, 2.0, 4.0]; every order in (0, MAX_ORDER]."""
     try:
         values = [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
-        raise ConfigError(f"--orders must be numbers separated by commas, got {text!r}") from None
-    if not values or any(not (math.isfinite(v) and v > 0.0) for v in values):
-        raise ConfigError(f"--orders must be finite numbers > 0, got {text!r}")
-    return values
+        raise OptionError(f"--orders must be numbers separated by commas, got {text!r}") from None
+    if not values:
+        raise OptionError(f"--orders needs at least one order, e.g. 1,2,4; got {text!r}")
+    return [check_order(v, "--orders") for v in values]
 
 
 def campbell(
@@ -68,9 +66,9 @@ def campbell(
     with guarded():
         loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
         engine, _ = engine_of(loaded)
-        span = parse_span(rpm, "--rpm") if rpm else (0.0, engine.max_rpm, None)
-        chosen = parse_orders(orders) if orders else None
-        run = campbell_run(loaded, system, chosen, (span[0], span[1]), plots=not no_plots)
+        span = parse_rpm(rpm) if rpm is not None else (0.0, engine.max_rpm)
+        chosen = parse_orders(orders) if orders is not None else None
+        run = campbell_run(loaded, system, chosen, span, plots=not no_plots)
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
 

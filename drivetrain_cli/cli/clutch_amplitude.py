@@ -16,18 +16,23 @@ from ..config import LoadedConfig, load
 from ..errors import ConfigError
 from ..report.export import Outputs, csv_bytes, figure_bytes
 from .common import (
+    OptionError,
     Run,
     damping_model,
     finish,
     output_folder,
     parse_span,
     rich_console,
+    solver,
     variant_tags,
 )
 from .engine import engine_of, firing, torque_harmonic
 
 if TYPE_CHECKING:
     from ..model import System
+
+MIN_AMPLITUDE, MAX_AMPLITUDE = math.radians(1e-6), 2.0 * math.pi  # 0-peak clutch angles [rad]
+MAX_AMPLITUDES = 10_000  # amplitudes of a sweep (two modal solutions each)
 
 
 def clutch_amplitude(
@@ -49,18 +54,27 @@ def clutch_amplitude(
 
     loaded = load(config)
     if dmf:
-        raise ConfigError(
+        raise OptionError(
             "--amplitude sweeps the multi-stage clutch of the SMF driveline; drop --dmf"
         )
-    lo, hi, n = parse_span(amplitude, "--amplitude", "angle")
-    if lo <= 0.0:
-        raise ConfigError("--amplitude needs LO > 0 (the grid is logarithmic)")
+    lo, hi, n = parse_span(amplitude, "--amplitude", "angle", max_n=MAX_AMPLITUDES)
+    if not (lo >= MIN_AMPLITUDE and hi <= MAX_AMPLITUDE):
+        raise OptionError(
+            f"--amplitude {amplitude!r}: amplitudes must lie between "
+            f"{math.degrees(MIN_AMPLITUDE):g} deg and {math.degrees(MAX_AMPLITUDE):g} deg "
+            "(the grid is logarithmic)"
+        )
     try:
         tm = parse_quantity(mean_torque, "torque")
     except UnitError as exc:
-        raise ConfigError(f"--mean-torque: {exc}") from None
-    if not math.isfinite(tm):
-        raise ConfigError(f"--mean-torque must be finite, got {mean_torque!r}")
+        raise OptionError(f"--mean-torque: {exc}") from None
+    curve = clutch_curve_of(loaded)
+    limit = float(curve.torque(MAX_AMPLITUDE))
+    if not (math.isfinite(tm) and abs(tm) <= limit):
+        raise OptionError(
+            f"--mean-torque {mean_torque!r} winds the clutch beyond a full turn; the clutch "
+            f"curve allows |T| <= {limit:.6g} N*m (the torque at 360 deg)"
+        )
     run = clutch_amplitude_run(
         loaded, (lo, hi, n or 60), tm, reduced, engaged, measured, plots=not no_plots
     )
@@ -90,7 +104,7 @@ def clutch_curve_of(loaded: LoadedConfig):
 
 def clutch_system_factory(loaded: LoadedConfig, engaged: str | None, reduced: bool):
     """k [N·m/rad] → the model with that clutch stiffness; and the clutch's two DOF names."""
-    from ..analysis.sweep import CLUTCH_GROUP, model_solver
+    from ..analysis.sweep import CLUTCH_GROUP
     from ..model import Shaft
     from ..model.variants import with_stiffness
 
@@ -99,7 +113,7 @@ def clutch_system_factory(loaded: LoadedConfig, engaged: str | None, reduced: bo
     if len(clutch) != 1:
         raise ConfigError(f"the model needs exactly one shaft in group {CLUTCH_GROUP!r}")
     ends = (clutch[0].a, clutch[0].b)
-    solve = model_solver(reduced)
+    solve = solver(loaded, reduced)
 
     def system_for(k: float) -> System:
         return solve(with_stiffness(network, CLUTCH_GROUP, k))

@@ -18,7 +18,7 @@ import typer
 from ..config import LoadedConfig, load
 from ..config.loader import locate_model_error
 from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
-from ..model import System, assemble
+from ..model import Network, System, assemble
 from ..report.export import Outputs, json_text
 
 if TYPE_CHECKING:
@@ -43,6 +43,29 @@ FminOpt = Annotated[float | None, typer.Option("--fmin", help="band: lowest freq
 FmaxOpt = Annotated[float | None, typer.Option("--fmax", help="band: highest frequency [Hz]")]
 PointsOpt = Annotated[int | None, typer.Option("--points", help="frequencies in the band")]
 
+MIN_HZ, MAX_HZ = 1e-6, 1e6  # frequencies an option may name [Hz]; beyond, ω² under/overflows
+MAX_POINTS = 100_000  # points of a frequency or speed grid
+
+
+class OptionError(DrivetrainError):
+    """A command-line option has a value it cannot take; the message names both."""
+
+
+def check_hz(value: float, option: str) -> float:
+    """``value`` [Hz] if it is a frequency an option may name, else an :class:`OptionError`."""
+    if not (math.isfinite(value) and MIN_HZ <= value <= MAX_HZ):
+        raise OptionError(
+            f"{option} must be a frequency between {MIN_HZ:g} and {MAX_HZ:g} Hz, got {value:g}"
+        )
+    return value
+
+
+def check_points(value: int, option: str = "--points") -> int:
+    """``value`` if it is a grid size from 2 to :data:`MAX_POINTS`."""
+    if not 2 <= value <= MAX_POINTS:
+        raise OptionError(f"{option} must be a whole number from 2 to {MAX_POINTS}, got {value}")
+    return value
+
 
 def prepare(
     config: Path,
@@ -60,15 +83,49 @@ def variant_system(
     loaded: LoadedConfig, *, engaged: str | None = None, dmf: bool = False, reduced: bool = False
 ) -> System:
     """The assembled system of one model variant; model errors point at the config file."""
-    network = loaded.network(dmf=dmf, engaged=engaged)
-    try:
-        if not reduced:
-            return assemble(network)
-        from ..analysis.reduction import reduce_network
+    return solver(loaded, reduced)(loaded.network(dmf=dmf, engaged=engaged))
 
-        return reduce_network(network).reduced
+
+def solver(loaded: LoadedConfig, reduced: bool) -> Callable[[Network], System]:
+    """Network → System: assembly, or the default reduction (paper Eqs 20-28) for ``--reduced``;
+    a model error becomes a ConfigError at the config's field."""
+
+    def solve(network: Network) -> System:
+        if reduced:
+            return reduced_system(loaded, network)
+        try:
+            return assemble(network)
+        except ModelError as exc:
+            raise locate_model_error(loaded, exc) from None
+
+    return solve
+
+
+def reduced_system(loaded: LoadedConfig, network: Network) -> System:
+    """The default reduction of ``network``, or why ``--reduced`` cannot make it.
+
+    ``--reduced`` keeps the DOFs that the roles name (no ``--keep``/``--method`` of its own), so
+    a failure is explained in terms of the roles, at ``network.roles``.
+    """
+    from ..analysis.reduction import KEEP_ROLES, default_keep, reduce_network
+
+    try:
+        assemble(network)
     except ModelError as exc:
         raise locate_model_error(loaded, exc) from None
+    keep = default_keep(network)
+    try:
+        return reduce_network(network).reduced
+    except ModelError as exc:
+        named = ", ".join(keep) or "none"
+        why = "at least two are needed" if len(keep) < 2 else f"reducing to them fails ({exc})"
+        message = (
+            f"--reduced keeps the DOFs named by the roles ({', '.join(KEEP_ROLES)}); this model's "
+            f"roles name {named}, and {why}. --reduced has no --keep or --method: name the DOFs "
+            "to keep in the roles, or use `drivetrain reduce --keep A --keep B --method guyan`"
+        )
+        field = "network.roles" if loaded.config.network is not None else None
+        raise loaded.locate(ConfigError(message, field=field)) from None
 
 
 def damping_model(loaded: LoadedConfig, zeta: float | None) -> ModalDamping | RayleighDamping:
@@ -77,7 +134,7 @@ def damping_model(loaded: LoadedConfig, zeta: float | None) -> ModalDamping | Ra
 
     if zeta is not None:
         if not 0.0 <= zeta < 1.0:
-            raise ConfigError(f"--damping must be in [0, 1), got {zeta}")
+            raise OptionError(f"--damping must be a damping ratio in [0, 1), got {zeta:g}")
         return ModalDamping((zeta,))
     spec = loaded.config.damping
     if spec.rayleigh is not None:
@@ -98,27 +155,48 @@ def frf_grid(
     from ..analysis import frequency_grid
 
     spec = loaded.config.frf
-    return frequency_grid(
-        fmin or spec.fmin, fmax or spec.fmax, points or spec.points, log or spec.log
-    )
+    lo = spec.fmin if fmin is None else check_hz(fmin, "--fmin")
+    hi = spec.fmax if fmax is None else check_hz(fmax, "--fmax")
+    n = spec.points if points is None else check_points(points)
+    if not lo < hi:
+        raise OptionError(
+            f"the band needs fmin < fmax, got fmin = {lo:g} Hz"
+            f"{'' if fmin is not None else ' (frf.fmin)'} and fmax = {hi:g} Hz"
+            f"{'' if fmax is not None else ' (frf.fmax)'}; set --fmin and --fmax"
+        )
+    return frequency_grid(lo, hi, n, log or spec.log)
 
 
-def parse_span(text: str, option: str, unit: str | None = None) -> tuple[float, float, int | None]:
-    """'LO:HI' or 'LO:HI:N' → (lo, hi, n); with ``unit`` (a dimension) values may carry units."""
+def parse_span(
+    text: str, option: str, unit: str | None = None, max_n: int | None = None
+) -> tuple[float, float, int | None]:
+    """'LO:HI', or 'LO:HI:N' when ``max_n`` is given → (lo, hi, n); with ``unit`` (a dimension)
+    values may carry units. Checks 0 <= LO < HI, both finite, and 2 <= N <= ``max_n``."""
     from ..units import UnitError, parse_quantity
 
     parts = text.split(":")
-    if len(parts) not in (2, 3):
-        raise ConfigError(f"{option} must be LO:HI or LO:HI:N, got {text!r}")
-    try:
-        lo, hi = (parse_quantity(p, unit) if unit else float(p) for p in parts[:2])
-        n = int(parts[2]) if len(parts) == 3 else None
-    except (UnitError, ValueError) as exc:
-        raise ConfigError(f"{option}: cannot read {text!r} ({exc})") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi) or (
-        n is not None and n < 2
-    ):
-        raise ConfigError(f"{option} needs 0 <= LO < HI (and N >= 2), got {text!r}")
+    form = "LO:HI or LO:HI:N" if max_n else "LO:HI"
+    if len(parts) not in ((2, 3) if max_n else (2,)):
+        raise OptionError(f"{option} must be {form}, got {text!r}")
+    values = []
+    for part in parts[:2]:
+        try:
+            values.append(parse_quantity(part, unit) if unit else float(part))
+        except UnitError as exc:
+            raise OptionError(f"{option} {text!r}: {exc}") from None
+        except ValueError:
+            raise OptionError(f"{option} {text!r}: {part.strip()!r} is not a number") from None
+    lo, hi = values
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi):
+        raise OptionError(f"{option} needs finite values 0 <= LO < HI, got {text!r}")
+    n = None
+    if len(parts) == 3:
+        try:
+            n = int(parts[2])
+        except ValueError:
+            raise OptionError(f"{option} {text!r}: N must be a whole number") from None
+        if not 2 <= n <= (max_n or 0):
+            raise OptionError(f"{option} {text!r}: N must be from 2 to {max_n}")
     return lo, hi, n
 
 
@@ -156,11 +234,26 @@ def guarded() -> Iterator[None]:
 def output_folder(out: Path | None, name: str, *tags: str) -> Path:
     """``out``, or ``outputs/<name>[-tag...]`` under the working directory."""
     if out is not None:
-        if out.exists() and not out.is_dir():
-            raise ConfigError("--out names a file, not a folder", file=str(out))
-        return out
+        return writable_folder(out, "--out")
     suffix = "".join(f"-{t}" for t in tags if t)
-    return Path("outputs") / f"{safe_name(name)}{suffix}"
+    return writable_folder(Path("outputs") / f"{safe_name(name)}{suffix}", "the output folder")
+
+
+def writable_folder(folder: Path, option: str) -> Path:
+    """``folder`` if it is, or can be made, a folder: not a file, nor under one."""
+    if folder.exists() and not folder.is_dir():
+        raise OptionError(f"{option} {folder} names a file, not a folder")
+    check_parents(folder, f"{option} {folder}")
+    return folder
+
+
+def check_parents(path: Path, shown: str) -> None:
+    """An :class:`OptionError` if the nearest existing folder above ``path`` is a file."""
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise OptionError(f"{shown}: {parent} is a file, not a folder")
+            return
 
 
 def safe_name(name: str) -> str:
@@ -181,6 +274,14 @@ class Run:
     show: Callable[[], Any]
 
 
+def commit(outputs: Outputs, folder: Path) -> list[Path]:
+    """:meth:`Outputs.commit`, with a failure to write (permissions, disk) as one message."""
+    try:
+        return outputs.commit(folder)
+    except OSError as exc:
+        raise OptionError(f"cannot write into {folder}: {exc.strerror or exc}") from None
+
+
 def rich_console() -> Console:
     """The terminal the human views print on (rich is imported only when one is shown)."""
     from rich.console import Console
@@ -192,7 +293,7 @@ def finish(
     outputs: Outputs, folder: Path, payload: object, as_json: bool, show: Callable[[], Any]
 ) -> None:
     """Write the staged files, then print JSON or the human view and the files written."""
-    written = outputs.commit(folder)
+    written = commit(outputs, folder)
     if as_json:
         sys.stdout.write(json_text(payload))
         return

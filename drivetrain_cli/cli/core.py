@@ -207,7 +207,8 @@ def frf_run(
 ) -> Run:
     """Compute the FRF the config's ``frf:`` section (and the overrides) asks for; stage it."""
     spec = loaded.config.frf
-    exc = excite or spec.excite or system.roles.get("engine") or system.dofs[0]
+    default = spec.excite or system.roles.get("engine") or system.dofs[0]
+    exc = default if excite is None else excite
     if dmf and excite is None and exc == "f":
         exc = system.roles["engine"]
     responses = response or spec.responses or list(system.dofs)

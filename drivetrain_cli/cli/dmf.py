@@ -12,7 +12,6 @@ import numpy as np
 import typer
 
 from ..config import LoadedConfig, load
-from ..errors import ConfigError
 from ..report.export import Outputs, csv_bytes, figure_bytes
 from .common import (
     ConfigArg,
@@ -24,12 +23,14 @@ from .common import (
     OutOpt,
     PointsOpt,
     ReducedOpt,
+    check_hz,
     damping_model,
     finish,
     frf_grid,
     guarded,
     output_folder,
     rich_console,
+    solver,
     variant_tags,
 )
 from .engine import firing_hz
@@ -44,11 +45,10 @@ def dmf_results(
     """SMF and DMF models of the config, their named modes and TR_if (Table 5, Figs 7-8)."""
     from ..analysis import solve_modes
     from ..analysis.compare import compare_dmf
-    from ..analysis.sweep import model_solver
 
-    solve = model_solver(reduced)
-    smf = solve_modes(solve(loaded.network(engaged=engaged)))
-    dmf_ = solve_modes(solve(loaded.network(dmf=True, engaged=engaged)))
+    solve = solver(loaded, reduced)
+    networks = loaded.network(engaged=engaged), loaded.network(dmf=True, engaged=engaged)
+    smf, dmf_ = (solve_modes(solve(n)) for n in networks)
     return compare_dmf(smf, dmf_, grid, at_hz, damping=damping_model(loaded, None))
 
 
@@ -112,9 +112,7 @@ def dmf(
     """Single- vs dual-mass flywheel: Table 5 modes, Fig 7 shapes, Fig 8 TR_if (paper Sec 3.3)."""
     with guarded():
         loaded = load(config)
-        at_hz = firing_hz(loaded) if at is None else at
-        if not at_hz > 0.0:
-            raise ConfigError(f"--at must be a positive frequency in Hz, got {at_hz}")
+        at_hz = firing_hz(loaded) if at is None else check_hz(at, "--at")
         cmp = dmf_results(loaded, engaged, reduced, at_hz, frf_grid(loaded, fmin, fmax, points))
         folder = output_folder(out, loaded.name, *variant_tags(engaged, False, reduced), "dmf")
         r = cmp.response

@@ -10,6 +10,7 @@ import typer
 from ..config import LoadedConfig
 from ..config.schema import Engine
 from ..errors import ConfigError
+from .common import OptionError, parse_span
 
 if TYPE_CHECKING:
     from ..analysis.orders import TorqueHarmonic
@@ -18,6 +19,27 @@ RpmOpt = Annotated[
     str | None,
     typer.Option("--rpm", help="speed range LO:HI in rpm (campbell: 0:max, orders: idle:max)"),
 ]
+MAX_RPM = 100_000.0  # highest speed --rpm may name [rpm]
+MAX_ORDER = 1000.0  # highest engine order --order/--orders may name [per rev]
+
+
+def parse_rpm(text: str, positive: bool = False) -> tuple[float, float]:
+    """``--rpm LO:HI`` → (lo, hi) [rpm]: 0 <= LO < HI <= :data:`MAX_RPM`, LO > 0 if ``positive``."""
+    lo, hi, _ = parse_span(text, "--rpm")
+    if hi > MAX_RPM:
+        raise OptionError(f"--rpm {text!r}: HI must be at most {MAX_RPM:g} rpm")
+    if positive and lo <= 0.0:
+        raise OptionError(f"--rpm {text!r}: a forced response needs LO > 0 rpm")
+    return lo, hi
+
+
+def check_order(value: float, option: str) -> float:
+    """``value`` if it is an engine order in (0, :data:`MAX_ORDER`] [per rev]."""
+    if not (math.isfinite(value) and 0.0 < value <= MAX_ORDER):
+        raise OptionError(
+            f"{option} must be an engine order > 0 and at most {MAX_ORDER:g}, got {value:g}"
+        )
+    return value
 
 
 def engine_of(loaded: LoadedConfig) -> tuple[Engine, str]:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
@@ -20,16 +19,16 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
+    check_points,
     damping_model,
     finish,
     guarded,
     output_folder,
-    parse_span,
     prepare,
     rich_console,
     variant_tags,
 )
-from .engine import RpmOpt, engine_of, firing, torque_harmonic
+from .engine import RpmOpt, check_order, engine_of, firing, parse_rpm, torque_harmonic
 
 if TYPE_CHECKING:
     from ..analysis.orders import OrderResponse, TorqueHarmonic
@@ -42,7 +41,7 @@ def orders(
         float | None, typer.Option("--order", help="engine order (default: the firing order)")
     ] = None,
     rpm: RpmOpt = None,
-    points: Annotated[int, typer.Option("--points", min=2, help="speeds on the grid")] = 400,
+    points: Annotated[int, typer.Option("--points", help="speeds on the grid")] = 400,
     engaged: EngagedOpt = None,
     dmf: DmfOpt = False,
     reduced: ReducedOpt = False,
@@ -57,14 +56,11 @@ def orders(
     with guarded():
         loaded = load(config)
         engine, _ = engine_of(loaded)
-        span = parse_span(rpm, "--rpm") if rpm else (engine.idle_rpm, engine.max_rpm, None)
-        if span[0] <= 0.0:
-            raise ConfigError("--rpm needs LO > 0 for a forced response")
+        span = (engine.idle_rpm, engine.max_rpm) if rpm is None else parse_rpm(rpm, positive=True)
+        check_points(points)
         variants = [False, True] if compare_dmf else [dmf]
         systems = [prepare(config, engaged=engaged, dmf=d, reduced=reduced)[1] for d in variants]
-        run = orders_run(
-            loaded, systems, variants, order, (span[0], span[1]), points, plots=not no_plots
-        )
+        run = orders_run(loaded, systems, variants, order, span, points, plots=not no_plots)
         tags = variant_tags(engaged, dmf and not compare_dmf, reduced)
         folder = output_folder(out, loaded.name, *tags, "smf-vs-dmf" if compare_dmf else "")
         finish(run.outputs, folder, run.payload, as_json, run.show)
@@ -137,9 +133,7 @@ def orders_run(
 ) -> Run:
     """Accelerations, rattle ranges and drag-torque margins for one order, per model variant."""
     engine, note = engine_of(loaded)
-    order = order if order is not None else firing(engine)
-    if not (math.isfinite(order) and order > 0.0):
-        raise ConfigError(f"--order must be > 0, got {order}")
+    order = check_order(order, "--order") if order is not None else firing(engine)
     harmonic = torque_harmonic(engine, order)
     torque_note = (
         f"order {order:g} torque from engine.harmonics"

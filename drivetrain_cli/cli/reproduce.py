@@ -13,9 +13,10 @@ from typing import Annotated
 
 import typer
 
-from ..config import load
+from ..config import LoadedConfig, load
+from ..errors import ConfigError, ConfigErrors
 from ..report.export import Outputs, csv_bytes, figure_bytes
-from .common import frf_grid, guarded, rich_console
+from .common import commit, frf_grid, guarded, output_folder, rich_console
 from .dmf import dmf_results
 from .engine import firing_hz
 from .reduce import reduce_results, shown_responses
@@ -71,6 +72,8 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
     from ..report.plots import paper as plots
 
     loaded = load(config)
+    _require_paper_sections(loaded)
+    folder = output_folder(out, "reproduce")
     grid = frf_grid(loaded)
     network = loaded.network()
     reduction = reduce_results(loaded, network, None, "lumped", grid)
@@ -123,10 +126,34 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
             }
         ),
     )
-    folder = out if out is not None else Path("outputs") / "reproduce"
-    written = outputs.commit(folder)
+    written = commit(outputs, folder)
     _summary(checks, folder / "report.md", written)
     return 0 if all(c.ok for c in checks) else 1
+
+
+def _require_paper_sections(loaded: LoadedConfig) -> None:
+    """ConfigErrors for every section of the paper's driveline that the config lacks."""
+    config = loaded.config
+    if config.transmission is None:
+        raise loaded.locate(
+            ConfigError(
+                "reproduce needs the paper's driveline, a 'transmission:' config (as "
+                "drivetrain_cli/data/paper.yaml), not a 'network:'; run this config's analyses "
+                "with modes, frf, reduce, dmf and clutch-sweep",
+                field="network",
+            )
+        )
+    missing = []
+    if config.dmf is None:
+        missing.append(("dmf", "a 'dmf:' section (Table 5, Figs 7-8: SMF against DMF)"))
+    if config.engine is None or not config.engine.operating_rpm:
+        missing.append(("engine", "engine.operating_rpm (Fig 8 is read at the firing frequency)"))
+    if not config.transmission.clutch.stages:
+        missing.append(("transmission.clutch", "transmission.clutch.stages (Table 6)"))
+    if missing:
+        raise ConfigErrors(
+            [loaded.locate(ConfigError(f"reproduce needs {what}", field=f)) for f, what in missing]
+        )
 
 
 def _evidence(loaded, network, values, sweep, share_readings) -> dict[str, object]:

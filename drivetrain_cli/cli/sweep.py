@@ -7,6 +7,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
@@ -21,12 +22,15 @@ from .common import (
     EngagedOpt,
     JsonOpt,
     NoPlotsOpt,
+    OptionError,
     OutOpt,
     ReducedOpt,
     Run,
+    check_hz,
     finish,
     guarded,
     output_folder,
+    reduced_system,
     rich_console,
     variant_tags,
 )
@@ -52,6 +56,11 @@ def clutch_stages(loaded: LoadedConfig, names: tuple[str, str] | None) -> tuple[
         )
     by_label = {s.label: s for s in stages}
     chosen = names or (stages[-2].label, stages[-1].label)
+    if chosen[0] == chosen[1]:
+        raise OptionError(
+            f"--stages names stage {chosen[0]!r} twice; give two different stages of "
+            f"{', '.join(by_label)}"
+        )
     for name in chosen:
         if name not in by_label:
             raise ConfigError(
@@ -70,15 +79,19 @@ def parse_shares(text: str, first: Stage, second: Stage) -> tuple[list[float], l
         try:
             a, b = (float(v) for v in item.split(":"))
         except ValueError:
-            raise ConfigError(
+            raise OptionError(
                 f"--shares item {item!r} is not 'a:b' (time in k_c{first.label} : time in "
                 f"k_c{second.label}), e.g. 30:70"
             ) from None
-        if a < 0.0 or b < 0.0 or a + b <= 0.0:
-            raise ConfigError(f"--shares item {item!r} needs two non-negative parts, not both 0")
+        if not (math.isfinite(a + b) and a >= 0.0 and b >= 0.0 and a + b > 0.0):
+            raise OptionError(
+                f"--shares item {item!r} needs two finite, non-negative parts, not both 0"
+            )
         x_first = a / (a + b)
         shares.append(x_first if first.stiffness <= second.stiffness else 1.0 - x_first)
         labels.append(f"k_c{first.label}:k_c{second.label} = {item}")
+    if not shares:
+        raise OptionError(f"--shares needs at least one item a:b, e.g. {DEFAULT_SHARES}")
     return shares, labels
 
 
@@ -128,6 +141,8 @@ def clutch_sweep_run(
     pair = clutch_stages(loaded, stages)
     xs, labels = parse_shares(shares, *pair)
     network = loaded.network(dmf=dmf, engaged=engaged)
+    if reduced:  # the sweep reduces each row; say once, in terms of the roles, why it cannot
+        reduced_system(loaded, network)
     result = sweep_results(network, pair, xs, labels, measured, reduced)
     if measured is not None and result.matching_share is None:
         import warnings
@@ -194,8 +209,11 @@ def clutch_sweep(
         typer.Option("--stages", help="two clutch stage labels, e.g. --stages 3 4"),
     ] = None,
     shares: Annotated[
-        str, typer.Option("--shares", help="time shares first:second stage, comma-separated")
-    ] = DEFAULT_SHARES,
+        str | None,
+        typer.Option(
+            "--shares", help=f"time shares first:second stage, comma-separated [{DEFAULT_SHARES}]"
+        ),
+    ] = None,
     measured: Annotated[
         float | None,
         typer.Option("--measured", help="measured clutch-mode frequency [Hz] (paper Table 6)"),
@@ -210,16 +228,24 @@ def clutch_sweep(
         typer.Option("--amplitude", help="clutch angle amplitudes A1:A2[:N], e.g. 0.1deg:8deg"),
     ] = None,
     mean_torque: Annotated[
-        str, typer.Option("--mean-torque", help="mean clutch torque for --amplitude, N*m")
-    ] = "0",
+        str | None,
+        typer.Option("--mean-torque", help="mean clutch torque for --amplitude, N*m [0]"),
+    ] = None,
 ) -> None:
     """Clutch stages and time shares: k_eff and natural frequencies (paper Sec 3.4, Table 6)."""
     with guarded():
+        if measured is not None:
+            check_hz(measured, "--measured")
         if amplitude is not None:  # stiffness from amplitude (issue 5)
+            if stages is not None or shares is not None:
+                raise OptionError(
+                    "--stages and --shares choose the time-share sweep; --amplitude sweeps "
+                    "every stage by amplitude: drop them, or drop --amplitude"
+                )
             clutch_amplitude(
                 config,
                 amplitude,
-                mean_torque,
+                "0" if mean_torque is None else mean_torque,
                 reduced=reduced,
                 engaged=engaged,
                 dmf=dmf,
@@ -229,11 +255,16 @@ def clutch_sweep(
                 no_plots=no_plots,
             )
             return
+        if mean_torque is not None:
+            raise OptionError(
+                "--mean-torque is the mean clutch torque of the amplitude sweep: add "
+                "--amplitude A1:A2, or drop --mean-torque"
+            )
         loaded = load(config)
         run = clutch_sweep_run(
             loaded,
             stages=stages,
-            shares=shares,
+            shares=DEFAULT_SHARES if shares is None else shares,
             measured=measured,
             engaged=engaged,
             dmf=dmf,

@@ -53,13 +53,30 @@ class System:
         return len(self.dofs)
 
     def index(self, dof: str) -> int:
-        """Position of ``dof``; a node folded into a DOF by a rigid link maps to that DOF."""
+        """Position of ``dof``; a node folded into a DOF by a rigid link maps to that DOF.
+
+        The node moves as ``T[node, index]`` times that DOF (−Ra/Rb through a rigid mesh), so
+        read a node's response with :meth:`selector`, not with this index.
+        """
         if dof in self.dofs:
             return self.dofs.index(dof)
         if dof in self.nodes:
             column = int(np.flatnonzero(self.T[self.nodes.index(dof)])[0])
             return column
         raise ModelError(f"no DOF named {dof!r}; known DOFs: {', '.join(self.dofs)}")
+
+    def selector(self, name: str) -> np.ndarray:
+        """(n,) row s with θ_name = s·θ [-] for a DOF or a node folded into one (a row of T).
+
+        By virtual work the same row is the generalised force of a unit torque at ``name``
+        (Tᵀ·e_node; Friswell et al., Dynamics of Rotating Machines, 2010, §2.4), and s·H the
+        response of ``name`` to it, for any receptance-like H of shape (n, ...).
+        """
+        if name in self.nodes:
+            return self.T[self.nodes.index(name)].copy()
+        row = np.zeros(self.size)
+        row[self.index(name)] = 1.0
+        return row
 
     @property
     def has_dampers(self) -> bool:

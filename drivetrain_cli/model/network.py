@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from ..errors import ModelError
-from .elements import Coupling, Inertia
+from .elements import Coupling, GearMesh, Inertia, Shaft
 
 
 def tagged(name: str, tag: str) -> str:
@@ -33,6 +34,8 @@ class Network:
     notes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        if not self.inertias:
+            raise ModelError(f"network {self.name!r} has no inertia; a driveline needs one DOF")
         names = [i.name for i in self.inertias]
         seen: set[str] = set()
         for name in names:
@@ -55,6 +58,7 @@ class Network:
                     )
             if c.a == c.b:
                 raise ModelError(f"coupling {c.name!r} joins {c.a!r} to itself")
+            _check_values(c)
         connected = {c.a for c in self.couplings} | {c.b for c in self.couplings}
         if len(self.inertias) > 1:
             lonely = [n for n in names if n not in connected]
@@ -76,3 +80,24 @@ class Network:
     def role(self, role: str, default: str | None = None) -> str:
         """DOF name that plays ``role``; falls back to ``default`` or the first DOF."""
         return self.roles.get(role) or default or self.inertias[0].name
+
+
+def _check_values(c: Coupling) -> None:
+    """Stiffnesses and radii finite and > 0, dampings finite and >= 0, else a ModelError.
+
+    A zero or negative spring would make K indefinite (or hide a mechanism) and a zero radius
+    divides the speed ratio −Ra/Rb by zero; neither is a driveline.
+    """
+    positive: list[tuple[str, float | None]] = []
+    if isinstance(c, Shaft):
+        positive.append(("stiffness [N·m/rad]", c.stiffness))
+    elif isinstance(c, GearMesh):
+        positive += [("radius_a [m]", c.radius_a), ("radius_b [m]", c.radius_b)]
+        if c.stiffness is not None:
+            positive.append(("stiffness [N/m]", c.stiffness))
+    for what, value in positive:
+        if value is None or not (math.isfinite(value) and value > 0.0):
+            raise ModelError(f"coupling {c.name!r}: {what} must be finite and > 0, got {value}")
+    damping = getattr(c, "damping", 0.0)
+    if not (math.isfinite(damping) and damping >= 0.0):
+        raise ModelError(f"coupling {c.name!r}: damping must be finite and >= 0, got {damping}")

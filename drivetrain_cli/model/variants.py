@@ -70,8 +70,6 @@ def with_stiffness(network: Network, group: str, stiffness: float) -> Network:
         replace(c, stiffness=stiffness) if isinstance(c, Shaft) and c.group == group else c
         for c in network.couplings
     )
-    if couplings == network.couplings and not any(
-        isinstance(c, Shaft) and c.group == group for c in network.couplings
-    ):
+    if not any(isinstance(c, Shaft) and c.group == group for c in network.couplings):
         raise ModelError(f"no shaft in group {group!r}")
     return replace(network, couplings=couplings)
