@@ -114,7 +114,7 @@ def unit_torque(system: System, name: str) -> np.ndarray:
 
 def frequency_grid(fmin: float, fmax: float, points: int, log: bool = False) -> np.ndarray:
     """Frequencies [Hz], linear or logarithmic, endpoints included."""
-    if not (0.0 < fmin < fmax) or points < 2:
+    if not (0.0 < fmin < fmax < np.inf) or points < 2:
         raise ModelError(f"need 0 < fmin < fmax and points >= 2, got {fmin}, {fmax}, {points}")
     return np.geomspace(fmin, fmax, points) if log else np.linspace(fmin, fmax, points)
 

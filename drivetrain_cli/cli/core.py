@@ -8,7 +8,6 @@ import numpy as np
 import typer
 
 from ..analysis import ModalResult, frequency_response, kinematic_ratios, solve_modes
-from ..analysis.frf import unit_torque
 from ..analysis.peaks import resonance_peaks
 from ..config import LoadedConfig
 from ..model import System
@@ -220,12 +219,10 @@ def frf_run(
     model = damping_model(loaded, damping)
     modal = solve_modes(system)
     result = frequency_response(modal, grid, exc, model)
-    # a response at a node folded into a DOF moves as θ_node = T_node·θ (same map as its torque)
-    reference = unit_torque(system, exc) @ result.receptance
-    receptance = {r: unit_torque(system, r) @ result.receptance for r in responses}
-    Y = {r: 1j * result.omega * h for r, h in receptance.items()}
-    # complex division is not exact, so the reference itself is set to exactly 1
-    TR = {r: np.ones_like(h) if r == exc else h / reference for r, h in receptance.items()}
+    # responses may be nodes folded into a DOF: FrequencyResponse.response reads them exactly
+    mobility, transmissibility = result.mobility, result.transmissibility()
+    Y = {r: result.response(mobility, r) for r in responses}
+    TR = {r: result.response(transmissibility, r) for r in responses}
     columns: dict[str, object] = {"frequency_hz": grid}
     for r, y in Y.items():
         columns[f"Y_{r}{exc}_abs [rad/s/(N*m)]"] = np.abs(y)
