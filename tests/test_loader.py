@@ -148,3 +148,21 @@ def test_schema_command_validates_a_config() -> None:
         jsonschema.validate(data, schema)
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate({"netwrok": {}}, schema)
+
+
+def test_a_misspelt_required_key_is_one_error_with_its_suggestion(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from drivetrain_cli.cli import app
+
+    config = tmp_path / "typo.yaml"
+    config.write_text(
+        "network:\n  inertias:\n    - {name: a, inertia: 1}\n    - {name: b, inertia: 2}\n"
+        "  couplings:\n    - {type: shaft, between: [a, b], stifness: 100}\n"
+    )
+    result = CliRunner().invoke(app, ["modes", str(config), "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2
+    lines = [line for line in result.output.splitlines() if line.startswith("error:")]
+    assert len(lines) == 1  # not also "stiffness: missing required value"
+    assert "typo.yaml:6: network.couplings.0.stifness: unknown key 'stifness'" in lines[0]
+    assert "did you mean 'stiffness'?" in lines[0]

@@ -121,8 +121,8 @@ EVIDENCE: Mapping[str, str] = {
 
 
 def twice_rounded(value: float, decimals: int) -> float:
-    """``value`` rounded to ``decimals`` + 1 digits, then to ``decimals`` (as a float)."""
-    return float(f"{float(f'{value:.{decimals + 1}f}'):.{decimals}f}")
+    """``value`` rounded to 0.01 first, then to ``decimals`` digits (as a float)."""
+    return float(f"{float(f'{value:.2f}'):.{decimals}f}")
 
 
 #: Readings of the paper's inputs (not of its results) that the tables force on us.

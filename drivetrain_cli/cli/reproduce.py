@@ -173,7 +173,7 @@ def _evidence(loaded, network, values, sweep, share_readings) -> dict[str, objec
         "t4_f2": values["table4.14dof.f2"],
         "t4_f2_twice": twice_rounded(values["table4.14dof.f2"], 1),
         "t4_twice_others": ", ".join(
-            f"{values[p.key]:.3f} -> {values[p.key]:.{p.decimals + 1}f} -> "
+            f"{values[p.key]:.3f} -> {values[p.key]:.2f} -> "
             f"{twice_rounded(values[p.key], p.decimals):.{p.decimals}f}"
             for p in t4
         ),

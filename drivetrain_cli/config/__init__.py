@@ -36,6 +36,9 @@ class LoadedConfig:
         try:
             return build_network(config, name, dmf=dmf)
         except ConfigError as exc:
+            if engaged is not None and exc.field == "transmission.engaged":
+                # the bad gear came from the command line, not from the file's line
+                raise ConfigError(f"--engaged {engaged}: {exc.message}", file=self.path) from None
             raise self.locate(exc) from None
 
     def locate(self, exc: ConfigError) -> ConfigError:

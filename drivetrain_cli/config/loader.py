@@ -299,6 +299,12 @@ def _model_at(loc: Path_, data: object) -> type[BaseModel] | None:
     return tp if isinstance(tp, type) and issubclass(tp, BaseModel) else None
 
 
+def _suggestions(loc: Path_, data: object) -> list[str]:
+    """The allowed key closest to the unknown key at ``loc``, if one is close (difflib)."""
+    owner = _model_at(loc[:-1], data)
+    return difflib.get_close_matches(loc[-1], sorted(owner.model_fields), n=1) if owner else []
+
+
 def _message(error: dict, loc: Path_, data: object) -> str:
     kind = error["type"]
     ctx = error.get("ctx") or {}
@@ -308,7 +314,7 @@ def _message(error: dict, loc: Path_, data: object) -> str:
         owner = _model_at(loc[:-1], data)
         allowed = sorted(owner.model_fields) if owner else []
         text = f"unknown key {loc[-1]!r}"
-        close = difflib.get_close_matches(loc[-1], allowed, n=1)
+        close = _suggestions(loc, data)
         if close:
             text += f"; did you mean {close[0]!r}?"
         if allowed:
@@ -346,8 +352,18 @@ def validate(data: object, lines: dict[Path_, int], file: str) -> DrivetrainConf
         by_loc: dict[Path_, list[dict]] = {}
         for error in exc.errors():
             by_loc.setdefault(_data_loc(data, error["loc"], error["type"]), []).append(error)
+        # a misspelt key is reported once, as the unknown key with its suggestion, not also as
+        # the required key it was meant to be
+        misspelt = {
+            (*loc[:-1], close)
+            for loc, found in by_loc.items()
+            if any(e["type"] == "extra_forbidden" for e in found)
+            for close in _suggestions(loc, data)
+        }
         errors = []
         for loc, found in by_loc.items():
+            if loc in misspelt and all(e["type"] == "missing" for e in found):
+                continue
             # a value that fits no alternative of a union: keep the alternatives' real complaints
             if len(found) > 1:
                 found = [e for e in found if not e["type"].endswith("_type")] or found

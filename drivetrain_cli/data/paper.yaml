@@ -101,9 +101,9 @@ frf:
   fmin: 0.5
   fmax: 500
 
-engine:                            # Sec 3.1: 4-cylinder four-stroke engine, WOT at 1800 rpm
-  cylinders: 4
-  strokes: 4
-  idle_rpm: 800
-  max_rpm: 6000
-  operating_rpm: [1800]
+engine:                            # Sec 3.1: WOT at 1800 rpm. Not in the paper: the engine
+  cylinders: 4                     # type; a 4-cylinder four-stroke fires at order 2, 60 Hz at
+  strokes: 4                       # 1800 rpm, next to the 60.6 Hz clutch mode (assumed)
+  idle_rpm: 800                    # assumed
+  max_rpm: 6000                    # assumed
+  operating_rpm: [1800]            # Sec 3.1
