@@ -108,7 +108,7 @@ frf:
   fmin: 0.5
   fmax: 500
 
-engine:                            # Sec 3.1: 4-cylinder four-stroke engine, WOT at 1800 rpm
+engine:                            # Sec 3.1: WOT at 1800 rpm; 4-cylinder four-stroke assumed
   cylinders: 4
   strokes: 4
   idle_rpm: 800
