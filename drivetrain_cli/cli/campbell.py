@@ -121,7 +121,7 @@ def campbell_run(
             (engine.idle_rpm, engine.max_rpm),
             list(engine.operating_rpm),
             marks,
-            f"{system.name}: Campbell diagram (firing order {firing(engine):g})",
+            f"{system.name}: Campbell diagram (firing engine order {firing(engine):g})",
         )
         outputs.add("campbell.png", figure_bytes(figure))
     payload = {
@@ -144,7 +144,7 @@ def campbell_run(
 
         console = rich_console()
         console.print(
-            f"{note}; firing order {firing(engine):g}; idle {engine.idle_rpm:g} rpm, "
+            f"{note}; firing engine order {firing(engine):g}; idle {engine.idle_rpm:g} rpm, "
             f"max {engine.max_rpm:g} rpm; orders {', '.join(f'{o:g}' for o in orders)}"
         )
         view = dict(columns)

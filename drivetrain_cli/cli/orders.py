@@ -38,7 +38,10 @@ if TYPE_CHECKING:
 def orders(
     config: ConfigArg,
     order: Annotated[
-        float | None, typer.Option("--order", help="engine order (default: the firing order)")
+        float | None,
+        typer.Option(
+            "--order", help="engine order (default: the firing order, cylinders/2 for 4-stroke)"
+        ),
     ] = None,
     rpm: RpmOpt = None,
     points: Annotated[int, typer.Option("--points", help="speeds on the grid")] = 400,
@@ -243,7 +246,8 @@ def _show_orders(loaded, engine, note, torque_note, names, systems, results, ord
     from ..report.tables import table
 
     console = rich_console()
-    console.print(f"{note}; order {order:g} (firing order {firing(engine):g}); {torque_note}")
+    firing_order = firing(engine)
+    console.print(f"{note}; order {order:g} (firing engine order {firing_order:g}); {torque_note}")
     rows: dict[str, list] = {"model": [], "criterion": [], "rattle ranges": []}
     for name, (_, ratio, drag, notes) in zip(names, results, strict=True):
         rows["model"].append(name)
