@@ -74,7 +74,7 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
     loaded = load(config)
     _require_paper_sections(loaded)
     folder = output_folder(out, "reproduce")
-    grid = frf_grid(loaded)
+    grid = frf_grid(loaded, log=True)  # the 7.6 and 23 Hz modes stay legible beside 273 Hz
     network = loaded.network()
     reduction = reduce_results(loaded, network, None, "lumped", grid)
     dmf = dmf_results(loaded, None, True, firing_hz(loaded), grid)
