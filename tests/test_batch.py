@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 from pathlib import Path
@@ -170,8 +171,9 @@ def test_analyses_registry(tmp_path: Path) -> None:
     else:
         assert code == 2
         assert "later.yaml:" in text and "analyses.1: analysis 'campbell' cannot be run" in text
-    reduce = json.loads((out / "red" / "reduce.json").read_text())
-    clutch = reduce["modes"][2]  # 60.603 Hz against 60.747 Hz (Table 4)
-    assert clutch["reduced_hz"] == pytest.approx(60.603, abs=5e-4)
-    assert clutch["full_hz"] == pytest.approx(60.747, abs=5e-4)
-    assert sorted(p.name for p in (out / "red").iterdir()) == ["reduce.json"]
+    with (out / "red" / "reduce.csv").open(newline="") as f:
+        clutch = list(csv.DictReader(f))[2]  # 60.603 Hz against 60.747 Hz (Table 4)
+    assert float(clutch["reduced_hz"]) == pytest.approx(60.603, abs=5e-4)
+    assert float(clutch["full_hz"]) == pytest.approx(60.747, abs=5e-4)
+    written = ["mac.csv", "reduce.csv", "reduce.png", "reduce_shapes.png"]  # as `reduce` writes
+    assert sorted(p.name for p in (out / "red").iterdir()) == written

@@ -217,29 +217,39 @@ def clutch_amplitude_run(
         from ..report.tables import table
 
         console = rich_console()
-        pick = np.unique(np.linspace(0, A.size - 1, min(A.size, 12)).round().astype(int))
-        view: dict[str, list] = {"A [deg]": [float(np.degrees(A[i])) for i in pick]}
-        for j, lab in enumerate(labels):
-            view[f"x_{lab}"] = [float(sweep.shares[j, i]) for i in pick]
-        view["k_share"] = [float(sweep.stiffness_share[i]) for i in pick]
-        view["k_df"] = [float(sweep.stiffness_df[i]) for i in pick]
-        view["f_share [Hz]"] = [float(sweep.frequency_share_hz[i]) for i in pick]
-        view["f_df [Hz]"] = [float(sweep.frequency_df_hz[i]) for i in pick]
+        pick, step = shown_rows(A.size)
+        view: dict[str, list] = {
+            "A [deg]": [float(np.degrees(A[i])) for i in pick],
+            "stage shares": [share_text(labels, sweep.shares[:, i], 2) for i in pick],
+            "k_share": [float(sweep.stiffness_share[i]) for i in pick],
+            "k_df": [float(sweep.stiffness_df[i]) for i in pick],
+            "f_share": [float(sweep.frequency_share_hz[i]) for i in pick],
+            "f_df": [float(sweep.frequency_df_hz[i]) for i in pick],
+        }
+        sampled = f"; 1 in {step} of {A.size} amplitudes and the last (all in the CSV)"
         console.print(
             table(
-                f"{loaded.name}: clutch stiffness [N·m/rad] against amplitude A (0-peak), "
-                f"T_m = {mean_torque:g} N·m, δ_m = {np.degrees(sweep.mean_angle):.4g}°; "
-                "x_j: time share of stage j",
+                f"{loaded.name}: clutch stiffness k [N·m/rad] and clutch mode f [Hz] against "
+                f"amplitude A (0-peak), T_m = {mean_torque:g} N·m, "
+                f"δ_m = {np.degrees(sweep.mean_angle):.4g}°; 'j:x': time share x of stage j"
+                + (sampled if step > 1 else ""),
                 view,
+                digits=3,
             )
         )
         console.print(point_note)
         if fp_rows:
+            fp_view = _fixed_view(fp_rows)
+            fp_view["shares"] = [
+                share_text(labels, [r["share_by_stage"][lab] for lab in labels], 2) for r in fp_rows
+            ]
             console.print(
                 table(
-                    "self-consistent amplitudes (every branch)"
+                    "self-consistent amplitudes (every branch): clutch stiffness k [N·m/rad], "
+                    "clutch mode f [Hz]"
                     + (f", beside measured {measured:g} Hz" if measured else ""),
-                    dict(zip(_FIXED_HEADS, _fixed_view(fp_rows).values(), strict=True)),
+                    dict(zip(_FIXED_HEADS, fp_view.values(), strict=True)),
+                    digits=3,
                 )
             )
 
@@ -255,15 +265,7 @@ _FIXED_KEYS = (
     "stable",
     "shares",
 )
-_FIXED_HEADS = (
-    "method",
-    "A [deg]",
-    "k [N·m/rad]",
-    "f_clutch [Hz]",
-    "f - measured [Hz]",
-    "branch",
-    "stage shares",
-)
+_FIXED_HEADS = ("method", "A [deg]", "k", "f", "f - measured", "branch", "stage shares")
 
 
 def _fixed_view(rows: list[dict[str, Any]]) -> dict[str, list]:
@@ -276,6 +278,23 @@ def _fixed_view(rows: list[dict[str, Any]]) -> dict[str, list]:
     return view
 
 
+SHOWN_ROWS = 12  # terminal rows of a sweep, and its last amplitude (the CSV holds them all)
+
+
+def shown_rows(n: int, most: int = SHOWN_ROWS) -> tuple[list[int], int]:
+    """Every ``step``-th of ``n`` rows and the last one, ``step`` = ceil(n / most); and ``step``."""
+    step = max(1, math.ceil(n / most))
+    rows = list(range(0, n, step))
+    return (rows if rows[-1] == n - 1 else [*rows, n - 1]), step
+
+
+def share_text(labels: list[str], shares: Any, decimals: int) -> str:
+    """'3:0.30 4:0.70': each stage with a time share > 0 [-] and its share."""
+    return " ".join(
+        f"{lab}:{x:.{decimals}f}" for lab, x in zip(labels, shares, strict=True) if x > 0.0
+    )
+
+
 def _fixed_row(p, labels: list[str], measured: float | None) -> dict[str, Any]:
     return {
         "method": p.method,
@@ -285,8 +304,6 @@ def _fixed_row(p, labels: list[str], measured: float | None) -> dict[str, Any]:
         "frequency_hz": p.frequency_hz,
         "minus_measured_hz": p.frequency_hz - measured if measured is not None else None,
         "stable": p.stable,
-        "shares": " ".join(
-            f"{lab}:{x:.3f}" for lab, x in zip(labels, p.shares, strict=True) if x > 0.0
-        ),
+        "shares": share_text(labels, p.shares, 3),
         "share_by_stage": dict(zip(labels, p.shares.tolist(), strict=True)),
     }

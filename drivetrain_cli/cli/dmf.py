@@ -1,7 +1,7 @@
 """`dmf`: single- against dual-mass flywheel (paper Sec 3.3, Table 5, Figs 7-8).
 
-:func:`dmf_results` computes and :func:`dmf_payload` is its JSON document; `reproduce` calls
-:func:`dmf_results` too.
+:func:`dmf_run` computes and stages everything the command writes, and `batch` runs it too;
+`reproduce` calls :func:`dmf_results`, the computation alone.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from .common import (
     OutOpt,
     PointsOpt,
     ReducedOpt,
+    Run,
     check_hz,
     damping_model,
     finish,
@@ -113,61 +114,75 @@ def dmf(
     with guarded():
         loaded = load(config)
         at_hz = firing_hz(loaded) if at is None else check_hz(at, "--at")
-        cmp = dmf_results(loaded, engaged, reduced, at_hz, frf_grid(loaded, fmin, fmax, points))
+        grid = frf_grid(loaded, fmin, fmax, points)
+        run = dmf_run(loaded, engaged, reduced, at_hz, grid, plots=not no_plots)
         folder = output_folder(out, loaded.name, *variant_tags(engaged, False, reduced), "dmf")
-        r = cmp.response
-        outputs = Outputs()
-        outputs.add(
-            "dmf.csv",
-            csv_bytes(
+        finish(run.outputs, folder, run.payload, as_json, run.show)
+
+
+def dmf_run(
+    loaded: LoadedConfig,
+    engaged: str | None,
+    reduced: bool,
+    at_hz: float,
+    grid: np.ndarray,
+    plots: bool = True,
+) -> Run:
+    """Compare SMF and DMF; stage ``dmf.csv``, ``dmf_modes.csv`` and the Figs 7-8 plots."""
+    cmp = dmf_results(loaded, engaged, reduced, at_hz, grid)
+    r = cmp.response
+    outputs = Outputs()
+    outputs.add(
+        "dmf.csv",
+        csv_bytes(
+            {
+                "frequency_hz": cmp.frequencies_hz,
+                f"TR_{r}{cmp.reference_smf}_smf_abs [-]": np.abs(cmp.transmissibility_smf),
+                f"TR_{r}{cmp.reference_smf}_smf_deg [deg]": np.degrees(
+                    np.angle(cmp.transmissibility_smf)
+                ),
+                f"TR_{r}{cmp.reference_dmf}_dmf_abs [-]": np.abs(cmp.transmissibility_dmf),
+                f"TR_{r}{cmp.reference_dmf}_dmf_deg [deg]": np.degrees(
+                    np.angle(cmp.transmissibility_dmf)
+                ),
+            }
+        ),
+    )
+    outputs.add(
+        "dmf_modes.csv",
+        csv_bytes(
+            {
+                "mode": [n.name for n in cmp.named],
+                "smf_hz": [np.nan if n.smf_hz is None else n.smf_hz for n in cmp.named],
+                "dmf_hz": [np.nan if n.dmf_hz is None else n.dmf_hz for n in cmp.named],
+            }
+        ),
+    )
+    if plots:
+        from ..report.plots import paper as figures
+
+        outputs.add("dmf.png", figure_bytes(figures.dmf_transmissibility_figure(cmp)))
+        outputs.add("dmf_shapes.png", figure_bytes(figures.dmf_shapes_figure(cmp)))
+
+    def show() -> None:
+        from ..report.tables import table
+
+        console = rich_console()
+        console.print(
+            table(
+                f"{cmp.smf.system.name}: SMF vs DMF ({'reduced' if reduced else 'full'} model)",
                 {
-                    "frequency_hz": cmp.frequencies_hz,
-                    f"TR_{r}{cmp.reference_smf}_smf_abs [-]": np.abs(cmp.transmissibility_smf),
-                    f"TR_{r}{cmp.reference_smf}_smf_deg [deg]": np.degrees(
-                        np.angle(cmp.transmissibility_smf)
-                    ),
-                    f"TR_{r}{cmp.reference_dmf}_dmf_abs [-]": np.abs(cmp.transmissibility_dmf),
-                    f"TR_{r}{cmp.reference_dmf}_dmf_deg [deg]": np.degrees(
-                        np.angle(cmp.transmissibility_dmf)
-                    ),
-                }
-            ),
-        )
-        outputs.add(
-            "dmf_modes.csv",
-            csv_bytes(
-                {
-                    "mode": [n.name for n in cmp.named],
-                    "smf_hz": [np.nan if n.smf_hz is None else n.smf_hz for n in cmp.named],
-                    "dmf_hz": [np.nan if n.dmf_hz is None else n.dmf_hz for n in cmp.named],
-                }
-            ),
-        )
-        if not no_plots:
-            from ..report.plots import paper as plots
-
-            outputs.add("dmf.png", figure_bytes(plots.dmf_transmissibility_figure(cmp)))
-            outputs.add("dmf_shapes.png", figure_bytes(plots.dmf_shapes_figure(cmp)))
-
-        def show() -> None:
-            from ..report.tables import table
-
-            console = rich_console()
-            console.print(
-                table(
-                    f"{cmp.smf.system.name}: SMF vs DMF ({'reduced' if reduced else 'full'} model)",
-                    {
-                        "mode (Table 5)": [n.name for n in cmp.named],
-                        "SMF [Hz]": [_hz(n.smf_hz) for n in cmp.named],
-                        "DMF [Hz]": [_hz(n.dmf_hz) for n in cmp.named],
-                    },
-                )
+                    "mode (Table 5)": [n.name for n in cmp.named],
+                    "SMF [Hz]": [_hz(n.smf_hz) for n in cmp.named],
+                    "DMF [Hz]": [_hz(n.dmf_hz) for n in cmp.named],
+                },
             )
-            smf_at, dmf_at = abs(cmp.at("smf")), abs(cmp.at("dmf"))
-            console.print(
-                f"|TR_{r}f| at {cmp.at_hz:g} Hz: SMF {smf_at:.4g} (rel. {cmp.reference_smf}), "
-                f"DMF {dmf_at:.4g} (rel. {cmp.reference_dmf}), "
-                f"{20 * np.log10(dmf_at / smf_at):+.1f} dB"
-            )
+        )
+        smf_at, dmf_at = abs(cmp.at("smf")), abs(cmp.at("dmf"))
+        console.print(
+            f"|TR_{r}f| at {cmp.at_hz:g} Hz: SMF {smf_at:.4g} (rel. {cmp.reference_smf}), "
+            f"DMF {dmf_at:.4g} (rel. {cmp.reference_dmf}), "
+            f"{20 * np.log10(dmf_at / smf_at):+.1f} dB"
+        )
 
-        finish(outputs, folder, dmf_payload(cmp, reduced), as_json, show)
+    return Run(outputs, dmf_payload(cmp, reduced), show)

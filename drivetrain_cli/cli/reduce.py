@@ -1,7 +1,7 @@
 """`reduce`: the full model against its reduction (paper Sec 2.2, Eqs 20-28, Table 4, Figs 4-5).
 
-:func:`reduce_results` computes and :func:`reduce_payload` is its JSON document; `reproduce` and
-`batch` call them too.
+:func:`reduce_run` computes and stages everything the command writes, and `batch` runs it too;
+`reproduce` calls :func:`reduce_results`, the computation alone.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from .common import (
     NoPlotsOpt,
     OutOpt,
     PointsOpt,
+    Run,
     damping_model,
     finish,
     frf_grid,
@@ -61,7 +62,7 @@ def reduce_results(
 
 
 def reduce_payload(cmp: ReductionComparison) -> dict[str, Any]:
-    """The `reduce --json` document (also batch's reduce.json)."""
+    """The `reduce --json` document."""
     return {
         "model": cmp.reduction.full.name,
         "method": cmp.reduction.method,
@@ -109,74 +110,84 @@ def reduce(
     with guarded():
         loaded = load(config)
         network = loaded.network(dmf=dmf, engaged=engaged)
-        cmp = reduce_results(loaded, network, keep, method, frf_grid(loaded, fmin, fmax, points))
+        grid = frf_grid(loaded, fmin, fmax, points)
+        run = reduce_run(loaded, network, keep, method, grid, plots=not no_plots)
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf), "reduce")
-        full_hz = cmp.full_modes.frequencies_hz
-        outputs = Outputs()
-        outputs.add(
-            "reduce.csv",
-            csv_bytes(
+        finish(run.outputs, folder, run.payload, as_json, run.show)
+
+
+def reduce_run(
+    loaded: LoadedConfig,
+    network: Network,
+    keep: list[str] | None,
+    method: str,
+    grid: np.ndarray,
+    plots: bool = True,
+) -> Run:
+    """Reduce ``network`` and stage ``reduce.csv``, ``mac.csv`` and the Figs 4-5 plots."""
+    cmp = reduce_results(loaded, network, keep, method, grid)
+    full_hz = cmp.full_modes.frequencies_hz
+    outputs = Outputs()
+    outputs.add(
+        "reduce.csv",
+        csv_bytes(
+            {
+                "reduced_mode": [p.reduced_index for p in cmp.pairs],
+                "description": [p.description for p in cmp.pairs],
+                "reduced_hz": [p.reduced_hz for p in cmp.pairs],
+                "full_mode": [p.full_index for p in cmp.pairs],
+                "full_hz": [p.full_hz for p in cmp.pairs],
+                "relative_error [-]": [p.relative_error for p in cmp.pairs],
+                "mac [-]": [p.mac for p in cmp.pairs],
+            }
+        ),
+    )
+    outputs.add(
+        "mac.csv",
+        csv_bytes(
+            {
+                "reduced_mode": [
+                    f"{k} ({f:.3f} Hz)" for k, f in enumerate(cmp.reduced_modes.frequencies_hz)
+                ],
+                **{f"full_{c} ({full_hz[c]:.3f} Hz)": cmp.mac[:, c] for c in range(full_hz.size)},
+            }
+        ),
+    )
+    if plots:
+        from ..report.plots import paper as figures
+
+        shown = shown_responses(loaded, cmp.kept, network.role("engine"))
+        outputs.add("reduce.png", figure_bytes(figures.reduction_mobility_figure(cmp, shown)))
+        outputs.add("reduce_shapes.png", figure_bytes(figures.reduction_shapes_figure(cmp)))
+
+    def show() -> None:
+        from ..report.tables import table
+
+        console = rich_console()
+        console.print(
+            table(
+                f"{cmp.reduction.full.name}: {cmp.reduction.full.size} -> "
+                f"{len(cmp.kept)} DOFs ({cmp.reduction.method}), kept {', '.join(cmp.kept)}",
                 {
-                    "reduced_mode": [p.reduced_index for p in cmp.pairs],
+                    "mode": [p.reduced_index for p in cmp.pairs],
                     "description": [p.description for p in cmp.pairs],
-                    "reduced_hz": [p.reduced_hz for p in cmp.pairs],
-                    "full_mode": [p.full_index for p in cmp.pairs],
-                    "full_hz": [p.full_hz for p in cmp.pairs],
-                    "relative_error [-]": [p.relative_error for p in cmp.pairs],
-                    "mac [-]": [p.mac for p in cmp.pairs],
-                }
-            ),
+                    "reduced [Hz]": [p.reduced_hz for p in cmp.pairs],
+                    "full [Hz]": [p.full_hz for p in cmp.pairs],
+                    "error [%]": [f"{100.0 * p.relative_error:+.3f}" for p in cmp.pairs],
+                    "MAC": [f"{p.mac:.4f}" for p in cmp.pairs],
+                },
+            )
         )
-        outputs.add(
-            "mac.csv",
-            csv_bytes(
+        band = f"{cmp.frequencies_hz[0]:g}-{cmp.frequencies_hz[-1]:g} Hz"
+        console.print(
+            table(
+                f"largest mobility difference, unit torque at {cmp.excitation}, {band}",
                 {
-                    "reduced_mode": [
-                        f"{k} ({f:.3f} Hz)" for k, f in enumerate(cmp.reduced_modes.frequencies_hz)
-                    ],
-                    **{
-                        f"full_{c} ({full_hz[c]:.3f} Hz)": cmp.mac[:, c]
-                        for c in range(full_hz.size)
-                    },
-                }
-            ),
+                    "DOF": list(cmp.kept),
+                    "max |dB difference|": cmp.max_db_difference,
+                },
+                digits=3,
+            )
         )
-        engine = network.role("engine")
-        if not no_plots:
-            from ..report.plots import paper as plots
 
-            shown = shown_responses(loaded, cmp.kept, engine)
-            outputs.add("reduce.png", figure_bytes(plots.reduction_mobility_figure(cmp, shown)))
-            outputs.add("reduce_shapes.png", figure_bytes(plots.reduction_shapes_figure(cmp)))
-
-        def show() -> None:
-            from ..report.tables import table
-
-            console = rich_console()
-            console.print(
-                table(
-                    f"{cmp.reduction.full.name}: {cmp.reduction.full.size} -> "
-                    f"{len(cmp.kept)} DOFs ({cmp.reduction.method}), kept {', '.join(cmp.kept)}",
-                    {
-                        "mode": [p.reduced_index for p in cmp.pairs],
-                        "description": [p.description for p in cmp.pairs],
-                        "reduced [Hz]": [p.reduced_hz for p in cmp.pairs],
-                        "full [Hz]": [p.full_hz for p in cmp.pairs],
-                        "error [%]": [f"{100.0 * p.relative_error:+.3f}" for p in cmp.pairs],
-                        "MAC": [f"{p.mac:.4f}" for p in cmp.pairs],
-                    },
-                )
-            )
-            band = f"{cmp.frequencies_hz[0]:g}-{cmp.frequencies_hz[-1]:g} Hz"
-            console.print(
-                table(
-                    f"largest mobility difference, unit torque at {cmp.excitation}, {band}",
-                    {
-                        "DOF": list(cmp.kept),
-                        "max |dB difference|": cmp.max_db_difference,
-                    },
-                    digits=3,
-                )
-            )
-
-        finish(outputs, folder, reduce_payload(cmp), as_json, show)
+    return Run(outputs, reduce_payload(cmp), show)

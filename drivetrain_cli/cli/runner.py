@@ -84,15 +84,20 @@ def _frf(models: Models, plots: bool) -> Run:
 
 
 def _reduce(models: Models, plots: bool) -> Run:
-    """``drivetrain reduce``'s computation and JSON document, as ``reduce.json``."""
-    from .reduce import reduce_payload, reduce_results
+    """``drivetrain reduce``: the full model against its default reduction (Eqs 20-28, Table 4)."""
+    from .reduce import reduce_run
 
     loaded = models.loaded
-    cmp = reduce_results(loaded, loaded.network(), None, "lumped", frf_grid(loaded))
-    outputs = Outputs()
-    payload = reduce_payload(cmp)
-    outputs.add("reduce.json", json_text(payload))
-    return Run(outputs, payload, lambda: None)
+    return reduce_run(loaded, loaded.network(), None, "lumped", frf_grid(loaded), plots=plots)
+
+
+def _dmf(models: Models, plots: bool) -> Run:
+    """``drivetrain dmf --reduced``: SMF against DMF at the firing frequency (Table 5, Figs 7-8)."""
+    from .dmf import dmf_run
+    from .engine import firing_hz
+
+    loaded = models.loaded
+    return dmf_run(loaded, None, True, firing_hz(loaded), frf_grid(loaded), plots=plots)
 
 
 def _clutch_sweep(models: Models, plots: bool) -> Run:
@@ -122,6 +127,7 @@ ANALYSES: dict[str, Callable[[Models, bool], Run]] = {
     "modes": _modes,
     "frf": _frf,
     "reduce": _reduce,
+    "dmf": _dmf,
     "clutch-sweep": _clutch_sweep,
     "campbell": _campbell,
     "orders": _orders,
@@ -140,7 +146,26 @@ def analysis_names(loaded: LoadedConfig) -> list[str]:
                     field=f"analyses.{k}",
                 )
             )
+        lacking = _lacking(loaded, name)
+        if lacking:
+            raise loaded.locate(
+                ConfigError(
+                    f"analysis {name!r} {lacking}, or drop {name!r} from analyses",
+                    field=f"analyses.{k}",
+                )
+            )
     return names
+
+
+def _lacking(loaded: LoadedConfig, name: str) -> str | None:
+    """Why analysis ``name`` cannot run on this config and what to add, or None if it can."""
+    config = loaded.config
+    if name == "dmf":
+        if config.dmf is None:
+            return "compares the flywheel with a dual-mass flywheel: add a 'dmf:' section"
+        if config.engine is None or not config.engine.operating_rpm:
+            return "gives TR_if at the firing frequency: add engine.operating_rpm"
+    return None
 
 
 def run_analyses(models: Models, names: list[str], plots: bool = True) -> tuple[Outputs, dict]:

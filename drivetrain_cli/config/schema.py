@@ -329,7 +329,7 @@ class Engine(Strict):
         return self
 
 
-AnalysisName = Literal["modes", "frf", "reduce", "clutch-sweep", "campbell", "orders"]
+AnalysisName = Literal["modes", "frf", "reduce", "dmf", "clutch-sweep", "campbell", "orders"]
 
 
 class DrivetrainConfig(Strict):
