@@ -141,6 +141,23 @@ READINGS: tuple[tuple[str, str], ...] = (
         "k_C of Table 1. Time share x in k_c3 gives k_eff = x k_c3 + (1 - x) k_c4.",
     ),
     (
+        "Engine (Sec 3.1)",
+        "The paper gives the operating point, WOT at 1800 rpm, but not the engine. A four-cylinder "
+        "four-stroke engine is assumed: it fires at engine order 2, 60 Hz at 1800 rpm, where the "
+        "report reads Fig 8's TR_if. That frequency lies on the SMF clutch mode (60.6 Hz), so the "
+        "SMF value there is governed by the assumed 5 % modal damping.",
+    ),
+    (
+        "DMF clutch (Sec 3.3)",
+        "With the DMF the clutch stiffness is k_C = 10,000 N*m/rad, as the text states, in place "
+        "of the SMF's 1838 N*m/rad; configs/paper.yaml carries it as dmf.clutch_stiffness.",
+    ),
+    (
+        "Clutch stages 1 and 2 (Fig 9)",
+        "Only k_c3 and k_c4 are printed. The stage-1 and stage-2 stiffnesses and every transition "
+        "angle in configs/paper.yaml are illustrative; Tables 4-6 do not use them.",
+    ),
+    (
         "Reduced model (Sec 2.2)",
         "Table 5 and Table 6 are computed with the reduced model (their SMF / k_c4 columns are the "
         "6-DOF 7.6 and 60.6 Hz of Table 4).",

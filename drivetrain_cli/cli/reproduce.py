@@ -256,7 +256,7 @@ def _summary(checks, report: Path, written: list[Path]) -> None:
         console.print(f"[red]FAIL[/]: {len(failed)} printed value(s) not reproduced, unexplained")
     else:
         console.print(
-            f"[green]reproduced[/]: {len(checks) - traced} of {len(checks)} printed values match; "
+            f"[green]reproduced[/]: {len(checks) - traced} of {len(checks)} printed cells match; "
             f"{traced} differ for reasons traced to the paper (see the report)"
         )
     console.print(f"report: {report}")

@@ -220,8 +220,10 @@ class NetMesh(Strict):
 
     @model_validator(mode="after")
     def _stiff_or_rigid(self) -> NetMesh:
-        if self.rigid == (self.stiffness is not None):
-            raise ValueError("a mesh needs either a stiffness or 'rigid: true', not both")
+        if self.rigid and self.stiffness is not None:
+            raise ValueError("a mesh takes a stiffness or 'rigid: true', not both")
+        if not self.rigid and self.stiffness is None:
+            raise ValueError("a mesh needs a stiffness (linear, N/m) or 'rigid: true'")
         return self
 
 

@@ -91,9 +91,10 @@ def reproduce_report(
         f"**FAIL**: {len(failed)} of {len(checks)} printed values are not reproduced and not "
         "explained."
         if failed
-        else f"**Reproduced**: all {len(checks)} printed values of Tables 4-6 agree with the "
-        f"computation to the printed digits, or differ for a reason traced to the paper "
-        f"({len(traced)} cells, explained below)."
+        else f"**Reproduced**: all {len(checks)} printed cells of Tables 4-6 (frequencies, and "
+        "Table 5's '-' for the flywheel mode an SMF does not have) agree with the computation to "
+        f"the printed digits, or differ for a reason traced to the paper ({len(traced)} cells, "
+        "explained below)."
     )
     out = [
         "# Yoon & Lee (2013), reproduced\n",
