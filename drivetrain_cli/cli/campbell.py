@@ -147,8 +147,14 @@ def campbell_run(
             f"{note}; firing engine order {firing(engine):g}; idle {engine.idle_rpm:g} rpm, "
             f"max {engine.max_rpm:g} rpm; orders {', '.join(f'{o:g}' for o in orders)}"
         )
-        view = dict(columns)
-        view["rpm"] = [round(r, 1) for r in columns["rpm"]]
+        view = {
+            "mode": columns["mode"],
+            "description": columns["description"],
+            "frequency [Hz]": columns["frequency_hz"],
+            "order": [f"{o:g}" for o in columns["order"]],
+            "speed [rpm]": [f"{r:.0f}" for r in columns["rpm"]],
+            "region": columns["region"],
+        }
         console.print(
             table(f"{system.name}: critical speeds in {lo:g}-{hi:g} rpm (elastic modes)", view)
         )
