@@ -259,7 +259,7 @@ def _show_orders(loaded, engine, note, torque_note, names, systems, results, ord
             rows["rattle ranges"].append(_ranges_text(d.ranges))
         for line in notes:
             console.print(f"[dim]{name}: {line}[/dim]")
-    console.print(table(f"{loaded.name}: rattle risk, order {order:g}", rows))
+    console.print(table(f"{systems[0].name}: rattle risk, order {order:g}", rows))
     points = list(engine.operating_rpm)
     for name, system, (response, ratio, _, _) in zip(names, systems, results, strict=True):
         at = {r: response.problem.acceleration(r)[:, 0] for r in points}
