@@ -21,7 +21,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -31,7 +31,7 @@ from ..model.elements import Coupling
 from ..model.network import tagged
 
 Method = Literal["lumped", "guyan"]
-METHODS: tuple[str, ...] = ("lumped", "guyan")
+METHODS: tuple[Method, ...] = get_args(Method)
 KEEP_ROLES = ("engine", "secondary", "hub", "gearbox", "watch", "output", "vehicle")
 
 
@@ -67,7 +67,7 @@ def default_keep(network: Network) -> list[str]:
 
 
 def reduce_network(
-    network: Network, keep: Sequence[str] | None = None, method: str = "lumped"
+    network: Network, keep: Sequence[str] | None = None, method: Method | str = "lumped"
 ) -> Reduction:
     """Reduce ``network`` to the DOFs ``keep`` (default :func:`default_keep`) by ``method``."""
     if method not in METHODS:
