@@ -402,3 +402,18 @@ def test_frf_response_at_a_rigidly_geared_node(tmp_path: Path) -> None:
     np.testing.assert_allclose(ratio, mesh.radius_a / mesh.radius_b, rtol=1e-12)
     phase = np.array(data["transmissibility"]["os"]["deg"]) - data["transmissibility"]["cs"]["deg"]
     np.testing.assert_allclose(np.abs(np.remainder(phase, 360.0) - 180.0), 0.0, atol=1e-9)
+
+
+def test_frf_resonances_put_the_peaks_on_the_grid(tmp_path: Path) -> None:
+    # a 0.25 Hz grid misses the top of the 5 %-damped 7.6 Hz peak; --resonances samples it
+    args = ["frf", PAPER, "--response", "f", "--json", "--no-plots", "--out", tmp_path]
+    coarse = json.loads(run(*args).stdout)
+    exact = json.loads(run(*args, "--resonances").stdout)
+    f = np.array(exact["frequency_hz"])
+    modes = json.loads(run("modes", PAPER, "--json", "--no-plots", "--out", tmp_path).stdout)
+    f_n = [m["frequency_hz"] for m in modes["modes"] if 0.5 < m["frequency_hz"] < 500.0]
+    assert f.size == len(coarse["frequency_hz"]) + len(f_n)
+    assert all(np.any(f == x) for x in f_n)
+    peak_coarse = max(coarse["mobility"]["f"]["abs"])
+    peak_exact = max(exact["mobility"]["f"]["abs"])
+    assert peak_exact > 1.02 * peak_coarse

@@ -160,6 +160,12 @@ def frf(
     fmax: Annotated[float | None, typer.Option("--fmax", help="highest frequency [Hz]")] = None,
     points: Annotated[int | None, typer.Option("--points", help="number of frequencies")] = None,
     log: Annotated[bool, typer.Option("--log", help="logarithmic frequency grid")] = False,
+    resonances: Annotated[
+        bool,
+        typer.Option(
+            "--resonances", help="add the natural frequencies in the band to the grid (exact peaks)"
+        ),
+    ] = False,
     damping: Annotated[
         float | None, typer.Option("--damping", help="modal damping ratio for every mode")
     ] = None,
@@ -182,6 +188,7 @@ def frf(
             fmax=fmax,
             points=points,
             log=log,
+            resonances=resonances,
             damping=damping,
             dmf=dmf,
             plots=not no_plots,
@@ -200,11 +207,17 @@ def frf_run(
     fmax: float | None = None,
     points: int | None = None,
     log: bool = False,
+    resonances: bool = False,
     damping: float | None = None,
     dmf: bool = False,
     plots: bool = True,
 ) -> Run:
-    """Compute the FRF the config's ``frf:`` section (and the overrides) asks for; stage it."""
+    """Compute the FRF the config's ``frf:`` section (and the overrides) asks for; stage it.
+
+    ``resonances`` merges the elastic natural frequencies inside the band into the grid, so a
+    lightly damped peak is not under-read between two samples (at 5 % damping and 0.25 Hz
+    spacing the 7.6 Hz surging peak of the paper model reads ~4 % low without it).
+    """
     spec = loaded.config.frf
     default = spec.excite or system.roles.get("engine") or system.dofs[0]
     exc = default if excite is None else excite
@@ -218,6 +231,9 @@ def frf_run(
     grid = frf_grid(loaded, fmin, fmax, points, log)
     model = damping_model(loaded, damping)
     modal = solve_modes(system)
+    if resonances:
+        f_n = modal.frequencies_hz[modal.n_rigid :]
+        grid = np.union1d(grid, f_n[(f_n > grid[0]) & (f_n < grid[-1])])
     result = frequency_response(modal, grid, exc, model)
     # responses may be nodes folded into a DOF: FrequencyResponse.response reads them exactly
     mobility, transmissibility = result.mobility, result.transmissibility()
