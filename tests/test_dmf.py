@@ -136,3 +136,33 @@ def test_transmissibility_at_a_frequency_off_the_grid_is_exact() -> None:
         expected = k / (k - (2 * math.pi * at) ** 2 * J2)
         assert cmp.at("smf") == pytest.approx(expected, rel=1e-12)
         assert cmp.at("dmf") == cmp.at("smf")
+
+
+def test_names_of_the_base_driveline_follow_the_dmf(tmp_path) -> None:
+    # the config's frf section names the flywheel f; with the DMF that is the primary mass fa
+    from typer.testing import CliRunner
+
+    from drivetrain_cli.cli import app
+    from drivetrain_cli.config import load
+    from drivetrain_cli.model import assemble
+
+    system = assemble(load("configs/paper.yaml").network(dmf=True))
+    assert system.resolve("f") == "fa" and system.resolve("h") == "h"
+    result = CliRunner().invoke(
+        app,
+        [
+            "frf",
+            "configs/paper.yaml",
+            "--dmf",
+            "--reduced",
+            "--json",
+            "--no-plots",
+            "--points",
+            "50",
+            "--out",
+            str(tmp_path),
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["excitation"] == "fa" and list(data["mobility"]) == ["fa", "h", "i"]

@@ -309,4 +309,5 @@ def _in_kept_coordinates(
         tuple(kept),
         springs,
         roles,
+        {old: new for old, new in body.renamed.items() if new in kept},
     )

@@ -220,12 +220,10 @@ def frf_run(
     """
     spec = loaded.config.frf
     default = spec.excite or system.roles.get("engine") or system.dofs[0]
-    exc = default if excite is None else excite
-    if dmf and excite is None and exc == "f":
-        exc = system.roles["engine"]
-    responses = response or spec.responses or list(system.dofs)
-    if dmf and not response:
-        responses = [system.roles["engine"] if r == "f" else r for r in responses]
+    # the config's names were written for the base driveline: they follow a variant (the
+    # flywheel f is fa with a DMF); names given on the command line are taken as they are
+    exc = system.resolve(default) if excite is None else excite
+    responses = response or [system.resolve(r) for r in spec.responses or system.dofs]
     for r in [exc, *responses]:
         system.index(r)
     grid = frf_grid(loaded, fmin, fmax, points, log)

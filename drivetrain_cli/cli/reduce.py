@@ -35,14 +35,15 @@ from .common import (
 
 if TYPE_CHECKING:
     from ..analysis.compare import ReductionComparison
-    from ..model import Network
+    from ..model import Network, System
 
 
-def shown_responses(loaded: LoadedConfig, kept: tuple[str, ...], engine: str) -> list[str]:
-    """Fig 5's responses: the config's FRF responses that are kept (f read as the engine DOF)."""
-    wanted = loaded.config.frf.responses or list(kept[:3])
-    mapped = [engine if r == "f" and "f" not in kept else r for r in wanted]
-    return [r for r in mapped if r in kept] or list(kept[:3])
+def shown_responses(loaded: LoadedConfig, system: System) -> list[str]:
+    """Fig 5's responses: the config's FRF responses that ``system`` keeps (names resolved
+    through the variant, so the flywheel f is the DMF primary fa)."""
+    kept = system.dofs
+    wanted = [system.resolve(r) for r in loaded.config.frf.responses or kept[:3]]
+    return [r for r in wanted if r in kept] or list(kept[:3])
 
 
 def reduce_results(
@@ -156,7 +157,7 @@ def reduce_run(
     if plots:
         from ..report.plots import paper as figures
 
-        shown = shown_responses(loaded, cmp.kept, network.role("engine"))
+        shown = shown_responses(loaded, cmp.reduction.reduced)
         outputs.add("reduce.png", figure_bytes(figures.reduction_mobility_figure(cmp, shown)))
         outputs.add("reduce_shapes.png", figure_bytes(figures.reduction_shapes_figure(cmp)))
 

@@ -98,7 +98,6 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
         input_readings=[(name, text.format_map(evidence)) for name, text in READINGS],
         figures=FIGURES,
     )
-    engine = network.role("engine")
     outputs = Outputs()
     outputs.add("report.md", report)
     outputs.add(FIGURES["fig4"], figure_bytes(plots.reduction_shapes_figure(reduction)))
@@ -106,7 +105,7 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
         FIGURES["fig5"],
         figure_bytes(
             plots.reduction_mobility_figure(
-                reduction, shown_responses(loaded, reduction.kept, engine)
+                reduction, shown_responses(loaded, reduction.reduction.reduced)
             )
         ),
     )

@@ -9,7 +9,7 @@ deflection vector in DOF space: e_a − e_b for a shaft, Ra·e_a + Rb·e_b for a
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -36,6 +36,7 @@ class System:
     dofs : DOF names, length n. M, K, C : (n, n) inertia [kg·m²], stiffness [N·m/rad] and
     coupling-damper [N·m·s/rad] matrices. T : (n_nodes, n) constraint matrix, θ_node = T·θ_dof.
     nodes : names of the network inertias (rows of T). springs : the flexible couplings.
+    renamed : DOF names of the base driveline that a variant replaced (see ``Network.renamed``).
     """
 
     name: str
@@ -47,10 +48,15 @@ class System:
     nodes: tuple[str, ...]
     springs: tuple[Spring, ...]
     roles: dict[str, str]
+    renamed: dict[str, str] = field(default_factory=dict)
 
     @property
     def size(self) -> int:
         return len(self.dofs)
+
+    def resolve(self, name: str) -> str:
+        """``name``, or what a variant renamed it to (the flywheel ``f`` becomes ``fa``)."""
+        return self.renamed.get(name, name)
 
     def index(self, dof: str) -> int:
         """Position of ``dof``; a node folded into a DOF by a rigid link maps to that DOF.
@@ -199,4 +205,5 @@ def assemble(network: Network) -> System:
         nodes=network.names,
         springs=tuple(springs),
         roles=dict(network.roles),
+        renamed=dict(network.renamed),
     )

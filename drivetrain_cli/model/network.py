@@ -24,7 +24,9 @@ class Network:
     ``roles`` names the DOFs that analyses look for: ``engine`` (excitation and the engine side of
     rattle criteria), ``gearbox`` (input shaft), ``output``, ``vehicle``, and ``watch`` (a
     comma-separated list of unloaded loose gears to keep in a reduction). ``notes`` holds lines for
-    ``drivetrain validate``, such as the power path of the engaged gear.
+    ``drivetrain validate``, such as the power path of the engaged gear. ``renamed`` maps DOF
+    names a variant replaced to their successors (the flywheel ``f`` to the DMF primary ``fa``),
+    so that names written for the base driveline still resolve (:meth:`System.resolve`).
     """
 
     name: str
@@ -32,6 +34,7 @@ class Network:
     couplings: tuple[Coupling, ...]
     roles: Mapping[str, str] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
+    renamed: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not self.inertias:

@@ -61,6 +61,7 @@ def with_dmf(
         couplings=tuple(couplings),
         roles=roles,
         notes=(*network.notes, f"dual-mass flywheel: {primary_name} -k_f- {secondary_name}"),
+        renamed={**network.renamed, engine: primary_name},
     )
 
 
