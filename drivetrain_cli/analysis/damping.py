@@ -19,9 +19,26 @@ from .modal import ModalResult
 
 @dataclass(frozen=True)
 class ModalDamping:
-    """Modal damping ratios: one value for every elastic mode, or one per elastic mode."""
+    """Modal damping ratios ζ [-]: one value for every elastic mode, or one per elastic mode.
+
+    ``ModalDamping(0.05)`` and ``ModalDamping([0.02, 0.05])`` are both accepted; ``ratios`` is
+    always stored as a tuple of floats.
+    """
 
     ratios: tuple[float, ...] = (0.05,)
+
+    def __post_init__(self) -> None:
+        ratios = self.ratios
+        values = (ratios,) if np.ndim(ratios) == 0 else tuple(np.ravel(ratios))
+        try:
+            if any(isinstance(v, str | bytes) for v in values):
+                raise TypeError
+            object.__setattr__(self, "ratios", tuple(float(v) for v in values))
+        except (TypeError, ValueError):
+            raise ModelError(
+                f"modal damping ratios must be numbers (one, or one per elastic mode), "
+                f"got {ratios!r}"
+            ) from None
 
 
 @dataclass(frozen=True)

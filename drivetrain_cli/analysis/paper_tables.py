@@ -223,6 +223,40 @@ def check(
     return tuple(out)
 
 
+@dataclass(frozen=True)
+class Tally:
+    """How the printed frequencies came out; the cells printed '-' (no such mode) are counted
+    apart, as ``absent``. largest_traced_hz : largest |computed − printed| of a traced cell [Hz].
+    """
+
+    frequencies: int
+    matched: int
+    traced: int
+    largest_traced_hz: float
+    absent: int
+
+    def sentence(self) -> str:
+        """The one-line verdict the CLI prints and the README quotes (tests/test_docs.py)."""
+        return (
+            f"{self.matched} of the {self.frequencies} printed frequencies come out at the "
+            f"printed digits, and the other {self.traced} differ by at most "
+            f"{self.largest_traced_hz:.3f} Hz"
+        )
+
+
+def tally(checks: tuple[Check, ...]) -> Tally:
+    """Count the ``checks`` of printed frequencies by status (see :class:`Tally`)."""
+    numbers = [c for c in checks if c.printed.value is not None]
+    traced = [abs(c.difference) for c in numbers if c.status == "traced" and c.difference]
+    return Tally(
+        frequencies=len(numbers),
+        matched=sum(c.status == "match" for c in numbers),
+        traced=len(traced),
+        largest_traced_hz=max(traced, default=0.0),
+        absent=len(checks) - len(numbers),
+    )
+
+
 def computed_values(
     reduction: ReductionComparison, dmf: DmfComparison, sweep: ClutchSweep
 ) -> dict[str, float | None]:

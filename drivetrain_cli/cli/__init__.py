@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import typer
 
+from .. import __version__
 from . import batch, campbell, core, dmf, orders, reduce, reproduce, sweep
+from .options import StrictCommand
 
 app = typer.Typer(
     name="drivetrain",
@@ -13,19 +17,42 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-# registered in the order `drivetrain --help` lists them
-app.command()(core.modes)
-app.command()(core.frf)
-app.command()(core.validate)
-app.command()(reduce.reduce)
-app.command()(dmf.dmf)
-app.command("clutch-sweep")(sweep.clutch_sweep)
-app.command()(reproduce.reproduce)
-app.command()(batch.batch)
-app.command()(batch.check)
-app.command()(batch.schema)
-app.command()(campbell.campbell)
-app.command()(orders.orders)
+# registered in the order `drivetrain --help` lists them; every command refuses a repeated
+# single-valued option (cli.options)
+COMMANDS = (
+    ("modes", core.modes),
+    ("frf", core.frf),
+    ("validate", core.validate),
+    ("reduce", reduce.reduce),
+    ("dmf", dmf.dmf),
+    ("clutch-sweep", sweep.clutch_sweep),
+    ("reproduce", reproduce.reproduce),
+    ("batch", batch.batch),
+    ("check", batch.check),
+    ("schema", batch.schema),
+    ("campbell", campbell.campbell),
+    ("orders", orders.orders),
+)
+for _name, _command in COMMANDS:
+    app.command(_name, cls=StrictCommand)(_command)
+
+
+def _print_version(value: bool) -> None:
+    if value:
+        typer.echo(f"drivetrain {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", is_eager=True, callback=_print_version, help="print the version and exit"
+        ),
+    ] = False,
+) -> None:
+    """Torsional vibration of vehicle drivelines: modes, FRFs, reduction, DMF, clutch."""
 
 
 def main() -> None:

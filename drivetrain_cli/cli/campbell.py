@@ -32,23 +32,34 @@ if TYPE_CHECKING:
     from ..model import System
 
 OrdersOpt = Annotated[
-    str | None,
+    list[str] | None,
     typer.Option(
         "--orders",
-        help="engine orders, e.g. 1,2,4 (default: 1, firing, 2x firing, harmonics' orders)",
+        help="engine orders, e.g. 1,2,4 or --orders 1 --orders 2 (repeat to add; default: 1, "
+        "firing, 2x firing, the harmonics' orders)",
     ),
 ]
 
 
-def parse_orders(text: str) -> list[float]:
-    """'1,2,4' → [1.0, 2.0, 4.0]; every order in (0, MAX_ORDER]."""
-    try:
-        values = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise OptionError(f"--orders must be numbers separated by commas, got {text!r}") from None
-    if not values:
-        raise OptionError(f"--orders needs at least one order, e.g. 1,2,4; got {text!r}")
-    return [check_order(v, "--orders") for v in values]
+def parse_orders(texts: list[str]) -> list[float]:
+    """['1,2', '4'] → [1.0, 2.0, 4.0]: every ``--orders`` given, in order, each in
+    (0, MAX_ORDER]; an order named twice is kept once."""
+    values: list[float] = []
+    for text in texts:
+        try:
+            items = [float(v) for v in text.split(",") if v.strip()]
+        except ValueError:
+            raise OptionError(
+                f"--orders must be numbers separated by commas, got {text!r}", option="--orders"
+            ) from None
+        if not items:
+            raise OptionError(
+                f"--orders needs at least one order, e.g. 1,2,4; got {text!r}", option="--orders"
+            )
+        for v in items:
+            if check_order(v, "--orders") not in values:
+                values.append(v)
+    return values
 
 
 def campbell(
@@ -67,7 +78,7 @@ def campbell(
         loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
         engine, _ = engine_of(loaded)
         span = parse_rpm(rpm) if rpm is not None else (0.0, engine.max_rpm)
-        chosen = parse_orders(orders) if orders is not None else None
+        chosen = parse_orders(orders) if orders else None
         run = campbell_run(loaded, system, chosen, span, plots=not no_plots)
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
@@ -119,7 +130,7 @@ def campbell_run(
             orders,
             (lo, hi),
             (engine.idle_rpm, engine.max_rpm),
-            list(engine.operating_rpm),
+            [r for r in engine.operating_rpm if lo <= r <= hi],  # the axis spans lo-hi
             marks,
             f"{system.name}: Campbell diagram (firing engine order {firing(engine):g})",
         )

@@ -48,14 +48,22 @@ MAX_POINTS = 100_000  # points of a frequency or speed grid
 
 
 class OptionError(DrivetrainError):
-    """A command-line option has a value it cannot take; the message names both."""
+    """A command-line option has a value it cannot take; the message names both.
+
+    option : the option's name (``--fmin``), the ``field`` of the ``--json`` error document.
+    """
+
+    def __init__(self, message: str, *, option: str | None = None) -> None:
+        super().__init__(message)
+        self.option = option
 
 
 def check_hz(value: float, option: str) -> float:
     """``value`` [Hz] if it is a frequency an option may name, else an :class:`OptionError`."""
     if not (math.isfinite(value) and MIN_HZ <= value <= MAX_HZ):
         raise OptionError(
-            f"{option} must be a frequency between {MIN_HZ:g} and {MAX_HZ:g} Hz, got {value:g}"
+            f"{option} must be a frequency between {MIN_HZ:g} and {MAX_HZ:g} Hz, got {value:g}",
+            option=option,
         )
     return value
 
@@ -63,7 +71,9 @@ def check_hz(value: float, option: str) -> float:
 def check_points(value: int, option: str = "--points") -> int:
     """``value`` if it is a grid size from 2 to :data:`MAX_POINTS`."""
     if not 2 <= value <= MAX_POINTS:
-        raise OptionError(f"{option} must be a whole number from 2 to {MAX_POINTS}, got {value}")
+        raise OptionError(
+            f"{option} must be a whole number from 2 to {MAX_POINTS}, got {value}", option=option
+        )
     return value
 
 
@@ -134,7 +144,9 @@ def damping_model(loaded: LoadedConfig, zeta: float | None) -> ModalDamping | Ra
 
     if zeta is not None:
         if not 0.0 <= zeta < 1.0:
-            raise OptionError(f"--damping must be a damping ratio in [0, 1), got {zeta:g}")
+            raise OptionError(
+                f"--damping must be a damping ratio in [0, 1), got {zeta:g}", option="--damping"
+            )
         return ModalDamping((zeta,))
     spec = loaded.config.damping
     if spec.rayleigh is not None:
@@ -177,26 +189,28 @@ def parse_span(
     parts = text.split(":")
     form = "LO:HI or LO:HI:N" if max_n else "LO:HI"
     if len(parts) not in ((2, 3) if max_n else (2,)):
-        raise OptionError(f"{option} must be {form}, got {text!r}")
+        raise OptionError(f"{option} must be {form}, got {text!r}", option=option)
     values = []
     for part in parts[:2]:
         try:
             values.append(parse_quantity(part, unit) if unit else float(part))
         except UnitError as exc:
-            raise OptionError(f"{option} {text!r}: {exc}") from None
+            raise OptionError(f"{option} {text!r}: {exc}", option=option) from None
         except ValueError:
-            raise OptionError(f"{option} {text!r}: {part.strip()!r} is not a number") from None
+            raise OptionError(
+                f"{option} {text!r}: {part.strip()!r} is not a number", option=option
+            ) from None
     lo, hi = values
     if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi):
-        raise OptionError(f"{option} needs finite values 0 <= LO < HI, got {text!r}")
+        raise OptionError(f"{option} needs finite values 0 <= LO < HI, got {text!r}", option=option)
     n = None
     if len(parts) == 3:
         try:
             n = int(parts[2])
         except ValueError:
-            raise OptionError(f"{option} {text!r}: N must be a whole number") from None
+            raise OptionError(f"{option} {text!r}: N must be a whole number", option=option) from None
         if not 2 <= n <= (max_n or 0):
-            raise OptionError(f"{option} {text!r}: N must be from 2 to {max_n}")
+            raise OptionError(f"{option} {text!r}: N must be from 2 to {max_n}", option=option)
     return lo, hi, n
 
 
@@ -211,17 +225,42 @@ def fail(message: str, code: int = 2) -> None:
     raise typer.Exit(code)
 
 
+def problems(exc: DrivetrainError) -> list[DrivetrainError]:
+    """The independent problems ``exc`` reports: a :class:`ConfigErrors`' list, the
+    ``problems`` a ConfigError may carry, or ``exc`` alone."""
+    if isinstance(exc, ConfigErrors):
+        return list(exc.errors)
+    return list(getattr(exc, "problems", None) or [exc])
+
+
+def error_entry_of(exc: DrivetrainError) -> dict[str, Any]:
+    """One problem of ``--json``'s error document: file, line, field (or option), message."""
+    from .options import error_entry
+
+    if isinstance(exc, ConfigError):
+        return error_entry(exc.message, file=exc.file, line=exc.line, field=exc.field)
+    return error_entry(str(exc), field=getattr(exc, "option", None))
+
+
 @contextmanager
-def guarded() -> Iterator[None]:
-    """Turn drivetrain's errors into one clear message each and exit code 2; warnings to stderr."""
+def guarded(as_json: bool | None = None) -> Iterator[None]:
+    """Turn drivetrain's errors into one clear message each and exit code 2; warnings to stderr.
+
+    With ``--json`` (``as_json``, by default read from the running command's options) the
+    problems are also printed on stdout as ``{"error": {file, line, field, message}}``, with
+    ``"errors": [...]`` listing them all when there are several.
+    """
+    from .options import error_document, json_requested
+
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
             yield
-        except ConfigErrors as exc:
-            fail("\n".join(f"error: {e}" for e in exc.errors))
         except DrivetrainError as exc:
-            fail(f"error: {exc}")
+            found = problems(exc)
+            if as_json if as_json is not None else json_requested():
+                sys.stdout.write(error_document([error_entry_of(e) for e in found]))
+            fail("\n".join(f"error: {e}" for e in found))
         finally:
             seen = set()
             for w in caught:

@@ -50,9 +50,17 @@ def modes_payload(modal: ModalResult, shown: int, refer_to: str | None) -> dict:
     }
 
 
-def shape_plot_modes(modal: ModalResult, count: int = 3) -> list[int]:
-    """Indices of the first ``count`` elastic modes (the paper's Fig 4 shows three)."""
-    return list(range(modal.n_rigid, min(modal.n_rigid + count, len(modal.omega))))
+#: panels of the mode-shape plot without --modes, and at most (one panel per mode)
+SHAPE_PANELS, MAX_SHAPE_PANELS = 4, 8
+
+
+def shape_plot_modes(modal: ModalResult, shown: int | None = None) -> list[int]:
+    """Indices of the elastic modes the mode-shape plot draws: those among the first ``shown``
+    modes listed (``--modes``), else the first :data:`SHAPE_PANELS`; at most
+    :data:`MAX_SHAPE_PANELS`, lowest first."""
+    stop = len(modal.omega) if shown is None else min(shown, len(modal.omega))
+    elastic = list(range(modal.n_rigid, stop)) or list(range(stop))  # rigid only if nothing else
+    return elastic[: SHAPE_PANELS if shown is None else MAX_SHAPE_PANELS]
 
 
 def modes(
@@ -88,6 +96,8 @@ def modes_run(
     if refer_to is not None:
         system.index(refer_to)
     shown = min(n_modes or system.size, system.size)
+    plotted = shape_plot_modes(modal, n_modes)
+    capped = n_modes is not None and len(plotted) < len(range(modal.n_rigid, shown))
     shapes = modal.scaled_shapes(refer_to)
     outputs = Outputs()
     outputs.add(
@@ -126,9 +136,7 @@ def modes_run(
             modal.descriptions,
         )
         ref = f", referred to {plot_ref} (each DOF over its speed ratio)" if plot_ref else ""
-        figure = mode_shapes_figure(
-            [shape_set], shape_plot_modes(modal, 4), f"{system.name}: mode shapes{ref}"
-        )
+        figure = mode_shapes_figure([shape_set], plotted, f"{system.name}: mode shapes{ref}")
         outputs.add("mode_shapes.png", figure_bytes(figure))
 
     def show() -> None:
@@ -144,6 +152,11 @@ def modes_run(
                 },
             )
         )
+        if plots and capped:
+            rich_console().print(
+                f"note: mode_shapes.png draws modes {plotted[0]}-{plotted[-1]}, at most "
+                f"{MAX_SHAPE_PANELS} panels; mode_shapes.csv holds every mode"
+            )
 
     return Run(outputs, modes_payload(modal, shown, refer_to), show)
 

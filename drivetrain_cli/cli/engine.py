@@ -27,9 +27,9 @@ def parse_rpm(text: str, positive: bool = False) -> tuple[float, float]:
     """``--rpm LO:HI`` → (lo, hi) [rpm]: 0 <= LO < HI <= :data:`MAX_RPM`, LO > 0 if ``positive``."""
     lo, hi, _ = parse_span(text, "--rpm")
     if hi > MAX_RPM:
-        raise OptionError(f"--rpm {text!r}: HI must be at most {MAX_RPM:g} rpm")
+        raise OptionError(f"--rpm {text!r}: HI must be at most {MAX_RPM:g} rpm", option="--rpm")
     if positive and lo <= 0.0:
-        raise OptionError(f"--rpm {text!r}: a forced response needs LO > 0 rpm")
+        raise OptionError(f"--rpm {text!r}: a forced response needs LO > 0 rpm", option="--rpm")
     return lo, hi
 
 
@@ -37,7 +37,8 @@ def check_order(value: float, option: str) -> float:
     """``value`` if it is an engine order in (0, :data:`MAX_ORDER`] [per rev]."""
     if not (math.isfinite(value) and 0.0 < value <= MAX_ORDER):
         raise OptionError(
-            f"{option} must be an engine order > 0 and at most {MAX_ORDER:g}, got {value:g}"
+            f"{option} must be an engine order > 0 and at most {MAX_ORDER:g}, got {value:g}",
+            option=option,
         )
     return value
 

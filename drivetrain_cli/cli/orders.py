@@ -8,6 +8,7 @@ import numpy as np
 import typer
 
 from ..config import LoadedConfig, load
+from ..config.schema import Engine
 from ..errors import ConfigError
 from ..report.export import Outputs, csv_bytes, figure_bytes
 from .common import (
@@ -16,6 +17,7 @@ from .common import (
     EngagedOpt,
     JsonOpt,
     NoPlotsOpt,
+    OptionError,
     OutOpt,
     ReducedOpt,
     Run,
@@ -57,6 +59,10 @@ def orders(
 ) -> None:
     """Forced response to an engine order across speed, and rattle risk (paper Sec. 3.1, Fig 3)."""
     with guarded():
+        if compare_dmf and dmf:
+            raise OptionError(
+                "--compare-dmf runs the SMF and the DMF side by side; drop --dmf", option="--dmf"
+            )
         loaded = load(config)
         engine, _ = engine_of(loaded)
         span = (engine.idle_rpm, engine.max_rpm) if rpm is None else parse_rpm(rpm, positive=True)
@@ -143,11 +149,21 @@ def orders_run(
         if harmonic.given
         else f"no engine.harmonics entry for order {order:g}: unit torque 1 N·m (0-peak)"
     )
+    notes = held_flat(harmonic, rpm_range)
+    inside, outside = operating_points(engine, rpm_range)
+    if outside:
+        notes.append(
+            f"operating points outside {rpm_range[0]:g}-{rpm_range[1]:g} rpm, not shown: "
+            f"{', '.join(f'{r:g}' for r in outside)} rpm"
+        )
+    shown = engine.model_copy(update={"operating_rpm": inside})  # the points the run covers
     results = [_one_variant(loaded, s, harmonic, rpm_range, points) for s in systems]
     names = ["DMF" if d else "SMF" for d in dmf_flags]
     outputs = Outputs()
     payloads = {}
-    for name, system, (response, ratio, drag, _) in zip(names, systems, results, strict=True):
+    for name, system, (response, ratio, drag, variant_notes) in zip(
+        names, systems, results, strict=True
+    ):
         columns: dict[str, Any] = {
             "rpm": response.rpm,
             "frequency_hz": response.frequency_hz,
@@ -167,16 +183,48 @@ def orders_run(
             "rpm": response.rpm,
             "acceleration": {dof: response.magnitude(dof) for dof in system.dofs},
             "rattle_ranges": [[lo, hi] for lo, hi in ratio.ranges],
+            "notes": [*notes, *variant_notes],
         }
     if plots:
-        figure = _orders_figure(systems[0].name, engine, names, results, torque_note)
+        figure = _orders_figure(systems[0].name, shown, names, results, torque_note)
         outputs.add("orders.png", figure)
     payload = payloads[names[0].lower()] if len(systems) == 1 else payloads
 
     def show() -> None:
-        _show_orders(loaded, engine, note, torque_note, names, systems, results, order)
+        _show_orders(loaded, shown, note, torque_note, names, systems, results, order)
+        for line in notes:
+            rich_console().print(f"note: {line}")
 
     return Run(outputs, payload, show)
+
+
+def held_flat(harmonic: TorqueHarmonic, rpm_range: tuple[float, float]) -> list[str]:
+    """Notes for the parts of ``rpm_range`` [rpm] where a harmonic's torque table is held at
+    its end values (:meth:`TorqueHarmonic.at` extrapolates flat); none for a constant."""
+    if not harmonic.given or harmonic.rpm.size < 2:
+        return []
+    lo, hi = rpm_range
+    first, last = float(harmonic.rpm[0]), float(harmonic.rpm[-1])
+    name = f"engine.harmonics order {harmonic.order:g}"
+    notes = []
+    if lo < first:
+        notes.append(
+            f"{name}: the table starts at {first:g} rpm; below it the torque is held at "
+            f"{harmonic.torque[0]:g} N·m ({lo:g}-{first:g} rpm)"
+        )
+    if hi > last:
+        notes.append(
+            f"{name}: the table ends at {last:g} rpm; above it the torque is held at "
+            f"{harmonic.torque[-1]:g} N·m ({last:g}-{hi:g} rpm)"
+        )
+    return notes
+
+
+def operating_points(engine: Engine, rpm_range: tuple[float, float]) -> tuple[list[float], list[float]]:
+    """The engine's operating speeds [rpm] inside ``rpm_range`` (ends included), and outside."""
+    lo, hi = rpm_range
+    inside = [r for r in engine.operating_rpm if lo <= r <= hi]
+    return inside, [r for r in engine.operating_rpm if not lo <= r <= hi]
 
 
 def _orders_figure(model: str, engine, names, results, torque_note) -> bytes:
@@ -260,8 +308,10 @@ def _show_orders(loaded, engine, note, torque_note, names, systems, results, ord
         for line in notes:
             console.print(f"[dim]{name}: {line}[/dim]")
     console.print(table(f"{systems[0].name}: rattle risk, order {order:g}", rows))
-    points = list(engine.operating_rpm)
+    points = list(engine.operating_rpm)  # those inside the speed range
     for name, system, (response, ratio, _, _) in zip(names, systems, results, strict=True):
+        if not points:
+            break
         at = {r: response.problem.acceleration(r)[:, 0] for r in points}
         view: dict[str, list] = {"rpm": points, "f [Hz]": [order * r / 60.0 for r in points]}
         for dof in (ratio.engine, ratio.gearbox):

@@ -7,9 +7,9 @@ and writes the report, its figures and checks.csv.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -21,6 +21,11 @@ from .dmf import dmf_results
 from .engine import firing_hz
 from .reduce import reduce_results, shown_responses
 from .sweep import clutch_stages, sweep_results
+
+if TYPE_CHECKING:
+    from ..analysis.compare import DmfComparison, ReductionComparison
+    from ..analysis.paper_tables import Check
+    from ..analysis.sweep import ClutchSweep
 
 FIGURES = {
     "fig4": "fig4_mode_shapes.png",
@@ -56,24 +61,24 @@ def reproduce(
         raise typer.Exit(code)
 
 
-def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> int:
-    """Reproduce the paper from ``config`` into ``out``; returns the exit code (0 or 1)."""
-    from ..analysis.paper_tables import (
-        EVIDENCE,
-        READINGS,
-        TABLE6_MEASURED_HZ,
-        TABLE6_SHARES,
-        check,
-        computed_values,
-        rounded,
-    )
-    from ..analysis.sweep import share_readings
-    from ..report.markdown import reproduce_report
-    from ..report.plots import paper as plots
+@dataclass(frozen=True)
+class PaperRun:
+    """What reproducing the paper from one config computed, before anything is written."""
 
-    loaded = load(config)
+    reduction: ReductionComparison
+    dmf: DmfComparison
+    sweep: ClutchSweep
+    readings: list
+    evidence: dict[str, object]
+    checks: tuple[Check, ...]
+
+
+def paper_run(loaded: LoadedConfig) -> PaperRun:
+    """Compute Tables 4-6 from ``loaded`` and check every printed value (no figures, no files)."""
+    from ..analysis.paper_tables import TABLE6_MEASURED_HZ, TABLE6_SHARES, check, computed_values
+    from ..analysis.sweep import share_readings
+
     _require_paper_sections(loaded)
-    folder = output_folder(out, "reproduce")
     grid = frf_grid(loaded, log=True)  # the 7.6 and 23 Hz modes stay legible beside 273 Hz
     network = loaded.network()
     reduction = reduce_results(loaded, network, None, "lumped", grid)
@@ -85,7 +90,20 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
     values = computed_values(reduction, dmf, sweep)
     readings = share_readings(network, sweep.soft, sweep.stiff, shares)
     evidence = _evidence(loaded, network, values, sweep, readings)
-    checks = check(values, evidence)
+    return PaperRun(reduction, dmf, sweep, readings, evidence, check(values, evidence))
+
+
+def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> int:
+    """Reproduce the paper from ``config`` into ``out``; returns the exit code (0 or 1)."""
+    from ..analysis.paper_tables import EVIDENCE, READINGS, rounded
+    from ..report.markdown import reproduce_report
+    from ..report.plots import paper as plots
+
+    loaded = load(config)
+    run = paper_run(loaded)
+    folder = output_folder(out, "reproduce")
+    reduction, dmf, sweep, readings = run.reduction, run.dmf, run.sweep, run.readings
+    evidence, checks = run.evidence, run.checks
 
     report = reproduce_report(
         config=shown or str(config),
@@ -232,7 +250,7 @@ def _dmf_with_text_reading(loaded) -> dict[str, float] | None:
 def _summary(checks, report: Path, written: list[Path]) -> None:
     from rich.table import Table
 
-    from ..analysis.paper_tables import rounded
+    from ..analysis.paper_tables import rounded, tally
 
     colour = {"match": "green", "traced": "yellow", "unexplained": "red", "stale": "red"}
     view = Table(title="Yoon & Lee (2013): printed vs computed", title_justify="left")
@@ -250,13 +268,14 @@ def _summary(checks, report: Path, written: list[Path]) -> None:
     console = rich_console()
     console.print(view)
     failed = [c for c in checks if not c.ok]
-    traced = sum(c.status == "traced" for c in checks)
     if failed:
         console.print(f"[red]FAIL[/]: {len(failed)} printed value(s) not reproduced, unexplained")
     else:
+        count = tally(checks)
+        absent = f"; the {count.absent} cell(s) printed '-' have no such mode here either"
         console.print(
-            f"[green]reproduced[/]: {len(checks) - traced} of {len(checks)} printed cells match; "
-            f"{traced} differ for reasons traced to the paper (see the report)"
+            f"[green]reproduced[/]: {count.sentence()}, for reasons traced to the paper (see the "
+            f"report){absent if count.absent else ''}"
         )
     console.print(f"report: {report}")
     console.print(f"[dim]wrote {', '.join(str(p) for p in written)}[/dim]")

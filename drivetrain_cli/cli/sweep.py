@@ -209,9 +209,10 @@ def clutch_sweep(
         typer.Option("--stages", help="two clutch stage labels, e.g. --stages 3 4"),
     ] = None,
     shares: Annotated[
-        str | None,
+        list[str] | None,
         typer.Option(
-            "--shares", help=f"time shares first:second stage, comma-separated [{DEFAULT_SHARES}]"
+            "--shares",
+            help=f"time shares first:second stage, comma-separated or repeated [{DEFAULT_SHARES}]",
         ),
     ] = None,
     measured: Annotated[
@@ -264,7 +265,7 @@ def clutch_sweep(
         run = clutch_sweep_run(
             loaded,
             stages=stages,
-            shares=DEFAULT_SHARES if shares is None else shares,
+            shares=DEFAULT_SHARES if shares is None else ",".join(shares),
             measured=measured,
             engaged=engaged,
             dmf=dmf,
