@@ -417,3 +417,33 @@ def test_frf_resonances_put_the_peaks_on_the_grid(tmp_path: Path) -> None:
     peak_coarse = max(coarse["mobility"]["f"]["abs"])
     peak_exact = max(exact["mobility"]["f"]["abs"])
     assert peak_exact > 1.02 * peak_coarse
+
+
+@pytest.mark.parametrize(
+    ("args", "panels", "capped"),
+    [
+        ((), [1, 2, 3, 4], False),  # without --modes: the first four elastic modes
+        (("--modes", "8"), [1, 2, 3, 4, 5, 6, 7], False),  # modes 0-7 listed, 0 is rigid
+        (("--modes", "12"), [1, 2, 3, 4, 5, 6, 7, 8], True),  # at most 8 panels, said
+        (("--modes", "3"), [1, 2], False),
+        (("--modes", "1"), [0], False),  # only the rigid-body mode listed: that is drawn
+    ],
+)
+def test_mode_shape_plot_follows_modes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, args: tuple, panels: list, capped: bool
+) -> None:
+    from drivetrain_cli.report.plots import modes as plots
+
+    drawn = []
+    real = plots.mode_shapes_figure
+
+    def record(sets, modes, title=""):
+        drawn.append(list(modes))
+        return real(sets, modes, title)
+
+    monkeypatch.setattr(plots, "mode_shapes_figure", record)
+    result = run("modes", PAPER, *args, "--out", tmp_path)
+    assert result.exit_code == 0, result.stderr
+    assert drawn == [panels]
+    note = "mode_shapes.png draws modes 1-8, at most 8 panels"
+    assert (note in " ".join(result.stdout.split())) is capped

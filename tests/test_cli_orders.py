@@ -65,7 +65,7 @@ def test_orders_smf_rattles_at_1800_and_dmf_not_above_idle(tmp_path: Path) -> No
     smf = run_json(
         "orders", PAPER, "--reduced", "--order", "2", "--no-plots", "--out", str(tmp_path)
     )
-    assert set(smf) == {"order", "rpm", "acceleration", "rattle_ranges"}
+    assert set(smf) == {"order", "rpm", "acceleration", "rattle_ranges", "notes"}
     assert smf["order"] == 2.0 and len(smf["rpm"]) == 400
     assert set(smf["acceleration"]) == {"f", "h", "i", "o5", "o", "v"}
     assert all(len(v) == 400 for v in smf["acceleration"].values())
@@ -92,17 +92,87 @@ def test_orders_compare_dmf_with_drag_torques(tmp_path: Path) -> None:
     )
     assert set(payload) == {"smf", "dmf"}
     for part in payload.values():
-        assert set(part) == {"order", "rpm", "acceleration", "rattle_ranges"}
+        assert set(part) == {"order", "rpm", "acceleration", "rattle_ranges", "notes"}
     header = (tmp_path / "orders_smf.csv").read_text().splitlines()[0]
     for gear in ("o1", "o2", "o5", "or", "ri", "i4"):
         assert f"inertia_torque_{gear} [N*m]" in header
     assert (tmp_path / "orders_dmf.csv").is_file()
 
 
+def test_orders_rpm_keeps_the_operating_points_inside_and_says_the_table_is_held(
+    tmp_path: Path,
+) -> None:
+    args = ("orders", ENGINE, "--reduced", "--points", "40", "--no-plots", "--out", str(tmp_path))
+    code, out, err = run(*args, "--rpm", "600:1200")
+    assert code == 0, err
+    text = " ".join(out.split())
+    assert "at the operating points" not in text  # 1800 rpm is outside 600-1200 rpm
+    assert "operating points outside 600-1200 rpm, not shown: 1800 rpm" in text
+    assert "the table starts at 800 rpm; below it the torque is held at 170 N·m" in text
+    notes = run_json(*args, "--rpm", "600:1200")["notes"]
+    assert any("held at 170 N·m (600-800 rpm)" in n for n in notes)
+    above = run_json(*args, "--rpm", "5000:7000")["notes"]
+    assert any(
+        "the table ends at 6000 rpm; above it the torque is held at 60 N·m" in n for n in above
+    )
+    inside = run(*args, "--rpm", "1000:2000")[1]
+    assert "at the operating points" in inside and "held" not in inside
+    kept = run_json(*args, "--rpm", "1000:2000")["notes"]
+    assert not any("held" in n or "outside" in n for n in kept)
+
+
+def test_orders_figure_and_campbell_get_only_the_points_in_range(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import inspect
+
+    from drivetrain_cli.report.plots import orders as plots
+
+    seen = {}
+
+    def spy(name):
+        real = getattr(plots, name)
+
+        def record(*args, **kwargs):
+            bound = inspect.signature(real).bind(*args, **kwargs)
+            seen[name] = bound.arguments["operating_points"]
+            return real(*args, **kwargs)
+
+        monkeypatch.setattr(plots, name, record)
+
+    spy("order_response_figure")
+    spy("campbell_figure")
+    code, _, err = run(
+        "orders", ENGINE, "--reduced", "--points", "40", "--rpm", "600:1200", "--out", str(tmp_path)
+    )
+    assert code == 0, err
+    code, _, err = run(
+        "campbell", ENGINE, "--reduced", "--rpm", "2000:5000", "--out", str(tmp_path)
+    )
+    assert code == 0, err
+    assert seen == {"order_response_figure": [], "campbell_figure": []}
+
+
+def test_held_flat_and_operating_points() -> None:
+    import numpy as np
+
+    from drivetrain_cli.analysis.orders import TorqueHarmonic
+    from drivetrain_cli.cli.orders import held_flat, operating_points
+    from drivetrain_cli.config.schema import Engine
+
+    table = TorqueHarmonic(2.0, np.array([1000.0, 3000.0]), np.array([100.0, 50.0]))
+    assert held_flat(table, (1000.0, 3000.0)) == []
+    assert len(held_flat(table, (900.0, 3100.0))) == 2
+    assert held_flat(TorqueHarmonic.constant(2.0, 80.0), (100.0, 9000.0)) == []
+    engine = Engine(operating_rpm=[1200.0, 1500.0, 2500.0])
+    assert operating_points(engine, (600.0, 1500.0)) == ([1200.0, 1500.0], [2500.0])
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
         (("campbell", PAPER, "--orders", "two"), "--orders"),
+        (("orders", PAPER, "--dmf", "--compare-dmf"), "--compare-dmf runs the SMF and the DMF"),
         (("campbell", PAPER, "--rpm", "3000:1000"), "--rpm"),
         (("orders", PAPER, "--rpm", "0:1000"), "--rpm"),
         (("orders", PAPER, "--order", "-2"), "--order"),

@@ -36,3 +36,30 @@ def test_every_command_is_in_the_readme() -> None:
     assert len(names) >= 12
     missing = [n for n in names if f"`drivetrain {n}" not in README]
     assert not missing, f"commands missing from README: {missing}"
+
+
+def flat(text: str) -> str:
+    return " ".join(text.split())
+
+
+def test_the_readme_count_is_the_computed_one() -> None:
+    """The README quotes the verdict `drivetrain reproduce` prints, from one source."""
+    from importlib.resources import as_file, files
+
+    from drivetrain_cli.analysis.paper_tables import tally
+    from drivetrain_cli.cli.reproduce import paper_run
+    from drivetrain_cli.config import load
+
+    with as_file(files("drivetrain_cli") / "data" / "paper.yaml") as bundled:
+        count = tally(paper_run(load(bundled)).checks)
+    assert count.matched + count.traced == count.frequencies
+    assert count.sentence() in flat(README), count.sentence()
+    numbers = re.findall(r"(\d+) of the (\d+) printed frequencies", flat(README))
+    assert numbers == [(str(count.matched), str(count.frequencies))]  # no other, stale, count
+
+
+def test_the_readme_documents_version_and_json_errors() -> None:
+    text = flat(README)
+    assert "`drivetrain --version`" in text
+    assert '{"error": {"file": ..., "line": ..., "field": ..., "message": ...}}' in text
+    assert '"errors": [...]' in text

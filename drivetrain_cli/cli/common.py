@@ -208,7 +208,9 @@ def parse_span(
         try:
             n = int(parts[2])
         except ValueError:
-            raise OptionError(f"{option} {text!r}: N must be a whole number", option=option) from None
+            raise OptionError(
+                f"{option} {text!r}: N must be a whole number", option=option
+            ) from None
         if not 2 <= n <= (max_n or 0):
             raise OptionError(f"{option} {text!r}: N must be from 2 to {max_n}", option=option)
     return lo, hi, n

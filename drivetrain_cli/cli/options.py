@@ -37,10 +37,15 @@ def error_document(errors: list[dict[str, Any]]) -> str:
 
 
 def error_entry(
-    message: str, *, file: str | None = None, line: int | None = None, field: str | None = None
+    message: str, *, file: object = None, line: int | None = None, field: str | None = None
 ) -> dict[str, Any]:
     """One problem as scripts read it: where (file, 1-based line, field or option) and what."""
-    return {"file": file, "line": line, "field": field, "message": message}
+    return {
+        "file": None if file is None else str(file),
+        "line": line,
+        "field": field,
+        "message": message,
+    }
 
 
 def json_requested() -> bool:

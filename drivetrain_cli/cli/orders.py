@@ -220,7 +220,9 @@ def held_flat(harmonic: TorqueHarmonic, rpm_range: tuple[float, float]) -> list[
     return notes
 
 
-def operating_points(engine: Engine, rpm_range: tuple[float, float]) -> tuple[list[float], list[float]]:
+def operating_points(
+    engine: Engine, rpm_range: tuple[float, float]
+) -> tuple[list[float], list[float]]:
     """The engine's operating speeds [rpm] inside ``rpm_range`` (ends included), and outside."""
     lo, hi = rpm_range
     inside = [r for r in engine.operating_rpm if lo <= r <= hi]
