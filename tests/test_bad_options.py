@@ -27,7 +27,8 @@ CHECKS = str(ROOT / "configs" / "checks_example.yaml")
 runner = CliRunner()
 
 OUT = ["--out", "@OUT"]
-FAST = [*OUT, "--no-plots", "--points", "10"]
+BARE = [*OUT, "--no-plots"]  # for the cases that give their own --points: options are given once
+FAST = [*BARE, "--points", "10"]
 SWEEP = [*OUT, "--no-plots"]
 AMP = ["clutch-sweep", PAPER, "--amplitude"]
 
@@ -54,9 +55,9 @@ CASES: list[tuple[list[str], str]] = [
     (["frf", PAPER, "--fmax", "inf", *FAST], "--fmax must be a frequency"),
     (["frf", PAPER, "--fmax", "1e308", *FAST], "--fmax must be a frequency"),
     (["frf", PAPER, "--fmin", "1e-300", "--log", *FAST], "--fmin must be a frequency"),
-    (["frf", PAPER, *OUT, "--no-plots", "--points", "1"], "--points must be a whole number from 2"),
-    (["frf", PAPER, *OUT, "--no-plots", "--points", "0"], "--points must be a whole number from 2"),
-    (["frf", PAPER, *OUT, "--no-plots", "--points", "100000000"], "--points must be a whole number"),
+    (["frf", PAPER, *BARE, "--points", "1"], "--points must be a whole number from 2"),
+    (["frf", PAPER, *BARE, "--points", "0"], "--points must be a whole number from 2"),
+    (["frf", PAPER, *BARE, "--points", "100000000"], "--points must be a whole number"),
     (["frf", PAPER, "--damping", "2", *FAST], "--damping must be a damping ratio in [0, 1)"),
     (["frf", PAPER, "--damping", "nan", *FAST], "--damping must be a damping ratio"),
     (["frf", PAPER, "--excite", "zz", *FAST], "no DOF named 'zz'; known DOFs: f, h"),
@@ -150,8 +151,8 @@ CASES: list[tuple[list[str], str]] = [
     (["orders", PAPER, "--rpm", "5000:1000", *FAST], "--rpm needs finite values"),
     (["orders", PAPER, "--rpm", "1:1e308", *FAST], "HI must be at most"),
     (["orders", PAPER, "--rpm", "1000:2000:5", *FAST], "--rpm must be LO:HI"),
-    (["orders", PAPER, *OUT, "--no-plots", "--points", "1"], "--points must be a whole number from 2"),
-    (["orders", PAPER, *OUT, "--no-plots", "--points", "100000000"], "--points must be a whole number"),
+    (["orders", PAPER, *BARE, "--points", "1"], "--points must be a whole number from 2"),
+    (["orders", PAPER, *BARE, "--points", "100000000"], "--points must be a whole number"),
     (["orders", RWD, "--compare-dmf", *FAST], "--dmf needs a 'dmf:' section"),
     (["orders", RWD, "--reduced", *FAST], "--reduced has no --keep or --method"),
     (["orders", "@ONEROLE", *FAST], "no gearbox DOF for the rattle criterion"),

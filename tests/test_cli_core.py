@@ -447,3 +447,11 @@ def test_mode_shape_plot_follows_modes(
     assert drawn == [panels]
     note = "mode_shapes.png draws modes 1-8, at most 8 panels"
     assert (note in " ".join(result.stdout.split())) is capped
+
+
+def test_more_modes_than_the_model_has_is_said(tmp_path: Path) -> None:
+    result = run("modes", PAPER, "--reduced", "--modes", "20", "--no-plots", "--out", tmp_path)
+    assert result.exit_code == 0, result.stderr
+    assert "--modes 20: paper (reduced) has 6 modes; all are listed" in " ".join(
+        result.stdout.split()
+    )

@@ -159,7 +159,7 @@ def test_a_config_error_under_json(tmp_path: Path) -> None:
     assert result.exit_code == 2
     doc = json.loads(result.stdout)
     assert set(doc["error"]) == {"file", "line", "field", "message"}
-    errors = doc.get("errors", [doc["error"]])
+    errors = doc["errors"]
     assert errors[0] == doc["error"]
     unknown = next(e for e in errors if e["field"] == "netwrok")
     assert unknown["file"] == str(config) and unknown["line"] == line
@@ -173,6 +173,7 @@ def test_an_option_error_under_json_names_the_option(tmp_path: Path) -> None:
     result = runner.invoke(app, ["frf", PAPER, "--fmin", "0", "--json", "--out", str(tmp_path)])
     assert result.exit_code == 2
     doc = json.loads(result.stdout)
+    assert doc["errors"] == [doc["error"]]
     assert doc["error"] == {
         "file": None,
         "line": None,
@@ -216,14 +217,17 @@ def test_every_problem_is_in_the_json_error(exc, capsys: pytest.CaptureFixture) 
     assert err.splitlines() == [f"error: {p}" for p in PROBLEMS]
 
 
-def test_a_single_problem_has_no_errors_list(capsys: pytest.CaptureFixture) -> None:
+def test_a_single_problem_is_the_error_and_the_only_one_of_errors(
+    capsys: pytest.CaptureFixture,
+) -> None:
     with pytest.raises(typer.Exit), guarded(as_json=True):
         raise OptionError("--at must be a frequency", option="--at")
-    assert json.loads(capsys.readouterr().out) == {
-        "error": {
-            "file": None,
-            "line": None,
-            "field": "--at",
-            "message": "--at must be a frequency",
-        }
-    }
+    entry = {"file": None, "line": None, "field": "--at", "message": "--at must be a frequency"}
+    assert json.loads(capsys.readouterr().out) == {"error": entry, "errors": [entry]}
+
+
+def test_guarded_outside_json_prints_nothing_on_stdout(capsys: pytest.CaptureFixture) -> None:
+    with pytest.raises(typer.Exit), guarded():  # no command running: no --json
+        raise ConfigErrors(PROBLEMS)
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("error: ") == 2

@@ -249,8 +249,8 @@ def guarded(as_json: bool | None = None) -> Iterator[None]:
     """Turn drivetrain's errors into one clear message each and exit code 2; warnings to stderr.
 
     With ``--json`` (``as_json``, by default read from the running command's options) the
-    problems are also printed on stdout as ``{"error": {file, line, field, message}}``, with
-    ``"errors": [...]`` listing them all when there are several.
+    problems are also printed on stdout as ``{"error": {file, line, field, message}}`` (the
+    first), with ``"errors": [...]`` listing them all.
     """
     from .options import error_document, json_requested
 

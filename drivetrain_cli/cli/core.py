@@ -152,6 +152,10 @@ def modes_run(
                 },
             )
         )
+        if n_modes is not None and n_modes > system.size:
+            rich_console().print(
+                f"note: --modes {n_modes}: {system.name} has {system.size} modes; all are listed"
+            )
         if plots and capped:
             rich_console().print(
                 f"note: mode_shapes.png draws modes {plotted[0]}-{plotted[-1]}, at most "

@@ -29,11 +29,8 @@ JSON_FLAG = "--json"
 
 
 def error_document(errors: list[dict[str, Any]]) -> str:
-    """``{"error": first, "errors": [...]}`` (``errors`` only when there are several)."""
-    doc: dict[str, Any] = {"error": errors[0]}
-    if len(errors) > 1:
-        doc["errors"] = errors
-    return json.dumps(doc, indent=2) + "\n"
+    """``{"error": first, "errors": [all]}``: a script reads ``error``, or loops over ``errors``."""
+    return json.dumps({"error": errors[0], "errors": errors}, indent=2) + "\n"
 
 
 def error_entry(
