@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import importlib.metadata
 import json
+import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -231,3 +233,32 @@ def test_guarded_outside_json_prints_nothing_on_stdout(capsys: pytest.CaptureFix
         raise ConfigErrors(PROBLEMS)
     out, err = capsys.readouterr()
     assert out == "" and err.count("error: ") == 2
+
+
+@pytest.mark.parametrize(
+    ("args", "field", "message"),
+    [
+        (["frf", PAPER, "--points", "abc"], "--points", "valid integer"),
+        (["modes"], None, "Missing argument"),
+        (["modes", PAPER, "--bogus"], None, "No such option: --bogus"),
+    ],
+)
+def test_a_usage_error_under_json_is_a_json_error(
+    args: list[str], field: str | None, message: str, tmp_path: Path
+) -> None:
+    result = runner.invoke(app, [*args, "--json", "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2
+    doc = json.loads(result.stdout)
+    assert doc["error"]["field"] == field and message in doc["error"]["message"]
+    assert message in " ".join(result.stderr.split())
+    assert not (tmp_path / "o").exists()
+
+
+def test_python_m_version() -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "drivetrain_cli", "--version"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert (result.returncode, result.stdout) == (0, f"drivetrain {__version__}\n")

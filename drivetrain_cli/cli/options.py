@@ -74,11 +74,12 @@ class StrictCommand(typer.core.TyperCommand):
     in JSON on stdout when ``--json`` is among the arguments (the message stays on stderr)."""
 
     def parse_args(self, ctx: typer.Context, args: list[str]) -> list[str]:
+        as_json = JSON_FLAG in args  # before parsing, which consumes ``args``
         try:
             repeated_options(self, ctx, args)
             return super().parse_args(ctx, args)
         except UsageError as exc:
-            if JSON_FLAG in args:
+            if as_json:
                 param = getattr(exc, "param", None)  # a BadParameter names its option
                 field = max(param.opts, key=len) if isinstance(param, Option) else None
                 sys.stdout.write(error_document([error_entry(exc.format_message(), field=field)]))
