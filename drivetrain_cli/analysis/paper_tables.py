@@ -247,7 +247,9 @@ class Tally:
 def tally(checks: tuple[Check, ...]) -> Tally:
     """Count the ``checks`` of printed frequencies by status (see :class:`Tally`)."""
     numbers = [c for c in checks if c.printed.value is not None]
-    traced = [abs(c.difference) for c in numbers if c.status == "traced" and c.difference]
+    traced = [
+        abs(c.difference) for c in numbers if c.status == "traced" and c.difference is not None
+    ]
     return Tally(
         frequencies=len(numbers),
         matched=sum(c.status == "match" for c in numbers),

@@ -3,7 +3,8 @@ usage error under ``--json`` is also a JSON document on stdout.
 
 Click keeps the last value of an option given twice (``--orders 0.5 --orders 1.5`` would
 silently be 1.5). :class:`StrictCommand` counts each option's occurrences before click parses
-for real: options declared ``multiple`` (``--response``, ``--keep``, ``--orders``) accumulate,
+for real: options declared ``multiple`` (``--response``, ``--keep``, ``--orders``,
+``--shares``) accumulate,
 flags may be repeated (``--dmf --dmf`` asks nothing new), and any other option given twice is a
 usage error (exit 2) that names it.
 """
