@@ -106,9 +106,20 @@ network:
       group: tires
   roles:
     engine: e                            # excited by the engine torque
+    flywheel: f                          # the inertia a dual-mass flywheel replaces
+    clutch: clutch                       # the clutch spring (the coupling named clutch)
     gearbox: gi                          # gearbox side of rattle criteria
     output: os
     vehicle: v
+
+dmf:                                     # dual-mass flywheel variant (`--dmf`, `drivetrain dmf`)
+  replaces: f                            # the flywheel splits; the crank e keeps the engine torque
+  clutch: clutch                         # with a DMF the clutch disc has no damper springs
+  primary_fraction: 0.6                  # I_fa = 0.6 I_f, bolted to the crank (side of e)
+  secondary_fraction: 0.4                # I_fb = 0.4 I_f, carries the clutch (side of h)
+  stiffness: 800 N*m/rad                 # arc springs, about 14 N*m/deg (main stage)
+  damping: 1 N*m*s/rad                   # arc-spring friction as an equivalent dashpot
+  clutch_stiffness: 10000 N*m/rad        # rigid clutch disc: only the hub splines and facings
 
 damping:
   modal: 0.05                            # 5 % modal damping on the elastic modes (paper Eq 29)

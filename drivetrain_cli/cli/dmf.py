@@ -53,12 +53,30 @@ def dmf_results(
     return compare_dmf(smf, dmf_, grid, at_hz, damping=damping_model(loaded, None))
 
 
+def dmf_split(loaded: LoadedConfig, engaged: str | None) -> dict[str, Any]:
+    """Which DOF the config's DMF replaces, its two masses [kg·m²], the clutch and the excited
+    DOF, from the DMF network's roles (no names assumed)."""
+    smf, dmf_ = loaded.network(engaged=engaged), loaded.network(dmf=True, engaged=engaged)
+    primary, secondary = dmf_.roles["primary"], dmf_.roles["secondary"]
+    replaced = next(old for old, new in dmf_.renamed.items() if new == primary)
+    return {
+        "replaces": replaced,
+        "inertia": smf.inertia(replaced).inertia,
+        "primary": primary,
+        "primary_inertia": dmf_.inertia(primary).inertia,
+        "secondary": secondary,
+        "secondary_inertia": dmf_.inertia(secondary).inertia,
+        "clutch": dmf_.roles["clutch"],
+        "excitation": dmf_.roles["engine"],
+    }
+
+
 def _hz(value: float | None) -> str:
     """A Table 5 cell [Hz]: three decimals, or '-' where the model has no such mode."""
     return "-" if value is None else f"{value:.3f}"
 
 
-def dmf_payload(cmp: DmfComparison, reduced: bool) -> dict[str, Any]:
+def dmf_payload(cmp: DmfComparison, reduced: bool, split: dict[str, Any]) -> dict[str, Any]:
     """The `dmf --json` document."""
 
     def model(modal: Any) -> dict[str, Any]:
@@ -71,6 +89,7 @@ def dmf_payload(cmp: DmfComparison, reduced: bool) -> dict[str, Any]:
 
     return {
         "reduced": reduced,
+        "split": split,
         "modes": [
             {
                 "name": n.name,
@@ -110,7 +129,7 @@ def dmf(
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
 ) -> None:
-    """Single- vs dual-mass flywheel: Table 5 modes, Fig 7 shapes, Fig 8 TR_if (paper Sec 3.3)."""
+    """Single- vs dual-mass flywheel: named modes, shapes and transmissibility (paper Sec 3.3)."""
     with guarded():
         loaded = load(config)
         at_hz = firing_hz(loaded) if at is None else check_hz(at, "--at")
@@ -130,6 +149,7 @@ def dmf_run(
 ) -> Run:
     """Compare SMF and DMF; stage ``dmf.csv``, ``dmf_modes.csv`` and the Figs 7-8 plots."""
     cmp = dmf_results(loaded, engaged, reduced, at_hz, grid)
+    split = dmf_split(loaded, engaged)
     r = cmp.response
     outputs = Outputs()
     outputs.add(
@@ -172,17 +192,23 @@ def dmf_run(
             table(
                 f"{cmp.smf.system.name}: SMF vs DMF ({'reduced' if reduced else 'full'} model)",
                 {
-                    "mode (Table 5)": [n.name for n in cmp.named],
+                    "mode": [n.name for n in cmp.named],
                     "SMF [Hz]": [_hz(n.smf_hz) for n in cmp.named],
                     "DMF [Hz]": [_hz(n.dmf_hz) for n in cmp.named],
                 },
             )
         )
+        console.print(
+            f"DMF: {split['replaces']} ({split['inertia']:.4g} kg·m²) split into "
+            f"{split['primary']} (primary, {split['primary_inertia']:.4g} kg·m²) -k_f- "
+            f"{split['secondary']} (secondary, {split['secondary_inertia']:.4g} kg·m²); "
+            f"clutch {split['clutch']!r}; engine torque at {split['excitation']}"
+        )
         smf_at, dmf_at = abs(cmp.at("smf")), abs(cmp.at("dmf"))
         console.print(
-            f"|TR_{r}f| at {cmp.at_hz:g} Hz: SMF {smf_at:.4g} (rel. {cmp.reference_smf}), "
-            f"DMF {dmf_at:.4g} (rel. {cmp.reference_dmf}), "
+            f"TR at {cmp.at_hz:g} Hz (Eq 32): SMF |θ̇_{r}/θ̇_{cmp.reference_smf}| = {smf_at:.4g}, "
+            f"DMF |θ̇_{r}/θ̇_{cmp.reference_dmf}| = {dmf_at:.4g}, "
             f"{20 * np.log10(dmf_at / smf_at):+.1f} dB"
         )
 
-    return Run(outputs, dmf_payload(cmp, reduced), show)
+    return Run(outputs, dmf_payload(cmp, reduced, split), show)

@@ -10,11 +10,13 @@ vehicle (Eqs 11-12, 18-19).
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
 from ..model.elements import Coupling
-from ..model.variants import with_dmf
-from .schema import DrivetrainConfig, NetworkSpec, Transmission
+from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, with_dmf
+from .schema import DMF, DrivetrainConfig, NetworkSpec, Transmission
 
 NEUTRAL = {"N", "n", "neutral"}
 REVERSE = {"R", "r", "reverse"}
@@ -31,20 +33,42 @@ def build_network(config: DrivetrainConfig, name: str, *, dmf: bool = False) -> 
     else:
         assert config.network is not None
         network = general_network(config.network, name)
-    if dmf:
-        spec = config.dmf
-        if spec is None:
-            raise ConfigError("--dmf needs a 'dmf:' section in the config", field="dmf")
-        base = network.inertia(network.role("engine")).inertia
-        primary = spec.primary_inertia or base * (spec.primary_fraction or 0.0)
-        secondary = spec.secondary_inertia or base * (spec.secondary_fraction or 0.0)
-        try:
+    spec = config.dmf
+    if spec is not None:  # resolved on every build, so that load() checks the section
+        plan = _dmf_plan(network, spec)
+        if dmf:
+            base = network.inertia(plan.replaced).inertia
+            primary = spec.primary_inertia or base * (spec.primary_fraction or 0.0)
+            secondary = spec.secondary_inertia or base * (spec.secondary_fraction or 0.0)
             network = with_dmf(
-                network, primary, secondary, spec.stiffness, spec.clutch_stiffness, spec.damping
+                network,
+                primary,
+                secondary,
+                spec.stiffness,
+                spec.clutch_stiffness,
+                spec.damping,
+                replaces=plan.replaced,
+                clutch=plan.clutch,
             )
-        except ModelError as exc:
-            raise ConfigError(str(exc), field="dmf") from None
+    elif dmf:
+        raise ConfigError("--dmf needs a 'dmf:' section in the config", field="dmf")
     return network
+
+
+def _dmf_plan(network: Network, spec: DMF) -> DmfPlan:
+    """Where the ``dmf:`` section puts the DMF, with the field to blame on a ConfigError."""
+    try:
+        replaced = flywheel_of(network, spec.replaces)
+    except ModelError as exc:
+        raise ConfigError(str(exc), field="dmf.replaces" if spec.replaces else "dmf") from None
+    try:
+        clutch_of(network, spec.clutch)
+    except ModelError as exc:
+        raise ConfigError(str(exc), field="dmf.clutch" if spec.clutch else "dmf") from None
+    try:
+        return plan_dmf(network, replaced, spec.clutch)
+    except ModelError as exc:
+        raise ConfigError(str(exc), field="dmf") from None
 
 
 def engaged_gear(tm: Transmission, engaged: str | None = None) -> str:
@@ -200,6 +224,8 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
     )
     roles = {
         "engine": "f",
+        "flywheel": "f",
+        "clutch": "clutch",
         "hub": "h",
         "gearbox": "i",
         "output": "o",
@@ -259,7 +285,7 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
                 )
     roles_spec = spec.roles
     roles: dict[str, str] = {}
-    for role in ("engine", "gearbox", "output", "vehicle"):
+    for role in ("engine", "flywheel", "gearbox", "output", "vehicle"):
         value = getattr(roles_spec, role)
         if value is not None:
             if value not in seen:
@@ -275,6 +301,13 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
     roles.setdefault("engine", names[0])
     inertias = tuple(Inertia(i.name, i.inertia, i.label) for i in spec.inertias)
     try:
-        return Network(name, inertias, tuple(couplings), roles)
+        network = Network(name, inertias, tuple(couplings), roles)
     except ModelError as exc:
         raise ConfigError(str(exc), field="network") from None
+    if roles_spec.clutch is None:
+        return network
+    try:  # the role holds the coupling's name, whether a name or a group was written
+        clutch = clutch_of(network, roles_spec.clutch).name
+    except ModelError as exc:
+        raise ConfigError(str(exc), field="network.roles.clutch") from None
+    return replace(network, roles={**roles, "clutch": clutch})

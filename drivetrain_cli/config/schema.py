@@ -64,6 +64,11 @@ class Clutch(Strict):
     stages: list[ClutchStage] | None = Field(
         None, description="multi-stage torque-angle curve, softest stage first"
     )
+    measured_hz: Hz | None = Field(
+        None,
+        description="measured clutch-mode frequency [Hz]; clutch-sweep reports the time share "
+        "between two stages that matches it (none: no matching share)",
+    )
 
     @field_validator("stages")
     @classmethod
@@ -238,6 +243,10 @@ NetCoupling = Annotated[NetShaft | NetMesh | NetWeld, Field(discriminator="type"
 
 class Roles(Strict):
     engine: str | None = Field(None, description="excited DOF, engine side of rattle criteria")
+    flywheel: str | None = Field(None, description="flywheel DOF: the inertia a DMF replaces")
+    clutch: str | None = Field(
+        None, description="the clutch spring: a shaft's name, or a group holding one shaft"
+    )
     gearbox: str | None = Field(None, description="gearbox side of the rattle criterion")
     output: str | None = None
     vehicle: str | None = None
@@ -256,6 +265,14 @@ class NetworkSpec(Strict):
 class DMF(Strict):
     """Dual-mass flywheel (paper Sec. 3.3, Fig 6): the flywheel splits into two masses."""
 
+    replaces: str | None = Field(
+        None, description="DOF the DMF replaces (default: the flywheel role)"
+    )
+    clutch: str | None = Field(
+        None,
+        description="shaft (name, or a group of one shaft) that takes clutch_stiffness "
+        "(default: the clutch role)",
+    )
     primary_fraction: Fraction | None = Field(None, description="I_fa as a fraction of I_f")
     primary_inertia: InertiaQ | None = None
     secondary_fraction: Fraction | None = Field(None, description="I_fb as a fraction of I_f")
