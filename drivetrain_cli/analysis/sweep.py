@@ -38,6 +38,12 @@ class Stage:
     label: str
     stiffness: float
 
+    @property
+    def symbol(self) -> str:
+        """The stage's stiffness symbol: ``k_c3`` for a numbered stage (the paper's k_c3, Table 6),
+        ``k_c[idle]`` for a named one."""
+        return f"k_c{self.label}" if self.label.isdigit() else f"k_c[{self.label}]"
+
 
 @dataclass(frozen=True)
 class SweepRow:
@@ -137,7 +143,7 @@ def clutch_sweep(
     soft, stiff = sorted((first, second), key=lambda s: s.stiffness)
     solve = model_solver(reduced)
     rows = [
-        _row(network, solve, f"k_c{s.label}", 1.0 if s is soft else 0.0, s.stiffness)
+        _row(network, solve, s.symbol, 1.0 if s is soft else 0.0, s.stiffness)
         for s in (first, second)
     ]
     names = labels or [f"{100 * x:g}:{100 * (1 - x):g}" for x in shares]

@@ -75,11 +75,21 @@ def clutch_amplitude(
             f"--mean-torque {mean_torque!r} winds the clutch beyond a full turn; the clutch "
             f"curve allows |T| <= {limit:.6g} N*m (the torque at 360 deg)"
         )
+    measured = measured_frequency(loaded, measured)
     run = clutch_amplitude_run(
         loaded, (lo, hi, n or 60), tm, reduced, engaged, measured, plots=not no_plots
     )
     folder = output_folder(out, loaded.name, *variant_tags(engaged, False, reduced), "clutch-sweep")
     finish(run.outputs, folder, run.payload, as_json, run.show)
+
+
+def measured_frequency(loaded: LoadedConfig, measured: float | None) -> float | None:
+    """The clutch-mode frequency to compare with [Hz]: ``measured`` (the option), else the
+    config's ``transmission.clutch.measured_hz``, else None (nothing was measured)."""
+    if measured is not None:
+        return measured
+    tm = loaded.config.transmission
+    return None if tm is None else tm.clutch.measured_hz
 
 
 def clutch_curve_of(loaded: LoadedConfig):
@@ -104,19 +114,15 @@ def clutch_curve_of(loaded: LoadedConfig):
 
 def clutch_system_factory(loaded: LoadedConfig, engaged: str | None, reduced: bool):
     """k [N·m/rad] → the model with that clutch stiffness; and the clutch's two DOF names."""
-    from ..analysis.sweep import CLUTCH_GROUP
-    from ..model import Shaft
-    from ..model.variants import with_stiffness
+    from ..model.variants import clutch_of, with_coupling_stiffness
 
     network = loaded.network(engaged=engaged)
-    clutch = [c for c in network.couplings if isinstance(c, Shaft) and c.group == CLUTCH_GROUP]
-    if len(clutch) != 1:
-        raise ConfigError(f"the model needs exactly one shaft in group {CLUTCH_GROUP!r}")
-    ends = (clutch[0].a, clutch[0].b)
+    clutch = clutch_of(network)  # the template's clutch role: no name matching
+    ends = (clutch.a, clutch.b)
     solve = solver(loaded, reduced)
 
     def system_for(k: float) -> System:
-        return solve(with_stiffness(network, CLUTCH_GROUP, k))
+        return solve(with_coupling_stiffness(network, clutch.name, k))
 
     return system_for, ends
 

@@ -15,7 +15,7 @@ import typer
 from ..config import LoadedConfig, load
 from ..errors import ConfigError
 from ..report.export import Outputs, csv_bytes, figure_bytes
-from .clutch_amplitude import clutch_amplitude
+from .clutch_amplitude import clutch_amplitude, measured_frequency
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -80,8 +80,8 @@ def parse_shares(text: str, first: Stage, second: Stage) -> tuple[list[float], l
             a, b = (float(v) for v in item.split(":"))
         except ValueError:
             raise OptionError(
-                f"--shares item {item!r} is not 'a:b' (time in k_c{first.label} : time in "
-                f"k_c{second.label}), e.g. 30:70"
+                f"--shares item {item!r} is not 'a:b' (time in {first.symbol} : time in "
+                f"{second.symbol}), e.g. 30:70"
             ) from None
         if not (math.isfinite(a + b) and a >= 0.0 and b >= 0.0 and a + b > 0.0):
             raise OptionError(
@@ -89,7 +89,7 @@ def parse_shares(text: str, first: Stage, second: Stage) -> tuple[list[float], l
             )
         x_first = a / (a + b)
         shares.append(x_first if first.stiffness <= second.stiffness else 1.0 - x_first)
-        labels.append(f"k_c{first.label}:k_c{second.label} = {item}")
+        labels.append(f"{first.symbol}:{second.symbol} = {item}")
     if not shares:
         raise OptionError(f"--shares needs at least one item a:b, e.g. {DEFAULT_SHARES}")
     return shares, labels
@@ -131,14 +131,19 @@ def clutch_sweep_run(
     *,
     stages: tuple[str, str] | None = None,
     shares: str = DEFAULT_SHARES,
-    measured: float | None = 60.0,
+    measured: float | None = None,
     engaged: str | None = None,
     dmf: bool = False,
     reduced: bool = False,
     plots: bool = True,
 ) -> Run:
-    """Table 6's sweep, staged as clutch_sweep.csv/png with its JSON document and table."""
+    """Table 6's sweep, staged as clutch_sweep.csv/png with its JSON document and table.
+
+    measured : clutch-mode frequency [Hz] to match (default: transmission.clutch.measured_hz;
+    with neither, no matching share).
+    """
     pair = clutch_stages(loaded, stages)
+    measured = measured_frequency(loaded, measured)
     xs, labels = parse_shares(shares, *pair)
     network = loaded.network(dmf=dmf, engaged=engaged)
     if reduced:  # the sweep reduces each row; say once, in terms of the roles, why it cannot
@@ -148,7 +153,7 @@ def clutch_sweep_run(
         import warnings
 
         warnings.warn(
-            f"no time share between k_c{pair[0].label} and k_c{pair[1].label} gives a clutch "
+            f"no time share between {pair[0].symbol} and {pair[1].symbol} gives a clutch "
             f"mode at {measured:g} Hz",
             stacklevel=1,
         )
@@ -159,7 +164,7 @@ def clutch_sweep_run(
         csv_bytes(
             {
                 "label": [r.label for r in result.rows],
-                f"share_in_k_c{result.soft.label} [-]": [r.share for r in result.rows],
+                f"share_in_{result.soft.symbol} [-]": [r.share for r in result.rows],
                 "stiffness [N*m/rad]": [r.stiffness for r in result.rows],
                 "clutch_mode_hz": [r.clutch_hz for r in result.rows],
                 **{f"f{k}_hz": [r.frequencies_hz[k] for r in result.rows] for k in range(n)},
@@ -177,11 +182,11 @@ def clutch_sweep_run(
         console = rich_console()
         console.print(
             table(
-                f"{network.name}: clutch stages k_c{pair[0].label}, k_c{pair[1].label} "
+                f"{network.name}: clutch stages {pair[0].symbol}, {pair[1].symbol} "
                 f"({'reduced' if reduced else 'full'} model)",
                 {
                     "column": [r.label for r in result.rows],
-                    f"in k_c{result.soft.label} [%]": [f"{100.0 * r.share:g}" for r in result.rows],
+                    f"in {result.soft.symbol} [%]": [f"{100.0 * r.share:g}" for r in result.rows],
                     "k_eff [N·m/rad]": [f"{r.stiffness:.2f}" for r in result.rows],
                     "clutch mode [Hz]": [r.clutch_hz for r in result.rows],
                     "lowest modes [Hz]": [
@@ -193,7 +198,7 @@ def clutch_sweep_run(
         )
         if result.matching_share is not None:
             console.print(
-                f"measured {result.measured_hz:g} Hz: share in k_c{result.soft.label} = "
+                f"measured {result.measured_hz:g} Hz: share in {result.soft.symbol} = "
                 f"{100 * result.matching_share:.2f} % (k_eff = "
                 f"{result.matching_stiffness:.1f} N·m/rad)"
             )
@@ -216,8 +221,12 @@ def clutch_sweep(
     ] = None,
     measured: Annotated[
         float | None,
-        typer.Option("--measured", help="measured clutch-mode frequency [Hz] (paper Table 6)"),
-    ] = 60.0,
+        typer.Option(
+            "--measured",
+            help="measured clutch-mode frequency [Hz] to match with a time share "
+            "[transmission.clutch.measured_hz; none: no matching share]",
+        ),
+    ] = None,
     engaged: EngagedOpt = None,
     dmf: DmfOpt = False,
     out: OutOpt = None,

@@ -26,6 +26,9 @@ transmission:
       - {label: "2", stiffness: 180 N*m/rad, end_angle: 3.0 deg}
       - {label: "3", stiffness: 595.8 N*m/rad, end_angle: 6.0 deg}   # Table 6, k_c3
       - {label: "4", stiffness: 1838 N*m/rad}                        # Table 6, k_c4
+    measured_hz: 60                # Hz; Sec 3.4: "The simulation result of 59.0 Hz under the
+                                   # assumption of kc3:kc4=10:90 was close to the measured
+                                   # frequency of 60 Hz."
   input_shaft:
     inertia: 3.10e-3 kg*m^2        # Table 2, I_i
     stiffness: 10000 N*m/rad       # Table 1, k_i
