@@ -21,7 +21,7 @@ network:
     - {type: shaft, name: propshaft, between: [o, p], stiffness: 9000 N*m/rad}
     - {type: mesh, name: final drive, between: [p, d], radii: [25 mm, 100 mm], stiffness: 3e8 N/m}
     - {type: shaft, name: axles, between: [d, v], stiffness: 20000 N*m/rad, group: axles / vehicle}
-  roles: {engine: e, gearbox: g, output: o, vehicle: v}
+  roles: {engine: e, flywheel: e, clutch: clutch, gearbox: g, output: o, vehicle: v}
 
 dmf:                                 # a dual-mass flywheel variant, for the last check
   primary_fraction: 0.7

@@ -117,7 +117,7 @@ dmf:                                     # dual-mass flywheel variant (`--dmf`, 
   clutch: clutch                         # with a DMF the clutch disc has no damper springs
   primary_fraction: 0.6                  # I_fa = 0.6 I_f, bolted to the crank (side of e)
   secondary_fraction: 0.4                # I_fb = 0.4 I_f, carries the clutch (side of h)
-  stiffness: 800 N*m/rad                 # arc springs, about 14 N*m/deg (main stage)
+  stiffness: 350 N*m/rad                 # arc springs, about 6 N*m/deg (main stage)
   damping: 1 N*m*s/rad                   # arc-spring friction as an equivalent dashpot
   clutch_stiffness: 10000 N*m/rad        # rigid clutch disc: only the hub splines and facings
 
@@ -136,3 +136,14 @@ engine:                                  # four-cylinder four-stroke: firing ord
   idle_rpm: 750
   max_rpm: 6500
   operating_rpm: [1500, 3000]
+
+checks:
+  - {type: mode-frequency, mode: surging, above: 6 Hz, below: 8 Hz}
+  # The clutch mode (single-mass flywheel) below firing order 2 at 1800 rpm (60 Hz).
+  - {type: mode-frequency, mode: clutch, below: 60 Hz}
+  # The DMF puts its flywheel mode well below firing order 2 at idle (750 rpm: 25 Hz) ...
+  - {type: mode-frequency, mode: flywheel, below: 20 Hz, dmf: true}
+  # ... and isolates the gearbox input from the crank above 40 Hz: |TR_gi,e| = |θ̇gi/θ̇e| < 1.
+  - {type: transmissibility, response: gi, band: [40 Hz, 500 Hz], below: 1, dmf: true}
+  # With the DMF, firing order 2 from 3500 to 6500 rpm (117-217 Hz) meets no mode within 10 %.
+  - {type: order-clearance, order: 2, rpm: [3500, 6500], margin_percent: 10, dmf: true}
