@@ -23,6 +23,7 @@ PAPER = str(ROOT / "configs" / "paper.yaml")
 ENGINE = str(ROOT / "configs" / "paper_engine.yaml")
 RWD = str(ROOT / "configs" / "rwd_propshaft.yaml")
 RIG = str(ROOT / "configs" / "test_rig.yaml")
+SIX = str(ROOT / "configs" / "six_speed.yaml")
 CHECKS = str(ROOT / "configs" / "checks_example.yaml")
 runner = CliRunner()
 
@@ -38,7 +39,7 @@ CASES: list[tuple[list[str], str]] = [
     (["modes", PAPER, "--engaged", "9", *OUT], "gear '9' is not defined; allowed: 1, 2, 3"),
     (["modes", PAPER, "--engaged", "", *OUT], "gear '' is not defined"),
     (["modes", RWD, "--engaged", "R", *OUT], "--engaged needs a 'transmission:' config"),
-    (["modes", RWD, "--dmf", *OUT], "--dmf needs a 'dmf:' section"),
+    (["modes", RIG, "--dmf", *OUT], "--dmf needs a 'dmf:' section"),
     (["modes", "@ONEROLE", "--reduced", *OUT], "roles name a, and at least two are needed"),
     (["modes", RWD, "--reduced", *OUT], "network.roles: --reduced keeps the DOFs"),
     (["modes", PAPER, "--reduced", "--engaged", "9", *OUT], "gear '9' is not defined"),
@@ -68,26 +69,26 @@ CASES: list[tuple[list[str], str]] = [
     (["frf", PAPER, "--reduced", "--engaged", "N", "--fmax", "0", *FAST], "--fmax"),
     # validate
     (["validate", PAPER, "--engaged", "9"], "gear '9' is not defined"),
-    (["validate", RWD, "--dmf"], "--dmf needs a 'dmf:' section"),
+    (["validate", RIG, "--dmf"], "--dmf needs a 'dmf:' section"),
     # reduce
     (["reduce", PAPER, "--method", "foo", *FAST], "unknown reduction method 'foo'; allowed"),
     (["reduce", PAPER, "--keep", "f", *FAST], "at least two DOFs to keep"),
     (["reduce", PAPER, "--keep", "f", "--keep", "zz", *FAST], "no DOF named 'zz'"),
     (["reduce", PAPER, "--keep", "f", "--keep", "f", *FAST], "kept twice"),
     (["reduce", "@ONEROLE", *FAST], "at least two DOFs to keep"),
-    (["reduce", RWD, "--dmf", *FAST], "--dmf needs a 'dmf:' section"),
+    (["reduce", RIG, "--dmf", *FAST], "--dmf needs a 'dmf:' section"),
     (["reduce", PAPER, "--engaged", "9", *FAST], "gear '9' is not defined"),
     (["reduce", PAPER, "--fmin", "10", "--fmax", "5", *FAST], "fmin < fmax"),
     (["reduce", PAPER, "--out", "@FILE", "--no-plots", "--points", "10"], "names a file"),
     # dmf
-    (["dmf", RWD, *FAST], "--dmf needs a 'dmf:' section"),
+    (["dmf", RIG, "--at", "10", *FAST], "--dmf needs a 'dmf:' section"),
     (["dmf", PAPER, "--at", "-5", *FAST], "--at must be a frequency between"),
     (["dmf", PAPER, "--at", "inf", *FAST], "--at must be a frequency between"),
     (["dmf", PAPER, "--at", "1e-300", *FAST], "--at must be a frequency between"),
     (["dmf", PAPER, "--fmax", "0", *FAST], "--fmax must be a frequency between"),
     (["dmf", RIG, *FAST], "give --at HZ"),
     (["dmf", PAPER, "--engaged", "9", "--reduced", *FAST], "gear '9' is not defined"),
-    (["dmf", RWD, "--reduced", "--at", "10", *FAST], "--dmf needs a 'dmf:' section"),
+    (["dmf", RIG, "--reduced", "--at", "10", *FAST], "--dmf needs a 'dmf:' section"),
     # clutch-sweep: stages and shares
     (["clutch-sweep", PAPER, "--stages", "3", "9", *SWEEP], "no clutch stage '9'; stages: 1"),
     (["clutch-sweep", PAPER, "--stages", "4", "4", *SWEEP], "names stage '4' twice"),
@@ -152,7 +153,7 @@ CASES: list[tuple[list[str], str]] = [
     (["orders", PAPER, "--rpm", "1000:2000:5", *FAST], "--rpm must be LO:HI"),
     (["orders", PAPER, *FAST, "--points", "1"], "--points must be a whole number from 2"),
     (["orders", PAPER, *FAST, "--points", "100000000"], "--points must be a whole number"),
-    (["orders", RWD, "--compare-dmf", *FAST], "--dmf needs a 'dmf:' section"),
+    (["orders", SIX, "--compare-dmf", *FAST], "--dmf needs a 'dmf:' section"),
     (["orders", RWD, "--reduced", *FAST], "--reduced has no --keep or --method"),
     (["orders", "@ONEROLE", *FAST], "no gearbox DOF for the rattle criterion"),
     # check

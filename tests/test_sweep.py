@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -153,3 +154,58 @@ def test_stiffness_for_an_unreachable_frequency_is_a_model_error(network) -> Non
 
     with pytest.raises(ModelError, match=r"no stiffness in \[595.8, 1838\] N·m/rad"):
         stiffness_for(network, 80.0, 595.8, 1838.0, reduced=True)
+
+
+SIX = "configs/six_speed.yaml"
+
+
+def test_measured_frequency_comes_from_the_config_or_the_option(tmp_path) -> None:
+    """six_speed.yaml measured nothing: no matching share is printed or written (the paper's 60 Hz
+    used to be assumed for every config); --measured gives one."""
+    args = ["clutch-sweep", SIX, "--no-plots", "--out", str(tmp_path)]
+    data = json.loads(runner.invoke(app, [*args, "--json"]).stdout)
+    assert data["measured_hz"] is None and data["matching_share"] is None
+    text = runner.invoke(app, args).output
+    assert "Hz: share in" not in " ".join(text.split())
+    data = json.loads(runner.invoke(app, [*args, "--json", "--measured", "50"]).stdout)
+    assert data["measured_hz"] == 50.0
+    share = data["matching_share"]
+    assert 0.0 < share < 1.0
+    # the share reproduces 50 Hz: k_eff = x·k_idle + (1 − x)·k_drive, then the clutch mode
+    from drivetrain_cli.analysis import solve_modes
+    from drivetrain_cli.analysis.sweep import clutch_mode
+    from drivetrain_cli.model import assemble
+    from drivetrain_cli.model.variants import with_stiffness
+
+    k = share * 40.0 + (1.0 - share) * 1300.0
+    modal = solve_modes(assemble(with_stiffness(load(SIX).network(), "clutch spring", k)))
+    assert modal.frequencies_hz[clutch_mode(modal)] == pytest.approx(50.0, abs=1e-6)
+
+
+def test_paper_measured_frequency_is_in_its_config(tmp_path) -> None:
+    """paper.yaml carries Sec 3.4's measured 60 Hz; without it, no matching share."""
+    assert load(PAPER).config.transmission.clutch.measured_hz == 60.0
+    source = Path(PAPER).read_text()
+    start = source.index("    measured_hz:")
+    end = source.index("  input_shaft:")
+    config = tmp_path / "p.yaml"
+    config.write_text(source[:start] + source[end:])
+    args = ["clutch-sweep", str(config), "--reduced", "--json", "--no-plots"]
+    args += ["--out", str(tmp_path)]
+    data = json.loads(runner.invoke(app, args).stdout)
+    assert data["measured_hz"] is None and data["matching_share"] is None
+
+
+def test_stage_labels_render_as_symbols(tmp_path) -> None:
+    """Named stages print as k_c[idle], not glued on (k_cidle); numbered ones stay k_c3."""
+    assert (Stage("3", 1.0).symbol, Stage("idle", 1.0).symbol) == ("k_c3", "k_c[idle]")
+    args = ["clutch-sweep", SIX, "--no-plots", "--out", str(tmp_path), "--shares", "30:70"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    assert "k_cidle" not in result.output and "k_cdrive" not in result.output
+    flat = " ".join(result.output.split())
+    assert "k_c[idle]" in flat and "k_c[drive]" in flat
+    header = (tmp_path / "clutch_sweep.csv").read_text().splitlines()[0]
+    assert "share_in_k_c[idle] [-]" in header
+    labels = [r["label"] for r in json.loads(runner.invoke(app, [*args, "--json"]).stdout)["rows"]]
+    assert labels == ["k_c[idle]", "k_c[drive]", "k_c[idle]:k_c[drive] = 30:70"]

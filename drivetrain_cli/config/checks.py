@@ -100,9 +100,13 @@ class _Check(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     name: str | None = Field(None, description="label in reports; made from the check if absent")
-    engaged: Annotated[str | None, BeforeValidator(_gear_text)] = Field(
-        None, description="run on this engaged gear instead of the config's"
-    )
+    engaged: Annotated[
+        str | None,
+        BeforeValidator(_gear_text),
+        WithJsonSchema(
+            {"anyOf": [{"type": "string"}, {"type": "integer", "minimum": 1}, {"type": "null"}]}
+        ),
+    ] = Field(None, description="run on this engaged gear instead of the config's")
     dmf: bool = Field(False, description="run on the dual-mass-flywheel variant")
 
 
