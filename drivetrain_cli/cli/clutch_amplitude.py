@@ -151,7 +151,7 @@ def clutch_amplitude_run(
     point_note = ""
     if operating is None or not harmonic.given:
         point_note = (
-            f"no torque harmonic for the firing order {fo:g} in engine.harmonics: "
+            f"no torque harmonic for the firing engine order {fo:g} in engine.harmonics: "
             "no self-consistent amplitude"
         )
     else:

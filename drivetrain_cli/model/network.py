@@ -22,11 +22,13 @@ class Network:
     """Named inertias joined by shafts, gear meshes and welds.
 
     ``roles`` names the DOFs that analyses look for: ``engine`` (excitation and the engine side of
-    rattle criteria), ``gearbox`` (input shaft), ``output``, ``vehicle``, and ``watch`` (a
-    comma-separated list of unloaded loose gears to keep in a reduction). ``notes`` holds lines for
-    ``drivetrain validate``, such as the power path of the engaged gear. ``renamed`` maps DOF
-    names a variant replaced to their successors (the flywheel ``f`` to the DMF primary ``fa``),
-    so that names written for the base driveline still resolve (:meth:`System.resolve`).
+    rattle criteria), ``flywheel`` (the inertia a DMF replaces), ``gearbox`` (input shaft),
+    ``output``, ``vehicle``, ``watch`` (a comma-separated list of unloaded loose gears to keep in a
+    reduction), and ``clutch``, which names a coupling, not a DOF: the clutch spring. ``notes``
+    holds lines for ``drivetrain validate``, such as the power path of the engaged gear.
+    ``renamed`` maps DOF names a variant replaced to their successors (the flywheel ``f`` to the
+    DMF primary ``fa``), so that names written for the base driveline still resolve
+    (:meth:`System.resolve`).
     """
 
     name: str
