@@ -245,3 +245,12 @@ def test_readme_rig4_runs_with_the_dmf(tmp_path) -> None:
     assert modes.exit_code == 0, modes.output
     network = load(config).network(dmf=True)
     assert {c.name: c.stiffness for c in network.couplings}["clutch"] == 8000.0
+
+
+def test_an_unknown_clutch_role_is_an_error_at_load(tmp_path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(Path(RWD).read_text().replace("    clutch: clutch ", "    clutch: clutchx ", 1))
+    result = runner.invoke(app, ["validate", str(bad)])
+    assert result.exit_code == 2 and "network.roles.clutch" in result.output
+    assert "'clutchx' is neither a coupling name nor a shaft group" in result.output
+    assert "shafts: crankshaft, clutch, input shaft" in " ".join(result.output.split())
