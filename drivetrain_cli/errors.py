@@ -39,13 +39,55 @@ class ConfigError(DrivetrainError):
         head = f"{where}: {self.field}: " if self.field else f"{where}: "
         return head + self.message
 
+    @property
+    def problems(self) -> list[ConfigError]:
+        """The independent problems this error stands for (itself, unless several)."""
+        return [self]
 
-class ConfigErrors(DrivetrainError):
-    """Several independent problems found in one config; each is a :class:`ConfigError`."""
+
+class ConfigErrors(ConfigError):
+    """Several independent problems found in one config; each is a :class:`ConfigError`.
+
+    ``file``, ``line``, ``field`` and ``message`` are those of the first problem, so code that
+    reports one error still points somewhere true; ``str()`` renders every problem, one a line.
+    """
 
     def __init__(self, errors: list[ConfigError]) -> None:
-        super().__init__("\n".join(str(e) for e in errors))
-        self.errors = errors
+        flat = [p for e in errors for p in e.problems]
+        if not flat:
+            raise ValueError("ConfigErrors needs at least one problem")
+        first = flat[0]
+        super().__init__(first.message, file=first.file, line=first.line, field=first.field)
+        self.errors = flat
+
+    @property
+    def problems(self) -> list[ConfigError]:
+        return list(self.errors)
+
+    def __str__(self) -> str:
+        return "\n".join(ConfigError.__str__(e) for e in self.errors)
+
+
+class ConfigWarning(UserWarning):
+    """A config value that is allowed but probably not what was meant (a unit slip, a network in
+    several parts). It never fails a run; ``str()`` is ``file:line: field: message``."""
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        file: str | None = None,
+        line: int | None = None,
+        field: str | None = None,
+    ) -> None:
+        super().__init__(message)
+        self.message = message
+        self.file = file
+        self.line = line
+        self.field = field
+
+    def __str__(self) -> str:
+        return ConfigError.__str__(self)  # type: ignore[arg-type]
 
 
 class ModelError(DrivetrainError):

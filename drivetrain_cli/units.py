@@ -34,6 +34,7 @@ _UNITS: dict[str, tuple[float, Dim]] = {
     "deg": (math.pi / 180.0, (0, 0, 0, 1)),
     "rev": (2.0 * math.pi, (0, 0, 0, 1)),
     "Hz": (1.0, (0, 0, -1, 0)),
+    "kHz": (1e3, (0, 0, -1, 0)),
     "rpm": (2.0 * math.pi / 60.0, (0, 0, -1, 1)),
 }
 
@@ -48,6 +49,7 @@ DIMENSIONS: dict[str, tuple[Dim, str]] = {
     "torque": ((1, 2, -2, 0), "N*m"),
     "angle": ((0, 0, 0, 1), "rad"),
     "frequency": ((0, 0, -1, 0), "Hz"),
+    "angular_speed": ((0, 0, -1, 1), "rad/s"),
     "dimensionless": ((0, 0, 0, 0), "1"),
 }
 
@@ -60,6 +62,12 @@ _SPACED_OPERATOR = re.compile(r"\s*([*/^])\s*")
 
 class UnitError(ValueError):
     """A quantity string cannot be parsed or has the wrong dimension."""
+
+
+class _UnknownUnit(UnitError):
+    def __init__(self, name: str) -> None:
+        super().__init__(f"unknown unit {name!r}; known units: {', '.join(sorted(_UNITS))}")
+        self.name = name
 
 
 def _parse_unit(text: str) -> tuple[float, Dim]:
@@ -83,8 +91,7 @@ def _parse_unit(text: str) -> tuple[float, Dim]:
         elif op == "*" and pos == 0:
             raise UnitError(f"cannot read unit {original!r}")
         if name not in _UNITS:
-            known = ", ".join(sorted(_UNITS))
-            raise UnitError(f"unknown unit {name!r}; known units: {known}")
+            raise _UnknownUnit(name)
         factor, unit_dim = _UNITS[name]
         exponent = sign * (int(power) if power else 1)
         try:
@@ -94,6 +101,41 @@ def _parse_unit(text: str) -> tuple[float, Dim]:
         dim = [d + exponent * u for d, u in zip(dim, unit_dim, strict=True)]
         pos = match.end()
     return scale, (dim[0], dim[1], dim[2], dim[3])
+
+
+def _splits(name: str) -> list[list[str]]:
+    """Every reading of ``name`` as known unit symbols run together (``Nms``: N m s, N ms), or
+    as one symbol with a case slip (``hz``: Hz)."""
+    out = [[name]] if name in _UNITS else [[u] for u in _UNITS if u.lower() == name.lower()]
+    for cut in range(len(name) - 1, 0, -1):
+        if name[:cut] in _UNITS:
+            out += [[name[:cut], *rest] for rest in _splits(name[cut:])]
+    return out
+
+
+def _near_miss(text: str, expected: Dim) -> str | None:
+    """``text`` with its unknown factors repaired so that it has dimension ``expected``:
+    ``Nm/rad`` -> ``N*m/rad``, ``kgm^2`` -> ``kg*m^2``, ``hz`` -> ``Hz``; None if no repair fits."""
+    readings = [""]
+    pos = 0
+    text = _SPACED_OPERATOR.sub(r"\1", text.translate(_SUPERSCRIPT)).replace(" ", "*")
+    while pos < len(text):
+        match = _TOKEN.match(text, pos)
+        if not match or match.end() == pos:
+            return None
+        op, name, power = match.groups()
+        tail = f"^{power}" if power else ""
+        readings = [r + op + "*".join(parts) + tail for r in readings for parts in _splits(name)]
+        if not readings or len(readings) > 64:
+            return None
+        pos = match.end()
+    for reading in readings:
+        try:
+            if _parse_unit(reading)[1] == expected:
+                return reading
+        except UnitError:
+            continue
+    return None
 
 
 def parse_quantity(value: object, dimension: str) -> float:
@@ -114,7 +156,16 @@ def parse_quantity(value: object, dimension: str) -> float:
     number, unit = float(match.group(1)), match.group(2)
     if not unit:
         return number
-    scale, dim = _parse_unit(unit)
+    try:
+        scale, dim = _parse_unit(unit)
+    except _UnknownUnit as exc:
+        fix = _near_miss(unit, expected)
+        if fix is None:
+            raise
+        raise UnitError(
+            f"unknown unit {exc.name!r} in {unit!r}; did you mean {fix!r}? "
+            f"Known units: {', '.join(sorted(_UNITS))}"
+        ) from None
     if dim != expected:
         what = dimension.replace("_", " ")
         article = "an" if what[0] in "aeiou" else "a"

@@ -183,7 +183,8 @@ def test_check_that_cannot_be_evaluated_exits_2_at_its_line(tmp_path: Path) -> N
     )
     result = runner.invoke(app, ["check", str(path)])
     assert result.exit_code == 2
-    assert f"{path}:10: checks.1: no DOF named 'zz'" in result.output
+    # caught when the file is loaded, at the check's own field
+    assert f"{path}:10: checks.1.response: unknown DOF 'zz'" in result.output
     assert "Traceback" not in result.output
 
 

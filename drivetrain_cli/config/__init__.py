@@ -2,31 +2,48 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import ConfigError
+from pydantic import TypeAdapter, ValidationError
+
+from ..errors import ConfigError, ConfigErrors, ConfigWarning
 from ..model import Network
 from ..model.network import tagged
 from .build import build_network
+from .checks import Check
 from .loader import parse_yaml, read_text, validate
+from .plausible import plausibility
+from .references import Sections, check_references
 from .schema import DrivetrainConfig
 
-__all__ = ["ConfigError", "DrivetrainConfig", "LoadedConfig", "load"]
+__all__ = ["ConfigError", "ConfigWarning", "DrivetrainConfig", "LoadedConfig", "load"]
 
 
 @dataclass(frozen=True)
 class LoadedConfig:
-    """A validated config with what is needed to report errors against its file."""
+    """A validated config with what is needed to report errors against its file.
+
+    warnings : the plausibility and reference warnings found at load, with file and line.
+    """
 
     path: str
     name: str
     config: DrivetrainConfig
     lines: dict[tuple[str, ...], int]
+    warnings: tuple[ConfigWarning, ...] = ()
 
-    def network(self, *, dmf: bool = False, engaged: str | None = None) -> Network:
-        """The driveline as a network; ``engaged`` overrides the config's gear."""
+    def network(self, *, dmf: bool = False, engaged: str | int | None = None) -> Network:
+        """The driveline as a network; ``engaged`` overrides the config's gear (``2``, ``'2'``,
+        ``'R'`` or ``'N'``)."""
         config = self.config
+        if isinstance(engaged, bool) or not isinstance(engaged, str | int | None):
+            raise ConfigError(
+                f"engaged must be a gear number, 'R' or 'N', got {engaged!r}", file=self.path
+            )
+        if isinstance(engaged, int):
+            engaged = str(engaged)
         if engaged is not None:
             if config.transmission is None:
                 raise ConfigError("--engaged needs a 'transmission:' config", file=self.path)
@@ -43,22 +60,82 @@ class LoadedConfig:
 
     def locate(self, exc: ConfigError) -> ConfigError:
         """``exc`` with this file and the line of its field filled in."""
-        line = exc.line
-        if line is None and exc.field:
-            parts = tuple(exc.field.split("."))
-            for cut in range(len(parts), -1, -1):
-                if parts[:cut] in self.lines:
-                    line = self.lines[parts[:cut]]
-                    break
-        return ConfigError(exc.message, file=exc.file or self.path, line=line, field=exc.field)
+        return _locate(exc, self.path, self.lines)
+
+
+def _locate(exc: ConfigError | ConfigWarning, file: str, lines: dict) -> ConfigError:
+    line = exc.line
+    if line is None and exc.field:
+        parts = tuple(exc.field.split("."))
+        for cut in range(len(parts), -1, -1):
+            if parts[:cut] in lines:
+                line = lines[parts[:cut]]
+                break
+    kind = ConfigWarning if isinstance(exc, ConfigWarning) else ConfigError
+    return kind(exc.message, file=exc.file or file, line=line, field=exc.field)  # type: ignore[return-value]
 
 
 def load(path: str | Path) -> LoadedConfig:
-    """Read, parse and validate a config file, and check that its network builds."""
+    """Read, parse and validate a config file, and check that its network builds.
+
+    Every independent problem of the file is found in one pass: schema errors, and the names
+    that sections refer to (:mod:`~drivetrain_cli.config.references`), checked on whichever
+    sections validated. Several problems raise one :class:`~drivetrain_cli.errors.ConfigErrors`.
+    Plausibility warnings (:mod:`~drivetrain_cli.config.plausible`) are issued as
+    :class:`~drivetrain_cli.errors.ConfigWarning` and kept in ``LoadedConfig.warnings``.
+    """
     path = Path(path)
+    file = str(path)
     text = read_text(path)
-    data, lines = parse_yaml(text, str(path))
-    config = validate(data, lines, str(path))
-    loaded = LoadedConfig(str(path), config.name or path.stem, config, lines)
+    data, lines = parse_yaml(text, file)
+    problems: list[ConfigError] = []
+    config: DrivetrainConfig | None = None
+    try:
+        config = validate(data, lines, file)
+        sections = Sections.of(config)
+    except ConfigError as exc:
+        problems = exc.problems
+        sections = _valid_sections(data, problems)
+    name = (config.name if config is not None else None) or path.stem
+    found = check_references(sections, name)
+    problems += [_locate(e, file, lines) for e in found.errors]
+    if problems:
+        ordered = sorted(problems, key=lambda e: (e.line is None, e.line or 0))
+        unique = list({str(e): e for e in ordered}.values())
+        raise unique[0] if len(unique) == 1 else ConfigErrors(unique)
+    assert config is not None
+    loaded = LoadedConfig(file, name, config, lines)
     loaded.network()
-    return loaded
+    found_warnings = [*found.warnings, *plausibility(config, data, found.network)]
+    located = tuple(_locate(w, file, lines) for w in found_warnings)
+    for w in located:
+        warnings.warn(w, stacklevel=2)
+    return LoadedConfig(file, name, config, lines, located)  # type: ignore[arg-type]
+
+
+def _valid_sections(data: object, problems: list[ConfigError]) -> Sections:
+    """The sections of ``data`` that validate on their own, for the reference checks."""
+    if not isinstance(data, dict) or any(p.field is None for p in problems):
+        return Sections()
+    bad = {tuple(p.field.split("."))[:2] for p in problems if p.field}
+    bad_top = {b[0] for b in bad}
+    kept = {}
+    for key in ("transmission", "network", "dmf", "frf", "rattle"):
+        if key in bad_top or key not in data:
+            continue
+        adapter = TypeAdapter(DrivetrainConfig.model_fields[key].annotation)
+        try:
+            kept[key] = adapter.validate_python(data[key])
+        except ValidationError:
+            continue
+    checks = []
+    if isinstance(data.get("checks"), list):
+        adapter = TypeAdapter(Check)
+        for k, item in enumerate(data["checks"]):
+            if ("checks", str(k)) in bad or ("checks",) in bad:
+                continue
+            try:
+                checks.append((k, adapter.validate_python(item)))
+            except ValidationError:
+                continue
+    return Sections(**kept, checks=tuple(checks))

@@ -23,73 +23,13 @@ runs on, as the command-line options of the same names do.
 
 from __future__ import annotations
 
-import math
-import re
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 
-from ..units import UnitError, parse_quantity
-
-
-def _frequency(value: object) -> float:
-    """Hz from a number or a string with a frequency unit, e.g. ``"45 Hz"``."""
-    try:
-        hz = parse_quantity(value, "frequency")
-    except UnitError as exc:
-        raise ValueError(str(exc)) from None
-    if not (math.isfinite(hz) and hz > 0.0):
-        raise ValueError(f"must be a finite frequency > 0 Hz, got {value!r}")
-    return hz
-
-
-def _rpm(value: object) -> float:
-    """rpm from a number or a string such as ``"1000 rpm"``."""
-    if isinstance(value, str):
-        match = re.fullmatch(r"\s*([-+0-9.eE]+)\s*(?:rpm|1/min)?\s*", value)
-        if not match:
-            raise ValueError(f"expected a speed in rpm, e.g. '1000 rpm', got {value!r}")
-        value = match.group(1)
-    return _positive(value, "rpm")
-
-
-def _percent(value: object) -> float:
-    """A percentage from a number or a string such as ``"10 %"``."""
-    if isinstance(value, str):
-        match = re.fullmatch(r"\s*([-+0-9.eE]+)\s*%?\s*", value)
-        if not match:
-            raise ValueError(f"expected a percentage, e.g. '10 %', got {value!r}")
-        value = match.group(1)
-    return _positive(value, "%")
-
-
-def _positive(value: object, unit: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | str):
-        raise ValueError(f"expected a number in {unit}, got {value!r}")
-    try:
-        number = float(value)
-    except (ValueError, OverflowError):
-        raise ValueError(f"expected a number in {unit}, got {value!r}") from None
-    if not (math.isfinite(number) and number > 0.0):
-        raise ValueError(f"must be a finite number > 0 {unit}, got {value!r}")
-    return number
-
-
-def _number_or_text(description: str) -> dict:
-    return {"anyOf": [{"type": "number"}, {"type": "string"}], "description": description}
-
-
-FrequencyQ = Annotated[
-    float,
-    BeforeValidator(_frequency),
-    WithJsonSchema(_number_or_text("frequency in Hz, or a string with a unit ('45 Hz')")),
-]
-RpmQ = Annotated[
-    float, BeforeValidator(_rpm), WithJsonSchema(_number_or_text("engine speed in rpm"))
-]
-Percent = Annotated[
-    float, BeforeValidator(_percent), WithJsonSchema(_number_or_text("percent, e.g. 10 or '10 %'"))
-]
+from .quantities import Frequency as FrequencyQ
+from .quantities import Percent
+from .quantities import Speed as RpmQ
 
 
 def _gear_text(value: object) -> object:

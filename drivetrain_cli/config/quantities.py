@@ -1,13 +1,51 @@
-"""Pydantic field types for physical quantities: a number in SI, or a string with a unit."""
+"""Pydantic field types for physical quantities: one type per dimension, used by every section.
+
+A value is a number or a string with a unit (``"18.30 mm"``, ``"500 Hz"``, ``"800 rpm"``). Bare
+numbers are in SI, except engine speeds (rpm, the unit every engine map uses) and percentages.
+Each type carries a :class:`Quantity` marker, so that the plausibility checks
+(:mod:`drivetrain_cli.config.plausible`) know a field's dimension and whether it was written bare.
+"""
 
 from __future__ import annotations
 
 import math
+import re
+from dataclasses import dataclass
 from typing import Annotated
 
 from pydantic import AfterValidator, BeforeValidator, Field, WithJsonSchema
 
 from ..units import DIMENSIONS, UnitError, parse_quantity
+
+RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)  # 1 rad/s in rpm
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """Marker in a field's metadata: its dimension (a key of ``DIMENSIONS``) and stored unit."""
+
+    dimension: str
+    unit: str
+
+
+def _schema(description: str) -> dict:
+    return {
+        "anyOf": [
+            {"type": "number"},
+            {"type": "string", "pattern": r"^\s*[-+0-9.eE]+\s*\S*.*$"},
+        ],
+        "description": description,
+    }
+
+
+def _bounds(value: float, unit: str, positive: bool) -> float:
+    if not math.isfinite(value):
+        raise ValueError(f"must be a finite number in {unit}, got {value}")
+    if positive and value <= 0.0:
+        raise ValueError(f"must be > 0 {unit}, got {value:g}")
+    if not positive and value < 0.0:
+        raise ValueError(f"must be >= 0 {unit}, got {value:g}")
+    return value
 
 
 def _quantity(dimension: str, *, positive: bool) -> object:
@@ -19,23 +57,41 @@ def _quantity(dimension: str, *, positive: bool) -> object:
         except UnitError as exc:
             raise ValueError(str(exc)) from None
 
-    def after(value: float) -> float:
-        if not math.isfinite(value):
-            raise ValueError(f"must be a finite number in {si}, got {value}")
-        if positive and value <= 0.0:
-            raise ValueError(f"must be > 0 {si}, got {value:g}")
-        if not positive and value < 0.0:
-            raise ValueError(f"must be >= 0 {si}, got {value:g}")
-        return value
+    return Annotated[
+        float,
+        BeforeValidator(before),
+        AfterValidator(lambda v: _bounds(v, si, positive)),
+        WithJsonSchema(_schema(f"{dimension.replace('_', ' ')} in {si}, or a string with a unit")),
+        Quantity(dimension, si),
+    ]
 
-    schema = {
-        "anyOf": [
-            {"type": "number"},
-            {"type": "string", "pattern": r"^\s*[-+0-9.eE]+\s*\S.*$"},
-        ],
-        "description": f"{dimension.replace('_', ' ')} in {si}, or a string with a unit",
-    }
-    return Annotated[float, BeforeValidator(before), AfterValidator(after), WithJsonSchema(schema)]
+
+def _speed(value: object) -> float:
+    """rpm from a number (rpm) or a string with an angular-speed unit (``'800 rpm'``, rad/s)."""
+    if isinstance(value, str) and re.fullmatch(r"\s*[-+0-9.eE]+\s*", value) is None:
+        try:
+            return parse_quantity(value, "angular_speed") * RPM_PER_RAD_S
+        except UnitError as exc:
+            raise ValueError(str(exc).replace("(expected rad/s)", "(expected rpm)")) from None
+    try:
+        return parse_quantity(value, "angular_speed")  # a bare number: already rpm
+    except UnitError as exc:
+        raise ValueError(str(exc).replace("rad/s", "rpm")) from None
+
+
+def _percent(value: object) -> float:
+    """A percentage from a number or a string such as ``"10 %"``."""
+    if isinstance(value, str):
+        match = re.fullmatch(r"\s*([-+0-9.eE]+)\s*%?\s*", value)
+        if not match:
+            raise ValueError(f"expected a percentage, e.g. '10 %', got {value!r}")
+        value = match.group(1)
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        raise ValueError(f"expected a number in %, got {value!r}")
+    try:
+        return float(value)
+    except (ValueError, OverflowError):
+        raise ValueError(f"expected a number in %, got {value!r}") from None
 
 
 InertiaQ = _quantity("inertia", positive=True)
@@ -47,7 +103,19 @@ TorsionalDamping = _quantity("torsional_damping", positive=False)
 LinearDamping = _quantity("linear_damping", positive=False)
 Torque = _quantity("torque", positive=False)
 Angle = _quantity("angle", positive=True)
+Frequency = _quantity("frequency", positive=True)
+Speed = Annotated[
+    float,
+    BeforeValidator(_speed),
+    AfterValidator(lambda v: _bounds(v, "rpm", True)),
+    WithJsonSchema(_schema("engine speed in rpm, or a string with a unit ('800 rpm')")),
+    Quantity("angular_speed", "rpm"),
+]
+Percent = Annotated[
+    float,
+    BeforeValidator(_percent),
+    AfterValidator(lambda v: _bounds(v, "%", True)),
+    WithJsonSchema(_schema("percent, e.g. 10 or '10 %'")),
+]
 Fraction = Annotated[float, Field(gt=0.0, le=1.0, allow_inf_nan=False)]
 Ratio = Annotated[float, Field(ge=0.0, lt=1.0, allow_inf_nan=False)]
-Rpm = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
-Hz = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]

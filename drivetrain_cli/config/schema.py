@@ -22,14 +22,14 @@ from .engine import Rattle
 from .quantities import (
     Angle,
     Fraction,
-    Hz,
+    Frequency,
     InertiaOrZero,
     InertiaQ,
     Length,
     LinearDamping,
     LinearStiffness,
     Ratio,
-    Rpm,
+    Speed,
     Torque,
     TorsionalDamping,
     TorsionalStiffness,
@@ -294,16 +294,24 @@ class DampingSpec(Strict):
 class FrfSpec(Strict):
     excite: str | None = Field(None, description="DOF that takes the unit torque (engine role)")
     responses: list[str] | None = None
-    fmin: Hz = 0.5
-    fmax: Hz = 500.0
+    fmin: Frequency = 0.5
+    fmax: Frequency = 500.0
     points: Annotated[int, Field(ge=2, le=1_000_000)] = 2000
     log: bool = False
+
+    @model_validator(mode="after")
+    def _band(self) -> FrfSpec:
+        if not self.fmin < self.fmax:
+            raise ValueError(
+                f"the band needs fmin < fmax, got fmin = {self.fmin:g} Hz, fmax = {self.fmax:g} Hz"
+            )
+        return self
 
 
 class Harmonic(Strict):
     order: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
     amplitude: Torque | None = Field(None, description="0-peak torque at every speed")
-    table: list[tuple[Rpm, Torque]] | None = Field(
+    table: list[tuple[Speed, Torque]] | None = Field(
         None, description="0-peak torque against rpm, as [rpm, torque] rows"
     )
 
@@ -319,9 +327,9 @@ class Harmonic(Strict):
 class Engine(Strict):
     cylinders: Annotated[int, Field(ge=1, le=24)] = 4
     strokes: Literal[2, 4] = 4
-    idle_rpm: Rpm = 800.0
-    max_rpm: Rpm = 6000.0
-    operating_rpm: list[Rpm] = Field(default_factory=lambda: [1800.0])
+    idle_rpm: Speed = 800.0
+    max_rpm: Speed = 6000.0
+    operating_rpm: list[Speed] = Field(default_factory=lambda: [1800.0])
     harmonics: list[Harmonic] = Field(default_factory=list)
 
     @model_validator(mode="after")

@@ -1,0 +1,188 @@
+"""Plausibility warnings: values a config may hold but that are probably a unit slip.
+
+Each warning names the unit that was probably meant. Nothing here fails a load: a value in range
+of its schema is allowed, only suspicious (a gear radius of 15.3 m, a mesh ratio of 1:1000).
+"""
+
+from __future__ import annotations
+
+import types
+import typing
+from collections.abc import Iterator
+from typing import Any
+
+from pydantic import BaseModel
+
+from ..errors import ConfigWarning
+from ..model import GearMesh, Network
+from .quantities import Quantity
+from .schema import DrivetrainConfig
+
+# (lowest, highest) plausible SI value of a driveline quantity, and the units a bare number that
+# falls outside was probably written in (unit, SI per unit), most likely first
+INERTIA_RANGE = (1e-6, 1e4)  # kg·m²: a small gear wheel to a heavy flywheel
+VEHICLE_INERTIA_MAX = 1e6  # kg·m²: m·r² of a 40 t truck on 0.5 m wheels is 1e4; margin 100
+MAX_MESH_RATIO = 20.0
+BARE: dict[str, tuple[float, float, tuple[tuple[str, float], ...]]] = {
+    "length": (1e-4, 2.0, (("mm", 1e-3), ("cm", 1e-2))),
+    "angle": (1e-5, 1.6, (("deg", 3.141592653589793 / 180.0),)),
+    "inertia": (*INERTIA_RANGE, (("kg*mm^2", 1e-6), ("kg*cm^2", 1e-4), ("g*cm^2", 1e-7))),
+}
+
+
+def _quantity(metadata: typing.Iterable[object]) -> Quantity | None:
+    return next((m for m in metadata if isinstance(m, Quantity)), None)
+
+
+def _walk(tp: object, value: object, path: tuple[str, ...]) -> Iterator[tuple[tuple, Quantity]]:
+    """(path, quantity marker) of every quantity-typed leaf in the validated ``value``."""
+    if isinstance(value, BaseModel):
+        for name, info in type(value).model_fields.items():
+            sub = getattr(value, name)
+            q = _quantity(info.metadata)
+            if q is not None and isinstance(sub, float):
+                yield (*path, name), q
+            else:
+                yield from _walk(info.annotation, sub, (*path, name))
+        return
+    if typing.get_origin(tp) is typing.Annotated:
+        q = _quantity(typing.get_args(tp)[1:])
+        if q is not None and isinstance(value, float):
+            yield path, q
+            return
+        tp = typing.get_args(tp)[0]
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if origin in (typing.Union, types.UnionType):
+        for arg in args:
+            if arg is not type(None):
+                yield from _walk(arg, value, path)
+                if isinstance(value, list | tuple | dict):
+                    return
+    elif origin is list and isinstance(value, list):
+        for k, v in enumerate(value):
+            yield from _walk(args[0], v, (*path, str(k)))
+    elif origin is tuple and isinstance(value, tuple):
+        for k, (a, v) in enumerate(zip(args, value, strict=False)):
+            yield from _walk(a, v, (*path, str(k)))
+    elif origin is dict and isinstance(value, dict):
+        for k, v in value.items():
+            yield from _walk(args[1], v, (*path, str(k)))
+
+
+def _raw(data: object, path: tuple[str, ...]) -> object:
+    for part in path:
+        if isinstance(data, dict):
+            data = data.get(part, data.get(int(part)) if part.isdigit() else None)
+        elif isinstance(data, list) and part.isdigit() and int(part) < len(data):
+            data = data[int(part)]
+        else:
+            return None
+    return data
+
+
+def _get(config: object, path: tuple[str, ...]) -> Any:
+    for part in path:
+        if isinstance(config, BaseModel):
+            config = getattr(config, part)
+        elif isinstance(config, dict):
+            config = config[part]
+        else:
+            config = config[int(part)]  # type: ignore[index]
+    return config
+
+
+def plausibility(
+    config: DrivetrainConfig, data: object, network: Network | None
+) -> list[ConfigWarning]:
+    """Warnings, each with its field (the loader adds file and line)."""
+    out: list[ConfigWarning] = []
+    vehicle = _vehicle_fields(config)
+    for path, q in _walk(DrivetrainConfig, config, ()):
+        field = ".".join(path)
+        value = _get(config, path)
+        raw = _raw(data, path)
+        bare = isinstance(raw, int | float) and not isinstance(raw, bool)
+        if q.dimension == "inertia" and value > 0.0:
+            top = VEHICLE_INERTIA_MAX if field in vehicle else INERTIA_RANGE[1]
+            if not INERTIA_RANGE[0] <= value <= top:
+                out.append(ConfigWarning(_inertia_text(value, raw, bare, top), field=field))
+            continue
+        if not bare or q.dimension not in BARE or value == 0.0:
+            continue
+        lo, hi, units = BARE[q.dimension]
+        if lo <= value <= hi:
+            continue
+        meant = [f"{raw:g} {u}" for u, scale in units if lo <= value * scale <= hi]
+        guess = f"; probably {meant[0]}?" if meant else ""
+        out.append(
+            ConfigWarning(
+                f"{raw:g} (a bare number, so {value:g} {q.unit}) is implausible for a "
+                f"{q.dimension.replace('_', ' ')}{guess} Write the unit",
+                field=field,
+            )
+        )
+    if network is not None:
+        out += _mesh_ratios(config, network)
+    return out
+
+
+def _inertia_text(value: float, raw: object, bare: bool, top: float) -> str:
+    where = "below" if value < INERTIA_RANGE[0] else "above"
+    limit = INERTIA_RANGE[0] if value < INERTIA_RANGE[0] else top
+    text = f"{value:g} kg*m^2 is {where} {limit:g} kg*m^2, implausible for a driveline part"
+    lo, hi, units = BARE["inertia"]
+    meant = [f"{raw:g} {u}" for u, s in units if bare and lo <= value * s <= hi]
+    if meant:
+        return text + f"; probably {meant[0]}?"
+    return text + "; check the unit (kg*m^2 is I = m*r^2 with m in kg and r in m)"
+
+
+def _vehicle_fields(config: DrivetrainConfig) -> set[str]:
+    """Fields that hold the vehicle's inertia (on the ``vehicle`` role), allowed to be large."""
+    if config.transmission is not None:
+        return {"transmission.vehicle.inertia", "transmission.vehicle.tire_inertia"}
+    if config.network is None or config.network.roles.vehicle is None:
+        return set()
+    names = [i.name for i in config.network.inertias]
+    vehicle = config.network.roles.vehicle
+    return {f"network.inertias.{names.index(vehicle)}.inertia"} if vehicle in names else set()
+
+
+def _mesh_ratios(config: DrivetrainConfig, network: Network) -> list[ConfigWarning]:
+    """A warning for every gear mesh whose radii differ by more than 1:20 (mm and m mixed?)."""
+    out = []
+    fields = _mesh_fields(config)
+    for c in network.couplings:
+        if not isinstance(c, GearMesh) or c.radius_a <= 0.0 or c.radius_b <= 0.0:
+            continue
+        ratio = c.radius_b / c.radius_a
+        if 1.0 / MAX_MESH_RATIO <= ratio <= MAX_MESH_RATIO:
+            continue
+        small, large = sorted((c.radius_a, c.radius_b))
+        out.append(
+            ConfigWarning(
+                f"mesh {c.name!r} has a speed ratio of 1:{max(ratio, 1 / ratio):.4g} (radii "
+                f"{c.radius_a:g} m and {c.radius_b:g} m), beyond 1:{MAX_MESH_RATIO:g} for one "
+                f"gear stage; probably one radius is in mm ({large * 1e-3:g} m?) or both are "
+                f"not in the same unit",
+                field=fields.get(c.name, "network.couplings" if config.network else "transmission"),
+            )
+        )
+    return out
+
+
+def _mesh_fields(config: DrivetrainConfig) -> dict[str, str]:
+    """Mesh name -> the config field that gives its radii."""
+    if config.network is not None:
+        out = {}
+        for k, c in enumerate(config.network.couplings):
+            if c.type == "mesh":
+                out[c.name or f"mesh {c.between[0]}-{c.between[1]}"] = f"network.couplings.{k}.radii"
+        return out
+    out = {f"mesh {key}": f"transmission.gears.{key}" for key in config.transmission.gears}  # type: ignore[union-attr]
+    out |= {
+        "final drive": "transmission.final_drive",
+        "mesh R1": "transmission.reverse",
+        "mesh R2": "transmission.reverse",
+    }
+    return out

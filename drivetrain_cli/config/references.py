@@ -1,0 +1,331 @@
+"""Every name a config refers to, checked once at load against the names its model can produce.
+
+Runs after schema validation, on whichever sections validated, so that a schema error in one
+section does not hide a wrong name in another. Names are checked against every variant the
+config can produce: each engaged gear of a ``transmission:`` (a loose wheel is a DOF of its own
+only while another gear is engaged), and the dual-mass-flywheel variant of ``dmf:`` (whose
+masses replace the flywheel). A name that exists in no variant is an error; one that exists only
+in variants other than the config's own is a warning that says where it exists.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..errors import ConfigError, ConfigWarning, ModelError
+from ..model import Network, assemble
+from .build import NEUTRAL, build_network, engaged_gear, general_network, transmission_network
+from .schema import DrivetrainConfig, NetworkSpec
+
+DMF = "DMF (--dmf)"
+NETWORK_ROLES = ("engine", "gearbox", "output", "vehicle", "flywheel")
+
+
+@dataclass(frozen=True)
+class Sections:
+    """The sections of a config that passed schema validation (None: absent or invalid)."""
+
+    transmission: Any = None
+    network: Any = None
+    dmf: Any = None
+    frf: Any = None
+    rattle: Any = None
+    checks: tuple[tuple[int, Any], ...] = ()
+
+    @classmethod
+    def of(cls, config: DrivetrainConfig) -> Sections:
+        return cls(
+            config.transmission,
+            config.network,
+            config.dmf,
+            config.frf,
+            config.rattle,
+            tuple(enumerate(config.checks)),
+        )
+
+
+@dataclass
+class Findings:
+    """Errors and warnings of one config, each with its field (the loader adds file and line)."""
+
+    errors: list[ConfigError] = field(default_factory=list)
+    warnings: list[ConfigWarning] = field(default_factory=list)
+    network: Network | None = None
+
+    def error(self, field_: str, message: str) -> None:
+        self.errors.append(ConfigError(message, field=field_))
+
+    def warn(self, field_: str, message: str) -> None:
+        self.warnings.append(ConfigWarning(message, field=field_))
+
+
+class _Variants:
+    """The networks a config can produce, labelled ('gear 2', 'reverse', 'DMF (--dmf)' ...)."""
+
+    def __init__(self, sections: Sections, name: str, base: Network, found: Findings) -> None:
+        self.base = base
+        self.by_label: dict[str, Network] = {}
+        tm = sections.transmission
+        if tm is not None:
+            own = engaged_gear(tm)
+            for gear in [*tm.gears, *(["R"] if tm.reverse else []), "N"]:
+                if gear != own:
+                    self.by_label[_gear_label(gear)] = transmission_network(tm, name, gear)
+        if sections.dmf is not None:
+            config = DrivetrainConfig.model_construct(
+                transmission=tm, network=sections.network, dmf=sections.dmf
+            )
+            try:
+                self.by_label[DMF] = build_network(config, name, dmf=True)
+            except ConfigError as exc:
+                found.errors.append(exc)
+        self._dofs: dict[str, frozenset[str]] = {}
+
+    def names(self, network: Network) -> set[str]:
+        """Names valid in ``network``: its nodes, and base names a variant renamed."""
+        return {*network.names, *network.renamed}
+
+    def where(self, name: str) -> list[str]:
+        """Labels of the other variants in which ``name`` is a node."""
+        return [label for label, net in self.by_label.items() if name in self.names(net)]
+
+    def dofs(self, label: str | None) -> frozenset[str]:
+        """DOFs of their own (not welded into another) of a variant (None: the config's own)."""
+        key = label or ""
+        if key not in self._dofs:
+            network = self.base if label is None else self.by_label[label]
+            try:
+                self._dofs[key] = frozenset(assemble(network).dofs)
+            except ModelError:
+                self._dofs[key] = frozenset(network.names)
+        return self._dofs[key]
+
+    def known(self) -> str:
+        only = sorted({n for net in self.by_label.values() for n in net.names} - set(self.base.names))
+        text = ", ".join(self.base.names)
+        return text + (f" (in other variants: {', '.join(only)})" if only else "")
+
+
+def _gear_label(gear: str) -> str:
+    return {"R": "reverse", "N": "neutral"}.get(gear, f"gear {gear}")
+
+
+def check_references(sections: Sections, name: str) -> Findings:
+    """Errors for names that no variant of the config has; warnings for names of other variants,
+    and for a network in several parts."""
+    found = Findings()
+    if sections.network is not None:
+        _network_names(sections.network, found)
+    if found.errors or (sections.network is None and sections.transmission is None):
+        return found  # the DOF names themselves are not known
+    try:
+        if sections.transmission is not None:
+            base = transmission_network(sections.transmission, name)
+        else:
+            base = general_network(sections.network, name)
+    except ConfigError as exc:
+        found.errors.append(exc)
+        return found
+    found.network = base
+    variants = _Variants(sections, name, base, found)
+    _frf_and_rattle(sections, variants, found)
+    _dmf(sections, base, found)
+    for k, check in sections.checks:
+        _check(sections, k, check, variants, found)
+    _parts(sections, base, found)
+    return found
+
+
+def _network_names(spec: NetworkSpec, found: Findings) -> None:
+    """The ``network:`` section's own references: duplicates, coupling ends, roles."""
+    names = [i.name for i in spec.inertias]
+    seen: set[str] = set()
+    for k, n in enumerate(names):
+        if n in seen:
+            found.error(f"network.inertias.{k}.name", f"duplicate DOF name {n!r}")
+        seen.add(n)
+    known = ", ".join(dict.fromkeys(names))
+    used: set[str] = set()
+    connected: set[str] = set()
+    for k, c in enumerate(spec.couplings):
+        for end, node in enumerate(c.between):
+            if node not in seen:
+                found.error(
+                    f"network.couplings.{k}.between.{end}",
+                    f"unknown DOF {node!r}; known DOFs: {known}",
+                )
+        a, b = c.between
+        if a == b:
+            found.error(f"network.couplings.{k}.between", f"coupling joins {a!r} to itself")
+        connected.update(c.between)
+        label = c.name or f"{c.type} {a}-{b}"
+        if label in used:
+            found.error(f"network.couplings.{k}.name", f"duplicate coupling name {label!r}")
+        used.add(label)
+    if len(names) > 1:
+        for k, n in enumerate(names):
+            if n not in connected:
+                found.error(
+                    f"network.inertias.{k}",
+                    f"DOF {n!r} is not connected to anything; add a coupling or remove it",
+                )
+    roles = spec.roles
+    for role in NETWORK_ROLES:
+        value = getattr(roles, role, None)
+        if value is not None and value not in seen:
+            found.error(f"network.roles.{role}", f"unknown DOF {value!r}; known DOFs: {known}")
+    for k, w in enumerate(roles.watch):
+        if w not in seen:
+            found.error(f"network.roles.watch.{k}", f"unknown DOF {w!r}; known DOFs: {known}")
+
+
+def _name(variants: _Variants, found: Findings, field_: str, name: str, use: str) -> bool:
+    """Whether ``name`` is a node of the config's own variant; an error if of no variant, a
+    warning naming the variants if only of others."""
+    if name in variants.names(variants.base):
+        return True
+    others = variants.where(name)
+    if not others:
+        found.error(field_, f"unknown DOF {name!r}; known DOFs: {variants.known()}")
+    else:
+        found.warn(
+            field_,
+            f"{name!r} is a DOF only in the {', '.join(others)} variant(s), not in the config's "
+            f"own model; {use} without that variant will refuse it",
+        )
+    return False
+
+
+def _frf_and_rattle(sections: Sections, variants: _Variants, found: Findings) -> None:
+    frf = sections.frf
+    if frf is not None:
+        if frf.excite is not None:
+            _name(variants, found, "frf.excite", frf.excite, "frf")
+        for k, r in enumerate(frf.responses or []):
+            _name(variants, found, f"frf.responses.{k}", r, "frf")
+    rattle = sections.rattle
+    if rattle is None:
+        return
+    for side in ("engine", "gearbox"):
+        value = getattr(rattle, side)
+        if value is not None:
+            _name(variants, found, f"rattle.{side}", value, "orders")
+    for gear in rattle.drag_torques:
+        field_ = f"rattle.drag_torques.{gear}"
+        if not _name(variants, found, field_, gear, "orders"):
+            continue
+        if gear in variants.dofs(None):
+            continue
+        loose = [label for label in variants.where(gear) if gear in variants.dofs(label)]
+        if loose:
+            found.warn(
+                field_,
+                f"{gear!r} is welded to its shaft in the config's own model, so orders skips its "
+                f"drag torque there; it turns on its own in: {', '.join(loose)}",
+            )
+        else:
+            found.error(
+                field_,
+                f"{gear!r} never turns on its own (it is welded to another DOF in every "
+                "variant), so a drag torque on it is never used; name a loose wheel",
+            )
+
+
+def _dmf(sections: Sections, base: Network, found: Findings) -> None:
+    """``dmf.replaces`` (a DOF) and ``dmf.clutch`` (a coupling or group), where the schema has
+    them."""
+    spec = sections.dmf
+    if spec is None:
+        return
+    replaces = getattr(spec, "replaces", None)
+    if replaces is not None and replaces not in base.names:
+        found.error(
+            "dmf.replaces", f"unknown DOF {replaces!r}; known DOFs: {', '.join(base.names)}"
+        )
+    clutch = getattr(spec, "clutch", None)
+    if clutch is not None:
+        names = list(dict.fromkeys(c.name for c in base.couplings))
+        groups = list(dict.fromkeys(g for c in base.couplings if (g := getattr(c, "group", None))))
+        if clutch not in names and clutch not in groups:
+            found.error(
+                "dmf.clutch",
+                f"no coupling or group named {clutch!r}; couplings: {', '.join(names)}; "
+                f"groups: {', '.join(groups)}",
+            )
+
+
+def _check(sections: Sections, k: int, check: Any, variants: _Variants, found: Findings) -> None:
+    """A check's variant (engaged, dmf) exists, and the DOFs it names are in that variant."""
+    where = f"checks.{k}"
+    label: str | None = None
+    if check.engaged is not None:
+        tm = sections.transmission
+        if tm is None:
+            found.error(f"{where}.engaged", "'engaged' needs a 'transmission:' config")
+            return
+        try:
+            gear = engaged_gear(tm, check.engaged)
+        except ConfigError as exc:
+            found.error(f"{where}.engaged", exc.message)
+            return
+        if gear != engaged_gear(tm):
+            label = _gear_label(gear)
+    if check.dmf:
+        if sections.dmf is None:
+            found.error(f"{where}.dmf", "'dmf: true' needs a 'dmf:' section in the config")
+            return
+        if label is not None:
+            return  # a DMF variant of another gear: its names are those of the base names
+        label = DMF
+    if label is not None and label not in variants.by_label:
+        return  # the variant did not build; its error is reported at its own field
+    network = variants.base if label is None else variants.by_label[label]
+    names = variants.names(network)
+    shown = label or "the config's own model"
+    for key, values in _check_names(check):
+        for j, value in values:
+            if value in names:
+                continue
+            has = [
+                other
+                for other, net in [("the config's own model", variants.base), *variants.by_label.items()]
+                if other != shown and value in variants.names(net)
+            ]
+            also = f"; it is a DOF in: {', '.join(has)}" if has else ""
+            found.error(
+                f"{where}.{key}" + (f".{j}" if j is not None else ""),
+                f"unknown DOF {value!r} in {shown}{also}; known DOFs: {', '.join(network.names)}",
+            )
+
+
+def _check_names(check: Any) -> Iterable[tuple[str, list[tuple[int | None, str]]]]:
+    for key in ("response", "excite"):
+        value = getattr(check, key, None)
+        if isinstance(value, str):
+            yield key, [(None, value)]
+    keep = getattr(check, "keep", None)
+    if keep:
+        yield "keep", list(enumerate(keep))
+
+
+def _parts(sections: Sections, base: Network, found: Findings) -> None:
+    """A warning when the config's own model falls into separate parts outside neutral."""
+    tm = sections.transmission
+    if tm is not None and tm.engaged in NEUTRAL:
+        return
+    try:
+        system = assemble(base)
+    except ModelError:
+        return  # reported where the model is built
+    parts = system.components()
+    if len(parts) < 2:
+        return
+    shown = "; ".join("{" + ", ".join(system.dofs[i] for i in part) + "}" for part in parts)
+    found.warn(
+        "transmission.engaged" if tm is not None else "network.couplings",
+        f"the model falls into {len(parts)} separate parts: {shown}. FRFs from one part to "
+        "another are all zero and speed ratios between them print as 1.000; join them with a "
+        "coupling (or is a gear meant to be engaged?)",
+    )
