@@ -79,7 +79,9 @@ def batch(
         for line in report.errors:
             sys.stderr.write(f"error: {line}\n")
         for line in report.warnings:
-            sys.stderr.write(f"warning: {report.path}: {line}\n")
+            # config warnings name their file and line already; others get the config's path
+            where = "" if line.startswith(f"{report.path}:") else f"{report.path}: "
+            sys.stderr.write(f"warning: {where}{line}\n")
         if report.files:
             folder = _unique(safe_name(report.name), folders.values())
             folders[report.path] = folder

@@ -285,6 +285,10 @@ def evaluate_check(models: Models, check: Any) -> Any:
     )
 
 
+def _message(exc: DrivetrainError) -> str:
+    return exc.message if isinstance(exc, ConfigError) else str(exc)
+
+
 def evaluate_checks(models: Models) -> list[CheckOutcome]:
     """Every check of the config; one that cannot be evaluated is an 'error' at its line."""
     outcomes = []
@@ -294,7 +298,12 @@ def evaluate_checks(models: Models) -> list[CheckOutcome]:
         try:
             r = evaluate_check(models, check)
         except DrivetrainError as exc:
-            located = models.loaded.locate(ConfigError(str(exc), field=f"checks.{k}"))
+            # an error that already names its file and line keeps them; others get the check's
+            located = (
+                exc
+                if isinstance(exc, ConfigError) and exc.file and exc.line
+                else models.loaded.locate(ConfigError(_message(exc), field=f"checks.{k}"))
+            )
             nan = float("nan")
             outcomes.append(
                 CheckOutcome(label, check.type, "error", nan, nan, nan, "", str(located), line)

@@ -97,7 +97,7 @@ def load(path: str | Path) -> LoadedConfig:
         problems = exc.problems
         sections = _valid_sections(data, problems)
     name = (config.name if config is not None else None) or path.stem
-    found = check_references(sections, name)
+    found = check_references(sections, name, data)
     problems += [_locate(e, file, lines) for e in found.errors]
     if problems:
         ordered = sorted(problems, key=lambda e: (e.line is None, e.line or 0))

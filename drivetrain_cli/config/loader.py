@@ -385,7 +385,12 @@ def locate_model_error(loaded: LoadedConfig, exc: DrivetrainError) -> ConfigErro
     """A model error (found while assembling) as a ConfigError at the field that caused it."""
     message = str(exc)
     config = loaded.config
-    named = re.search(r"DOF '([^']+)'", message)
+    named = re.search(r"DOF (?:named )?'([^']+)'", message)
+    if named and "no DOF named" in message:
+        # a name the config refers to that this model variant lacks: blame the reference
+        for field, name in _references(config):
+            if name == named.group(1):
+                return loaded.locate(ConfigError(message, field=field))
     if config.network is not None:
         inertias = config.network.inertias
         names = [i.name for i in inertias]
@@ -401,6 +406,27 @@ def locate_model_error(loaded: LoadedConfig, exc: DrivetrainError) -> ConfigErro
     else:
         field = _template_field(named.group(1)) if named else "transmission"
     return loaded.locate(ConfigError(message, field=field))
+
+
+def _references(config: DrivetrainConfig) -> list[tuple[str, str]]:
+    """(field, DOF name) of every DOF name the config's analysis sections refer to."""
+    out: list[tuple[str, str]] = []
+    frf = config.frf
+    if frf.excite:
+        out.append(("frf.excite", frf.excite))
+    out += [(f"frf.responses.{k}", r) for k, r in enumerate(frf.responses or [])]
+    if config.rattle is not None:
+        out += [
+            (f"rattle.{s}", v) for s in ("engine", "gearbox") if (v := getattr(config.rattle, s))
+        ]
+        out += [(f"rattle.drag_torques.{g}", g) for g in config.rattle.drag_torques]
+    for k, check in enumerate(config.checks):
+        out += [
+            (f"checks.{k}.{key}", v)
+            for key in ("response", "excite")
+            if isinstance(v := getattr(check, key, None), str)
+        ]
+    return out
 
 
 _TEMPLATE_FIELDS = {

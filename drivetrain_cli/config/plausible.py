@@ -158,13 +158,12 @@ def _mesh_ratios(config: DrivetrainConfig, network: Network) -> list[ConfigWarni
         ratio = c.radius_b / c.radius_a
         if 1.0 / MAX_MESH_RATIO <= ratio <= MAX_MESH_RATIO:
             continue
-        small, large = sorted((c.radius_a, c.radius_b))
+        large = max(c.radius_a, c.radius_b)
         out.append(
             ConfigWarning(
                 f"mesh {c.name!r} has a speed ratio of 1:{max(ratio, 1 / ratio):.4g} (radii "
                 f"{c.radius_a:g} m and {c.radius_b:g} m), beyond 1:{MAX_MESH_RATIO:g} for one "
-                f"gear stage; probably one radius is in mm ({large * 1e-3:g} m?) or both are "
-                f"not in the same unit",
+                f"gear stage; probably the radii are not in the same unit ({large:g} mm?)",
                 field=fields.get(c.name, "network.couplings" if config.network else "transmission"),
             )
         )
@@ -177,7 +176,9 @@ def _mesh_fields(config: DrivetrainConfig) -> dict[str, str]:
         out = {}
         for k, c in enumerate(config.network.couplings):
             if c.type == "mesh":
-                out[c.name or f"mesh {c.between[0]}-{c.between[1]}"] = f"network.couplings.{k}.radii"
+                out[c.name or f"mesh {c.between[0]}-{c.between[1]}"] = (
+                    f"network.couplings.{k}.radii"
+                )
         return out
     out = {f"mesh {key}": f"transmission.gears.{key}" for key in config.transmission.gears}  # type: ignore[union-attr]
     out |= {

@@ -103,7 +103,9 @@ class _Variants:
         return self._dofs[key]
 
     def known(self) -> str:
-        only = sorted({n for net in self.by_label.values() for n in net.names} - set(self.base.names))
+        only = sorted(
+            {n for net in self.by_label.values() for n in net.names} - set(self.base.names)
+        )
         text = ", ".join(self.base.names)
         return text + (f" (in other variants: {', '.join(only)})" if only else "")
 
@@ -112,14 +114,21 @@ def _gear_label(gear: str) -> str:
     return {"R": "reverse", "N": "neutral"}.get(gear, f"gear {gear}")
 
 
-def check_references(sections: Sections, name: str) -> Findings:
+def check_references(sections: Sections, name: str, data: object = None) -> Findings:
     """Errors for names that no variant of the config has; warnings for names of other variants,
-    and for a network in several parts."""
+    and for a network in several parts.
+
+    ``data`` (the file's plain data) gives the DOF names when the driveline section itself
+    failed validation, so that the names of the other sections are still checked.
+    """
     found = Findings()
     if sections.network is not None:
         _network_names(sections.network, found)
-    if found.errors or (sections.network is None and sections.transmission is None):
-        return found  # the DOF names themselves are not known
+    if sections.network is None and sections.transmission is None:
+        _by_raw_names(sections, data, found)
+        return found
+    if found.errors:
+        return found  # the DOF names themselves are in doubt
     try:
         if sections.transmission is not None:
             base = transmission_network(sections.transmission, name)
@@ -136,6 +145,61 @@ def check_references(sections: Sections, name: str) -> Findings:
         _check(sections, k, check, variants, found)
     _parts(sections, base, found)
     return found
+
+
+TEMPLATE_NODES = ("f", "h", "i", "o", "od", "d", "jl", "jr", "v", "t")
+
+
+def _raw_names(data: object) -> list[str] | None:
+    """DOF names from the plain data of a driveline section that failed validation, or None
+    where they cannot be told."""
+    if not isinstance(data, dict):
+        return None
+    network, tm = data.get("network"), data.get("transmission")
+    if isinstance(network, dict) and tm is None:
+        inertias = network.get("inertias")
+        if not isinstance(inertias, list):
+            return None
+        names = [i.get("name") for i in inertias if isinstance(i, dict)]
+        return [n for n in names if isinstance(n, str)]
+    if isinstance(tm, dict) and network is None:
+        gears = tm.get("gears")
+        keys = [str(k) for k in gears] if isinstance(gears, dict) else []
+        reverse = ["ir", "ri", "or"] if tm.get("reverse") is not None else []
+        return [*TEMPLATE_NODES, *(f"{s}{k}" for k in keys for s in "io"), *reverse]
+    return None
+
+
+def _by_raw_names(sections: Sections, data: object, found: Findings) -> None:
+    """Names of the other sections against the DOF names of a driveline that did not validate
+    (no variants can be built, so only plainly unknown names are reported)."""
+    names = _raw_names(data)
+    if not names or sections.dmf is not None:  # a DMF's masses are named when it is built
+        return
+    known = ", ".join(names)
+    wanted: list[tuple[str, str]] = []
+    network = data.get("network") if isinstance(data, dict) else None
+    roles = network.get("roles") if isinstance(network, dict) else None
+    if isinstance(roles, dict):
+        wanted += [(f"network.roles.{r}", v) for r, v in roles.items() if r != "watch"]
+        watch = roles.get("watch")
+        if isinstance(watch, list):
+            wanted += [(f"network.roles.watch.{k}", w) for k, w in enumerate(watch)]
+    frf, rattle = sections.frf, sections.rattle
+    if frf is not None:
+        wanted += [("frf.excite", frf.excite)] if frf.excite else []
+        wanted += [(f"frf.responses.{k}", r) for k, r in enumerate(frf.responses or [])]
+    if rattle is not None:
+        wanted += [(f"rattle.{s}", getattr(rattle, s)) for s in ("engine", "gearbox")]
+        wanted += [(f"rattle.drag_torques.{g}", g) for g in rattle.drag_torques]
+    for k, check in sections.checks:
+        for key, values in _check_names(check):
+            wanted += [
+                (f"checks.{k}.{key}" + (f".{j}" if j is not None else ""), v) for j, v in values
+            ]
+    for field_, value in wanted:
+        if isinstance(value, str) and value not in names:
+            found.error(field_, f"unknown DOF {value!r}; known DOFs: {known}")
 
 
 def _network_names(spec: NetworkSpec, found: Findings) -> None:
@@ -290,7 +354,10 @@ def _check(sections: Sections, k: int, check: Any, variants: _Variants, found: F
                 continue
             has = [
                 other
-                for other, net in [("the config's own model", variants.base), *variants.by_label.items()]
+                for other, net in [
+                    ("the config's own model", variants.base),
+                    *variants.by_label.items(),
+                ]
                 if other != shown and value in variants.names(net)
             ]
             also = f"; it is a DOF in: {', '.join(has)}" if has else ""
