@@ -297,9 +297,11 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
         labels = {i.name: i.label for i in network.inertias}
         engine = system.roles.get("engine", system.dofs[0])
         parts = len(system.components())
+        count = len(loaded.warnings)
+        warned = f", with {count} warning(s) on stderr" if count else ""
         console.print(
             table(
-                f"{loaded.path}: valid. {system.size} DOFs in {parts} connected part(s)",
+                f"{loaded.path}: valid{warned}. {system.size} DOFs in {parts} connected part(s)",
                 {
                     "DOF": list(system.dofs),
                     "label": [labels[d] for d in system.dofs],

@@ -311,7 +311,11 @@ def _dmf(sections: Sections, base: Network, found: Findings) -> None:
     clutch = getattr(spec, "clutch", None)
     if clutch is not None:
         names = list(dict.fromkeys(c.name for c in base.couplings))
-        groups = list(dict.fromkeys(g for c in base.couplings if (g := getattr(c, "group", None))))
+        groups = [
+            g
+            for g in dict.fromkeys(getattr(c, "group", None) for c in base.couplings)
+            if g and g not in names
+        ]
         if clutch not in names and clutch not in groups:
             found.error(
                 "dmf.clutch",
