@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 
@@ -108,3 +109,84 @@ def test_everything_after_a_slash_is_in_the_denominator() -> None:
     assert parse_quantity("2 N*m*s/rad", "torsional_damping") == 2.0
     with pytest.raises(UnitError, match="is not a linear stiffness"):
         parse_quantity("3 kg/m/s^2", "linear_stiffness")  # kg/(m·s²); N/m is kg/s²
+
+
+@pytest.mark.parametrize(
+    ("text", "dimension", "fix"),
+    [
+        ("1838 Nm/rad", "torsional_stiffness", "N*m/rad"),
+        ("120 Nm", "torque", "N*m"),
+        ("0.1 kgm^2", "inertia", "kg*m^2"),
+        ("0.1 kgm2", "inertia", "kg*m^2"),
+        ("2 Nms/rad", "torsional_damping", "N*m*s/rad"),  # not N*ms: the dimension decides
+        ("60 hz", "frequency", "Hz"),
+        ("0.1 KG*m^2", "inertia", "kg*m^2"),
+    ],
+)
+def test_near_miss_units_get_a_suggestion(text: str, dimension: str, fix: str) -> None:
+    with pytest.raises(UnitError, match=rf"did you mean '{re.escape(fix)}'\?"):
+        parse_quantity(text, dimension)
+    assert parse_quantity(text.split()[0] + " " + fix, dimension) > 0.0
+
+
+@pytest.mark.parametrize(("text", "dimension"), [("5 lb", "inertia"), ("1 Nm", "inertia")])
+def test_no_suggestion_where_no_repair_fits(text: str, dimension: str) -> None:
+    with pytest.raises(UnitError) as info:
+        parse_quantity(text, dimension)
+    assert "did you mean" not in str(info.value)
+
+
+def test_a_spaced_product_is_no_near_miss() -> None:
+    assert parse_quantity("0.1 kg m2", "inertia") == pytest.approx(0.1, rel=1e-15)
+
+
+def test_khz_and_angular_speed() -> None:
+    assert parse_quantity("0.5 kHz", "frequency") == 500.0
+    assert parse_quantity("60 rpm", "angular_speed") == pytest.approx(2.0 * math.pi, rel=1e-15)
+
+
+# --- the quantity types of config/quantities.py, in every section that writes a quantity --------
+
+
+def test_frf_band_takes_units() -> None:
+    """Before: `frf: {fmax: 500 Hz}` was refused while checks took `45 Hz`."""
+    from drivetrain_cli.config.schema import FrfSpec
+
+    spec = FrfSpec.model_validate({"fmin": "0.5 Hz", "fmax": "0.5 kHz"})
+    assert (spec.fmin, spec.fmax) == (0.5, 500.0)
+    assert FrfSpec.model_validate({"fmax": 200}).fmax == 200.0
+
+
+def test_engine_speeds_take_units_and_bare_numbers_are_rpm() -> None:
+    from drivetrain_cli.config.schema import Engine
+
+    engine = Engine.model_validate(
+        {
+            "idle_rpm": "800 rpm",
+            "max_rpm": f"{6000 * 2 * math.pi / 60} rad/s",
+            "operating_rpm": [1800, "2500 rpm", "3000"],
+            "harmonics": [{"order": 2, "table": [["1000 rpm", "50 N*m"], [2000, 80]]}],
+        }
+    )
+    assert engine.idle_rpm == 800.0
+    assert engine.max_rpm == pytest.approx(6000.0, rel=1e-14)
+    assert engine.operating_rpm == [1800.0, 2500.0, 3000.0]
+    assert engine.harmonics[0].table == [(1000.0, 50.0), (2000.0, 80.0)]
+
+
+@pytest.mark.parametrize("bad", ["800 Hz", "-5 rpm", "fast", True])
+def test_engine_speed_refused(bad: object) -> None:
+    from pydantic import ValidationError
+
+    from drivetrain_cli.config.schema import Engine
+
+    with pytest.raises(ValidationError):
+        Engine.model_validate({"idle_rpm": bad})
+
+
+def test_checks_share_the_quantity_types() -> None:
+    from drivetrain_cli.config import checks, quantities
+
+    assert checks.RpmQ is quantities.Speed
+    assert checks.FrequencyQ is quantities.Frequency
+    assert checks.Percent is quantities.Percent
