@@ -215,3 +215,30 @@ def test_config_warning_renders_file_line_field() -> None:
     w = ConfigWarning("m", file="x.yaml", line=4, field="f")
     assert str(w) == "x.yaml:4: f: m"
     assert issubclass(ConfigWarning, UserWarning)
+
+
+def test_names_are_checked_when_the_driveline_does_not_build(tmp_path: Path) -> None:
+    """An undefined engaged gear and an unknown response: both in one run."""
+    text = (BAD / "engaged_undefined_gear.yaml").read_text() + "frf: {responses: [i, i9]}\n"
+    with pytest.raises(ConfigErrors) as info:
+        load(write(tmp_path, text))
+    assert [(e.line, e.field) for e in info.value.problems] == [
+        (16, "transmission.engaged"),
+        (17, "frf.responses.1"),
+    ]
+    assert "unknown DOF 'i9'; known DOFs: f, h, i, o" in info.value.problems[1].message
+
+
+def test_validate_is_as_strict_as_batch_about_analyses(tmp_path: Path) -> None:
+    path = BAD / "analyses_dmf_without_section.yaml"
+    validate = runner.invoke(app, ["validate", str(path)])
+    batch = runner.invoke(app, ["batch", str(path), "--out", str(tmp_path / "o"), "--no-plots"])
+    assert validate.exit_code == batch.exit_code == 2
+    said = f"{path}:7: analyses.1: analysis 'dmf' compares the flywheel"
+    assert said in validate.output and said in batch.output
+
+
+def test_engine_speed_in_one_over_minute(tmp_path: Path) -> None:
+    text = NET + "engine: {idle_rpm: 800 1/min, max_rpm: '6000 rpm', operating_rpm: [2000]}\n"
+    engine = load(write(tmp_path, text)).config.engine
+    assert engine is not None and (engine.idle_rpm, engine.max_rpm) == (800.0, 6000.0)

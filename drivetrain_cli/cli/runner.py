@@ -16,6 +16,7 @@ from typing import Any
 
 from ..config import LoadedConfig, load
 from ..config.loader import locate_model_error
+from ..config.references import analysis_lacks
 from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
 from ..model import System
 from ..report.export import Outputs, json_text
@@ -146,7 +147,7 @@ def analysis_names(loaded: LoadedConfig) -> list[str]:
                     field=f"analyses.{k}",
                 )
             )
-        lacking = _lacking(loaded, name)
+        lacking = analysis_lacks(loaded.config, name)
         if lacking:
             raise loaded.locate(
                 ConfigError(
@@ -155,17 +156,6 @@ def analysis_names(loaded: LoadedConfig) -> list[str]:
                 )
             )
     return names
-
-
-def _lacking(loaded: LoadedConfig, name: str) -> str | None:
-    """Why analysis ``name`` cannot run on this config and what to add, or None if it can."""
-    config = loaded.config
-    if name == "dmf":
-        if config.dmf is None:
-            return "compares the flywheel with a dual-mass flywheel: add a 'dmf:' section"
-        if config.engine is None or not config.engine.operating_rpm:
-            return "gives TR_if at the firing frequency: add engine.operating_rpm"
-    return None
 
 
 def run_analyses(models: Models, names: list[str], plots: bool = True) -> tuple[Outputs, dict]:

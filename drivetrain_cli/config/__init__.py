@@ -120,7 +120,7 @@ def _valid_sections(data: object, problems: list[ConfigError]) -> Sections:
     bad = {tuple(p.field.split("."))[:2] for p in problems if p.field}
     bad_top = {b[0] for b in bad}
     kept = {}
-    for key in ("transmission", "network", "dmf", "frf", "rattle"):
+    for key in ("transmission", "network", "dmf", "frf", "rattle", "engine", "analyses"):
         if key in bad_top or key not in data:
             continue
         adapter = TypeAdapter(DrivetrainConfig.model_fields[key].annotation)

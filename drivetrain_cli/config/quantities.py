@@ -67,12 +67,15 @@ def _quantity(dimension: str, *, positive: bool) -> object:
 
 
 def _speed(value: object) -> float:
-    """rpm from a number (rpm) or a string with an angular-speed unit (``'800 rpm'``, rad/s)."""
+    """rpm from a number (rpm) or a string with an angular-speed unit (``'800 rpm'``, rad/s,
+    or ``'800 1/min'`` as engine maps write it)."""
+    if isinstance(value, str):
+        value = re.sub(r"(?<=[0-9.])\s*(?:rpm|1/min)\s*$", "", value)  # as written, no round trip
     if isinstance(value, str) and re.fullmatch(r"\s*[-+0-9.eE]+\s*", value) is None:
         try:
             return parse_quantity(value, "angular_speed") * RPM_PER_RAD_S
         except UnitError as exc:
-            raise ValueError(str(exc).replace("(expected rad/s)", "(expected rpm)")) from None
+            raise ValueError(str(exc).replace("rad/s", "rpm")) from None
     try:
         return parse_quantity(value, "angular_speed")  # a bare number: already rpm
     except UnitError as exc:

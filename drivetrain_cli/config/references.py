@@ -33,6 +33,8 @@ class Sections:
     frf: Any = None
     rattle: Any = None
     checks: tuple[tuple[int, Any], ...] = ()
+    engine: Any = None
+    analyses: Any = None
 
     @classmethod
     def of(cls, config: DrivetrainConfig) -> Sections:
@@ -43,6 +45,8 @@ class Sections:
             config.frf,
             config.rattle,
             tuple(enumerate(config.checks)),
+            config.engine,
+            config.analyses,
         )
 
 
@@ -110,6 +114,17 @@ class _Variants:
         return text + (f" (in other variants: {', '.join(only)})" if only else "")
 
 
+def analysis_lacks(config: Any, name: str) -> str | None:
+    """Why analysis ``name`` of ``analyses:`` cannot run on ``config`` (a config or its valid
+    :class:`Sections`) and what to add, or None if it can."""
+    if name == "dmf":
+        if config.dmf is None:
+            return "compares the flywheel with a dual-mass flywheel: add a 'dmf:' section"
+        if config.engine is None or not config.engine.operating_rpm:
+            return "gives TR_if at the firing frequency: add engine.operating_rpm"
+    return None
+
+
 def _gear_label(gear: str) -> str:
     return {"R": "reverse", "N": "neutral"}.get(gear, f"gear {gear}")
 
@@ -122,6 +137,13 @@ def check_references(sections: Sections, name: str, data: object = None) -> Find
     failed validation, so that the names of the other sections are still checked.
     """
     found = Findings()
+    for k, analysis in enumerate(sections.analyses or []):
+        lacking = analysis_lacks(sections, analysis)
+        if lacking:
+            found.error(
+                f"analyses.{k}",
+                f"analysis {analysis!r} {lacking}, or drop {analysis!r} from analyses",
+            )
     if sections.network is not None:
         _network_names(sections.network, found)
     if sections.network is None and sections.transmission is None:
@@ -134,8 +156,9 @@ def check_references(sections: Sections, name: str, data: object = None) -> Find
             base = transmission_network(sections.transmission, name)
         else:
             base = general_network(sections.network, name)
-    except ConfigError as exc:
+    except ConfigError as exc:  # e.g. an undefined engaged gear: check the names all the same
         found.errors.append(exc)
+        _by_raw_names(sections, data, found)
         return found
     found.network = base
     variants = _Variants(sections, name, base, found)
