@@ -124,3 +124,29 @@ def test_warnings_never_fail_a_run_and_json_stays_clean(tmp_path: Path) -> None:
     check = runner.invoke(app, ["validate", str(path)])
     assert check.exit_code == 0
     assert "valid, with 2 warning(s) on stderr" in check.stdout
+
+
+@pytest.mark.parametrize("name", ["paper_engine", "rwd_propshaft", "checks_example", "test_rig"])
+def test_the_walk_finds_every_quantity_written_with_a_unit(name: str) -> None:
+    """Every '<number> <unit>' string of a committed config is a field the warnings look at."""
+    import re
+
+    import yaml
+
+    from drivetrain_cli.config.plausible import _walk
+    from drivetrain_cli.config.schema import DrivetrainConfig
+
+    data = yaml.safe_load((ROOT / "configs" / f"{name}.yaml").read_text())
+
+    def strings(node: object, path: tuple[str, ...]) -> list[tuple[str, ...]]:
+        if isinstance(node, dict):
+            return [p for k, v in node.items() for p in strings(v, (*path, str(k)))]
+        if isinstance(node, list):
+            return [p for k, v in enumerate(node) for p in strings(v, (*path, str(k)))]
+        number_unit = isinstance(node, str) and re.fullmatch(r"[-+0-9.eE]+ ?[A-Za-z*/^0-9]+", node)
+        return [path] if number_unit and path[0] not in ("name", "description") else []
+
+    config = load(ROOT / "configs" / f"{name}.yaml").config
+    found = {path for path, _ in _walk(DrivetrainConfig, config, ())}
+    written = strings(data, ())
+    assert written and set(written) <= found, set(written) - found

@@ -190,3 +190,14 @@ def test_checks_share_the_quantity_types() -> None:
     assert checks.RpmQ is quantities.Speed
     assert checks.FrequencyQ is quantities.Frequency
     assert checks.Percent is quantities.Percent
+
+
+def test_check_speeds_take_rpm_and_one_over_minute() -> None:
+    from pydantic import TypeAdapter
+
+    from drivetrain_cli.config.checks import Check
+
+    check = TypeAdapter(Check).validate_python(
+        {"type": "order-clearance", "order": 2, "rpm": ["1000 1/min", "3000 rpm"]}
+    )
+    assert check.rpm == (1000.0, 3000.0)

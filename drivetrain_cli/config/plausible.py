@@ -53,11 +53,9 @@ def _walk(tp: object, value: object, path: tuple[str, ...]) -> Iterator[tuple[tu
         tp = typing.get_args(tp)[0]
     origin, args = typing.get_origin(tp), typing.get_args(tp)
     if origin in (typing.Union, types.UnionType):
-        for arg in args:
+        for arg in args:  # each alternative walks only the values of its own shape
             if arg is not type(None):
                 yield from _walk(arg, value, path)
-                if isinstance(value, list | tuple | dict):
-                    return
     elif origin is list and isinstance(value, list):
         for k, v in enumerate(value):
             yield from _walk(args[0], v, (*path, str(k)))
@@ -97,7 +95,7 @@ def plausibility(
     """Warnings, each with its field (the loader adds file and line)."""
     out: list[ConfigWarning] = []
     vehicle = _vehicle_fields(config)
-    for path, q in _walk(DrivetrainConfig, config, ()):
+    for path, q in dict(_walk(DrivetrainConfig, config, ())).items():
         field = ".".join(path)
         value = _get(config, path)
         raw = _raw(data, path)
