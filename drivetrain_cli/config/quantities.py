@@ -32,7 +32,7 @@ def _schema(description: str) -> dict:
     return {
         "anyOf": [
             {"type": "number"},
-            {"type": "string", "pattern": r"^\s*[-+0-9.eE]+\s*\S*.*$"},
+            {"type": "string", "pattern": r"^\s*[-+0-9.eE]+.*$"},
         ],
         "description": description,
     }
