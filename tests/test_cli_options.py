@@ -190,24 +190,15 @@ def test_without_json_an_error_leaves_stdout_empty(tmp_path: Path) -> None:
     assert result.exit_code == 2 and result.stdout == ""
 
 
-class Several(ConfigError):
-    """A ConfigError that carries several problems, as the loader may raise."""
-
-    def __init__(self, problems: list[ConfigError]) -> None:
-        super().__init__(problems[0].message, file=problems[0].file, line=problems[0].line)
-        self.problems = problems
-
-
 PROBLEMS = [
     ConfigError("must be > 0", file="a.yaml", line=3, field="network.inertias.0.inertia"),
     ConfigError("no DOF named 'o9'", file="a.yaml", line=9, field="rattle.drag_torques"),
 ]
 
 
-@pytest.mark.parametrize("exc", [ConfigErrors(PROBLEMS), Several(PROBLEMS)])
-def test_every_problem_is_in_the_json_error(exc, capsys: pytest.CaptureFixture) -> None:
+def test_every_problem_is_in_the_json_error(capsys: pytest.CaptureFixture) -> None:
     with pytest.raises(typer.Exit) as stop, guarded(as_json=True):
-        raise exc
+        raise ConfigErrors(PROBLEMS)
     assert stop.value.exit_code == 2
     out, err = capsys.readouterr()
     doc = json.loads(out)

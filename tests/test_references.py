@@ -103,13 +103,13 @@ def test_check_names_are_checked_in_the_checks_variant(tmp_path: Path) -> None:
         NET
         + "  roles: {engine: a}\n"
         + (
-            "dmf: {primary_fraction: 0.5, secondary_fraction: 0.5, stiffness: 100,"
-            " clutch_stiffness: 1000}\n"
+            "dmf: {replaces: a, clutch: clutch, primary_fraction: 0.5,"
+            " secondary_fraction: 0.5, stiffness: 100, clutch_stiffness: 1000}\n"
         )
     )
     base = base.replace(
         "stiffness: 1000}\n    - {type: shaft, between: [b, c]",
-        "stiffness: 1000, group: clutch spring}\n    - {type: shaft, between: [b, c]",
+        "stiffness: 1000, name: clutch}\n    - {type: shaft, between: [b, c]",
     )
     ok = (
         base

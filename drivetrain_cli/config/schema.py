@@ -64,7 +64,7 @@ class Clutch(Strict):
     stages: list[ClutchStage] | None = Field(
         None, description="multi-stage torque-angle curve, softest stage first"
     )
-    measured_hz: Hz | None = Field(
+    measured_hz: Frequency | None = Field(
         None,
         description="measured clutch-mode frequency [Hz]; clutch-sweep reports the time share "
         "between two stages that matches it (none: no matching share)",
