@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import typer
 
-from . import batch, campbell, core, dmf, orders, reduce, reproduce, sweep
+from . import batch, campbell, core, dmf, orders, reduce, reproduce, study, sweep
 
 app = typer.Typer(
     name="drivetrain",
@@ -26,6 +26,7 @@ app.command()(batch.check)
 app.command()(batch.schema)
 app.command()(campbell.campbell)
 app.command()(orders.orders)
+app.command()(study.sweep)
 
 
 def main() -> None:

@@ -1,0 +1,306 @@
+"""Many variants of one model as one batched eigenproblem (stacked matrices, bounded chunks).
+
+A varied parameter p enters the assembled (or reduced) system through its effect on M and K.
+For the elements the assembly builds directly this effect is affine (paper Eq 1; Friswell et
+al., Dynamics of Rotating Machines, 2010, §2.4):
+
+* a spring of stiffness k and deflection vector d adds k·d·dᵀ to K, so ∂K/∂k = d·dᵀ;
+* a node inertia J enters M = Tᵀ·diag(J)·T through the constraint matrix T, so ∂M/∂J = tᵀ·t
+  with t the node's row of T (a diagonal term for a node that is its own DOF).
+
+Then M(p) = M₀ + Σ Δp_j·∂M/∂p_j and K(p) = K₀ + Σ Δp_j·∂K/∂p_j for every variant, and the
+eigenproblems K·φ = λ·M·φ are solved stacked: with M fixed, one Cholesky factor M = L·Lᵀ turns
+them into the standard problems A = L⁻¹·K·L⁻ᵀ = A₀ + Σ Δp_j·L⁻¹·∂K/∂p_j·L⁻ᵀ
+(Golub & Van Loan, Matrix Computations, 4th ed., §8.7), solved by ``numpy.linalg.eigvalsh``
+(frequencies) or ``eigh`` (shapes, for tracking) on the whole chunk at once. A parameter whose
+effect is not affine (a radius, which changes d and T; a spring that a reduction puts in series
+with another, k₁·k₂/(k₁ + k₂)) rebuilds the matrices per variant and says so; the eigenproblems
+stay batched.
+
+Modes are tracked across variants by the modal assurance criterion with the previous variant
+(Allemang & Brown 1982), not by index, so a branch keeps its shape where frequencies cross or
+veer.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from ..model.assembly import System
+from .mac import pair_modes
+
+Builder = Callable[[Mapping[str, float]], System]
+"""Parameter values (SI) -> the system of that variant; names not given keep their base value."""
+
+AFFINE_RTOL = 1e-9  # a third build must agree with the affine prediction to this, relative
+CHUNK_ENTRIES = 2**21  # matrix entries per stacked array: chunk = CHUNK_ENTRIES // n² variants
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One varied parameter and its effect on the system's matrices.
+
+    name : the caller's name for it (a config path). base : its value in the base system (SI).
+    dM, dK : (n, n) ∂M/∂p [kg·m²/unit] and ∂K/∂p [N·m/rad/unit] when M and K are affine in p,
+    None when the system is rebuilt per variant. how : 'spring' (k·d·dᵀ from the system's
+    springs), 'inertia' (through T), 'affine' (both, or a reduced model's linear lumping), or
+    'rebuild'. note : why it is rebuilt, for the user.
+    """
+
+    name: str
+    base: float
+    dM: np.ndarray | None
+    dK: np.ndarray | None
+    how: str
+    note: str = ""
+
+    @property
+    def affine(self) -> bool:
+        return self.how != "rebuild"
+
+
+def _same_topology(a: System, b: System) -> bool:
+    return (
+        a.dofs == b.dofs
+        and len(a.springs) == len(b.springs)
+        and all(
+            s.name == t.name and np.array_equal(s.deflection, t.deflection)
+            for s, t in zip(a.springs, b.springs, strict=True)
+        )
+    )
+
+
+def _close(a: np.ndarray, b: np.ndarray) -> bool:
+    scale = max(float(np.abs(a).max()), float(np.abs(b).max()), np.finfo(float).tiny)
+    return float(np.abs(a - b).max()) <= AFFINE_RTOL * scale
+
+
+def linearise(
+    build: Builder, base: System, name: str, p0: float, probes: Sequence[float]
+) -> Parameter:
+    """The effect of parameter ``name`` (base value ``p0``) on M and K of ``base``.
+
+    ``probes`` : two values other than ``p0`` at which the system is built to find and verify the
+    effect (the ends of a sweep). Raises ModelError if the parameter changes neither M nor K.
+    """
+    p1, p2 = (float(v) for v in probes)
+    if len({p0, p1, p2}) < 3:
+        raise ModelError(
+            f"{name}: the probes {p1:g}, {p2:g} must differ from each other and {p0:g}"
+        )
+    s1, s2 = build({name: p1}), build({name: p2})
+    if not (_same_topology(base, s1) and _same_topology(base, s2)):
+        return Parameter(
+            name, p0, None, None, "rebuild", "changes the DOFs or the geometry of the springs"
+        )
+    dM = (s1.M - base.M) / (p1 - p0)
+    dK = (s1.K - base.K) / (p1 - p0)
+    if not (np.any(dM) or np.any(dK)):
+        raise ModelError(f"{name} does not change the model's inertia or stiffness matrices")
+    changed = [
+        i
+        for i, (s, t) in enumerate(zip(base.springs, s1.springs, strict=True))
+        if s.stiffness != t.stiffness
+    ]
+    direct = (
+        not np.any(dM)
+        and changed
+        and all(
+            np.isclose(base.springs[i].stiffness, p0, rtol=1e-12)
+            and np.isclose(s1.springs[i].stiffness, p1, rtol=1e-12)
+            and np.isclose(s2.springs[i].stiffness, p2, rtol=1e-12)
+            for i in changed
+        )
+    )
+    if direct:  # K = K₀ + (p − p₀)·Σ d·dᵀ over the springs the parameter sets
+        dK = sum(np.outer(base.springs[i].deflection, base.springs[i].deflection) for i in changed)
+        how = "spring"
+    else:
+        how = "inertia" if not np.any(dK) else "affine"
+    if not (_close(s2.M, base.M + (p2 - p0) * dM) and _close(s2.K, base.K + (p2 - p0) * dK)):
+        return Parameter(
+            name, p0, None, None, "rebuild", "M or K is not affine in it (rebuilt per variant)"
+        )
+    return Parameter(name, p0, dM, dK, how)
+
+
+@dataclass(frozen=True)
+class VariantModes:
+    """Natural frequencies of many variants of one model.
+
+    values : (N, P) parameter values of each variant (SI). frequencies_hz : (N, m) natural
+    frequencies [Hz]; with ``tracked`` column j follows by MAC the mode that is j-th in the first
+    variant, otherwise each row is ascending. n_rigid : rigid-body modes (exactly 0 Hz, first).
+    rebuilt : names of the parameters whose variants were rebuilt one by one.
+    """
+
+    values: np.ndarray
+    frequencies_hz: np.ndarray
+    tracked: bool
+    n_rigid: int
+    rebuilt: tuple[str, ...]
+
+
+def _chunk_size(n: int, chunk: int | None) -> int:
+    return max(1, chunk if chunk is not None else CHUNK_ENTRIES // (n * n))
+
+
+def _stacked(
+    base: System,
+    params: Sequence[Parameter],
+    delta: np.ndarray,
+    build: Builder | None,
+    values: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(c, n, n) M and K of a chunk of variants (Δp ``delta`` (c, P), absolute ``values``)."""
+    n = base.size
+    c = delta.shape[0]
+    affine = [j for j, p in enumerate(params) if p.affine]
+    rebuild = [j for j, p in enumerate(params) if not p.affine]
+    if rebuild:
+        if build is None:
+            raise ModelError("a parameter that is not affine needs a builder to rebuild variants")
+        M = np.empty((c, n, n))
+        K = np.empty((c, n, n))
+        for v in range(c):
+            s = build({params[j].name: float(values[v, j]) for j in range(len(params))})
+            M[v], K[v] = s.M, s.K
+        return M, K
+    dM = np.stack([params[j].dM for j in affine]).reshape(len(affine), n * n)
+    dK = np.stack([params[j].dK for j in affine]).reshape(len(affine), n * n)
+    M = base.M + (delta[:, affine] @ dM).reshape(c, n, n)
+    K = base.K + (delta[:, affine] @ dK).reshape(c, n, n)
+    return M, K
+
+
+def _standard_form(
+    base: System,
+    params: Sequence[Parameter],
+    delta: np.ndarray,
+    build: Builder | None,
+    values: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(c, n, n) A = L⁻¹·K·L⁻ᵀ and L⁻ᵀ (stacked or (n, n)) for a chunk."""
+    n = base.size
+    fixed_mass = all(p.affine and not np.any(p.dM) for p in params)
+    if fixed_mass:
+        Linv = np.linalg.inv(np.linalg.cholesky(base.M))
+        A0 = Linv @ base.K @ Linv.T
+        dA = np.stack([Linv @ p.dK @ Linv.T for p in params]).reshape(len(params), n * n)
+        A = A0 + (delta @ dA).reshape(-1, n, n)
+        return 0.5 * (A + A.transpose(0, 2, 1)), Linv.T
+    M, K = _stacked(base, params, delta, build, values)
+    Linv = np.linalg.inv(np.linalg.cholesky(M))
+    A = Linv @ K @ Linv.transpose(0, 2, 1)
+    return 0.5 * (A + A.transpose(0, 2, 1)), Linv.transpose(0, 2, 1)
+
+
+def _mac_steps(prev: np.ndarray, shapes: np.ndarray) -> np.ndarray:
+    """(c, m) assign: column of variant k that continues column j of variant k − 1.
+
+    ``prev`` (n, m) shapes of the variant before the chunk, ``shapes`` (c, n, m).
+    """
+    before = np.concatenate([prev[None], shapes[:-1]])
+    cross = np.einsum("kni,knj->kij", before, shapes) ** 2
+    norms = (
+        np.einsum("kni,kni->ki", before, before)[:, :, None]
+        * np.einsum("knj,knj->kj", shapes, shapes)[:, None, :]
+    )
+    mac = cross / np.where(norms > 0.0, norms, 1.0)
+    assign = mac.argmax(axis=2)
+    m = assign.shape[1]
+    clash = np.flatnonzero(np.sort(assign, axis=1) != np.arange(m)[None, :]).tolist()
+    for k in sorted({i // m for i in clash}):  # ties: one-to-one pairing by descending MAC
+        assign[k] = [c for _, c in pair_modes(mac[k])]
+    return assign
+
+
+def _compose(first: np.ndarray, assign: np.ndarray) -> np.ndarray:
+    """(c, m) idx with idx[k] = assign[k][idx[k − 1]] and idx[−1] = ``first``: a prefix scan of
+    permutations by doubling (log₂ c vectorised steps instead of a loop over variants)."""
+    scan = assign.copy()
+    step = 1
+    while step < scan.shape[0]:
+        later = np.take_along_axis(scan[step:], scan[:-step], axis=1)
+        scan = np.concatenate([scan[:step], later])
+        step *= 2
+    return np.take_along_axis(scan, np.broadcast_to(first, scan.shape), axis=1)
+
+
+def solve_variants(
+    base: System,
+    params: Sequence[Parameter],
+    values: np.ndarray,
+    *,
+    track: bool = True,
+    build: Builder | None = None,
+    chunk: int | None = None,
+    n_rigid: int | None = None,
+) -> VariantModes:
+    """Natural frequencies of every variant ``values`` (N, P) of ``base`` (columns as ``params``).
+
+    ``track`` follows each mode by MAC with the previous variant (order ``values`` so that
+    neighbours are consecutive: see :func:`grid_values`). ``chunk`` bounds the variants solved
+    at once (default: :data:`CHUNK_ENTRIES` matrix entries). ``n_rigid`` : rigid-body modes
+    (default: one per connected part of ``base``), reported at exactly 0 Hz.
+    """
+    values = np.atleast_2d(np.asarray(values, dtype=float))
+    if values.shape[1] != len(params):
+        raise ModelError(f"values have {values.shape[1]} columns for {len(params)} parameters")
+    n = base.size
+    r = len(base.components()) if n_rigid is None else n_rigid
+    p0 = np.array([p.base for p in params])
+    size = _chunk_size(n, chunk)
+    out = np.empty((values.shape[0], n))
+    prev: np.ndarray | None = None
+    idx_prev = np.arange(n - r)
+    for start in range(0, values.shape[0], size):
+        block = values[start : start + size]
+        A, LinvT = _standard_form(base, params, block - p0, build, block)
+        if not track:
+            lam = np.linalg.eigvalsh(A)
+        else:
+            lam, Y = np.linalg.eigh(A)
+            shapes = (LinvT @ Y)[:, :, r:]
+            assign = _mac_steps(shapes[0] if prev is None else prev, shapes)
+            idx = _compose(idx_prev, assign)
+            lam = np.concatenate([lam[:, :r], np.take_along_axis(lam[:, r:], idx, axis=1)], axis=1)
+            prev, idx_prev = shapes[-1], idx[-1]
+        lam[:, :r] = 0.0
+        out[start : start + block.shape[0]] = np.sqrt(np.clip(lam, 0.0, None)) / (2.0 * np.pi)
+    rebuilt = tuple(p.name for p in params if not p.affine)
+    return VariantModes(values, out, track, r, rebuilt)
+
+
+def grid_values(axes: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The grid of ``axes`` (one 1-D array per parameter) as (N, P) values in snake order, so
+    that consecutive variants are neighbours, and the permutation ``order`` that puts the
+    solution rows back on the grid: ``result[order].reshape(shape)``, C order."""
+    axes = [np.asarray(a, dtype=float) for a in axes]
+    shape = tuple(a.size for a in axes)
+    index = np.indices(shape).reshape(len(shape), -1).T  # C order
+    snake = index.copy()
+    if len(shape) == 2:  # reverse every other row of the last axis
+        odd = snake[:, 0] % 2 == 1
+        snake[odd, 1] = shape[1] - 1 - snake[odd, 1]
+    elif len(shape) > 2:
+        raise ModelError("grids of more than two parameters are not supported")
+    values = np.column_stack([axes[j][snake[:, j]] for j in range(len(shape))])
+    flat = np.ravel_multi_index(snake.T, shape)
+    order = np.empty_like(flat)
+    order[flat] = np.arange(flat.size)
+    return values, order
+
+
+def loop_variants(build: Builder, names: Sequence[str], values: np.ndarray) -> np.ndarray:
+    """(N, n) ascending natural frequencies [Hz] by one full modal solution per variant: the
+    reference the batched solver is tested against, and its fallback."""
+    from .modal import solve_modes
+
+    return np.array(
+        [solve_modes(build(dict(zip(names, row, strict=True)))).frequencies_hz for row in values]
+    )

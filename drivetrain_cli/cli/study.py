@@ -1,0 +1,256 @@
+"""`sweep`: natural frequencies over a 1-D or 2-D grid of any numeric config field.
+
+The model is assembled (or reduced) once; each ``--set`` parameter becomes its effect on M and K
+(:func:`drivetrain_cli.analysis.batched.linearise`) and the grid is solved as stacked
+eigenproblems, with the modes tracked by MAC from one grid point to its neighbour.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Annotated, Any
+
+import numpy as np
+import typer
+
+from ..config import LoadedConfig, load
+from ..config.paths import PathError, numeric_fields, parse_value, with_values
+from ..errors import ModelError
+from ..report.export import Outputs, csv_bytes, figure_bytes
+from .common import (
+    ConfigArg,
+    DmfOpt,
+    EngagedOpt,
+    JsonOpt,
+    NoPlotsOpt,
+    OptionError,
+    OutOpt,
+    ReducedOpt,
+    Run,
+    finish,
+    guarded,
+    output_folder,
+    solver,
+    variant_tags,
+)
+
+if TYPE_CHECKING:
+    from ..analysis import ModalResult
+    from ..analysis.batched import Builder
+    from ..model import System
+
+MAX_VARIANTS = 10_000_000  # grid points of one sweep
+SetOpt = Annotated[
+    list[str],
+    typer.Option(
+        "--set",
+        help="PATH=LO:HI:N, a numeric config field as in the YAML with its range, e.g. "
+        "transmission.clutch.stiffness=500:2000:100; values may carry units; twice for a 2-D grid",
+    ),
+]
+
+
+@dataclasses.dataclass(frozen=True)
+class Axis:
+    """One swept parameter: its config path and its values (SI)."""
+
+    path: str
+    values: np.ndarray
+
+
+def builder(
+    loaded: LoadedConfig, *, engaged: str | None, dmf: bool, reduced: bool
+) -> tuple[Builder, System]:
+    """The variant builder (config values -> System) of a model variant, and its base system."""
+    solve = solver(loaded, reduced)
+
+    def build(values: Mapping[str, float]) -> System:
+        config = with_values(loaded.config, values) if values else loaded.config
+        return solve(dataclasses.replace(loaded, config=config).network(dmf=dmf, engaged=engaged))
+
+    return build, build({})
+
+
+def parse_set(loaded: LoadedConfig, text: str, log: bool) -> Axis:
+    """'PATH=LO:HI:N' -> the axis, LO and HI read with the field's units; geometric if ``log``."""
+    path, sep, span = text.partition("=")
+    parts = span.split(":")
+    if not sep or len(parts) != 3:
+        raise OptionError(f"--set must be PATH=LO:HI:N, got {text!r}")
+    path = path.strip()
+    try:
+        lo, hi = (parse_value(loaded.config, path, p) for p in parts[:2])
+    except PathError as exc:
+        raise OptionError(f"--set {text!r}: {exc}") from None
+    try:
+        n = int(parts[2])
+    except ValueError:
+        raise OptionError(f"--set {text!r}: N must be a whole number, got {parts[2]!r}") from None
+    if not 2 <= n <= MAX_VARIANTS:
+        raise OptionError(f"--set {text!r}: N must be from 2 to {MAX_VARIANTS}")
+    if not lo < hi:
+        raise OptionError(f"--set {text!r}: needs LO < HI")
+    if log and lo <= 0.0:
+        raise OptionError(f"--set {text!r}: --log needs LO > 0")
+    values = np.geomspace(lo, hi, n) if log else np.linspace(lo, hi, n)
+    return Axis(path, values)
+
+
+def mode_labels(modal: ModalResult) -> tuple[list[str], int | None]:
+    """Display text of each elastic mode, and the index (among them) of the clutch mode."""
+    from ..analysis.sweep import clutch_mode
+
+    r = modal.n_rigid
+    labels = list(modal.descriptions[r:])
+    try:
+        clutch: int | None = clutch_mode(modal) - r
+    except ModelError:
+        clutch = None
+    return labels, clutch
+
+
+def sweep_run(
+    loaded: LoadedConfig,
+    sets: list[str],
+    *,
+    log: bool = False,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+    track: bool = True,
+    plots: bool = True,
+) -> Run:
+    """The sweep, staged as sweep.csv/png with its JSON document and table."""
+    from ..analysis import solve_modes
+    from ..analysis.batched import grid_values, linearise, solve_variants
+
+    if not 1 <= len(sets) <= 2:
+        raise OptionError("give one --set for a 1-D sweep or two for a 2-D grid")
+    axes = [parse_set(loaded, s, log) for s in sets]
+    if len({a.path for a in axes}) != len(axes):
+        raise OptionError(f"--set names {axes[0].path} twice; give two different fields")
+    if math.prod(a.values.size for a in axes) > MAX_VARIANTS:
+        raise OptionError(f"the grid has more than {MAX_VARIANTS} points; use fewer")
+    build, base = builder(loaded, engaged=engaged, dmf=dmf, reduced=reduced)
+    fields = numeric_fields(loaded.config)
+    params = []
+    for a in axes:
+        p0 = fields[a.path]
+        probes = [
+            v for v in (a.values[0], a.values[-1], 0.5 * (a.values[0] + a.values[1])) if v != p0
+        ]
+        try:
+            params.append(linearise(build, base, a.path, p0, probes[:2]))
+        except (PathError, ModelError) as exc:
+            raise OptionError(f"--set {a.path}: {exc}") from None
+    values, order = grid_values([a.values for a in axes])
+    first = solve_modes(build({a.path: float(v) for a, v in zip(axes, values[0], strict=True)}))
+    result = solve_variants(base, params, values, track=track, build=build, n_rigid=first.n_rigid)
+    shape = tuple(a.values.size for a in axes)
+    r = result.n_rigid
+    freqs = result.frequencies_hz[order][:, r:].reshape(*shape, -1)
+    labels, clutch = mode_labels(first)
+    if not track:
+        labels = [f"mode {k + 1} (by order)" for k in range(len(labels))]
+        clutch = None
+    engine = loaded.config.engine
+    firing = None
+    if engine is not None:
+        from ..analysis.orders import firing_order
+
+        firing = firing_order(engine.cylinders, engine.strokes)
+    modes = []
+    for k, label in enumerate(labels):
+        entry: dict[str, Any] = {"description": label, "frequency_hz": freqs[..., k]}
+        if firing is not None:
+            entry["firing_order_rpm"] = 60.0 * freqs[..., k] / firing
+        modes.append(entry)
+    payload: dict[str, Any] = {
+        "parameters": [{"path": a.path, "values": a.values} for a in axes],
+        "modes": modes,
+        "clutch_mode": clutch,
+        "tracked": track,
+        "rebuilt": list(result.rebuilt),
+        "effects": {p.name: p.how for p in params},
+    }
+    if firing is not None:
+        payload["firing_order"] = firing
+    grid = np.meshgrid(*[a.values for a in axes], indexing="ij")
+    columns: dict[str, Any] = {a.path: g.ravel() for a, g in zip(axes, grid, strict=True)}
+    for k, label in enumerate(labels):
+        columns[f"mode {k + 1} [Hz]: {label}"] = freqs[..., k].ravel()
+    outputs = Outputs()
+    outputs.add("sweep.csv", csv_bytes(columns))
+    if plots:
+        from ..report.plots import studies
+
+        title = f"{base.name}: natural frequencies"
+        if len(axes) == 1:
+            fig = studies.sweep_lines(
+                axes[0].path, axes[0].values, freqs, labels, clutch, log, title
+            )
+        else:
+            fig = studies.sweep_contours(
+                (axes[0].path, axes[1].path), axes[0].values, axes[1].values, freqs, labels, title
+            )
+        outputs.add("sweep.png", figure_bytes(fig))
+
+    def show() -> None:
+        from ..report.tables import table
+        from .common import rich_console
+
+        console = rich_console()
+        for p in params:
+            how = p.note or {"spring": "k·d·dᵀ", "inertia": "through T", "affine": "affine"}[p.how]
+            console.print(f"{p.name}: {how}")
+        flat = freqs.reshape(-1, freqs.shape[-1])
+        view: dict[str, Any] = {
+            "mode": [f"{k + 1}{' (clutch)' if k == clutch else ''}" for k in range(len(labels))],
+            "description": labels,
+            "at first point [Hz]": flat[0],
+            "at last point [Hz]": flat[-1],
+            "min [Hz]": flat.min(axis=0),
+            "max [Hz]": flat.max(axis=0),
+        }
+        if firing is not None:
+            view[f"order {firing:g} crossing [rpm]"] = [
+                f"{60 * lo / firing:.0f}-{60 * hi / firing:.0f}"
+                for lo, hi in zip(flat.min(axis=0), flat.max(axis=0), strict=True)
+            ]
+        grid_text = " × ".join(f"{a.values.size} {a.path}" for a in axes)
+        console.print(table(f"{base.name}: {grid_text}", view))
+
+    return Run(outputs, payload, show)
+
+
+def sweep(
+    config: ConfigArg,
+    set_: SetOpt,
+    log: Annotated[bool, typer.Option("--log", help="geometric spacing of every --set")] = False,
+    no_track: Annotated[
+        bool, typer.Option("--no-track", help="ascending frequencies, no tracking by MAC")
+    ] = False,
+    engaged: EngagedOpt = None,
+    dmf: DmfOpt = False,
+    reduced: ReducedOpt = False,
+    out: OutOpt = None,
+    as_json: JsonOpt = False,
+    no_plots: NoPlotsOpt = False,
+) -> None:
+    """Natural frequencies over a 1-D or 2-D grid of config fields (batched, modes tracked)."""
+    with guarded():
+        loaded = load(config)
+        run = sweep_run(
+            loaded,
+            set_,
+            log=log,
+            engaged=engaged,
+            dmf=dmf,
+            reduced=reduced,
+            track=not no_track,
+            plots=not no_plots,
+        )
+        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced), "sweep")
+        finish(run.outputs, folder, run.payload, as_json, run.show)
