@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import typer
 
-from . import batch, campbell, core, dmf, orders, reduce, reproduce, study, sweep
+from . import batch, campbell, core, dmf, gears, orders, reduce, reproduce, study, sweep
 
 app = typer.Typer(
     name="drivetrain",
@@ -27,6 +27,7 @@ app.command()(batch.schema)
 app.command()(campbell.campbell)
 app.command()(orders.orders)
 app.command()(study.sweep)
+app.command()(gears.gears)
 
 
 def main() -> None:
