@@ -4,7 +4,19 @@ from __future__ import annotations
 
 import typer
 
-from . import batch, campbell, core, dmf, gears, orders, reduce, reproduce, study, sweep
+from . import (
+    batch,
+    campbell,
+    core,
+    dmf,
+    gears,
+    orders,
+    reduce,
+    reproduce,
+    sensitivity,
+    study,
+    sweep,
+)
 
 app = typer.Typer(
     name="drivetrain",
@@ -28,6 +40,7 @@ app.command()(campbell.campbell)
 app.command()(orders.orders)
 app.command()(study.sweep)
 app.command()(gears.gears)
+app.command()(sensitivity.sensitivity)
 
 
 def main() -> None:

@@ -124,6 +124,7 @@ def campbell_multiples(
             ax.plot(
                 rpm,
                 order * rpm / 60.0,
+                color=f"C{j}",
                 lw=1.0,
                 ls=LINESTYLES[j % len(LINESTYLES)],
                 label=f"order {order:g}",
