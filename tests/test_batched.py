@@ -115,7 +115,7 @@ def test_chunks_do_not_change_results() -> None:
 
 
 def test_parameter_without_effect_is_refused() -> None:
-    loaded, build, base = builder(PAPER)  # no --dmf: the DMF spring is not in the model
+    _, build, base = builder(PAPER)  # no --dmf: the DMF spring is not in the model
     with pytest.raises(ModelError, match="does not change"):
         linearise(build, base, "dmf.stiffness", 562.1, (300.0, 900.0))
 
