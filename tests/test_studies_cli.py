@@ -103,7 +103,7 @@ def test_sweep_2d_grid_shape_and_values(tmp_path: Path) -> None:
 def test_sweep_bad_settings_exit_2_without_outputs(
     tmp_path: Path, setting: str, needle: str
 ) -> None:
-    code, out, err = run("sweep", PAPER, "--set", setting, "--out", str(tmp_path / "o"))
+    code, _, err = run("sweep", PAPER, "--set", setting, "--out", str(tmp_path / "o"))
     assert code == 2
     assert needle in err and "Traceback" not in err
     assert not (tmp_path / "o").exists()

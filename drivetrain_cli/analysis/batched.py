@@ -187,12 +187,14 @@ def _standard_form(
     """(c, n, n) A = L⁻¹·K·L⁻ᵀ and L⁻ᵀ (stacked or (n, n)) for a chunk."""
     n = base.size
     fixed_mass = all(p.affine and not np.any(p.dM) for p in params)
-    if fixed_mass:
+    if fixed_mass:  # A₀ and each ∂A symmetric to the last bit, so every A is too
         Linv = np.linalg.inv(np.linalg.cholesky(base.M))
         A0 = Linv @ base.K @ Linv.T
-        dA = np.stack([Linv @ p.dK @ Linv.T for p in params]).reshape(len(params), n * n)
-        A = A0 + (delta @ dA).reshape(-1, n, n)
-        return 0.5 * (A + A.transpose(0, 2, 1)), Linv.T
+        dA = np.stack([Linv @ p.dK @ Linv.T for p in params])
+        A0 = 0.5 * (A0 + A0.T)
+        dA = 0.5 * (dA + dA.transpose(0, 2, 1))
+        A = A0 + (delta @ dA.reshape(len(params), n * n)).reshape(-1, n, n)
+        return A, Linv.T
     M, K = _stacked(base, params, delta, build, values)
     Linv = np.linalg.inv(np.linalg.cholesky(M))
     A = Linv @ K @ Linv.transpose(0, 2, 1)
@@ -205,11 +207,8 @@ def _mac_steps(prev: np.ndarray, shapes: np.ndarray) -> np.ndarray:
     ``prev`` (n, m) shapes of the variant before the chunk, ``shapes`` (c, n, m).
     """
     before = np.concatenate([prev[None], shapes[:-1]])
-    cross = np.einsum("kni,knj->kij", before, shapes) ** 2
-    norms = (
-        np.einsum("kni,kni->ki", before, before)[:, :, None]
-        * np.einsum("knj,knj->kj", shapes, shapes)[:, None, :]
-    )
+    cross = (before.transpose(0, 2, 1) @ shapes) ** 2
+    norms = (before**2).sum(axis=1)[:, :, None] * (shapes**2).sum(axis=1)[:, None, :]
     mac = cross / np.where(norms > 0.0, norms, 1.0)
     assign = mac.argmax(axis=2)
     m = assign.shape[1]
@@ -220,15 +219,20 @@ def _mac_steps(prev: np.ndarray, shapes: np.ndarray) -> np.ndarray:
 
 
 def _compose(first: np.ndarray, assign: np.ndarray) -> np.ndarray:
-    """(c, m) idx with idx[k] = assign[k][idx[k − 1]] and idx[−1] = ``first``: a prefix scan of
-    permutations by doubling (log₂ c vectorised steps instead of a loop over variants)."""
-    scan = assign.copy()
-    step = 1
-    while step < scan.shape[0]:
-        later = np.take_along_axis(scan[step:], scan[:-step], axis=1)
-        scan = np.concatenate([scan[:step], later])
-        step *= 2
-    return np.take_along_axis(scan, np.broadcast_to(first, scan.shape), axis=1)
+    """(c, m) idx with idx[k] = assign[k][idx[k − 1]] and idx[−1] = ``first``.
+
+    Most steps pair each mode with itself; only the others (crossings) are composed, one by
+    one, and each result holds until the next of them.
+    """
+    moved = np.flatnonzero(np.any(assign != np.arange(assign.shape[1]), axis=1))
+    idx = np.empty_like(assign)
+    current, start = np.asarray(first), 0
+    for k in moved:
+        idx[start:k] = current
+        current = assign[k][current]
+        start = k
+    idx[start:] = current
+    return idx
 
 
 def solve_variants(
