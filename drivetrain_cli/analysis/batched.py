@@ -206,7 +206,12 @@ def _mac_steps(prev: np.ndarray, shapes: np.ndarray) -> np.ndarray:
 
     ``prev`` (n, m) shapes of the variant before the chunk, ``shapes`` (c, n, m).
     """
-    before = np.concatenate([prev[None], shapes[:-1]])
+    return _mac_pairs(np.concatenate([prev[None], shapes[:-1]]), shapes)
+
+
+def _mac_pairs(before: np.ndarray, shapes: np.ndarray) -> np.ndarray:
+    """(c, m): for each k, the column of ``shapes[k]`` paired by MAC with column j of
+    ``before[k]`` (both (c, n, m)); one-to-one."""
     cross = (before.transpose(0, 2, 1) @ shapes) ** 2
     norms = (before**2).sum(axis=1)[:, :, None] * (shapes**2).sum(axis=1)[:, None, :]
     mac = cross / np.where(norms > 0.0, norms, 1.0)
@@ -244,13 +249,16 @@ def solve_variants(
     build: Builder | None = None,
     chunk: int | None = None,
     n_rigid: int | None = None,
+    reference: np.ndarray | None = None,
 ) -> VariantModes:
     """Natural frequencies of every variant ``values`` (N, P) of ``base`` (columns as ``params``).
 
     ``track`` follows each mode by MAC with the previous variant (order ``values`` so that
     neighbours are consecutive: see :func:`grid_values`). ``chunk`` bounds the variants solved
     at once (default: :data:`CHUNK_ENTRIES` matrix entries). ``n_rigid`` : rigid-body modes
-    (default: one per connected part of ``base``), reported at exactly 0 Hz.
+    (default: one per connected part of ``base``), reported at exactly 0 Hz. ``reference`` :
+    (n, n − n_rigid) elastic shapes to pair every variant with instead of its predecessor (for
+    scattered samples around a nominal design, as in a Monte Carlo study).
     """
     values = np.atleast_2d(np.asarray(values, dtype=float))
     if values.shape[1] != len(params):
@@ -270,8 +278,11 @@ def solve_variants(
         else:
             lam, Y = np.linalg.eigh(A)
             shapes = (LinvT @ Y)[:, :, r:]
-            assign = _mac_steps(shapes[0] if prev is None else prev, shapes)
-            idx = _compose(idx_prev, assign)
+            if reference is not None:
+                idx = _mac_pairs(np.broadcast_to(reference, shapes.shape), shapes)
+            else:
+                assign = _mac_steps(shapes[0] if prev is None else prev, shapes)
+                idx = _compose(idx_prev, assign)
             lam = np.concatenate([lam[:, :r], np.take_along_axis(lam[:, r:], idx, axis=1)], axis=1)
             prev, idx_prev = shapes[-1], idx[-1]
         lam[:, :r] = 0.0

@@ -16,6 +16,7 @@ from . import (
     sensitivity,
     study,
     sweep,
+    tolerance,
 )
 
 app = typer.Typer(
@@ -41,6 +42,7 @@ app.command()(orders.orders)
 app.command()(study.sweep)
 app.command()(gears.gears)
 app.command()(sensitivity.sensitivity)
+app.command()(tolerance.tolerance)
 
 
 def main() -> None:

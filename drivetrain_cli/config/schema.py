@@ -34,6 +34,7 @@ from .quantities import (
     TorsionalDamping,
     TorsionalStiffness,
 )
+from .tolerances import Tolerance
 
 
 class Strict(BaseModel):
@@ -354,6 +355,7 @@ class DrivetrainConfig(Strict):
     checks: list[Check] = Field(
         default_factory=list, description="design checks (config/checks.py)"
     )
+    tolerances: list[Tolerance] = Field(default_factory=list, description="config/tolerances.py")
 
     @model_validator(mode="after")
     def _one_driveline(self) -> DrivetrainConfig:

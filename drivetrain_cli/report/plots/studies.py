@@ -171,3 +171,24 @@ def elasticity_bars(
     fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+def histograms(
+    data: Sequence[tuple[np.ndarray, np.ndarray]], labels: Sequence[str], title: str = ""
+) -> Any:
+    """One histogram per mode: (edges [Hz], counts) each."""
+    plt = pyplot()
+    rows, cols = _grid(len(labels))
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.8 * rows), squeeze=False)
+    for k, ax in enumerate(axes.flat):
+        if k >= len(labels):
+            ax.set_visible(False)
+            continue
+        edges, counts = data[k]
+        ax.stairs(counts, edges, fill=True, alpha=0.6)
+        ax.set_title(labels[k], fontsize=8)
+        ax.set_xlabel("natural frequency [Hz]", fontsize=7)
+        ax.set_ylabel("samples", fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,213 @@
+"""`tolerance`: Monte Carlo spread of the natural frequencies from the ``tolerances:`` section."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+import numpy as np
+import typer
+
+from ..config import LoadedConfig, load
+from ..config.paths import PathError, numeric_fields, parse_value
+from ..errors import ConfigError, ModelError
+from ..report.export import Outputs, csv_bytes, figure_bytes
+from .common import (
+    ConfigArg,
+    DmfOpt,
+    EngagedOpt,
+    JsonOpt,
+    NoPlotsOpt,
+    OptionError,
+    OutOpt,
+    ReducedOpt,
+    Run,
+    finish,
+    guarded,
+    output_folder,
+    rich_console,
+    variant_tags,
+)
+from .study import builder, mode_labels
+
+MAX_SAMPLES = 10_000_000
+
+
+def spreads(loaded: LoadedConfig) -> list[tuple[str, float, str, float]]:
+    """(path, nominal, distribution, width in SI) of each ``tolerances:`` entry."""
+    entries = loaded.config.tolerances
+    if not entries:
+        raise ConfigError(
+            "tolerance needs a 'tolerances:' section (see config/tolerances.py)", file=loaded.path
+        )
+    fields = numeric_fields(loaded.config)
+    out = []
+    for k, t in enumerate(entries):
+        where = f"tolerances.{k}"
+        if t.path not in fields:
+            try:
+                parse_value(loaded.config, t.path, "1")
+            except PathError as exc:
+                raise loaded.locate(ConfigError(str(exc), field=f"{where}.path")) from None
+        nominal = fields[t.path]
+        text = str(t.spread).strip()
+        if text.endswith("%"):
+            try:
+                width = float(text[:-1]) / 100.0 * nominal
+            except ValueError:
+                raise loaded.locate(
+                    ConfigError(f"{text!r} is not a percentage", field=f"{where}.{t.distribution}")
+                ) from None
+        else:
+            try:
+                width = (
+                    parse_value(loaded.config, t.path, text)
+                    if isinstance(t.spread, str)
+                    else float(t.spread)
+                )
+            except PathError as exc:
+                raise loaded.locate(
+                    ConfigError(f"{text!r}: {exc}", field=f"{where}.{t.distribution}")
+                ) from None
+        if not (np.isfinite(width) and width > 0.0):
+            raise loaded.locate(
+                ConfigError(
+                    f"the spread must be > 0, got {text!r}", field=f"{where}.{t.distribution}"
+                )
+            )
+        out.append((t.path, nominal, t.distribution, width))
+    return out
+
+
+def tolerance_run(
+    loaded: LoadedConfig,
+    samples: int,
+    seed: int,
+    *,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+    plots: bool = True,
+) -> Run:
+    """The Monte Carlo study, staged as tolerance.csv/png with its JSON document and table."""
+    from ..analysis import solve_modes
+    from ..analysis.batched import linearise, solve_variants
+    from ..analysis.orders import firing_order
+    from ..analysis.tolerance import draw, spread
+
+    if not 2 <= samples <= MAX_SAMPLES:
+        raise OptionError(f"--samples must be from 2 to {MAX_SAMPLES}, got {samples}")
+    if seed < 0:
+        raise OptionError(f"--seed must be >= 0, got {seed}")
+    entries = spreads(loaded)
+    build, base = builder(loaded, engaged=engaged, dmf=dmf, reduced=reduced)
+    params = []
+    for path, p0, _, width in entries:
+        try:
+            params.append(linearise(build, base, path, p0, (p0 - width / 2, p0 + width / 2)))
+        except (ModelError, PathError) as exc:
+            raise OptionError(f"tolerance on {path}: {exc}") from None
+    values = draw(
+        [e[1] for e in entries], [e[2] for e in entries], [e[3] for e in entries], samples, seed
+    )
+    nominal = solve_modes(base)
+    r = nominal.n_rigid
+    result = solve_variants(
+        base, params, values, track=True, build=build, n_rigid=r, reference=nominal.shapes[:, r:]
+    )
+    freqs = result.frequencies_hz[:, r:]
+    labels, clutch = mode_labels(nominal)
+    engine = loaded.config.engine
+    order = rpm_range = None
+    if engine is not None:
+        order = firing_order(engine.cylinders, engine.strokes)
+        rpm_range = (engine.idle_rpm, engine.max_rpm)
+    stats = spread(freqs, nominal.frequencies_hz[r:], order, rpm_range)
+    payload: dict[str, Any] = {
+        "samples": samples,
+        "seed": seed,
+        "parameters": [
+            {"path": p, "nominal": n, "distribution": d, "width": w} for p, n, d, w in entries
+        ],
+        "firing_order": order,
+        "rpm_range": list(rpm_range) if rpm_range else None,
+        "clutch_mode": clutch,
+        "modes": [
+            {
+                "description": label,
+                "nominal_hz": s.nominal_hz,
+                "mean_hz": s.mean_hz,
+                "std_hz": s.std_hz,
+                "q01_hz": s.q01_hz,
+                "q99_hz": s.q99_hz,
+                "p_firing_in_range": s.p_meets,
+                "histogram": {"edges_hz": s.edges, "counts": s.counts},
+            }
+            for label, s in zip(labels, stats, strict=True)
+        ],
+    }
+    columns: dict[str, Any] = {
+        "mode": list(range(1, len(labels) + 1)),
+        "description": labels,
+        "nominal_hz": [s.nominal_hz for s in stats],
+        "mean_hz": [s.mean_hz for s in stats],
+        "std_hz": [s.std_hz for s in stats],
+        "q01_hz": [s.q01_hz for s in stats],
+        "q99_hz": [s.q99_hz for s in stats],
+        "p_firing_in_range": [float("nan") if s.p_meets is None else s.p_meets for s in stats],
+    }
+    outputs = Outputs()
+    outputs.add("tolerance.csv", csv_bytes(columns))
+    if plots:
+        from ..report.plots.studies import histograms
+
+        fig = histograms(
+            [(s.edges, s.counts) for s in stats],
+            [f"{k + 1}: {label}" for k, label in enumerate(labels)],
+            f"{base.name}: {samples} samples, seed {seed}",
+        )
+        outputs.add("tolerance.png", figure_bytes(fig))
+
+    def show() -> None:
+        from ..report.tables import table
+
+        console = rich_console()
+        for path, p0, kind, width in entries:
+            what = "σ" if kind == "normal" else "±"
+            console.print(
+                f"{path}: {kind}, {what} {width:.4g} around {p0:.6g} ({100 * width / p0:.3g} %)"
+            )
+        view: dict[str, Any] = {
+            "mode": columns["mode"],
+            "description": labels,
+            "nominal [Hz]": columns["nominal_hz"],
+            "mean [Hz]": columns["mean_hz"],
+            "σ [Hz]": columns["std_hz"],
+            "1 % [Hz]": columns["q01_hz"],
+            "99 % [Hz]": columns["q99_hz"],
+        }
+        if order is not None:
+            view[f"P(order {order:g} in range)"] = [f"{100 * s.p_meets:.1f} %" for s in stats]
+        console.print(table(f"{base.name}: Monte Carlo, {samples} samples, seed {seed}", view))
+
+    return Run(outputs, payload, show)
+
+
+def tolerance(
+    config: ConfigArg,
+    samples: Annotated[int, typer.Option("--samples", help="Monte Carlo samples")] = 10_000,
+    seed: Annotated[int, typer.Option("--seed", help="random seed (same seed, same result)")] = 0,
+    engaged: EngagedOpt = None,
+    dmf: DmfOpt = False,
+    reduced: ReducedOpt = False,
+    out: OutOpt = None,
+    as_json: JsonOpt = False,
+    no_plots: NoPlotsOpt = False,
+) -> None:
+    """Monte Carlo spread of the natural frequencies under the config's tolerances."""
+    with guarded():
+        loaded = load(config)
+        run = tolerance_run(
+            loaded, samples, seed, engaged=engaged, dmf=dmf, reduced=reduced, plots=not no_plots
+        )
+        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced), "tolerance")
+        finish(run.outputs, folder, run.payload, as_json, run.show)
