@@ -7,6 +7,7 @@ import typer
 from . import (
     batch,
     campbell,
+    compare,
     core,
     dmf,
     gears,
@@ -43,6 +44,7 @@ app.command()(study.sweep)
 app.command()(gears.gears)
 app.command()(sensitivity.sensitivity)
 app.command()(tolerance.tolerance)
+app.command()(compare.compare)
 
 
 def main() -> None:
