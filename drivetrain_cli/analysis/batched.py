@@ -24,8 +24,9 @@ veer.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -240,6 +241,50 @@ def _compose(first: np.ndarray, assign: np.ndarray) -> np.ndarray:
     return idx
 
 
+@dataclass(frozen=True)
+class ChunkSolution:
+    """One chunk's eigenvalues λ [rad²/s²] (c, n), elastic columns in the chunk's own tracked
+    order (ascending at its first variant), with the elastic shapes (n, m) of its first and
+    last variant in that order, for stitching chunks together (None without tracking)."""
+
+    lam: np.ndarray
+    first: np.ndarray | None
+    last: np.ndarray | None
+
+
+def solve_chunk(
+    base: System,
+    params: Sequence[Parameter],
+    block: np.ndarray,
+    track: bool,
+    build: Builder | None,
+    n_rigid: int,
+    reference: np.ndarray | None = None,
+) -> ChunkSolution:
+    """Eigenvalues of the variants ``block`` (c, P): a task on its own, so that chunks can run
+    anywhere (a process pool, a Dask cluster) and be stitched by :func:`solve_variants`."""
+    p0 = np.array([p.base for p in params])
+    A, LinvT = _standard_form(base, params, block - p0, build, block)
+    r = n_rigid
+    if not track:
+        return ChunkSolution(np.linalg.eigvalsh(A), None, None)
+    lam, Y = np.linalg.eigh(A)
+    shapes = (LinvT @ Y)[:, :, r:]
+    if reference is not None:
+        idx = _mac_pairs(np.broadcast_to(reference, shapes.shape), shapes)
+    else:
+        idx = _compose(np.arange(shapes.shape[2]), _mac_steps(shapes[0], shapes))
+    lam = np.concatenate([lam[:, :r], np.take_along_axis(lam[:, r:], idx, axis=1)], axis=1)
+    return ChunkSolution(lam, shapes[0], shapes[-1][:, idx[-1]])
+
+
+Mapper = Callable[
+    [Callable[[np.ndarray], ChunkSolution], list[np.ndarray]], Iterable[ChunkSolution]
+]
+"""map(function, blocks) -> the chunk solutions in order: the builtin ``map`` by default, or a
+distributed one chosen by the caller (the executor is picked at the edge, not here)."""
+
+
 def solve_variants(
     base: System,
     params: Sequence[Parameter],
@@ -250,43 +295,45 @@ def solve_variants(
     chunk: int | None = None,
     n_rigid: int | None = None,
     reference: np.ndarray | None = None,
+    mapper: Mapper | None = None,
 ) -> VariantModes:
     """Natural frequencies of every variant ``values`` (N, P) of ``base`` (columns as ``params``).
 
     ``track`` follows each mode by MAC with the previous variant (order ``values`` so that
-    neighbours are consecutive: see :func:`grid_values`). ``chunk`` bounds the variants solved
-    at once (default: :data:`CHUNK_ENTRIES` matrix entries). ``n_rigid`` : rigid-body modes
-    (default: one per connected part of ``base``), reported at exactly 0 Hz. ``reference`` :
-    (n, n − n_rigid) elastic shapes to pair every variant with instead of its predecessor (for
-    scattered samples around a nominal design, as in a Monte Carlo study).
+    neighbours are consecutive: see :func:`grid_values`); each chunk tracks from its own first
+    variant and the chunks are stitched by MAC between one's last and the next one's first
+    variant, so the result does not depend on where the chunks run. ``chunk`` bounds the
+    variants solved at once (default: :data:`CHUNK_ENTRIES` matrix entries). ``n_rigid`` :
+    rigid-body modes (default: one per connected part of ``base``), reported at exactly 0 Hz.
+    ``reference`` : (n, n − n_rigid) elastic shapes to pair every variant with instead of its
+    predecessor (for scattered samples around a nominal design, as in a Monte Carlo study).
+    ``mapper`` : how chunks are mapped (default: the builtin ``map``, one chunk at a time).
     """
     values = np.atleast_2d(np.asarray(values, dtype=float))
     if values.shape[1] != len(params):
         raise ModelError(f"values have {values.shape[1]} columns for {len(params)} parameters")
     n = base.size
     r = len(base.components()) if n_rigid is None else n_rigid
-    p0 = np.array([p.base for p in params])
     size = _chunk_size(n, chunk)
+    blocks = [values[start : start + size] for start in range(0, values.shape[0], size)]
+    task = partial(
+        solve_chunk, base, tuple(params), track=track, build=build, n_rigid=r, reference=reference
+    )
     out = np.empty((values.shape[0], n))
-    prev: np.ndarray | None = None
-    idx_prev = np.arange(n - r)
-    for start in range(0, values.shape[0], size):
-        block = values[start : start + size]
-        A, LinvT = _standard_form(base, params, block - p0, build, block)
-        if not track:
-            lam = np.linalg.eigvalsh(A)
-        else:
-            lam, Y = np.linalg.eigh(A)
-            shapes = (LinvT @ Y)[:, :, r:]
-            if reference is not None:
-                idx = _mac_pairs(np.broadcast_to(reference, shapes.shape), shapes)
-            else:
-                assign = _mac_steps(shapes[0] if prev is None else prev, shapes)
-                idx = _compose(idx_prev, assign)
-            lam = np.concatenate([lam[:, :r], np.take_along_axis(lam[:, r:], idx, axis=1)], axis=1)
-            prev, idx_prev = shapes[-1], idx[-1]
+    order = np.arange(n - r)  # global tracked mode t -> column of the current chunk
+    last: np.ndarray | None = None
+    start = 0
+    for part in (mapper or map)(task, blocks):
+        lam = part.lam
+        if track and reference is None:
+            if last is not None and part.first is not None:
+                step = _mac_pairs(last[None], part.first[None])[0]
+                order = step[order]
+            lam = np.concatenate([lam[:, :r], lam[:, r:][:, order]], axis=1)
+            last = part.last
         lam[:, :r] = 0.0
-        out[start : start + block.shape[0]] = np.sqrt(np.clip(lam, 0.0, None)) / (2.0 * np.pi)
+        out[start : start + lam.shape[0]] = np.sqrt(np.clip(lam, 0.0, None)) / (2.0 * np.pi)
+        start += lam.shape[0]
     rebuilt = tuple(p.name for p in params if not p.affine)
     return VariantModes(values, out, track, r, rebuilt)
 

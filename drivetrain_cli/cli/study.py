@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
@@ -38,7 +39,7 @@ from .common import (
 
 if TYPE_CHECKING:
     from ..analysis import ModalResult
-    from ..analysis.batched import Builder
+    from ..analysis.batched import Builder, Mapper
     from ..model import System
 
 MAX_VARIANTS = 10_000_000  # grid points of one sweep
@@ -50,6 +51,46 @@ SetOpt = Annotated[
         "transmission.clutch.stiffness=500:2000:100; values may carry units; twice for a 2-D grid",
     ),
 ]
+
+
+DaskOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--dask",
+        envvar="DRIVETRAIN_DASK",
+        help="dask.distributed scheduler address (tcp://host:8786) to solve the chunks on; "
+        "needs pip install 'drivetrain[dask]'",
+    ),
+]
+
+
+@contextmanager
+def chunk_mapper(address: str | None) -> Iterator[Mapper | None]:
+    """None (chunks solved here, one at a time) or a mapper that sends them to the Dask
+    scheduler at ``address``; dask is imported only when asked for."""
+    if not address:
+        yield None
+        return
+    try:
+        from distributed import Client
+    except ImportError:
+        raise OptionError(
+            "--dask needs dask.distributed: pip install 'drivetrain[dask]' (or unset "
+            "DRIVETRAIN_DASK)"
+        ) from None
+    try:
+        client = Client(address)  # connect timeout: distributed.comm.timeouts.connect
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise OptionError(f"--dask {address}: cannot reach the scheduler ({exc})") from None
+
+    def mapper(task: Any, blocks: list[np.ndarray]) -> Iterator[Any]:
+        for future in client.map(task, blocks, pure=False):
+            yield future.result()
+
+    try:
+        yield mapper
+    finally:
+        client.close()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -121,6 +162,7 @@ def sweep_run(
     reduced: bool = False,
     track: bool = True,
     plots: bool = True,
+    dask: str | None = None,
 ) -> Run:
     """The sweep, staged as sweep.csv/png with its JSON document and table."""
     from ..analysis import solve_modes
@@ -147,7 +189,10 @@ def sweep_run(
             raise OptionError(f"--set {a.path}: {exc}") from None
     values, order = grid_values([a.values for a in axes])
     first = solve_modes(build({a.path: float(v) for a, v in zip(axes, values[0], strict=True)}))
-    result = solve_variants(base, params, values, track=track, build=build, n_rigid=first.n_rigid)
+    with chunk_mapper(dask) as mapper:
+        result = solve_variants(
+            base, params, values, track=track, build=build, n_rigid=first.n_rigid, mapper=mapper
+        )
     shape = tuple(a.values.size for a in axes)
     r = result.n_rigid
     freqs = result.frequencies_hz[order][:, r:].reshape(*shape, -1)
@@ -235,6 +280,7 @@ def sweep(
     engaged: EngagedOpt = None,
     dmf: DmfOpt = False,
     reduced: ReducedOpt = False,
+    dask: DaskOpt = None,
     out: OutOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
@@ -251,6 +297,7 @@ def sweep(
             reduced=reduced,
             track=not no_track,
             plots=not no_plots,
+            dask=dask,
         )
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced), "sweep")
         finish(run.outputs, folder, run.payload, as_json, run.show)

@@ -27,7 +27,7 @@ from .common import (
     rich_console,
     variant_tags,
 )
-from .study import builder, mode_labels
+from .study import DaskOpt, builder, chunk_mapper, mode_labels
 
 MAX_SAMPLES = 10_000_000
 
@@ -87,6 +87,7 @@ def tolerance_run(
     dmf: bool = False,
     reduced: bool = False,
     plots: bool = True,
+    dask: str | None = None,
 ) -> Run:
     """The Monte Carlo study, staged as tolerance.csv/png with its JSON document and table."""
     from ..analysis import solve_modes
@@ -111,9 +112,17 @@ def tolerance_run(
     )
     nominal = solve_modes(base)
     r = nominal.n_rigid
-    result = solve_variants(
-        base, params, values, track=True, build=build, n_rigid=r, reference=nominal.shapes[:, r:]
-    )
+    with chunk_mapper(dask) as mapper:
+        result = solve_variants(
+            base,
+            params,
+            values,
+            track=True,
+            build=build,
+            n_rigid=r,
+            reference=nominal.shapes[:, r:],
+            mapper=mapper,
+        )
     freqs = result.frequencies_hz[:, r:]
     labels, clutch = mode_labels(nominal)
     engine = loaded.config.engine
@@ -199,6 +208,7 @@ def tolerance(
     engaged: EngagedOpt = None,
     dmf: DmfOpt = False,
     reduced: ReducedOpt = False,
+    dask: DaskOpt = None,
     out: OutOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
@@ -207,7 +217,14 @@ def tolerance(
     with guarded():
         loaded = load(config)
         run = tolerance_run(
-            loaded, samples, seed, engaged=engaged, dmf=dmf, reduced=reduced, plots=not no_plots
+            loaded,
+            samples,
+            seed,
+            engaged=engaged,
+            dmf=dmf,
+            reduced=reduced,
+            plots=not no_plots,
+            dask=dask,
         )
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced), "tolerance")
         finish(run.outputs, folder, run.payload, as_json, run.show)
