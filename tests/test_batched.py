@@ -87,14 +87,17 @@ def crossing_network(k_a: float) -> Network:
     )
 
 
-def test_tracking_follows_crossing_modes() -> None:
+@pytest.mark.parametrize("chunk", [None, 1, 7])
+def test_tracking_follows_crossing_modes(chunk: int | None) -> None:
+    """Also across chunk boundaries: chunk=1 leaves all the tracking to the stitching."""
+
     def build(values):
         return assemble(crossing_network(values.get("k_a", 4e3)))
 
     base = build({})
     param = linearise(build, base, "k_a", 4e3, (2e3, 3e4))
     k = np.linspace(4e3, 2.5e4, 200)
-    tracked = solve_variants(base, [param], k[:, None], track=True).frequencies_hz
+    tracked = solve_variants(base, [param], k[:, None], track=True, chunk=chunk).frequencies_hz
     ordered = solve_variants(base, [param], k[:, None], track=False).frequencies_hz
     mode_a = tracked[:, 1]  # lowest elastic mode at the first variant: disk a
     np.testing.assert_allclose(mode_a, np.sqrt(k * (1 + 1e-3)) / (2 * np.pi), rtol=1e-3)
