@@ -3,7 +3,9 @@
     python benchmarks/bench_studies.py [--quick]
 
 Each figure is a ratio to a bare batched ``numpy.linalg.eigvalsh`` on the same stacked matrices,
-measured in the same run (best of a few repeats):
+measured in the same run (best of a few repeats). The clock is the process's CPU time on one BLAS
+thread ("one core"): on a shared machine wall time punishes the longer of two tasks with the
+other processes' time slices; ``--wall`` times by the wall clock instead.
 
 1. 1,000 clutch stiffnesses on the reduced 6-DOF paper model: the batched solver with
    frequencies only (target ≤ 1.5×), with MAC tracking (≤ 2.5×), and the old per-variant loop;
@@ -17,6 +19,7 @@ measured in the same run (best of a few repeats):
 from __future__ import annotations
 
 import dataclasses
+import os
 import subprocess
 import sys
 import tempfile
@@ -24,20 +27,40 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-import numpy as np
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")  # before numpy is imported: one core
 
-from drivetrain_cli.analysis.batched import linearise, loop_variants, solve_variants
-from drivetrain_cli.cli.common import solver
-from drivetrain_cli.config import load
-from drivetrain_cli.config.paths import with_values
+import numpy as np  # noqa: E402
+
+from drivetrain_cli.analysis.batched import (  # noqa: E402
+    linearise,
+    loop_variants,
+    solve_variants,
+)
+from drivetrain_cli.cli.common import solver  # noqa: E402
+from drivetrain_cli.config import load  # noqa: E402
+from drivetrain_cli.config.paths import with_values  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "configs" / "paper.yaml"
 PATH = "transmission.clutch.stiffness"
 
 
+CLOCK = time.perf_counter if "--wall" in sys.argv else time.process_time
+
+
 def best(func: Callable[[], object], repeats: int = 3) -> float:
-    """Shortest wall time of ``func`` over ``repeats`` runs [s]."""
+    """Shortest time of ``func`` over ``repeats`` runs [s], by :data:`CLOCK`."""
+    times = []
+    for _ in range(repeats):
+        start = CLOCK()
+        func()
+        times.append(CLOCK() - start)
+    return min(times)
+
+
+def wall(func: Callable[[], object], repeats: int = 3) -> float:
+    """Shortest wall time [s] (for whole processes, whose CPU time is not ours to read)."""
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
@@ -104,8 +127,8 @@ def main(quick: bool) -> None:
             sys.executable, "-m", "drivetrain_cli", "sweep", str(PAPER), "--set",
             f"{PATH}=500:2000:1000", "--json", "--no-plots", "--out", out,
         ]  # fmt: skip
-        whole = best(lambda: subprocess.run(command, check=True, capture_output=True), 3)
-    bare = best(
+        whole = wall(lambda: subprocess.run(command, check=True, capture_output=True), 3)
+    bare = wall(
         lambda: subprocess.run([sys.executable, "-c", "import numpy, scipy.linalg"], check=True), 3
     )
     print(f"4. sweep process {whole:.2f} s vs bare numpy+scipy import {bare:.2f} s: "

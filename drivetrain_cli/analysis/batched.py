@@ -19,7 +19,10 @@ stay batched.
 
 Modes are tracked across variants by the modal assurance criterion with the previous variant
 (Allemang & Brown 1982), not by index, so a branch keeps its shape where frequencies cross or
-veer.
+veer. Between neighbouring variants the MAC is taken of the eigenvectors Y = Lᵀ·φ of the standard
+problem, whose columns are orthonormal: |Yaᵀ·Yb|² = |φaᵀ·M·φb|², the mass-weighted MAC
+(Allemang, Sound & Vibration 37(8), 2003), which needs no norms and, for a fixed M, is 1 exactly
+for the same mode and 0 for two different ones.
 """
 
 from __future__ import annotations
@@ -205,17 +208,18 @@ def _standard_form(
 def _mac_steps(prev: np.ndarray, shapes: np.ndarray) -> np.ndarray:
     """(c, m) assign: column of variant k that continues column j of variant k − 1.
 
-    ``prev`` (n, m) shapes of the variant before the chunk, ``shapes`` (c, n, m).
+    ``prev`` (n, m) unit shapes of the variant before, ``shapes`` (c, n, m) unit columns.
     """
-    return _mac_pairs(np.concatenate([prev[None], shapes[:-1]]), shapes)
+    return _mac_pairs(np.concatenate([prev[None], shapes[:-1]]), shapes, unit=True)
 
 
-def _mac_pairs(before: np.ndarray, shapes: np.ndarray) -> np.ndarray:
+def _mac_pairs(before: np.ndarray, shapes: np.ndarray, unit: bool = False) -> np.ndarray:
     """(c, m): for each k, the column of ``shapes[k]`` paired by MAC with column j of
-    ``before[k]`` (both (c, n, m)); one-to-one."""
-    cross = (before.transpose(0, 2, 1) @ shapes) ** 2
-    norms = (before**2).sum(axis=1)[:, :, None] * (shapes**2).sum(axis=1)[:, None, :]
-    mac = cross / np.where(norms > 0.0, norms, 1.0)
+    ``before[k]`` (both (c, n, m)); one-to-one. ``unit``: columns already have unit norm."""
+    mac = (before.transpose(0, 2, 1) @ shapes) ** 2
+    if not unit:
+        norms = (before**2).sum(axis=1)[:, :, None] * (shapes**2).sum(axis=1)[:, None, :]
+        mac = mac / np.where(norms > 0.0, norms, 1.0)
     assign = mac.argmax(axis=2)
     m = assign.shape[1]
     clash = np.flatnonzero(np.sort(assign, axis=1) != np.arange(m)[None, :]).tolist()
@@ -269,10 +273,11 @@ def solve_chunk(
     if not track:
         return ChunkSolution(np.linalg.eigvalsh(A), None, None)
     lam, Y = np.linalg.eigh(A)
-    shapes = (LinvT @ Y)[:, :, r:]
     if reference is not None:
+        shapes = (LinvT @ Y)[:, :, r:]
         idx = _mac_pairs(np.broadcast_to(reference, shapes.shape), shapes)
-    else:
+    else:  # Y = Lᵀ·φ: orthonormal columns, Yaᵀ·Yb = φaᵀ·M·φb (mass-weighted MAC, unit norms)
+        shapes = Y[:, :, r:]
         idx = _compose(np.arange(shapes.shape[2]), _mac_steps(shapes[0], shapes))
     lam = np.concatenate([lam[:, :r], np.take_along_axis(lam[:, r:], idx, axis=1)], axis=1)
     return ChunkSolution(lam, shapes[0], shapes[-1][:, idx[-1]])
@@ -327,7 +332,7 @@ def solve_variants(
         lam = part.lam
         if track and reference is None:
             if last is not None and part.first is not None:
-                step = _mac_pairs(last[None], part.first[None])[0]
+                step = _mac_pairs(last[None], part.first[None], unit=True)[0]
                 order = step[order]
             lam = np.concatenate([lam[:, :r], lam[:, r:][:, order]], axis=1)
             last = part.last
