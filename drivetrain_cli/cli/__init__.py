@@ -7,7 +7,21 @@ from typing import Annotated
 import typer
 
 from .. import __version__
-from . import batch, campbell, core, dmf, orders, reduce, reproduce, sweep
+from . import (
+    batch,
+    campbell,
+    compare,
+    core,
+    dmf,
+    gears,
+    orders,
+    reduce,
+    reproduce,
+    sensitivity,
+    study,
+    sweep,
+    tolerance,
+)
 from .options import StrictCommand
 
 app = typer.Typer(
@@ -32,6 +46,11 @@ COMMANDS = (
     ("schema", batch.schema),
     ("campbell", campbell.campbell),
     ("orders", orders.orders),
+    ("sweep", study.sweep),
+    ("gears", gears.gears),
+    ("sensitivity", sensitivity.sensitivity),
+    ("tolerance", tolerance.tolerance),
+    ("compare", compare.compare),
 )
 for _name, _command in COMMANDS:
     app.command(_name, cls=StrictCommand)(_command)
