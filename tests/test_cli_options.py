@@ -32,6 +32,7 @@ ACCUMULATE = {
     ("reduce", "--keep"),
     ("campbell", "--orders"),
     ("clutch-sweep", "--shares"),
+    ("sweep", "--set"),
 }
 
 
@@ -76,7 +77,7 @@ def test_a_single_valued_option_given_twice_is_refused(
     args = [command, *([PAPER] if has_argument else []), name, *value, name, *value]
     result = runner.invoke(app, args)
     assert result.exit_code == 2, result.output
-    text = " ".join(result.stderr.split())
+    text = " ".join(result.stderr.replace("│", " ").split())  # rich may box a long message
     assert f"'{name}'" in text and "given more than once" in text, text
     assert result.stdout == ""
     assert not list(tmp_path.iterdir()), "wrote files"
