@@ -60,6 +60,11 @@ def test_order_clearance_passes_with_margin(two_disks) -> None:
     assert "10.00 Hz" in r.message and "below" in r.message
 
 
+TWO_DISKS = solve_modes(
+    assemble(Network("two", (Inertia("a", J1), Inertia("b", J2)), (Shaft("s", "a", "b", K),)))
+)
+
+
 @given(
     order=st.floats(0.5, 12),
     low=st.floats(500, 3000),
@@ -67,12 +72,41 @@ def test_order_clearance_passes_with_margin(two_disks) -> None:
     margin=st.floats(0.0, 0.5),
 )
 def test_order_clearance_margin_sign_matches_verdict(order, low, span, margin) -> None:
-    network = Network("two", (Inertia("a", J1), Inertia("b", J2)), (Shaft("s", "a", "b", K),))
-    r = rules.order_clearance(solve_modes(assemble(network)), order, low, low + span, margin)
+    r = rules.order_clearance(TWO_DISKS, order, low, low + span, margin)
     lo, hi = rules.order_band_hz(order, low, low + span, margin)
-    assert r.passed == (not lo <= F_N <= hi)
+    f = TWO_DISKS.frequencies_hz[1]
+    assert r.passed == (not lo < f < hi)  # on an edge is at the limit: passes, margin 0
     assert (r.margin >= 0) == r.passed
-    assert abs(r.margin) == pytest.approx(min(abs(F_N - lo), abs(F_N - hi)), rel=1e-9)
+    assert math.copysign(1.0, r.margin) == (1.0 if r.passed else -1.0)  # never -0.0
+    assert abs(r.margin) == pytest.approx(min(abs(f - lo), abs(f - hi)), rel=1e-9)
+
+
+def test_order_clearance_mode_exactly_on_the_band_edge() -> None:
+    """Regression: order 0.5 over 1000-4000 rpm ±50 % ends at 0.5·1.5·4000/60 = 50 Hz, where the
+    mode sits; it gave passed=False with margin -0.0. One number decides: margin +0, passed."""
+    f = TWO_DISKS.frequencies_hz[1]
+    rpm_high = 60.0 * f / (0.5 * 1.5)
+    lo, hi = rules.order_band_hz(0.5, 1000.0, rpm_high, 0.5)
+    assert hi == f  # exactly on the edge
+    r = rules.order_clearance(TWO_DISKS, 0.5, 1000.0, rpm_high, 0.5)
+    assert r.passed and r.margin == 0.0 and math.copysign(1.0, r.margin) == 1.0
+    assert r.limit == hi and "0.00 Hz" in r.message and "above" in r.message
+    inside = rules.order_clearance(TWO_DISKS, 0.5, 1000.0, rpm_high * (1 + 1e-9), 0.5)
+    assert not inside.passed and inside.margin < 0.0
+
+
+def test_every_check_verdict_is_the_sign_of_its_margin(two_disks) -> None:
+    """mode-frequency and transmissibility exactly at their limits pass with margin +0."""
+    f = float(two_disks.frequencies_hz[1])
+    for r in (
+        rules.mode_frequency(two_disks, 1, below=f),
+        rules.mode_frequency(two_disks, 1, above=f),
+    ):
+        assert r.passed and r.margin == 0.0 and math.copysign(1.0, r.margin) == 1.0
+    undamped = ModalDamping((0.0,))
+    tr = rules.transmissibility_limit(two_disks, undamped, "a", "b", 1.0, at=20.0).value
+    at_limit = rules.transmissibility_limit(two_disks, undamped, "a", "b", tr, at=20.0)
+    assert at_limit.passed and math.copysign(1.0, at_limit.margin) == 1.0
 
 
 def test_mode_frequency_by_index_and_by_description(two_disks) -> None:

@@ -147,14 +147,14 @@ def system_for(k: float):
 def test_clutch_mode_and_frequency_of_two_masses() -> None:
     """Two inertias on the clutch: ω² = k·(1/I_f + 1/I_h)."""
     modal = solve_modes(system_for(1000.0))
-    k = clutch_mode(modal, ("f", "h"))
+    k = clutch_mode(modal)
     assert modal.omega[k] == pytest.approx(np.sqrt(1000.0 * (10.0 + 100.0)))
 
 
 def test_sweep_small_amplitude_gives_the_stage_at_the_mean() -> None:
     curve = ClutchCurve(np.array([250.0, 1000.0]), np.array([0.02]), ("1", "2"))
     mean_torque = float(curve.torque(0.05))  # mean angle in stage 2
-    sweep = amplitude_sweep(curve, mean_torque, np.array([1e-4, 0.01, 0.2]), system_for, ("f", "h"))
+    sweep = amplitude_sweep(curve, mean_torque, np.array([1e-4, 0.01, 0.2]), system_for)
     assert sweep.mean_angle == pytest.approx(0.05)
     wn = np.sqrt(np.array([1000.0, 250.0]) * 110.0) / (2.0 * np.pi)
     assert sweep.frequency_df_hz[0] == pytest.approx(wn[0])

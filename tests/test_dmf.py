@@ -73,7 +73,7 @@ def test_transmissibility_of_two_inertias_closed_form() -> None:
     w = 2 * np.pi * f
     np.testing.assert_allclose(cmp.transmissibility_smf, k / (k - w**2 * J2), rtol=1e-9)
     assert cmp.at("smf") == pytest.approx(k / (k - (2 * math.pi * 20.0) ** 2 * J2), rel=1e-9)
-    assert find_mode(modal, "clutch spring") == 1
+    assert find_mode(modal, "clutch") == 1
 
 
 def test_cli_dmf_reduced_end_to_end(tmp_path) -> None:

@@ -191,7 +191,7 @@ def test_paper_mode_descriptions(paper_modes) -> None:
 
 
 def test_energy_fractions_sum_to_one(paper_modes) -> None:
-    fractions = paper_modes.energy_fractions()
+    fractions = paper_modes.energy_fractions
     assert fractions.shape == (len(paper_modes.system.springs), 14)
     np.testing.assert_array_equal(fractions[:, 0], 0.0)
     np.testing.assert_allclose(fractions[:, 1:].sum(axis=0), 1.0, rtol=1e-12)

@@ -54,6 +54,7 @@ def test_table6_to_the_printed_digits(table6) -> None:
     np.testing.assert_allclose(hz, [40.57198, 60.60265, 55.54197, 57.29591, 58.98089], rtol=1e-6)
     for row in table6.rows:
         assert "clutch spring" in row.descriptions[row.clutch_mode]
+        assert not row.veering
         assert list(row.frequencies_hz) == sorted(row.frequencies_hz)
 
 

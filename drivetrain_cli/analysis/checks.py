@@ -1,8 +1,10 @@
 """Design checks on computed results: pass or fail, the measured value, the limit, and the margin.
 
 Every function is pure: it takes results (modes, FRFs) and limits, and returns a
-:class:`CheckResult`. A check that cannot be evaluated (a mode that does not exist) raises
-:class:`~drivetrain_cli.errors.ModelError`.
+:class:`CheckResult`. The verdict and the margin come from one number: the signed margin is
+computed once, and the check passes when it is ≥ 0 (a value exactly at its limit passes with
+margin 0, never -0). A check that cannot be evaluated (a mode that does not exist, or a name
+that fits several modes) raises :class:`~drivetrain_cli.errors.ModelError`.
 """
 
 from __future__ import annotations
@@ -55,10 +57,12 @@ def order_band_hz(
 def order_clearance(
     modal: ModalResult, order: float, rpm_low: float, rpm_high: float, margin: float
 ) -> CheckResult:
-    """No elastic natural frequency in the band of :func:`order_band_hz`.
+    """No elastic natural frequency inside the band [lo, hi] of :func:`order_band_hz`.
 
-    The margin is the distance [Hz] of the nearest mode outside the band to the band's edge, or,
-    when modes lie inside, minus the shift the worst of them needs to leave the band.
+    Each elastic mode's clearance is c = max(lo − f, f − hi) [Hz]: its distance outside the
+    band, or minus the shift it needs to leave it. The check's margin is the least c, and it
+    passes when that margin is ≥ 0 (a mode exactly on an edge is at the limit, like a frequency
+    exactly at a 'below' limit).
     """
     lo, hi = order_band_hz(order, rpm_low, rpm_high, margin)
     band = (
@@ -69,46 +73,25 @@ def order_clearance(
     elastic = list(range(modal.n_rigid, f.size))
     if not elastic:
         return CheckResult("order-clearance", True, np.nan, lo, np.inf, "Hz", "no elastic modes")
-    inside = [k for k in elastic if lo <= f[k] <= hi]
-    if inside:
-        shift = {k: min(f[k] - lo, hi - f[k]) for k in inside}
-        worst = max(inside, key=lambda k: (shift[k], -k))
-        edge = lo if f[worst] - lo <= hi - f[worst] else hi
-        rpm = 60.0 * f[worst] / order
-        others = f"; {len(inside) - 1} more mode(s) inside" if len(inside) > 1 else ""
+    clearance = {k: max(lo - f[k], f[k] - hi) + 0.0 for k in elastic}  # + 0.0: never -0.0
+    worst = min(elastic, key=lambda k: (clearance[k], k))
+    value = float(clearance[worst])
+    edge = lo if abs(f[worst] - lo) <= abs(f[worst] - hi) else hi
+    what = f"mode {worst} ({modal.descriptions[worst]}) at {f[worst]:.2f} Hz"
+    if value < 0.0:
+        inside = sum(1 for k in elastic if clearance[k] < 0.0)
+        others = f"; {inside - 1} more mode(s) inside" if inside > 1 else ""
         message = (
-            f"mode {worst} ({modal.descriptions[worst]}) at {f[worst]:.2f} Hz lies in {band}, "
-            f"resonant with the order at {rpm:.0f} rpm; it must move {shift[worst]:.2f} Hz "
-            f"({100 * shift[worst] / f[worst]:.1f} %) to clear the band{others}"
+            f"{what} lies in {band}, resonant with the order at {60.0 * f[worst] / order:.0f} rpm; "
+            f"it must move {-value:.2f} Hz ({-100 * value / f[worst]:.1f} %) to clear the "
+            f"band{others}"
         )
-        return CheckResult("order-clearance", False, f[worst], edge, -shift[worst], "Hz", message)
-    distance = {k: (lo - f[k]) if f[k] < lo else (f[k] - hi) for k in elastic}
-    nearest = min(elastic, key=lambda k: (distance[k], k))
-    side, edge = ("below", lo) if f[nearest] < lo else ("above", hi)
-    message = (
-        f"clear: nearest mode {nearest} ({modal.descriptions[nearest]}) at {f[nearest]:.2f} Hz is "
-        f"{distance[nearest]:.2f} Hz ({100 * distance[nearest] / edge:.1f} %) {side} {band}"
-    )
-    return CheckResult("order-clearance", True, f[nearest], edge, distance[nearest], "Hz", message)
-
-
-def select_modes(modal: ModalResult, selector: int | str) -> list[int]:
-    """Indices of the modes ``selector`` names: an index, or a description substring (any case).
-
-    A substring is looked for in each description's main part first (before ' + ', the spring
-    group holding most strain energy), then anywhere in it.
-    """
-    if isinstance(selector, int):
-        if not 0 <= selector < modal.omega.size:
-            raise ModelError(f"mode {selector} does not exist; modes are 0..{modal.omega.size - 1}")
-        return [selector]
-    wanted = selector.strip().lower()
-    main = [k for k, d in enumerate(modal.descriptions) if wanted in d.split(" + ")[0].lower()]
-    found = main or [k for k, d in enumerate(modal.descriptions) if wanted in d.lower()]
-    if not found:
-        known = "; ".join(f"{k}: {d}" for k, d in enumerate(modal.descriptions))
-        raise ModelError(f"no mode is described as {selector!r}; the modes are {known}")
-    return found
+    else:
+        side = "below" if f[worst] < lo else "above"
+        message = (
+            f"clear: nearest {what} is {value:.2f} Hz ({100 * value / edge:.1f} %) {side} {band}"
+        )
+    return CheckResult("order-clearance", value >= 0.0, f[worst], edge, value, "Hz", message)
 
 
 def mode_frequency(
@@ -117,27 +100,27 @@ def mode_frequency(
     below: float | None = None,
     above: float | None = None,
 ) -> CheckResult:
-    """The selected mode(s) below ``below`` [Hz] and/or above ``above`` [Hz]; the worst counts."""
+    """The mode ``selector`` names (:meth:`ModalResult.select`: an index, or a kind such as
+    ``clutch``, a spring group or a spring) below ``below`` [Hz] and/or above ``above`` [Hz].
+
+    The margin [Hz] is the tighter of below − f and f − above; the check passes when it is ≥ 0.
+    """
     if below is None and above is None:
         raise ModelError("a mode-frequency check needs 'below', 'above' or both")
-    f = modal.frequencies_hz
-    rows = []
-    for k in select_modes(modal, selector):
-        for limit, margin, word in (
-            (below, None if below is None else below - f[k], "below"),
-            (above, None if above is None else f[k] - above, "above"),
-        ):
-            if limit is not None and margin is not None:
-                rows.append((margin, k, limit, word))
-    margin, k, limit, word = min(rows)
-    matched = len({r[1] for r in rows})
-    which = f" (worst of {matched} modes matching {selector!r})" if matched > 1 else ""
+    k = modal.select(selector)
+    f = float(modal.frequencies_hz[k])
+    rows = [
+        (limit - f if word == "below" else f - limit, limit, word)
+        for limit, word in ((below, "below"), (above, "above"))
+        if limit is not None
+    ]
+    margin, limit, word = min(rows)
     verdict = "passes" if margin >= 0.0 else "fails"
     message = (
-        f"mode {k} ({modal.descriptions[k]}) at {f[k]:.2f} Hz {verdict} '{word} {limit:g} Hz' "
-        f"by {abs(margin):.2f} Hz ({100 * abs(margin) / limit:.1f} %){which}"
+        f"mode {k} ({modal.descriptions[k]}) at {f:.2f} Hz {verdict} '{word} {limit:g} Hz' "
+        f"by {abs(margin):.2f} Hz ({100 * abs(margin) / limit:.1f} %)"
     )
-    return CheckResult("mode-frequency", margin >= 0.0, f[k], limit, margin, "Hz", message)
+    return CheckResult("mode-frequency", margin >= 0.0, f, limit, margin, "Hz", message)
 
 
 def transmissibility_limit(

@@ -29,7 +29,7 @@ between the softest and stiffest stage touched.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +39,7 @@ from ..model.assembly import System
 from ..model.clutch import ClutchCurve
 from .damping import Damping, ModalDamping
 from .frf import frequency_response
+from .mac import TrackedMode, track_mode
 from .modal import ModalResult, solve_modes
 from .orders import bracketed_root
 
@@ -88,20 +89,40 @@ def describing_stiffness(
     return curve.stiffness[-1] + jump @ _ramp(u)
 
 
-def clutch_mode(modal: ModalResult, ends: tuple[str, str]) -> int:
-    """Index of the elastic mode with the largest share of strain energy in the clutch.
+CLUTCH = "clutch"
+"""The kind of the clutch mode (analysis.describe): its dominant spring group is the clutch's."""
 
-    For mass-normalised φ_r the strain energy is ½ω_r², so the clutch's share is
-    k·(φ_a − φ_b)²/ω_r²; the mode that maximises (φ_a − φ_b)²/ω_r² (k is common) is the clutch
-    mode (modal strain energy; Friswell et al., Dynamics of Rotating Machines, 2010, §5.6).
+
+def clutch_mode(modal: ModalResult) -> int:
+    """Index of the clutch mode: the one mode of kind ``clutch``, whose largest share of strain
+    energy sits in the clutch's spring group (modal strain energy; Friswell et al., Dynamics of
+    Rotating Machines, 2010, §5.6). None or several is a ModelError naming the candidates."""
+    return modal.select(CLUTCH)
+
+
+def track_clutch_mode(modals: Sequence[ModalResult]) -> TrackedMode:
+    """The clutch mode followed through ``modals`` (steps of one sweep) by MAC.
+
+    The anchor is the first step with exactly one clutch mode (:func:`clutch_mode`); from there
+    each neighbour takes the elastic mode of largest mass-weighted MAC, |φaᵀ·M·φb|² over the
+    norms (Allemang, Sound & Vibration 37(8), 2003, pp. 14-23), computed as the plain MAC of
+    Lᵀ·φ with M = L·Lᵀ; a change of dominant spring group marks a veering.
     """
-    system = modal.system
-    d = system.selector(ends[0]) - system.selector(ends[1])
-    elastic = np.flatnonzero(modal.omega > 0.0)
-    if elastic.size == 0:
-        raise ModelError("the model has no elastic mode")
-    rel = (d @ modal.shapes[:, elastic]) ** 2 / modal.omega[elastic] ** 2
-    return int(elastic[np.argmax(rel)])
+    anchor, start, first_error = None, 0, None
+    for step, modal in enumerate(modals):
+        try:
+            start = clutch_mode(modal)
+        except ModelError as exc:
+            first_error = first_error or exc
+            continue
+        anchor = step
+        break
+    if anchor is None:
+        assert first_error is not None
+        raise first_error
+    weighted = [np.linalg.cholesky(m.system.M).T @ m.shapes for m in modals]
+    identity = [[c.dominant_group for c in m.characters] for m in modals]
+    return track_mode(weighted, anchor, start, identity, first=modals[anchor].n_rigid)
 
 
 SystemFor = Callable[[float], System]
@@ -126,10 +147,22 @@ class AmplitudeSweep:
     frequency_df_hz: np.ndarray
 
 
-def clutch_frequency(system_for: SystemFor, ends: tuple[str, str], stiffness: float) -> float:
-    """Clutch-mode natural frequency [Hz] of the model built with clutch ``stiffness``."""
-    modal = solve_modes(system_for(float(stiffness)))
-    return float(modal.frequencies_hz[clutch_mode(modal, ends)])
+def clutch_frequencies(system_for: SystemFor, stiffness: Sequence[float]) -> np.ndarray:
+    """Clutch-mode natural frequency [Hz] of the model built with each clutch ``stiffness``.
+
+    The models are solved from the stiffest clutch down and the clutch mode is tracked through
+    them by MAC (:func:`track_clutch_mode`), so a softening clutch keeps its mode where that mode
+    trades places with another.
+    """
+    k = np.asarray(stiffness, dtype=float)
+    steps = np.unique(k)[::-1]
+    modals = [solve_modes(system_for(float(value))) for value in steps]
+    tracked = track_clutch_mode(modals)
+    hz = {
+        float(value): float(m.frequencies_hz[i])
+        for value, m, i in zip(steps, modals, tracked.index, strict=True)
+    }
+    return np.array([hz[float(value)] for value in k])
 
 
 def amplitude_sweep(
@@ -137,24 +170,18 @@ def amplitude_sweep(
     mean_torque: float,
     amplitudes: np.ndarray,
     system_for: SystemFor,
-    ends: tuple[str, str],
 ) -> AmplitudeSweep:
     """Stage shares, k_share, k_eq and clutch-mode frequencies against amplitude A [rad].
 
-    ``system_for(k)`` builds the driveline with clutch stiffness k [N·m/rad]; ``ends`` names the
-    clutch's two DOFs. δ_m is where the static curve carries ``mean_torque`` [N·m].
+    ``system_for(k)`` builds the driveline with clutch stiffness k [N·m/rad]. δ_m is where the
+    static curve carries ``mean_torque`` [N·m]. The clutch mode is tracked over the stiffnesses
+    (:func:`clutch_frequencies`).
     """
     A = np.asarray(amplitudes, dtype=float)
     dm = float(curve.angle(mean_torque))
     k_share = share_stiffness(curve, dm, A)
     k_df = describing_stiffness(curve, dm, A)
-    cache: dict[float, float] = {}
-
-    def freq(k: float) -> float:
-        if k not in cache:
-            cache[k] = clutch_frequency(system_for, ends, k)
-        return cache[k]
-
+    hz = clutch_frequencies(system_for, np.concatenate([k_share, k_df]))
     return AmplitudeSweep(
         curve,
         float(mean_torque),
@@ -163,8 +190,8 @@ def amplitude_sweep(
         stage_shares(curve, dm, A),
         k_share,
         k_df,
-        np.array([freq(float(k)) for k in k_share]),
-        np.array([freq(float(k)) for k in k_df]),
+        hz[: A.size],
+        hz[A.size :],
     )
 
 
@@ -253,7 +280,7 @@ def self_consistent_amplitude(
         "describing function": lambda A: describing_stiffness(curve, dm, A),
         "time share": lambda A: share_stiffness(curve, dm, A),
     }
-    found: list[FixedPoint] = []
+    roots: list[tuple[str, float, float, float]] = []  # method, A, k(A), dg/dA
     for name, stiff in methods.items():
 
         def g(A: float, stiff: Callable[[np.ndarray], np.ndarray] = stiff) -> float:
@@ -266,16 +293,18 @@ def self_consistent_amplitude(
             root = bracketed_root(g, float(grid[i]), float(grid[i + 1]), xtol=1e-12)
             h = 1e-6 * root
             slope = (g(root + h) - g(root - h)) / (2.0 * h)
-            k = float(stiff(np.array([root]))[0])
-            found.append(
-                FixedPoint(
-                    name,
-                    root,
-                    k,
-                    clutch_frequency(system_for, ends, k),
-                    stage_shares(curve, dm, np.array([root]))[:, 0],
-                    float(slope),
-                    bool(slope < 0.0),
-                )
-            )
-    return tuple(found)
+            roots.append((name, root, float(stiff(np.array([root]))[0]), float(slope)))
+    # the clutch mode at each root, tracked down the stiffness span the roots lie in
+    hz = clutch_frequencies(system_for, [*k_span, *(k for _, _, k, _ in roots)])[k_span.size :]
+    return tuple(
+        FixedPoint(
+            name,
+            root,
+            k,
+            float(f),
+            stage_shares(curve, dm, np.array([root]))[:, 0],
+            slope,
+            bool(slope < 0.0),
+        )
+        for (name, root, k, slope), f in zip(roots, hz, strict=True)
+    )

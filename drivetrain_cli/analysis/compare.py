@@ -4,7 +4,7 @@
   on the kept DOFs, their relative error, and the largest dB difference of the mobilities at the
   kept DOFs in a band.
 * Single- vs dual-mass flywheel (Table 5, Figs 7-8): the modes Table 5 names, matched by their
-  description, and the motion transmissibility TR_if = θ̇_i/θ̇_f (Eq 32) of both.
+  kind, and the motion transmissibility TR_if = θ̇_i/θ̇_f (Eq 32) of both.
 
 The reduced model lives in its own coordinates: θ_full[kept] = scale·θ_reduced. A torque T at a
 kept DOF j does the virtual work T·scale_j·δθ_reduced,j, so the reduced model's mobility seen in
@@ -24,11 +24,11 @@ from .mac import mac_matrix, pair_modes
 from .modal import ModalResult, kinematic_ratios, peak_entries, solve_modes
 from .reduction import Reduction
 
-#: Table 5's mode names and the description each one starts with (see analysis.describe).
+#: Table 5's mode names and the kind of mode each one is (see analysis.describe).
 TABLE5_MODES: tuple[tuple[str, str], ...] = (
-    ("Driveline surging mode", "driveline surging"),
+    ("Driveline surging mode", "surging"),
     ("Flywheel mode", "flywheel"),
-    ("Clutch spring mode", "clutch spring"),
+    ("Clutch spring mode", "clutch"),
 )
 
 
@@ -151,12 +151,16 @@ def compare_reduction(
     )
 
 
-def find_mode(modal: ModalResult, name: str) -> int | None:
-    """Index of the lowest elastic mode whose description starts with ``name``, or None."""
-    for k in range(modal.n_rigid, len(modal.omega)):
-        if modal.descriptions[k].startswith(name):
-            return k
-    return None
+def find_mode(modal: ModalResult, kind: str) -> int | None:
+    """Index of the elastic mode of ``kind`` (analysis.describe), None if the model has none.
+
+    Two modes of that kind are a ModelError naming both: a table row shows one mode.
+    """
+    found = [k for k in range(modal.n_rigid, len(modal.omega)) if modal.characters[k].kind == kind]
+    if len(found) > 1:
+        listed = ", ".join(f"{k} ({modal.frequencies_hz[k]:.2f} Hz)" for k in found)
+        raise ModelError(f"{modal.system.name}: modes {listed} are all of kind {kind!r}")
+    return found[0] if found else None
 
 
 @dataclass(frozen=True)

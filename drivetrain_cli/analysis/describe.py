@@ -1,14 +1,90 @@
-"""Names for modes from where their strain energy sits (modal strain energy, Friswell et al.
-2010 §5.6): the spring group holding the largest share names the mode, as the paper's Table 5 does
-("clutch spring mode", "driveline surging mode"). In a connected driveline with a vehicle, the
-lowest elastic mode is the surging mode: the powertrain swinging against the vehicle on the axles
-(in neutral nothing drives the vehicle, so no mode is called so)."""
+"""What each mode is, as data: its kind and the springs that hold its strain energy.
+
+Modal strain energy (Friswell et al., Dynamics of Rotating Machines, 2010, §5.6): spring s holds
+½·k_s·(d_s·φ)² of a mode's strain energy, and its share of the total says where the mode flexes.
+The spring group holding the largest share is the mode's *dominant group*; the mode's *kind*
+follows from the roles and the group's own words, never from a display string:
+
+* ``rigid``: a rigid-body mode (ω = 0).
+* ``surging``: the lowest elastic mode of a connected driveline with a ``vehicle`` role, the
+  powertrain swinging against the vehicle (in neutral nothing drives the vehicle, so none is).
+* ``clutch`` / ``flywheel``: the dominant group's name holds the word "clutch" / "flywheel".
+* ``mesh`` / ``shaft``: otherwise, after the element type of the dominant group's largest spring.
+
+:class:`ModeCharacter` renders its description from that data ("clutch spring",
+"driveline surging (axles / vehicle)"); nothing parses a description back.
+"""
 
 from __future__ import annotations
+
+import re
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..model.assembly import System
+
+#: group words that name a kind of mode (the config's own group labels carry them)
+GROUP_KINDS: tuple[str, ...] = ("clutch", "flywheel")
+
+#: every kind a mode can be
+KINDS: tuple[str, ...] = ("rigid", "surging", *GROUP_KINDS, "mesh", "shaft")
+
+#: share of strain energy [-] above which a second group is named in the description
+SECOND_GROUP_SHARE = 0.3
+
+
+@dataclass(frozen=True)
+class SpringShare:
+    """A spring (coupling ``name`` of ``group``) and its share [-] of a mode's strain energy."""
+
+    name: str
+    group: str
+    fraction: float
+
+
+@dataclass(frozen=True)
+class ModeCharacter:
+    """One mode as data.
+
+    kind : one of rigid, surging, clutch, flywheel, mesh, shaft (see the module docstring).
+    springs : every spring with a share of the strain energy, largest share first.
+    groups : (group, share [-]) summed over each group's springs, largest first.
+    """
+
+    kind: str
+    springs: tuple[SpringShare, ...]
+    groups: tuple[tuple[str, float], ...]
+
+    @property
+    def dominant_group(self) -> str | None:
+        """The group holding the largest share of the strain energy (None for a rigid mode)."""
+        return self.groups[0][0] if self.groups else None
+
+    def share(self, group: str) -> float:
+        """Share [-] of the strain energy held by ``group`` (0 if it holds none)."""
+        return dict(self.groups).get(group, 0.0)
+
+    @property
+    def description(self) -> str:
+        """The dominant group, a second one holding more than 30 %, and the surging frame."""
+        if self.kind == "rigid":
+            return "rigid body"
+        text = self.groups[0][0]
+        if len(self.groups) > 1 and self.groups[1][1] > SECOND_GROUP_SHARE:
+            text += f" + {self.groups[1][0]}"
+        return f"driveline surging ({text})" if self.kind == "surging" else text
+
+    def to_dict(self) -> dict:
+        """The JSON view: kind, dominant group, and the shares of groups and springs."""
+        return {
+            "kind": self.kind,
+            "dominant_group": self.dominant_group,
+            "groups": [{"group": g, "fraction": f} for g, f in self.groups],
+            "springs": [
+                {"name": s.name, "group": s.group, "fraction": s.fraction} for s in self.springs
+            ],
+        }
 
 
 def strain_energy_fractions(system: System, shapes: np.ndarray) -> np.ndarray:
@@ -22,27 +98,47 @@ def strain_energy_fractions(system: System, shapes: np.ndarray) -> np.ndarray:
     return energy / np.where(total > 0.0, total, 1.0)
 
 
-def describe_modes(system: System, shapes: np.ndarray, omega: np.ndarray) -> tuple[str, ...]:
-    """One short description per mode: the dominant spring group, and a second one if strong."""
-    fractions = strain_energy_fractions(system, shapes)
-    groups = sorted({s.group for s in system.springs})
-    by_group = np.array(
-        [
-            fractions[[i for i, s in enumerate(system.springs) if s.group == g]].sum(axis=0)
-            for g in groups
-        ]
-    ).reshape(len(groups), shapes.shape[1])
-    names = []
+def group_kind(group: str, element: str) -> str:
+    """Kind named by a spring group: a word of :data:`GROUP_KINDS` in it, else the element."""
+    words = set(re.findall(r"[a-z]+", group.lower()))
+    for kind in GROUP_KINDS:
+        if kind in words:
+            return kind
+    return element
+
+
+def characterise(
+    system: System, fractions: np.ndarray, omega: np.ndarray
+) -> tuple[ModeCharacter, ...]:
+    """:class:`ModeCharacter` of each mode from its strain-energy ``fractions`` (n_springs, m).
+
+    Groups of equal share rank by name, so the result does not depend on the springs' order.
+    """
+    springs = system.springs
+    groups = sorted({s.group for s in springs})
+    members = [np.array([s.group == g for s in springs]) for g in groups]
     surging = "vehicle" in system.roles and len(system.components()) == 1
-    for mode in range(shapes.shape[1]):
-        if omega[mode] == 0.0:
-            names.append("rigid body")
+    out = []
+    for mode in range(omega.size):
+        col = fractions[:, mode]
+        if omega[mode] == 0.0 or not np.any(col > 0.0):
+            out.append(ModeCharacter("rigid" if omega[mode] == 0.0 else "shaft", (), ()))
             continue
-        order = np.argsort(-by_group[:, mode], kind="stable")
-        text = groups[order[0]]
-        if len(order) > 1 and by_group[order[1], mode] > 0.3:
-            text += f" + {groups[order[1]]}"
-        if surging:
-            text, surging = f"driveline surging ({text})", False
-        names.append(text)
-    return tuple(names)
+        order = np.argsort(-col, kind="stable")
+        shares = tuple(
+            SpringShare(springs[i].name, springs[i].group, float(col[i]))
+            for i in order
+            if col[i] > 0.0
+        )
+        totals = np.array([col[m].sum() for m in members])
+        ranked = tuple(
+            (groups[g], float(totals[g]))
+            for g in np.argsort(-totals, kind="stable")
+            if totals[g] > 0.0
+        )
+        top = ranked[0][0]
+        lead = springs[next(i for i in order if springs[i].group == top)]
+        kind = "surging" if surging else group_kind(top, lead.element)
+        surging = False
+        out.append(ModeCharacter(kind, shares, ranked))
+    return tuple(out)

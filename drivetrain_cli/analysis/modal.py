@@ -10,11 +10,20 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
+from ..errors import ModelError
 from ..model.assembly import System
-from .describe import describe_modes, strain_energy_fractions
+from .describe import (
+    KINDS,
+    SECOND_GROUP_SHARE,
+    ModeCharacter,
+    characterise,
+    group_kind,
+    strain_energy_fractions,
+)
 
 
 class PrecisionWarning(UserWarning):
@@ -28,14 +37,17 @@ class ModalResult:
     omega : (m,) natural circular frequencies [rad/s], ascending, rigid-body modes exactly 0.
     shapes : (n, m) mass-normalised shapes, φᵀ·M·φ = I [rad/√(kg·m²)].
     n_rigid : number of rigid-body modes (one per connected part).
-    descriptions : (m,) where each mode's strain energy sits, e.g. ``"clutch spring"``.
+
+    Rule for results objects: what takes no argument is an attribute or a property (computed
+    once on first use where it costs work: :attr:`characters`, :attr:`descriptions`,
+    :attr:`energy_fractions`); what takes arguments is a method (:meth:`scaled_shapes`,
+    :meth:`select`).
     """
 
     system: System
     omega: np.ndarray
     shapes: np.ndarray
     n_rigid: int
-    descriptions: tuple[str, ...]
 
     @property
     def frequencies_hz(self) -> np.ndarray:
@@ -45,6 +57,24 @@ class ModalResult:
     @property
     def dofs(self) -> tuple[str, ...]:
         return self.system.dofs
+
+    @cached_property
+    def energy_fractions(self) -> np.ndarray:
+        """(n_springs, m) share [-] of each mode's strain energy in each spring (0 if rigid)."""
+        fractions = strain_energy_fractions(self.system, self.shapes)
+        fractions[:, self.omega == 0.0] = 0.0
+        fractions.flags.writeable = False
+        return fractions
+
+    @cached_property
+    def characters(self) -> tuple[ModeCharacter, ...]:
+        """(m,) each mode's kind and the springs holding its strain energy (analysis.describe)."""
+        return characterise(self.system, self.energy_fractions, self.omega)
+
+    @cached_property
+    def descriptions(self) -> tuple[str, ...]:
+        """(m,) text rendered from :attr:`characters`, e.g. ``"driveline surging (axles)"``."""
+        return tuple(c.description for c in self.characters)
 
     def scaled_shapes(self, refer_to: str | None = None) -> np.ndarray:
         """Shapes scaled to max |φ| = 1, largest entry positive, optionally referred to a shaft.
@@ -58,11 +88,60 @@ class ModalResult:
         peak = peak_entries(shapes)
         return shapes / np.where(peak == 0.0, 1.0, peak)
 
-    def energy_fractions(self) -> np.ndarray:
-        """(n_springs, m) share of each mode's strain energy held by each spring (0 if rigid)."""
-        fractions = strain_energy_fractions(self.system, self.shapes)
-        fractions[:, self.omega == 0.0] = 0.0
-        return fractions
+    def matching(self, selector: str) -> tuple[int, ...]:
+        """Modes ``selector`` names (any case): a kind (:data:`~.describe.KINDS`) names the modes
+        of that kind only; any other name the modes whose dominant group, or the spring holding
+        their largest share, is called so."""
+        wanted = selector.strip().lower()
+        if wanted in KINDS:
+            return tuple(k for k, c in enumerate(self.characters) if c.kind == wanted)
+        return tuple(
+            k
+            for k, c in enumerate(self.characters)
+            if c.springs and wanted in (c.groups[0][0].lower(), c.springs[0].name.lower())
+        )
+
+    def select(self, selector: int | str) -> int:
+        """The one mode ``selector`` names: an index, or a kind/group/spring (:meth:`matching`).
+
+        No match, or more than one, is a :class:`~drivetrain_cli.errors.ModelError` that names
+        the candidates; a selector never falls back to a guess.
+        """
+        f = self.frequencies_hz
+        if not isinstance(selector, str):
+            if not 0 <= selector < self.omega.size:
+                raise ModelError(
+                    f"mode {selector} does not exist; modes are 0..{self.omega.size - 1}"
+                )
+            return int(selector)
+        found = self.matching(selector)
+        if len(found) == 1:
+            return found[0]
+        if found:
+            listed = ", ".join(f"{k} ({self.descriptions[k]}, {f[k]:.2f} Hz)" for k in found)
+            raise ModelError(
+                f"{selector!r} names {len(found)} modes: {listed}; select one by its index"
+            )
+        wanted = selector.strip().lower()
+        holders = [
+            f"{100 * c.share(g):.0f} % of mode {k} ({self.descriptions[k]}, {f[k]:.2f} Hz)"
+            for k, c in enumerate(self.characters)
+            for g, _ in c.groups
+            if wanted in (g.lower(), group_kind(g, "")) and c.share(g) > SECOND_GROUP_SHARE
+        ]
+        hint = (
+            f"; the {selector!r} springs hold {', '.join(holders)}, but dominate no mode of that "
+            "kind: select one by its index"
+            if holders
+            else ""
+        )
+        known = "; ".join(
+            f"{k}: {d} ({c.kind})"
+            for k, (d, c) in enumerate(zip(self.descriptions, self.characters, strict=True))
+        )
+        raise ModelError(
+            f"no mode is of kind or dominated by {selector!r}{hint}; the modes are {known}"
+        )
 
 
 def peak_entries(shapes: np.ndarray) -> np.ndarray:
@@ -178,5 +257,4 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
     shapes = shapes * np.sign(peak_entries(shapes))
     if n_modes is not None:
         omega, shapes = omega[:n_modes], shapes[:, :n_modes]
-    descriptions = describe_modes(system, shapes, omega)
-    return ModalResult(system, omega, shapes, r, descriptions)
+    return ModalResult(system, omega, shapes, r)

@@ -295,7 +295,7 @@ def _in_kept_coordinates(
     S = np.zeros((body.size, len(kept)))
     S[columns, np.arange(len(kept))] = np.array([scale_of[k] for k in kept]) / ratio
     springs = tuple(
-        Spring(sp.name, sp.group, sp.stiffness, sp.damping, sp.deflection @ S)
+        Spring(sp.name, sp.group, sp.stiffness, sp.damping, sp.deflection @ S, sp.element)
         for sp in body.springs
     )
     roles = {r: v for r, v in body.roles.items() if all(x in kept for x in v.split(",") if x)}

@@ -7,8 +7,10 @@ modelled by one effective stiffness: if it spends the share x of the time in the
 
 (the paper's reading: "the third stage can operate for x % of the time, and the fourth stage
 operates for (100 − x) %"). For each stage alone and each share, the model is rebuilt with the
-clutch at k_eff and solved. The clutch mode is the elastic mode whose description names the
-clutch spring (the largest share of its strain energy sits in the clutch). The share that
+clutch at k_eff and solved. The clutch mode is the mode of kind ``clutch`` (the largest share of
+its strain energy sits in the clutch's spring group) where it is unique, and is followed from
+there across the shares by MAC, so that the curve stays on one mode where two modes veer. The
+share that
 reproduces a measured clutch-mode frequency is the root of f_clutch(x) − f_measured on [0, 1]
 (Brent's method, scipy.optimize.brentq).
 
@@ -24,11 +26,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..model import Network, System, assemble
+from ..model import Network, Shaft, System, assemble
 from ..model.variants import with_stiffness
+from .clutch import CLUTCH, clutch_mode, track_clutch_mode
+from .describe import group_kind
+from .mac import mac_matrix
 from .modal import ModalResult, solve_modes
-
-CLUTCH_GROUP = "clutch spring"
 
 
 @dataclass(frozen=True)
@@ -44,7 +47,8 @@ class SweepRow:
     """One column of Table 6: a stage alone (share 1 or 0) or a time share.
 
     share : fraction of time in the softer stage [-]. stiffness : k_eff [N·m/rad].
-    frequencies_hz : (n,) all natural frequencies, ascending [Hz]. clutch_mode : index into them.
+    frequencies_hz : (n,) all natural frequencies, ascending [Hz]. clutch_mode : index of the
+    tracked clutch mode into them. veering : the tracked mode veers at this share.
     """
 
     label: str
@@ -53,6 +57,7 @@ class SweepRow:
     frequencies_hz: np.ndarray
     descriptions: tuple[str, ...]
     clutch_mode: int
+    veering: bool
 
     @property
     def clutch_hz(self) -> float:
@@ -63,7 +68,11 @@ class SweepRow:
 class ClutchSweep:
     """Rows of Table 6, the clutch-mode curve over the share, and the share matching a measurement.
 
-    curve_shares, curve_hz : (p,) the clutch-mode frequency [Hz] against the share [-].
+    curve_shares, curve_hz : (p,) the clutch-mode frequency [Hz] against the share [-], the mode
+    tracked from step to step by MAC (:func:`~.clutch.track_clutch_mode`); the grid holds every
+    row's share. curve_mac : (p,) MAC of the tracked shape with its neighbour towards the anchor.
+    curve_veering : (p,) True where the tracked mode veers (MAC below
+    :data:`~.mac.VEERING_MAC`, or its dominant spring group changes).
     matching_share : root of f_clutch(x) = measured_hz in [0, 1], None if the measurement is
     outside the range the two stages span. matching_stiffness : k_eff there [N·m/rad].
     """
@@ -73,10 +82,17 @@ class ClutchSweep:
     rows: tuple[SweepRow, ...]
     curve_shares: np.ndarray
     curve_hz: np.ndarray
+    curve_mac: np.ndarray
+    curve_veering: np.ndarray
     measured_hz: float | None
     matching_share: float | None
     matching_stiffness: float | None
     reduced: bool
+
+    @property
+    def veering_shares(self) -> np.ndarray:
+        """Shares [-] where the tracked clutch mode veers."""
+        return self.curve_shares[self.curve_veering]
 
 
 def effective_stiffness(k_soft: float, k_stiff: float, share: float) -> float:
@@ -84,18 +100,19 @@ def effective_stiffness(k_soft: float, k_stiff: float, share: float) -> float:
     return share * k_soft + (1.0 - share) * k_stiff
 
 
-def clutch_mode(modal: ModalResult, group: str = CLUTCH_GROUP) -> int:
-    """Index of the clutch mode: among elastic modes whose description names ``group``, the one
-    with the largest share of strain energy in that spring group."""
-    fractions = modal.energy_fractions()
-    in_group = [i for i, s in enumerate(modal.system.springs) if s.group == group]
-    candidates = [
-        k for k in range(modal.n_rigid, len(modal.omega)) if group in modal.descriptions[k]
-    ]
-    if not in_group or not candidates:
-        raise ModelError(f"no mode of {modal.system.name!r} is described as {group!r}")
-    share = fractions[in_group].sum(axis=0)
-    return max(candidates, key=lambda k: share[k])
+def clutch_group(network: Network) -> str:
+    """The spring group of the clutch: the one shaft group whose name holds the word 'clutch'
+    (analysis.describe); none or several is a ModelError naming the groups."""
+    groups = sorted({c.group or c.name for c in network.couplings if isinstance(c, Shaft)})
+    found = [g for g in groups if group_kind(g, "shaft") == CLUTCH]
+    if len(found) != 1:
+        which = f"{len(found)} do: {', '.join(found)}" if found else "none does"
+        raise ModelError(
+            f"{network.name}: the clutch sweep changes the shafts of the clutch's group, named "
+            f"with the word 'clutch' (e.g. group: clutch); {which}; shaft groups: "
+            f"{', '.join(groups)}"
+        )
+    return found[0]
 
 
 def model_solver(reduced: bool) -> Callable[[Network], System]:
@@ -107,11 +124,10 @@ def model_solver(reduced: bool) -> Callable[[Network], System]:
     return lambda network: reduce_network(network).reduced
 
 
-def _row(
-    network: Network, solve: Callable[[Network], System], label: str, share: float, k: float
-) -> SweepRow:
-    modal = solve_modes(solve(with_stiffness(network, CLUTCH_GROUP, k)))
-    return SweepRow(label, share, k, modal.frequencies_hz, modal.descriptions, clutch_mode(modal))
+def _modes(
+    network: Network, solve: Callable[[Network], System], group: str, k: float
+) -> ModalResult:
+    return solve_modes(solve(with_stiffness(network, group, k)))
 
 
 def clutch_sweep(
@@ -127,7 +143,8 @@ def clutch_sweep(
     """Table 6: each stage alone, then each time share ``shares`` (fractions in the softer stage).
 
     first, second : the two stages, in the order the table names them (k_c3, k_c4).
-    labels : one label per share (default 'x:1-x' in percent).
+    labels : one label per share (default 'x:1-x' in percent). The clutch mode is tracked by
+    MAC over ``curve_points`` equal steps of the share plus every row's share.
     """
     if first.stiffness == second.stiffness:
         raise ModelError("the two clutch stages have the same stiffness; nothing to sweep")
@@ -136,27 +153,65 @@ def clutch_sweep(
             raise ModelError(f"time share {x} is outside [0, 1]")
     soft, stiff = sorted((first, second), key=lambda s: s.stiffness)
     solve = model_solver(reduced)
-    rows = [
-        _row(network, solve, f"k_c{s.label}", 1.0 if s is soft else 0.0, s.stiffness)
-        for s in (first, second)
-    ]
+    group = clutch_group(network)
+
+    def k_at(x: float) -> float:
+        return effective_stiffness(soft.stiffness, stiff.stiffness, x)
+
+    grid = np.linspace(0.0, 1.0, curve_points)
+    near = np.abs(grid[:, None] - np.asarray(shares, dtype=float)[None, :]).min(axis=1) < 1e-9
+    grid = np.union1d(grid[~near], np.asarray(shares, dtype=float))  # the rows' shares exactly
+    modals = [_modes(network, solve, group, k_at(float(x))) for x in grid]
+    tracked = track_clutch_mode(modals)
+    curve_hz = np.array([m.frequencies_hz[i] for m, i in zip(modals, tracked.index, strict=True)])
     names = labels or [f"{100 * x:g}:{100 * (1 - x):g}" for x in shares]
-    for x, name in zip(shares, names, strict=True):
-        k = effective_stiffness(soft.stiffness, stiff.stiffness, x)
-        rows.append(_row(network, solve, name, x, k))
+    columns = [(f"k_c{s.label}", 1.0 if s is soft else 0.0) for s in (first, second)] + list(
+        zip(names, shares, strict=True)
+    )
+    rows = []
+    for name, x in columns:
+        j = int(np.searchsorted(grid, x))
+        m = modals[j]
+        rows.append(
+            SweepRow(
+                name,
+                x,
+                k_at(x),
+                m.frequencies_hz,
+                m.descriptions,
+                int(tracked.index[j]),
+                bool(tracked.veering[j]),
+            )
+        )
+    weighted = [np.linalg.cholesky(m.system.M).T @ m.shapes for m in modals]
 
     def clutch_hz(x: float) -> float:
-        k = effective_stiffness(soft.stiffness, stiff.stiffness, x)
-        return _row(network, solve, "", x, k).clutch_hz
+        """The mode at share x of largest mass-weighted MAC with the tracked mode nearest x."""
+        j = int(np.argmin(np.abs(grid - x)))
+        if grid[j] == x:
+            return float(curve_hz[j])
+        m = _modes(network, solve, group, k_at(x))
+        reference = weighted[j][:, [tracked.index[j]]]
+        values = mac_matrix(reference, np.linalg.cholesky(m.system.M).T @ m.shapes)[0]
+        values[: m.n_rigid] = -1.0
+        return float(m.frequencies_hz[int(np.argmax(values))])
 
-    curve_shares = np.linspace(0.0, 1.0, curve_points)
-    curve_hz = np.array([clutch_hz(x) for x in curve_shares])
     share = None
     if measured_hz is not None:
         share = matching_share(clutch_hz, measured_hz)
-    k_match = None if share is None else effective_stiffness(soft.stiffness, stiff.stiffness, share)
+    k_match = None if share is None else k_at(share)
     return ClutchSweep(
-        soft, stiff, tuple(rows), curve_shares, curve_hz, measured_hz, share, k_match, reduced
+        soft,
+        stiff,
+        tuple(rows),
+        grid,
+        curve_hz,
+        tracked.mac,
+        tracked.veering,
+        measured_hz,
+        share,
+        k_match,
+        reduced,
     )
 
 
@@ -195,11 +250,13 @@ def share_readings(
     * period average: 1/f = x/f_soft + (1 − x)/f_stiff.
     """
     out: list[ShareReading] = []
+    group = clutch_group(network)
     for reduced, model in ((True, "reduced"), (False, "full")):
         solve = model_solver(reduced)
 
         def f_at(k: float, solve: Callable[[Network], System] = solve) -> float:
-            return _row(network, solve, "", 0.0, k).clutch_hz
+            modal = _modes(network, solve, group, k)
+            return float(modal.frequencies_hz[clutch_mode(modal)])
 
         f_soft, f_stiff = f_at(soft.stiffness), f_at(stiff.stiffness)
         for x in shares:
@@ -224,17 +281,17 @@ def stiffness_for(
     low: float,
     high: float,
     reduced: bool,
-    group: str = CLUTCH_GROUP,
 ) -> float:
-    """Stiffness [N·m/rad] in [low, high] of the shafts in ``group`` that puts the mode named
-    after ``group`` (see :func:`clutch_mode`) at ``target_hz`` (scipy.optimize.brentq)."""
+    """Stiffness [N·m/rad] in [low, high] of the clutch's shafts (:func:`clutch_group`) that
+    puts the clutch mode (:func:`~.clutch.clutch_mode`) at ``target_hz`` (scipy.optimize.brentq)."""
     from scipy.optimize import brentq
 
     solve = model_solver(reduced)
+    group = clutch_group(network)
 
     def error(k: float) -> float:
-        modal = solve_modes(solve(with_stiffness(network, group, k)))
-        return float(modal.frequencies_hz[clutch_mode(modal, group)]) - target_hz
+        modal = _modes(network, solve, group, k)
+        return float(modal.frequencies_hz[clutch_mode(modal)]) - target_hz
 
     e_low, e_high = error(low), error(high)
     if e_low == 0.0:
@@ -243,7 +300,7 @@ def stiffness_for(
         return float(high)
     if (e_low > 0.0) == (e_high > 0.0):
         raise ModelError(
-            f"no stiffness in [{low:g}, {high:g}] N·m/rad puts the {group} mode at {target_hz:g} "
+            f"no stiffness in [{low:g}, {high:g}] N·m/rad puts the clutch mode at {target_hz:g} "
             f"Hz (it spans {e_low + target_hz:.4g}-{e_high + target_hz:.4g} Hz there)"
         )
     return float(brentq(error, low, high, xtol=1e-10, rtol=1e-12))

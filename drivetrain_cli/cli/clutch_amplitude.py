@@ -104,19 +104,20 @@ def clutch_curve_of(loaded: LoadedConfig):
 
 def clutch_system_factory(loaded: LoadedConfig, engaged: str | None, reduced: bool):
     """k [N·m/rad] → the model with that clutch stiffness; and the clutch's two DOF names."""
-    from ..analysis.sweep import CLUTCH_GROUP
+    from ..analysis.sweep import clutch_group
     from ..model import Shaft
     from ..model.variants import with_stiffness
 
     network = loaded.network(engaged=engaged)
-    clutch = [c for c in network.couplings if isinstance(c, Shaft) and c.group == CLUTCH_GROUP]
+    group = clutch_group(network)
+    clutch = [c for c in network.couplings if isinstance(c, Shaft) and c.group == group]
     if len(clutch) != 1:
-        raise ConfigError(f"the model needs exactly one shaft in group {CLUTCH_GROUP!r}")
+        raise ConfigError(f"the model needs exactly one shaft in group {group!r}")
     ends = (clutch[0].a, clutch[0].b)
     solve = solver(loaded, reduced)
 
     def system_for(k: float) -> System:
-        return solve(with_stiffness(network, CLUTCH_GROUP, k))
+        return solve(with_stiffness(network, group, k))
 
     return system_for, ends
 
@@ -136,7 +137,7 @@ def clutch_amplitude_run(
     curve = clutch_curve_of(loaded)
     system_for, ends = clutch_system_factory(loaded, engaged, reduced)
     A = np.geomspace(grid[0], grid[1], grid[2])
-    sweep = amplitude_sweep(curve, mean_torque, A, system_for, ends)
+    sweep = amplitude_sweep(curve, mean_torque, A, system_for)
     engine, _ = engine_of(loaded)
     fo = firing(engine)
     harmonic = torque_harmonic(engine, fo)

@@ -27,6 +27,7 @@ class Spring:
     stiffness: float  # [N·m/rad] for shafts, [N/m] for meshes
     damping: float  # same basis as stiffness, per second
     deflection: np.ndarray  # d, shape (n_dofs,): [1] for shafts, [m] for meshes
+    element: str = "shaft"  # "shaft" or "mesh"
 
 
 @dataclass(frozen=True)
@@ -177,7 +178,14 @@ def assemble(network: Network) -> System:
             continue
         assert isinstance(c, Shaft | GearMesh) and c.stiffness is not None
         springs.append(
-            Spring(c.name, c.group or c.name, c.stiffness, c.damping, _deflection(c, T, index))
+            Spring(
+                c.name,
+                c.group or c.name,
+                c.stiffness,
+                c.damping,
+                _deflection(c, T, index),
+                "mesh" if isinstance(c, GearMesh) else "shaft",
+            )
         )
     n = len(dofs)
     K = np.zeros((n, n))
