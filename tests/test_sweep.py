@@ -111,8 +111,11 @@ def test_cli_json_has_exactly_the_documented_keys(tmp_path) -> None:
     )
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
-    assert list(data) == ["rows", "measured_hz", "matching_share"]
-    assert [list(r) for r in data["rows"]] == [["label", "share", "stiffness", "frequency_hz"]] * 5
+    assert list(data) == ["rows", "veering_shares", "measured_hz", "matching_share"]
+    keys = ["label", "share", "stiffness", "frequency_hz", "clutch_mode", "veering"]
+    assert [list(r) for r in data["rows"]] == [keys] * 5
+    assert [r["clutch_mode"] for r in data["rows"]] == [2] * 5
+    assert data["veering_shares"] == [] and not any(r["veering"] for r in data["rows"])
     assert [r["share"] for r in data["rows"]] == [1.0, 0.0, 0.3, 0.2, 0.1]
     assert [f"{r['frequency_hz'][2]:.1f}" for r in data["rows"]] == [
         "40.6",

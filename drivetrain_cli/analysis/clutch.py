@@ -39,7 +39,7 @@ from ..model.assembly import System
 from ..model.clutch import ClutchCurve
 from .damping import Damping, ModalDamping
 from .frf import frequency_response
-from .mac import TrackedMode, track_mode
+from .mac import TrackedMode, mac_matrix, track_mode
 from .modal import ModalResult, solve_modes
 from .orders import bracketed_root
 
@@ -100,18 +100,32 @@ def clutch_mode(modal: ModalResult) -> int:
     return modal.select(CLUTCH)
 
 
-def track_clutch_mode(modals: Sequence[ModalResult]) -> TrackedMode:
-    """The clutch mode followed through ``modals`` (steps of one sweep) by MAC.
+def weighted_shapes(modal: ModalResult) -> np.ndarray:
+    """(n, m) Lᵀ·φ with M = L·Lᵀ: their plain MAC is the mass-weighted MAC of the shapes,
+    |φaᵀ·M·φb|² over the norms (Allemang, Sound & Vibration 37(8), 2003, pp. 14-23), for which
+    the modes of one model are orthogonal."""
+    return np.linalg.cholesky(modal.system.M).T @ modal.shapes
 
-    The anchor is the first step with exactly one clutch mode (:func:`clutch_mode`); from there
-    each neighbour takes the elastic mode of largest mass-weighted MAC, |φaᵀ·M·φb|² over the
-    norms (Allemang, Sound & Vibration 37(8), 2003, pp. 14-23), computed as the plain MAC of
-    Lᵀ·φ with M = L·Lᵀ; a change of dominant spring group marks a veering.
+
+def nearest_mode(modal: ModalResult, reference: np.ndarray) -> int:
+    """The elastic mode of ``modal`` of largest MAC with ``reference`` ((n, 1), weighted)."""
+    values = mac_matrix(reference, weighted_shapes(modal))[0]
+    values[: modal.n_rigid] = -1.0
+    return int(np.argmax(values))
+
+
+def track_selected_mode(modals: Sequence[ModalResult], selector: str = CLUTCH) -> TrackedMode:
+    """The mode ``selector`` names (:meth:`ModalResult.select`, default the clutch mode) followed
+    through ``modals``, the steps of one sweep, by mass-weighted MAC (:func:`weighted_shapes`).
+
+    The anchor is the first step where ``selector`` names exactly one mode; from there each
+    neighbour takes the elastic mode of largest MAC, and a change of the mode's dominant spring
+    group marks a veering (:func:`~.mac.track_mode`). No such step is the first step's error.
     """
     anchor, start, first_error = None, 0, None
     for step, modal in enumerate(modals):
         try:
-            start = clutch_mode(modal)
+            start = modal.select(selector)
         except ModelError as exc:
             first_error = first_error or exc
             continue
@@ -120,8 +134,8 @@ def track_clutch_mode(modals: Sequence[ModalResult]) -> TrackedMode:
     if anchor is None:
         assert first_error is not None
         raise first_error
-    weighted = [np.linalg.cholesky(m.system.M).T @ m.shapes for m in modals]
     identity = [[c.dominant_group for c in m.characters] for m in modals]
+    weighted = [weighted_shapes(m) for m in modals]
     return track_mode(weighted, anchor, start, identity, first=modals[anchor].n_rigid)
 
 
@@ -151,13 +165,13 @@ def clutch_frequencies(system_for: SystemFor, stiffness: Sequence[float]) -> np.
     """Clutch-mode natural frequency [Hz] of the model built with each clutch ``stiffness``.
 
     The models are solved from the stiffest clutch down and the clutch mode is tracked through
-    them by MAC (:func:`track_clutch_mode`), so a softening clutch keeps its mode where that mode
+    them by MAC (:func:`track_selected_mode`), so a softening clutch keeps its mode where that mode
     trades places with another.
     """
     k = np.asarray(stiffness, dtype=float)
     steps = np.unique(k)[::-1]
     modals = [solve_modes(system_for(float(value))) for value in steps]
-    tracked = track_clutch_mode(modals)
+    tracked = track_selected_mode(modals)
     hz = {
         float(value): float(m.frequencies_hz[i])
         for value, m, i in zip(steps, modals, tracked.index, strict=True)

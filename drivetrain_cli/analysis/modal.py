@@ -139,9 +139,8 @@ class ModalResult:
             f"{k}: {d} ({c.kind})"
             for k, (d, c) in enumerate(zip(self.descriptions, self.characters, strict=True))
         )
-        raise ModelError(
-            f"no mode is of kind or dominated by {selector!r}{hint}; the modes are {known}"
-        )
+        what = "of kind" if wanted in KINDS else "led by a spring or group named"
+        raise ModelError(f"no mode is {what} {selector!r}{hint}; the modes are {known}")
 
 
 def peak_entries(shapes: np.ndarray) -> np.ndarray:

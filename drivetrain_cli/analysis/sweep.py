@@ -28,9 +28,8 @@ import numpy as np
 from ..errors import ModelError
 from ..model import Network, Shaft, System, assemble
 from ..model.variants import with_stiffness
-from .clutch import CLUTCH, clutch_mode, track_clutch_mode
+from .clutch import CLUTCH, clutch_mode, nearest_mode, track_selected_mode, weighted_shapes
 from .describe import group_kind
-from .mac import mac_matrix
 from .modal import ModalResult, solve_modes
 
 
@@ -69,7 +68,7 @@ class ClutchSweep:
     """Rows of Table 6, the clutch-mode curve over the share, and the share matching a measurement.
 
     curve_shares, curve_hz : (p,) the clutch-mode frequency [Hz] against the share [-], the mode
-    tracked from step to step by MAC (:func:`~.clutch.track_clutch_mode`); the grid holds every
+    tracked from step to step by MAC (:func:`~.clutch.track_selected_mode`); the grid holds every
     row's share. curve_mac : (p,) MAC of the tracked shape with its neighbour towards the anchor.
     curve_veering : (p,) True where the tracked mode veers (MAC below
     :data:`~.mac.VEERING_MAC`, or its dominant spring group changes).
@@ -162,7 +161,7 @@ def clutch_sweep(
     near = np.abs(grid[:, None] - np.asarray(shares, dtype=float)[None, :]).min(axis=1) < 1e-9
     grid = np.union1d(grid[~near], np.asarray(shares, dtype=float))  # the rows' shares exactly
     modals = [_modes(network, solve, group, k_at(float(x))) for x in grid]
-    tracked = track_clutch_mode(modals)
+    tracked = track_selected_mode(modals)
     curve_hz = np.array([m.frequencies_hz[i] for m, i in zip(modals, tracked.index, strict=True)])
     names = labels or [f"{100 * x:g}:{100 * (1 - x):g}" for x in shares]
     columns = [(f"k_c{s.label}", 1.0 if s is soft else 0.0) for s in (first, second)] + list(
@@ -183,18 +182,15 @@ def clutch_sweep(
                 bool(tracked.veering[j]),
             )
         )
-    weighted = [np.linalg.cholesky(m.system.M).T @ m.shapes for m in modals]
 
     def clutch_hz(x: float) -> float:
-        """The mode at share x of largest mass-weighted MAC with the tracked mode nearest x."""
+        """The mode at share x of largest MAC with the tracked mode at the grid step nearest x."""
         j = int(np.argmin(np.abs(grid - x)))
         if grid[j] == x:
             return float(curve_hz[j])
         m = _modes(network, solve, group, k_at(x))
-        reference = weighted[j][:, [tracked.index[j]]]
-        values = mac_matrix(reference, np.linalg.cholesky(m.system.M).T @ m.shapes)[0]
-        values[: m.n_rigid] = -1.0
-        return float(m.frequencies_hz[int(np.argmax(values))])
+        reference = weighted_shapes(modals[j])[:, [tracked.index[j]]]
+        return float(m.frequencies_hz[nearest_mode(m, reference)])
 
     share = None
     if measured_hz is not None:
@@ -281,26 +277,41 @@ def stiffness_for(
     low: float,
     high: float,
     reduced: bool,
+    group: str | None = None,
+    steps: int = 25,
 ) -> float:
-    """Stiffness [N·m/rad] in [low, high] of the clutch's shafts (:func:`clutch_group`) that
-    puts the clutch mode (:func:`~.clutch.clutch_mode`) at ``target_hz`` (scipy.optimize.brentq)."""
+    """Stiffness [N·m/rad] in [low, high] of the shafts in ``group`` (default the clutch's,
+    :func:`clutch_group`) that puts the mode that group names at ``target_hz``.
+
+    The mode is the one of the group's kind (``clutch``, ``flywheel``; analysis.describe), else
+    the one the group leads (:meth:`ModalResult.select`), tracked by MAC down ``steps``
+    geometric steps from ``high`` to ``low`` (:func:`~.clutch.track_selected_mode`); the root
+    between the two steps that bracket it is refined by scipy.optimize.brentq.
+    """
     from scipy.optimize import brentq
 
     solve = model_solver(reduced)
-    group = clutch_group(network)
-
-    def error(k: float) -> float:
-        modal = _modes(network, solve, group, k)
-        return float(modal.frequencies_hz[clutch_mode(modal)]) - target_hz
-
-    e_low, e_high = error(low), error(high)
-    if e_low == 0.0:
-        return float(low)
-    if e_high == 0.0:
-        return float(high)
-    if (e_low > 0.0) == (e_high > 0.0):
+    group = group or clutch_group(network)
+    selector = group_kind(group, "") or group
+    ks = np.geomspace(high, low, steps)
+    modals = [_modes(network, solve, group, float(k)) for k in ks]
+    tracked = track_selected_mode(modals, selector)
+    error = np.array([m.frequencies_hz[i] for m, i in zip(modals, tracked.index, strict=True)])
+    error -= target_hz
+    if error[0] == 0.0 or error[-1] == 0.0:
+        return float(high if error[0] == 0.0 else low)
+    crossings = np.flatnonzero(np.sign(error[:-1]) != np.sign(error[1:]))
+    if crossings.size == 0:
         raise ModelError(
-            f"no stiffness in [{low:g}, {high:g}] N·m/rad puts the clutch mode at {target_hz:g} "
-            f"Hz (it spans {e_low + target_hz:.4g}-{e_high + target_hz:.4g} Hz there)"
+            f"no stiffness in [{low:g}, {high:g}] N·m/rad puts the {selector} mode at "
+            f"{target_hz:g} Hz (it spans {error.min() + target_hz:.4g}-"
+            f"{error.max() + target_hz:.4g} Hz there)"
         )
-    return float(brentq(error, low, high, xtol=1e-10, rtol=1e-12))
+    i = int(crossings[0])
+    reference = weighted_shapes(modals[i])[:, [tracked.index[i]]]
+
+    def residual(k: float) -> float:
+        m = _modes(network, solve, group, k)
+        return float(m.frequencies_hz[nearest_mode(m, reference)]) - target_hz
+
+    return float(brentq(residual, ks[i + 1], ks[i], xtol=1e-10, rtol=1e-12))

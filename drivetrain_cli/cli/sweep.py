@@ -118,9 +118,12 @@ def sweep_payload(result: ClutchSweep) -> dict[str, Any]:
                 "share": r.share,
                 "stiffness": r.stiffness,
                 "frequency_hz": r.frequencies_hz,
+                "clutch_mode": r.clutch_mode,
+                "veering": r.veering,
             }
             for r in result.rows
         ],
+        "veering_shares": result.veering_shares,
         "measured_hz": result.measured_hz,
         "matching_share": result.matching_share,
     }
@@ -167,7 +170,7 @@ def clutch_sweep_run(
         ),
     )
     if plots:
-        from ..report.plots import paper as plots
+        from ..report.plots import clutch as plots
 
         outputs.add("clutch_sweep.png", figure_bytes(plots.sweep_figure(result, name=loaded.name)))
 

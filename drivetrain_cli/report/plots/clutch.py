@@ -1,12 +1,16 @@
-"""Clutch figures: effective stiffness and clutch-mode frequency against amplitude (Fig 9)."""
+"""Clutch figures: stiffness and clutch-mode frequency against amplitude (Fig 9) and against
+the time share, with the veerings of the tracked mode marked."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from . import LINESTYLES, plain_log_ticks, pyplot
+
+if TYPE_CHECKING:
+    from ...analysis.sweep import ClutchSweep
 
 
 def amplitude_figure(
@@ -82,4 +86,35 @@ def amplitude_figure(
     if title:
         fig.suptitle(title)
     fig.tight_layout()
+    return fig
+
+
+def sweep_figure(result: ClutchSweep, name: str = "") -> Any:
+    """The time-share sweep's figure (:func:`.paper.sweep_figure`) with the veerings marked.
+
+    Where the tracked clutch mode veers (MAC to the neighbouring step below the threshold, or
+    its leading spring group changes; :class:`~drivetrain_cli.analysis.sweep.ClutchSweep`) the
+    curve carries an open triangle and the share a dotted vertical line.
+    """
+    from ...analysis.mac import VEERING_MAC
+    from .paper import sweep_figure as base
+
+    fig = base(result, name=name)
+    if not np.any(result.curve_veering):
+        return fig
+    ax = fig.axes[0]
+    x = 100.0 * result.veering_shares
+    for share in x:
+        ax.axvline(share, color="C1", lw=0.7, ls=":")
+    ax.plot(
+        x,
+        result.curve_hz[result.curve_veering],
+        "v",
+        color="C1",
+        mfc="none",
+        ms=7,
+        ls="none",
+        label=f"veering: MAC < {VEERING_MAC:g} to the next step, or the leading spring changes",
+    )
+    ax.legend(loc="lower left", fontsize=8)
     return fig
