@@ -43,6 +43,7 @@ def modes_payload(modal: ModalResult, shown: int, refer_to: str | None) -> dict:
                 "index": k,
                 "frequency_hz": float(modal.frequencies_hz[k]),
                 "description": modal.descriptions[k],
+                "character": modal.characters[k].to_dict(),
                 "shape": shapes[:, k].tolist(),
             }
             for k in range(shown)

@@ -1,0 +1,245 @@
+"""Modes as data (issue 8): kinds and strain-energy shares, selection by data, the 6th-gear trap,
+and the clutch mode tracked by MAC through a clutch sweep."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from drivetrain_cli.analysis import solve_modes
+from drivetrain_cli.analysis.clutch import clutch_mode
+from drivetrain_cli.analysis.compare import find_mode
+from drivetrain_cli.analysis.mac import VEERING_MAC, track_mode
+from drivetrain_cli.analysis.sweep import Stage, clutch_group, clutch_sweep
+from drivetrain_cli.cli import app
+from drivetrain_cli.config import load
+from drivetrain_cli.errors import ModelError
+from drivetrain_cli.model import GearMesh, Inertia, Network, Shaft, assemble
+
+ROOT = Path(__file__).parents[1]
+PAPER = ROOT / "configs" / "paper.yaml"
+TRAP = ROOT / "tests" / "configs" / "six_speed_trap.yaml"
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def paper_modes():
+    return solve_modes(assemble(load(PAPER).network()))
+
+
+def test_paper_descriptions_are_rendered_from_the_data(paper_modes) -> None:
+    """The texts of before the data existed, unchanged."""
+    assert paper_modes.descriptions[:8] == (
+        "rigid body",
+        "driveline surging (axles / vehicle)",
+        "clutch spring",
+        "input shaft",
+        "axles / vehicle",
+        "axles / vehicle",
+        "mesh: gear 3 + final drive",
+        "final drive + mesh: gear 3",
+    )
+    kinds = [c.kind for c in paper_modes.characters]
+    assert kinds[:4] == ["rigid", "surging", "clutch", "shaft"]
+    assert set(kinds[6:]) == {"mesh"}  # the element type of the leading spring
+    assert paper_modes.descriptions == tuple(c.description for c in paper_modes.characters)
+
+
+def test_shares_are_sorted_and_sum_to_one(paper_modes) -> None:
+    for c in paper_modes.characters[paper_modes.n_rigid :]:
+        groups = [f for _, f in c.groups]
+        springs = [s.fraction for s in c.springs]
+        assert groups == sorted(groups, reverse=True) and springs == sorted(springs, reverse=True)
+        assert sum(groups) == pytest.approx(1.0, rel=1e-12)
+        for g, f in c.groups:  # a group's share is the sum of its springs'
+            assert f == pytest.approx(sum(s.fraction for s in c.springs if s.group == g))
+        assert c.dominant_group == c.groups[0][0]
+    clutch = paper_modes.characters[2]
+    assert clutch.dominant_group == "clutch spring" and clutch.springs[0].name == "clutch"
+    assert clutch.share("clutch spring") == pytest.approx(0.7779, abs=1e-4)
+    assert paper_modes.characters[0].groups == () and paper_modes.characters[0].springs == ()
+
+
+def test_characters_are_computed_only_when_asked() -> None:
+    modal = solve_modes(assemble(load(PAPER).network()))
+    assert "characters" not in vars(modal) and "descriptions" not in vars(modal)
+    assert modal.descriptions[2] == "clutch spring"
+    assert "characters" in vars(modal)
+    assert modal.energy_fractions is modal.energy_fractions  # computed once
+    with pytest.raises(ValueError):
+        modal.energy_fractions[0, 1] = 2.0  # a cached view cannot be changed behind its back
+
+
+def test_select_by_kind_group_and_spring(paper_modes) -> None:
+    assert paper_modes.select("clutch") == 2 == paper_modes.select(" CLUTCH ")
+    assert paper_modes.select("surging") == 1
+    assert paper_modes.select("input shaft") == 3  # a group that leads one mode
+    assert paper_modes.select(3) == 3
+    with pytest.raises(ModelError, match=r"'mesh' names 8 modes: 6 \(mesh: gear 3"):
+        paper_modes.select("mesh")
+    with pytest.raises(ModelError, match=r"'axles / vehicle' names 3 modes: 1 .*, 4 .*, 5 "):
+        paper_modes.select("axles / vehicle")
+    with pytest.raises(ModelError, match=r"no mode is of kind 'flywheel'.*2: clutch spring"):
+        paper_modes.select("flywheel")
+    with pytest.raises(ModelError, match=r"no mode is led by a spring or group named 'prop'"):
+        paper_modes.select("prop")
+
+
+def surging_on_a_clutch() -> Network:
+    """Flywheel on a soft clutch (group exactly 'clutch'), a gearbox on stiff axles, a vehicle:
+    the clutch leads the surging mode and no other."""
+    return Network(
+        "soft clutch",
+        (Inertia("f", 0.15), Inertia("g", 0.05), Inertia("v", 100.0)),
+        (Shaft("damper", "f", "g", 300.0, group="clutch"), Shaft("axle", "g", "v", 2e4)),
+        {"engine": "f", "vehicle": "v"},
+    )
+
+
+def test_clutch_never_names_the_surging_mode() -> None:
+    """Regression (issue 8): the surging mode's description holds the clutch group; a selector
+    'clutch' is no mode there, even with a group called exactly 'clutch'."""
+    modal = solve_modes(assemble(surging_on_a_clutch()))
+    assert modal.descriptions[1] == "driveline surging (clutch)"
+    assert modal.characters[1].dominant_group == "clutch"
+    assert modal.characters[2].kind == "shaft"
+    with pytest.raises(ModelError, match=r"of kind 'clutch'.*% of mode 1 \(driveline surging"):
+        clutch_mode(modal)
+    assert find_mode(modal, "clutch") is None
+    assert modal.select("surging") == 1 and modal.select("damper") == 2 - 1
+
+
+def test_find_mode_refuses_two_modes_of_one_kind() -> None:
+    network = Network(
+        "two clutches",
+        (Inertia("a", 1.0), Inertia("b", 0.01), Inertia("c", 2.0)),
+        (
+            Shaft("c1", "a", "b", 100.0, group="clutch one"),
+            Shaft("c2", "b", "c", 5000.0, group="clutch two"),
+        ),
+    )
+    modal = solve_modes(assemble(network))
+    assert [c.kind for c in modal.characters] == ["rigid", "clutch", "clutch"]
+    with pytest.raises(ModelError, match=r"modes 1 .*, 2 .* are all of kind 'clutch'"):
+        find_mode(modal, "clutch")
+    with pytest.raises(ModelError, match="'clutch' names 2 modes"):
+        clutch_mode(modal)
+    with pytest.raises(ModelError, match="2 do: clutch one, clutch two"):
+        clutch_group(network)
+
+
+def test_mesh_kind_survives_the_reduction() -> None:
+    from drivetrain_cli.analysis.reduction import reduce_network
+
+    reduced = solve_modes(reduce_network(load(PAPER).network()).reduced)
+    assert [c.kind for c in reduced.characters] == [
+        "rigid",
+        "surging",
+        "clutch",
+        "shaft",
+        "mesh",
+        "mesh",
+    ]
+
+
+def test_mesh_kind_of_a_geared_pair() -> None:
+    network = Network(
+        "pair",
+        (Inertia("a", 1e-3), Inertia("b", 2e-3)),
+        (GearMesh("teeth", "a", "b", 0.02, 0.04, 1e8),),
+    )
+    assert solve_modes(assemble(network)).characters[1].kind == "mesh"
+
+
+def test_six_speed_trap_checks_end_to_end(tmp_path: Path) -> None:
+    """Regression (issue 8): in 6th the surging mode reads 'driveline surging (clutch spring +
+    axles / vehicle)'. 'clutch' below 30 Hz passed on it (12.92 Hz); now no mode is of kind
+    clutch there, and the check is an error (exit 2) that names both candidate modes. In 5th the
+    clutch leads the 59.88 Hz mode, and the check fails on it."""
+    result = runner.invoke(app, ["check", str(TRAP), "--json"])
+    assert result.exit_code == 2, result.output
+    doc = json.loads(result.stdout)
+    checks = doc["checks"] if isinstance(doc, dict) else doc
+    status = {c["name"]: c for c in checks}
+    fifth = status["clutch mode in 5th"]
+    assert fifth["status"] == "failed" and fifth["value"] == pytest.approx(59.879, abs=1e-3)
+    assert fifth["message"].startswith("mode 2 (clutch spring + axles / vehicle) at 59.88 Hz")
+    sixth = status["clutch mode in 6th"]
+    assert sixth["status"] == "error" and sixth["value"] is None
+    assert "six_speed_trap.yaml:" in sixth["message"]
+    assert (
+        "47 % of mode 1 (driveline surging (clutch spring + axles / vehicle), 12.92 Hz)"
+        in (sixth["message"])
+    )
+    assert "42 % of mode 2 (axles / vehicle + clutch spring, 59.29 Hz)" in sixth["message"]
+    assert status["surging in 6th"]["status"] == "passed"
+    assert status["surging in 6th"]["value"] == pytest.approx(12.922, abs=1e-3)
+    assert status["mode 2 in 6th"]["status"] == "passed"
+
+
+def test_modes_json_carries_the_character(tmp_path: Path) -> None:
+    result = runner.invoke(app, ["modes", str(PAPER), "--json", "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    mode = json.loads(result.stdout)["modes"][2]
+    assert mode["description"] == "clutch spring"
+    character = mode["character"]
+    assert character["kind"] == "clutch" and character["dominant_group"] == "clutch spring"
+    assert character["groups"][0] == {
+        "group": "clutch spring",
+        "fraction": pytest.approx(0.7779, abs=1e-4),
+    }
+    assert character["springs"][0]["name"] == "clutch"
+
+
+# --- tracking by MAC -----------------------------------------------------------------------
+
+
+def test_track_mode_follows_a_shape_that_changes_index() -> None:
+    """Two modes swap places between steps 1 and 2: the tracked one keeps its shape."""
+    e = np.eye(3)
+    steps = [e[:, [0, 1, 2]], e[:, [0, 1, 2]], e[:, [0, 2, 1]], e[:, [0, 2, 1]]]
+    tracked = track_mode(steps, 0, 1, first=1)
+    assert tracked.index.tolist() == [1, 1, 2, 2]
+    np.testing.assert_array_equal(tracked.mac, 1.0)
+    assert not tracked.veering.any()
+    mixed = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 1.0], [0.0, 1.0, -1.0]]) / [1.0, 2**0.5, 2**0.5]
+    veer = track_mode([e, mixed], 0, 1, first=1)
+    assert veer.mac[1] == pytest.approx(0.5) and VEERING_MAC > 0.5
+    assert veer.veering.tolist() == [False, True]
+    labels = [["r", "x", "y"], ["r", "y", "x"]]
+    assert track_mode([e, e], 0, 1, labels, first=1).veering.tolist() == [False, True]
+
+
+def test_clutch_sweep_follows_its_mode_across_a_veering() -> None:
+    """Regression (issue 8): sweeping the paper's clutch from stage 4 (1838) to stage 1 (60 N·m/rad)
+    the old curve dropped from 35.5 to 5.8 Hz where the clutch's share moved to the surging mode.
+    Tracked by MAC it stays on one mode down to 27.1 Hz, and the change of its leading spring
+    group is marked."""
+    network = load(PAPER).network()
+    result = clutch_sweep(network, Stage("1", 60.0), Stage("4", 1838.0), [0.5], reduced=True)
+    assert np.all(np.diff(result.curve_hz) < 0.0)  # no jump: a softer clutch lowers its mode
+    assert result.curve_hz[0] == pytest.approx(60.603, abs=1e-3)
+    assert result.curve_hz[-1] == pytest.approx(27.07, abs=0.01)
+    assert np.all(result.curve_mac > 0.99)
+    assert result.veering_shares.tolist() == pytest.approx([0.85])
+    rows = {r.label: r for r in result.rows}
+    assert rows["k_c1"].clutch_mode == 2 and rows["k_c1"].clutch_hz == pytest.approx(
+        27.07, abs=0.01
+    )
+    assert not rows["k_c1"].descriptions[2].startswith("clutch")  # no longer led by the clutch
+
+
+def test_clutch_sweep_figure_marks_the_veering() -> None:
+    from drivetrain_cli.report.plots.clutch import sweep_figure
+
+    network = load(PAPER).network()
+    result = clutch_sweep(network, Stage("1", 60.0), Stage("4", 1838.0), [0.5], reduced=True)
+    fig = sweep_figure(result, name="paper")
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert any(label.startswith("veering") for label in labels)
+    marks = [line for line in fig.axes[0].lines if line.get_label().startswith("veering")]
+    assert marks[0].get_xdata().tolist() == pytest.approx([85.0])
