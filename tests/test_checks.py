@@ -86,7 +86,7 @@ def test_order_clearance_mode_exactly_on_the_band_edge() -> None:
     mode sits; it gave passed=False with margin -0.0. One number decides: margin +0, passed."""
     f = TWO_DISKS.frequencies_hz[1]
     rpm_high = 60.0 * f / (0.5 * 1.5)
-    lo, hi = rules.order_band_hz(0.5, 1000.0, rpm_high, 0.5)
+    hi = rules.order_band_hz(0.5, 1000.0, rpm_high, 0.5)[1]
     assert hi == f  # exactly on the edge
     r = rules.order_clearance(TWO_DISKS, 0.5, 1000.0, rpm_high, 0.5)
     assert r.passed and r.margin == 0.0 and math.copysign(1.0, r.margin) == 1.0
