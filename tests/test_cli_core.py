@@ -44,7 +44,7 @@ def test_modes_json_schema(tmp_path: Path) -> None:
     assert doc["dofs"] == PAPER_DOFS
     assert len(doc["modes"]) == 14
     for k, mode in enumerate(doc["modes"]):
-        assert set(mode) == {"index", "frequency_hz", "description", "shape"}
+        assert set(mode) == {"index", "frequency_hz", "description", "character", "shape"}
         assert mode["index"] == k
         assert isinstance(mode["frequency_hz"], float)
         assert isinstance(mode["description"], str) and mode["description"]
