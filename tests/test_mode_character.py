@@ -14,7 +14,7 @@ from drivetrain_cli.analysis import solve_modes
 from drivetrain_cli.analysis.clutch import clutch_mode
 from drivetrain_cli.analysis.compare import find_mode
 from drivetrain_cli.analysis.mac import VEERING_MAC, track_mode
-from drivetrain_cli.analysis.sweep import Stage, clutch_group, clutch_sweep
+from drivetrain_cli.analysis.sweep import Stage, clutch_sweep
 from drivetrain_cli.cli import app
 from drivetrain_cli.config import load
 from drivetrain_cli.errors import ModelError
@@ -128,8 +128,6 @@ def test_find_mode_refuses_two_modes_of_one_kind() -> None:
         find_mode(modal, "clutch")
     with pytest.raises(ModelError, match="'clutch' names 2 modes"):
         clutch_mode(modal)
-    with pytest.raises(ModelError, match="2 do: clutch one, clutch two"):
-        clutch_group(network)
 
 
 def test_mesh_kind_survives_the_reduction() -> None:
@@ -157,28 +155,32 @@ def test_mesh_kind_of_a_geared_pair() -> None:
 
 def test_six_speed_trap_checks_end_to_end(tmp_path: Path) -> None:
     """Regression (issue 8): in 6th the surging mode reads 'driveline surging (clutch spring +
-    axles / vehicle)'. 'clutch' below 30 Hz passed on it (12.92 Hz); now no mode is of kind
-    clutch there, and the check is an error (exit 2) that names both candidate modes. In 5th the
-    clutch leads the 59.88 Hz mode, and the check fails on it."""
+    axles / vehicle)'. 'clutch' below 30 Hz passed on it (12.92 Hz); now it is mode 2 at 59.29 Hz
+    and the check fails. In 5th the clutch leads the 59.88 Hz mode, and the check fails on it. A
+    check naming a mode that does not exist is an error, and the exit code 2."""
     result = runner.invoke(app, ["check", str(TRAP), "--json"])
     assert result.exit_code == 2, result.output
     doc = json.loads(result.stdout)
-    checks = doc["checks"] if isinstance(doc, dict) else doc
-    status = {c["name"]: c for c in checks}
+    status = {c["name"]: c for c in doc["checks"]}
     fifth = status["clutch mode in 5th"]
     assert fifth["status"] == "failed" and fifth["value"] == pytest.approx(59.879, abs=1e-3)
     assert fifth["message"].startswith("mode 2 (clutch spring + axles / vehicle) at 59.88 Hz")
     sixth = status["clutch mode in 6th"]
-    assert sixth["status"] == "error" and sixth["value"] is None
-    assert "six_speed_trap.yaml:" in sixth["message"]
-    assert (
-        "47 % of mode 1 (driveline surging (clutch spring + axles / vehicle), 12.92 Hz)"
-        in (sixth["message"])
-    )
-    assert "42 % of mode 2 (axles / vehicle + clutch spring, 59.29 Hz)" in sixth["message"]
+    assert sixth["status"] == "failed" and sixth["value"] == pytest.approx(59.289, abs=1e-3)
+    assert sixth["message"].startswith("mode 2 (axles / vehicle + clutch spring) at 59.29 Hz")
+    missing = status["nothing is a flywheel mode"]
+    assert missing["status"] == "error" and missing["value"] is None
+    assert "six_speed_trap.yaml:" in missing["message"]
+    assert "no mode is of kind 'flywheel'" in missing["message"]
     assert status["surging in 6th"]["status"] == "passed"
     assert status["surging in 6th"]["value"] == pytest.approx(12.922, abs=1e-3)
     assert status["mode 2 in 6th"]["status"] == "passed"
+    modal = solve_modes(assemble(load(TRAP).network(engaged="6")))
+    surging, clutch = modal.characters[1:3]
+    assert surging.kind == "surging" and surging.dominant_group == "clutch spring"
+    assert surging.share("clutch spring") == pytest.approx(0.47, abs=0.005)
+    assert clutch.kind == "clutch" and clutch.dominant_group == "axles / vehicle"
+    assert clutch.share("clutch spring") == pytest.approx(0.42, abs=0.005)
 
 
 def test_modes_json_carries_the_character(tmp_path: Path) -> None:

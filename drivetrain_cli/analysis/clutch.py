@@ -38,6 +38,7 @@ from ..errors import ModelError
 from ..model.assembly import System
 from ..model.clutch import ClutchCurve
 from .damping import Damping, ModalDamping
+from .describe import CLUTCH
 from .frf import frequency_response
 from .mac import TrackedMode, mac_matrix, track_mode
 from .modal import ModalResult, solve_modes
@@ -87,10 +88,6 @@ def describing_stiffness(
     b, jump = curve.breakpoints()
     u = (b[:, None] - mean_angle) / A[None, :]
     return curve.stiffness[-1] + jump @ _ramp(u)
-
-
-CLUTCH = "clutch"
-"""The kind of the clutch mode (analysis.describe): its dominant spring group is the clutch's."""
 
 
 def clutch_mode(modal: ModalResult) -> int:

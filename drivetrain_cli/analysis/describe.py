@@ -8,7 +8,11 @@ follows from the roles and the group's own words, never from a display string:
 * ``rigid``: a rigid-body mode (ω = 0).
 * ``surging``: the lowest elastic mode of a connected driveline with a ``vehicle`` role, the
   powertrain swinging against the vehicle (in neutral nothing drives the vehicle, so none is).
-* ``clutch`` / ``flywheel``: the dominant group's name holds the word "clutch" / "flywheel".
+* ``clutch``: the dominant group is the clutch's: the group of the coupling the ``clutch`` role
+  names (without that role, a group whose name holds the word "clutch"). Where the clutch leads
+  no mode but the surging one (a stiff axle in a high gear), the modes in which it holds more
+  than 30 % are the clutch modes; their dominant group is then another.
+* ``flywheel``: the dominant group's name holds the word "flywheel" (the DMF spring's group).
 * ``mesh`` / ``shaft``: otherwise, after the element type of the dominant group's largest spring.
 
 :class:`ModeCharacter` renders its description from that data ("clutch spring",
@@ -18,7 +22,7 @@ follows from the roles and the group's own words, never from a display string:
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -26,6 +30,8 @@ from ..model.assembly import System
 
 #: group words that name a kind of mode (the config's own group labels carry them)
 GROUP_KINDS: tuple[str, ...] = ("clutch", "flywheel")
+
+CLUTCH = "clutch"
 
 #: every kind a mode can be
 KINDS: tuple[str, ...] = ("rigid", "surging", *GROUP_KINDS, "mesh", "shaft")
@@ -99,12 +105,27 @@ def strain_energy_fractions(system: System, shapes: np.ndarray) -> np.ndarray:
 
 
 def group_kind(group: str, element: str) -> str:
-    """Kind named by a spring group: a word of :data:`GROUP_KINDS` in it, else the element."""
+    """Kind named by a group's own words: a word of :data:`GROUP_KINDS` in it, else ``element``."""
     words = set(re.findall(r"[a-z]+", group.lower()))
     for kind in GROUP_KINDS:
         if kind in words:
             return kind
     return element
+
+
+def group_kinds(system: System) -> dict[str, str]:
+    """Kind of each spring group: ``clutch`` for the clutch role's group (a coupling or group
+    name), else :func:`group_kind` of the group's words; ``shaft``/``mesh`` otherwise."""
+    clutch = system.roles.get("clutch")
+    kinds = {}
+    for s in system.springs:
+        kind = group_kind(s.group, s.element)
+        if clutch:  # the role decides which group is the clutch, not the words
+            is_clutch = clutch in (s.name, s.group)
+            kind = CLUTCH if is_clutch else (s.element if kind == CLUTCH else kind)
+        if kinds.get(s.group) not in (CLUTCH, "flywheel"):
+            kinds[s.group] = kind
+    return kinds
 
 
 def characterise(
@@ -117,6 +138,7 @@ def characterise(
     springs = system.springs
     groups = sorted({s.group for s in springs})
     members = [np.array([s.group == g for s in springs]) for g in groups]
+    kinds = group_kinds(system)
     surging = "vehicle" in system.roles and len(system.components()) == 1
     out = []
     for mode in range(omega.size):
@@ -137,8 +159,21 @@ def characterise(
             if totals[g] > 0.0
         )
         top = ranked[0][0]
-        lead = springs[next(i for i in order if springs[i].group == top)]
-        kind = "surging" if surging else group_kind(top, lead.element)
+        kind = "surging" if surging else kinds[top]
         surging = False
         out.append(ModeCharacter(kind, shares, ranked))
-    return tuple(out)
+    return _clutch_runner_up(out, {g for g, k in kinds.items() if k == CLUTCH})
+
+
+def _clutch_runner_up(modes: list[ModeCharacter], clutch: set[str]) -> tuple[ModeCharacter, ...]:
+    """Where the clutch leads no mode but the surging one (a stiff axle in a high gear), the
+    modes in which it holds more than :data:`SECOND_GROUP_SHARE` are the clutch modes."""
+    if any(c.kind == CLUTCH for c in modes):
+        return tuple(modes)
+    return tuple(
+        replace(c, kind=CLUTCH)
+        if c.kind not in ("rigid", "surging")
+        and sum(c.share(g) for g in clutch) > SECOND_GROUP_SHARE
+        else c
+        for c in modes
+    )

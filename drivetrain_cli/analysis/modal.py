@@ -21,7 +21,7 @@ from .describe import (
     SECOND_GROUP_SHARE,
     ModeCharacter,
     characterise,
-    group_kind,
+    group_kinds,
     strain_energy_fractions,
 )
 
@@ -123,11 +123,12 @@ class ModalResult:
                 f"{selector!r} names {len(found)} modes: {listed}; select one by its index"
             )
         wanted = selector.strip().lower()
+        kinds = group_kinds(self.system)
         holders = [
             f"{100 * c.share(g):.0f} % of mode {k} ({self.descriptions[k]}, {f[k]:.2f} Hz)"
             for k, c in enumerate(self.characters)
             for g, _ in c.groups
-            if wanted in (g.lower(), group_kind(g, "")) and c.share(g) > SECOND_GROUP_SHARE
+            if wanted in (g.lower(), kinds.get(g)) and c.share(g) > SECOND_GROUP_SHARE
         ]
         hint = (
             f"; the {selector!r} springs hold {', '.join(holders)}, but dominate no mode of that "

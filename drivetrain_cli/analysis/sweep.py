@@ -26,10 +26,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..model import Network, Shaft, System, assemble
-from ..model.variants import with_stiffness
-from .clutch import CLUTCH, clutch_mode, nearest_mode, track_selected_mode, weighted_shapes
-from .describe import group_kind
+from ..model import Network, System, assemble
+from ..model.variants import clutch_of, with_coupling_stiffness, with_stiffness
+from .clutch import clutch_mode, nearest_mode, track_selected_mode, weighted_shapes
+from .describe import CLUTCH, group_kind
 from .modal import ModalResult, solve_modes
 
 
@@ -39,6 +39,12 @@ class Stage:
 
     label: str
     stiffness: float
+
+    @property
+    def symbol(self) -> str:
+        """The stage's stiffness symbol: ``k_c3`` for a numbered stage (the paper's k_c3, Table 6),
+        ``k_c[idle]`` for a named one."""
+        return f"k_c{self.label}" if self.label.isdigit() else f"k_c[{self.label}]"
 
 
 @dataclass(frozen=True)
@@ -99,21 +105,6 @@ def effective_stiffness(k_soft: float, k_stiff: float, share: float) -> float:
     return share * k_soft + (1.0 - share) * k_stiff
 
 
-def clutch_group(network: Network) -> str:
-    """The spring group of the clutch: the one shaft group whose name holds the word 'clutch'
-    (analysis.describe); none or several is a ModelError naming the groups."""
-    groups = sorted({c.group or c.name for c in network.couplings if isinstance(c, Shaft)})
-    found = [g for g in groups if group_kind(g, "shaft") == CLUTCH]
-    if len(found) != 1:
-        which = f"{len(found)} do: {', '.join(found)}" if found else "none does"
-        raise ModelError(
-            f"{network.name}: the clutch sweep changes the shafts of the clutch's group, named "
-            f"with the word 'clutch' (e.g. group: clutch); {which}; shaft groups: "
-            f"{', '.join(groups)}"
-        )
-    return found[0]
-
-
 def model_solver(reduced: bool) -> Callable[[Network], System]:
     """Network -> System: assembly, followed by the default reduction when ``reduced``."""
     if not reduced:
@@ -123,10 +114,8 @@ def model_solver(reduced: bool) -> Callable[[Network], System]:
     return lambda network: reduce_network(network).reduced
 
 
-def _modes(
-    network: Network, solve: Callable[[Network], System], group: str, k: float
-) -> ModalResult:
-    return solve_modes(solve(with_stiffness(network, group, k)))
+def _modes(solve: Callable[[Network], System], network: Network) -> ModalResult:
+    return solve_modes(solve(network))
 
 
 def clutch_sweep(
@@ -152,19 +141,22 @@ def clutch_sweep(
             raise ModelError(f"time share {x} is outside [0, 1]")
     soft, stiff = sorted((first, second), key=lambda s: s.stiffness)
     solve = model_solver(reduced)
-    group = clutch_group(network)
+    clutch = clutch_of(network).name
 
     def k_at(x: float) -> float:
         return effective_stiffness(soft.stiffness, stiff.stiffness, x)
 
+    def at(x: float) -> ModalResult:
+        return _modes(solve, with_coupling_stiffness(network, clutch, k_at(x)))
+
     grid = np.linspace(0.0, 1.0, curve_points)
     near = np.abs(grid[:, None] - np.asarray(shares, dtype=float)[None, :]).min(axis=1) < 1e-9
     grid = np.union1d(grid[~near], np.asarray(shares, dtype=float))  # the rows' shares exactly
-    modals = [_modes(network, solve, group, k_at(float(x))) for x in grid]
+    modals = [at(float(x)) for x in grid]
     tracked = track_selected_mode(modals)
     curve_hz = np.array([m.frequencies_hz[i] for m, i in zip(modals, tracked.index, strict=True)])
     names = labels or [f"{100 * x:g}:{100 * (1 - x):g}" for x in shares]
-    columns = [(f"k_c{s.label}", 1.0 if s is soft else 0.0) for s in (first, second)] + list(
+    columns = [(s.symbol, 1.0 if s is soft else 0.0) for s in (first, second)] + list(
         zip(names, shares, strict=True)
     )
     rows = []
@@ -188,7 +180,7 @@ def clutch_sweep(
         j = int(np.argmin(np.abs(grid - x)))
         if grid[j] == x:
             return float(curve_hz[j])
-        m = _modes(network, solve, group, k_at(x))
+        m = at(x)
         reference = weighted_shapes(modals[j])[:, [tracked.index[j]]]
         return float(m.frequencies_hz[nearest_mode(m, reference)])
 
@@ -246,12 +238,12 @@ def share_readings(
     * period average: 1/f = x/f_soft + (1 − x)/f_stiff.
     """
     out: list[ShareReading] = []
-    group = clutch_group(network)
+    clutch = clutch_of(network).name
     for reduced, model in ((True, "reduced"), (False, "full")):
         solve = model_solver(reduced)
 
         def f_at(k: float, solve: Callable[[Network], System] = solve) -> float:
-            modal = _modes(network, solve, group, k)
+            modal = _modes(solve, with_coupling_stiffness(network, clutch, k))
             return float(modal.frequencies_hz[clutch_mode(modal)])
 
         f_soft, f_stiff = f_at(soft.stiffness), f_at(stiff.stiffness)
@@ -280,8 +272,9 @@ def stiffness_for(
     group: str | None = None,
     steps: int = 25,
 ) -> float:
-    """Stiffness [N·m/rad] in [low, high] of the shafts in ``group`` (default the clutch's,
-    :func:`clutch_group`) that puts the mode that group names at ``target_hz``.
+    """Stiffness [N·m/rad] in [low, high] of the shafts in ``group`` (default the clutch,
+    :func:`~drivetrain_cli.model.variants.clutch_of`) that puts the mode they name at
+    ``target_hz``.
 
     The mode is the one of the group's kind (``clutch``, ``flywheel``; analysis.describe), else
     the one the group leads (:meth:`ModalResult.select`), tracked by MAC down ``steps``
@@ -291,10 +284,20 @@ def stiffness_for(
     from scipy.optimize import brentq
 
     solve = model_solver(reduced)
-    group = group or clutch_group(network)
-    selector = group_kind(group, "") or group
+    if group is None:
+        clutch = clutch_of(network).name
+        selector = CLUTCH
+
+        def varied(k: float) -> Network:
+            return with_coupling_stiffness(network, clutch, k)
+    else:
+        selector = group_kind(group, "") or group
+
+        def varied(k: float) -> Network:
+            return with_stiffness(network, group, k)
+
     ks = np.geomspace(high, low, steps)
-    modals = [_modes(network, solve, group, float(k)) for k in ks]
+    modals = [_modes(solve, varied(float(k))) for k in ks]
     tracked = track_selected_mode(modals, selector)
     error = np.array([m.frequencies_hz[i] for m, i in zip(modals, tracked.index, strict=True)])
     error -= target_hz
@@ -311,7 +314,7 @@ def stiffness_for(
     reference = weighted_shapes(modals[i])[:, [tracked.index[i]]]
 
     def residual(k: float) -> float:
-        m = _modes(network, solve, group, k)
+        m = _modes(solve, varied(k))
         return float(m.frequencies_hz[nearest_mode(m, reference)]) - target_hz
 
     return float(brentq(residual, ks[i + 1], ks[i], xtol=1e-10, rtol=1e-12))

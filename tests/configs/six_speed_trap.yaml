@@ -1,11 +1,11 @@
 # Regression config for issue 8 ("a design check passes when it should fail"): a 6-speed
 # transmission (the paper's 5-speed with an overdrive 6th gear and axles stiffened to 16 kN*m/rad).
-# In 6th gear the surging mode holds more strain energy in the clutch spring than in the axles
-# (description "driveline surging (clutch spring + axles / vehicle)"), while the 59.3 Hz mode is
-# led by the axles. Selecting modes by splitting descriptions picked the 12.9 Hz surging mode for
-# `mode: clutch` and passed 'below 30 Hz'; by the modes' data no mode of kind clutch exists in 6th,
-# so that check is an error. In 5th the clutch leads the 59.9 Hz mode (and appears in the
-# surging mode's brackets): `mode: clutch` is that mode and fails 'below 30 Hz'.
+# In 6th gear the surging mode holds more strain energy in the clutch spring (47 %) than in the
+# axles: its description is "driveline surging (clutch spring + axles / vehicle)". Selecting modes
+# by splitting descriptions took that 12.9 Hz mode for `mode: clutch` and passed 'below 30 Hz'.
+# By the modes' data the clutch mode of 6th is mode 2 at 59.3 Hz (the clutch leads no mode but
+# the surging one there, and holds 42 % of mode 2), so the check fails. In 5th the clutch leads
+# the 59.9 Hz mode and appears in the surging mode's brackets as the second group.
 name: six_speed_trap
 description: 6-speed manual transmission (paper's data plus an overdrive 6th), stiff axles
 
@@ -92,5 +92,6 @@ damping:
 checks:
   - {name: clutch mode in 5th, type: mode-frequency, mode: clutch, below: 30 Hz, engaged: 5}
   - {name: clutch mode in 6th, type: mode-frequency, mode: clutch, below: 30 Hz, engaged: 6}
+  - {name: nothing is a flywheel mode, type: mode-frequency, mode: flywheel, below: 30 Hz}
   - {name: surging in 6th, type: mode-frequency, mode: surging, below: 30 Hz, engaged: 6}
   - {name: mode 2 in 6th, type: mode-frequency, mode: 2, above: 50 Hz, engaged: 6}
