@@ -55,6 +55,7 @@ def test_table6_to_the_printed_digits(table6) -> None:
     np.testing.assert_allclose(hz, [40.57198, 60.60265, 55.54197, 57.29591, 58.98089], rtol=1e-6)
     for row in table6.rows:
         assert "clutch spring" in row.descriptions[row.clutch_mode]
+        assert not row.veering
         assert list(row.frequencies_hz) == sorted(row.frequencies_hz)
 
 
@@ -73,7 +74,7 @@ def test_two_inertias_on_a_clutch_spring_closed_form() -> None:
         "two",
         (Inertia("f", J1), Inertia("h", J2)),
         (Shaft("clutch", "f", "h", 1000.0, group="clutch spring"),),
-        {"engine": "f"},
+        {"engine": "f", "clutch": "clutch"},
     )
     soft, stiff = Stage("a", 400.0), Stage("b", 1600.0)
     target = 25.0
@@ -111,8 +112,11 @@ def test_cli_json_has_exactly_the_documented_keys(tmp_path) -> None:
     )
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
-    assert list(data) == ["rows", "measured_hz", "matching_share"]
-    assert [list(r) for r in data["rows"]] == [["label", "share", "stiffness", "frequency_hz"]] * 5
+    assert list(data) == ["rows", "veering_shares", "measured_hz", "matching_share"]
+    keys = ["label", "share", "stiffness", "frequency_hz", "clutch_mode", "veering"]
+    assert [list(r) for r in data["rows"]] == [keys] * 5
+    assert [r["clutch_mode"] for r in data["rows"]] == [2] * 5
+    assert data["veering_shares"] == [] and not any(r["veering"] for r in data["rows"])
     assert [r["share"] for r in data["rows"]] == [1.0, 0.0, 0.3, 0.2, 0.1]
     assert [f"{r['frequency_hz'][2]:.1f}" for r in data["rows"]] == [
         "40.6",

@@ -28,7 +28,7 @@ def clutch_mode_of(path: str, engaged: str | None = None, dmf: bool = False) -> 
     modal = solve_modes(assemble(network))
     row = [s.name for s in modal.system.springs].index(network.roles["clutch"])
     above = modal.n_rigid + 1
-    k = above + int(np.argmax(modal.energy_fractions()[row, above:]))
+    k = above + int(np.argmax(modal.energy_fractions[row, above:]))
     return k, float(modal.frequencies_hz[k])
 
 
@@ -73,12 +73,6 @@ def test_clutch_mode_below_30_hz_fails_in_first_gear(tmp_path) -> None:
     assert k == 2 and hz > 50.0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 8 wrong result 1: analysis/checks.py selects modes by splitting descriptions "
-    "on ' + ' and takes the surging mode '(clutch spring + axles / vehicle)'; fixed by the "
-    "structured mode data of another branch. Remove this marker when it merges.",
-)
 def test_clutch_mode_below_30_hz_fails_in_sixth_gear(tmp_path) -> None:
     """The user's check from the issue, on the user's kind of gearbox: the clutch mode of 6th
     gear is mode 2 near 50 Hz, not the 10.6 Hz surging mode."""

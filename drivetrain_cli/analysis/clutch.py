@@ -29,7 +29,7 @@ between the softest and stiffest stage touched.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,7 +38,9 @@ from ..errors import ModelError
 from ..model.assembly import System
 from ..model.clutch import ClutchCurve
 from .damping import Damping, ModalDamping
+from .describe import CLUTCH
 from .frf import frequency_response
+from .mac import TrackedMode, mac_matrix, track_mode
 from .modal import ModalResult, solve_modes
 from .orders import bracketed_root
 
@@ -88,20 +90,50 @@ def describing_stiffness(
     return curve.stiffness[-1] + jump @ _ramp(u)
 
 
-def clutch_mode(modal: ModalResult, ends: tuple[str, str]) -> int:
-    """Index of the elastic mode with the largest share of strain energy in the clutch.
+def clutch_mode(modal: ModalResult) -> int:
+    """Index of the clutch mode: the one mode of kind ``clutch``, whose largest share of strain
+    energy sits in the clutch's spring group (modal strain energy; Friswell et al., Dynamics of
+    Rotating Machines, 2010, §5.6). None or several is a ModelError naming the candidates."""
+    return modal.select(CLUTCH)
 
-    For mass-normalised φ_r the strain energy is ½ω_r², so the clutch's share is
-    k·(φ_a − φ_b)²/ω_r²; the mode that maximises (φ_a − φ_b)²/ω_r² (k is common) is the clutch
-    mode (modal strain energy; Friswell et al., Dynamics of Rotating Machines, 2010, §5.6).
+
+def weighted_shapes(modal: ModalResult) -> np.ndarray:
+    """(n, m) Lᵀ·φ with M = L·Lᵀ: their plain MAC is the mass-weighted MAC of the shapes,
+    |φaᵀ·M·φb|² over the norms (Allemang, Sound & Vibration 37(8), 2003, pp. 14-23), for which
+    the modes of one model are orthogonal."""
+    return np.linalg.cholesky(modal.system.M).T @ modal.shapes
+
+
+def nearest_mode(modal: ModalResult, reference: np.ndarray) -> int:
+    """The elastic mode of ``modal`` of largest MAC with ``reference`` ((n, 1), weighted)."""
+    values = mac_matrix(reference, weighted_shapes(modal))[0]
+    values[: modal.n_rigid] = -1.0
+    return int(np.argmax(values))
+
+
+def track_selected_mode(modals: Sequence[ModalResult], selector: str = CLUTCH) -> TrackedMode:
+    """The mode ``selector`` names (:meth:`ModalResult.select`, default the clutch mode) followed
+    through ``modals``, the steps of one sweep, by mass-weighted MAC (:func:`weighted_shapes`).
+
+    The anchor is the first step where ``selector`` names exactly one mode; from there each
+    neighbour takes the elastic mode of largest MAC, and a change of the mode's dominant spring
+    group marks a veering (:func:`~.mac.track_mode`). No such step is the first step's error.
     """
-    system = modal.system
-    d = system.selector(ends[0]) - system.selector(ends[1])
-    elastic = np.flatnonzero(modal.omega > 0.0)
-    if elastic.size == 0:
-        raise ModelError("the model has no elastic mode")
-    rel = (d @ modal.shapes[:, elastic]) ** 2 / modal.omega[elastic] ** 2
-    return int(elastic[np.argmax(rel)])
+    anchor, start, first_error = None, 0, None
+    for step, modal in enumerate(modals):
+        try:
+            start = modal.select(selector)
+        except ModelError as exc:
+            first_error = first_error or exc
+            continue
+        anchor = step
+        break
+    if anchor is None:
+        assert first_error is not None
+        raise first_error
+    identity = [[c.dominant_group for c in m.characters] for m in modals]
+    weighted = [weighted_shapes(m) for m in modals]
+    return track_mode(weighted, anchor, start, identity, first=modals[anchor].n_rigid)
 
 
 SystemFor = Callable[[float], System]
@@ -126,10 +158,22 @@ class AmplitudeSweep:
     frequency_df_hz: np.ndarray
 
 
-def clutch_frequency(system_for: SystemFor, ends: tuple[str, str], stiffness: float) -> float:
-    """Clutch-mode natural frequency [Hz] of the model built with clutch ``stiffness``."""
-    modal = solve_modes(system_for(float(stiffness)))
-    return float(modal.frequencies_hz[clutch_mode(modal, ends)])
+def clutch_frequencies(system_for: SystemFor, stiffness: Sequence[float]) -> np.ndarray:
+    """Clutch-mode natural frequency [Hz] of the model built with each clutch ``stiffness``.
+
+    The models are solved from the stiffest clutch down and the clutch mode is tracked through
+    them by MAC (:func:`track_selected_mode`), so a softening clutch keeps its mode where that mode
+    trades places with another.
+    """
+    k = np.asarray(stiffness, dtype=float)
+    steps = np.unique(k)[::-1]
+    modals = [solve_modes(system_for(float(value))) for value in steps]
+    tracked = track_selected_mode(modals)
+    hz = {
+        float(value): float(m.frequencies_hz[i])
+        for value, m, i in zip(steps, modals, tracked.index, strict=True)
+    }
+    return np.array([hz[float(value)] for value in k])
 
 
 def amplitude_sweep(
@@ -137,24 +181,18 @@ def amplitude_sweep(
     mean_torque: float,
     amplitudes: np.ndarray,
     system_for: SystemFor,
-    ends: tuple[str, str],
 ) -> AmplitudeSweep:
     """Stage shares, k_share, k_eq and clutch-mode frequencies against amplitude A [rad].
 
-    ``system_for(k)`` builds the driveline with clutch stiffness k [N·m/rad]; ``ends`` names the
-    clutch's two DOFs. δ_m is where the static curve carries ``mean_torque`` [N·m].
+    ``system_for(k)`` builds the driveline with clutch stiffness k [N·m/rad]. δ_m is where the
+    static curve carries ``mean_torque`` [N·m]. The clutch mode is tracked over the stiffnesses
+    (:func:`clutch_frequencies`).
     """
     A = np.asarray(amplitudes, dtype=float)
     dm = float(curve.angle(mean_torque))
     k_share = share_stiffness(curve, dm, A)
     k_df = describing_stiffness(curve, dm, A)
-    cache: dict[float, float] = {}
-
-    def freq(k: float) -> float:
-        if k not in cache:
-            cache[k] = clutch_frequency(system_for, ends, k)
-        return cache[k]
-
+    hz = clutch_frequencies(system_for, np.concatenate([k_share, k_df]))
     return AmplitudeSweep(
         curve,
         float(mean_torque),
@@ -163,8 +201,8 @@ def amplitude_sweep(
         stage_shares(curve, dm, A),
         k_share,
         k_df,
-        np.array([freq(float(k)) for k in k_share]),
-        np.array([freq(float(k)) for k in k_df]),
+        hz[: A.size],
+        hz[A.size :],
     )
 
 
@@ -253,7 +291,7 @@ def self_consistent_amplitude(
         "describing function": lambda A: describing_stiffness(curve, dm, A),
         "time share": lambda A: share_stiffness(curve, dm, A),
     }
-    found: list[FixedPoint] = []
+    roots: list[tuple[str, float, float, float]] = []  # method, A, k(A), dg/dA
     for name, stiff in methods.items():
 
         def g(A: float, stiff: Callable[[np.ndarray], np.ndarray] = stiff) -> float:
@@ -266,16 +304,18 @@ def self_consistent_amplitude(
             root = bracketed_root(g, float(grid[i]), float(grid[i + 1]), xtol=1e-12)
             h = 1e-6 * root
             slope = (g(root + h) - g(root - h)) / (2.0 * h)
-            k = float(stiff(np.array([root]))[0])
-            found.append(
-                FixedPoint(
-                    name,
-                    root,
-                    k,
-                    clutch_frequency(system_for, ends, k),
-                    stage_shares(curve, dm, np.array([root]))[:, 0],
-                    float(slope),
-                    bool(slope < 0.0),
-                )
-            )
-    return tuple(found)
+            roots.append((name, root, float(stiff(np.array([root]))[0]), float(slope)))
+    # the clutch mode at each root, tracked down the stiffness span the roots lie in
+    hz = clutch_frequencies(system_for, [*k_span, *(k for _, _, k, _ in roots)])[k_span.size :]
+    return tuple(
+        FixedPoint(
+            name,
+            root,
+            k,
+            float(f),
+            stage_shares(curve, dm, np.array([root]))[:, 0],
+            slope,
+            bool(slope < 0.0),
+        )
+        for (name, root, k, slope), f in zip(roots, hz, strict=True)
+    )

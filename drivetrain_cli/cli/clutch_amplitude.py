@@ -142,7 +142,7 @@ def clutch_amplitude_run(
     curve = clutch_curve_of(loaded)
     system_for, ends = clutch_system_factory(loaded, engaged, reduced)
     A = np.geomspace(grid[0], grid[1], grid[2])
-    sweep = amplitude_sweep(curve, mean_torque, A, system_for, ends)
+    sweep = amplitude_sweep(curve, mean_torque, A, system_for)
     engine, _ = engine_of(loaded)
     fo = firing(engine)
     harmonic = torque_harmonic(engine, fo)
