@@ -48,7 +48,7 @@ SetOpt = Annotated[
     typer.Option(
         "--set",
         help="PATH=LO:HI:N, a numeric config field as in the YAML with its range, e.g. "
-        "transmission.clutch.stiffness=500:2000:100; values may carry units; twice for a 2-D grid",
+        "transmission.clutch.stiffness=500:2000:100; values may carry units; repeat (twice) for a 2-D grid",
     ),
 ]
 
