@@ -4,6 +4,7 @@ labels in the Campbell diagram."""
 from __future__ import annotations
 
 from itertools import pairwise
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -88,3 +89,85 @@ def test_campbell_labels_do_not_collide() -> None:
     in_range = sorted(c.label for c in crossings if 800.0 <= c.rpm <= 6000.0)
     assert sorted(t.get_text() for t in inside) == in_range and len(in_range) == 4
     pyplot().close(fig)
+
+
+# --- every figure the tool writes, on three drivelines ------------------------------------
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = str(ROOT / "configs" / "paper.yaml")
+RWD = str(ROOT / "configs" / "rwd_propshaft.yaml")
+
+#: a DMF for the propshaft car, so that its dmf figures are drawn too
+RWD_DMF = """
+dmf:
+  primary_fraction: 0.6
+  secondary_fraction: 0.4
+  stiffness: 600 N*m/rad
+  clutch_stiffness: 8000 N*m/rad
+"""
+
+#: (commands) per driveline; the paper's with --dmf is the 15-DOF model
+PAPER_RUNS = [
+    ["modes", PAPER],
+    ["modes", PAPER, "--dmf"],
+    ["frf", PAPER],
+    ["frf", PAPER, "--dmf", "--log", "--resonances", "--linear-axis"],
+    ["reduce", PAPER],
+    ["dmf", PAPER],
+    ["clutch-sweep", PAPER],
+    ["clutch-sweep", PAPER, "--amplitude", "0.1deg:8deg"],
+    ["campbell", PAPER],
+    ["campbell", PAPER, "--dmf"],
+    ["orders", PAPER],
+    ["orders", PAPER, "--dmf"],
+    ["orders", PAPER, "--compare-dmf"],
+]
+
+
+def _rwd_runs(config: str) -> list[list[str]]:
+    return [
+        ["modes", config],
+        ["frf", config],
+        ["frf", config, "--log", "--resonances"],
+        ["reduce", config, "--method", "guyan"],
+        ["dmf", config],
+        ["campbell", config],
+        ["orders", config],
+        ["orders", config, "--compare-dmf"],
+    ]
+
+
+def _check_runs(runs: list[list[str]], tmp_path: Path, monkeypatch) -> None:
+    from typer.testing import CliRunner
+
+    from drivetrain_cli.cli import app
+
+    from figure_checks import capture_figures
+
+    runner = CliRunner()
+    problems: dict[str, list[str]] = {}
+    for k, args in enumerate(runs):
+        with capture_figures(monkeypatch) as found:
+            result = runner.invoke(app, [*args, "--out", str(tmp_path / str(k))])
+        assert result.exit_code == 0, (args, result.output)
+        assert found, f"{args} drew no figure"
+        command = " ".join(args[:1] + args[2:])
+        problems.update({f"{command} / {key}": p for key, p in found.items() if p})
+    assert not problems, "\n".join(f"{k}:\n  " + "\n  ".join(v) for k, v in problems.items())
+
+
+@pytest.mark.parametrize("chunk", range(3))
+def test_paper_figures_are_clean(chunk: int, tmp_path: Path, monkeypatch) -> None:
+    """No cut-off text, no overprinted labels, no look-alike legend entries (paper, 14/15 DOF)."""
+    _check_runs(PAPER_RUNS[chunk::3], tmp_path, monkeypatch)
+
+
+def test_propshaft_figures_are_clean(tmp_path: Path, monkeypatch) -> None:
+    """The same on the RWD propshaft car (separate crank and flywheel, 12 DOFs), with a DMF."""
+    config = tmp_path / "rwd_dmf.yaml"
+    config.write_text(Path(RWD).read_text() + RWD_DMF)
+    _check_runs(_rwd_runs(str(config)), tmp_path, monkeypatch)
+
+
+def test_reproduce_figures_are_clean(tmp_path: Path, monkeypatch) -> None:
+    _check_runs([["reproduce", PAPER]], tmp_path, monkeypatch)

@@ -89,3 +89,69 @@ def spread(positions: Sequence[float], gap: float, lo: float, hi: float) -> list
     for k, p in zip(order, placed, strict=True):
         out[k] = p
     return out
+
+
+#: offsets [points] and alignments tried, in order, for a label beside a marked point
+AROUND: tuple[tuple[float, float, str, str], ...] = (
+    (4.0, -2.0, "left", "top"),
+    (-4.0, -2.0, "right", "top"),
+    (4.0, 2.0, "left", "bottom"),
+    (-4.0, 2.0, "right", "bottom"),
+    (4.0, -11.0, "left", "top"),
+    (-4.0, -11.0, "right", "top"),
+    (4.0, 11.0, "left", "bottom"),
+    (-4.0, 11.0, "right", "bottom"),
+)
+
+
+def place_labels(
+    fig: Any,
+    labels: Sequence[tuple[Any, Sequence[tuple[float, float, str, str]]]],
+    within: Any = None,
+    avoid: Sequence[Any] = (),
+) -> None:
+    """Move each annotation (made with ``textcoords="offset points"``) to the first of its
+    candidate (dx [pt], dy [pt], ha, va) that lies inside ``within`` (a display-space Bbox; the
+    figure's by default) and overlaps neither a label placed before it nor a text of ``avoid``;
+    where none is free, to the candidate with the least overlap. Call after the layout is final.
+    """
+    renderer = fig.canvas.get_renderer()
+    box = within if within is not None else fig.bbox
+    taken = [t.get_window_extent(renderer) for t in avoid if t.get_visible() and t.get_text()]
+
+    def cost(extent: Any) -> float:
+        outside = (
+            max(0.0, box.x0 - extent.x0)
+            + max(0.0, extent.x1 - box.x1)
+            + max(0.0, box.y0 - extent.y0)
+            + max(0.0, extent.y1 - box.y1)
+        )
+        overlap = sum(
+            max(0.0, min(extent.x1, o.x1) - max(extent.x0, o.x0))
+            * max(0.0, min(extent.y1, o.y1) - max(extent.y0, o.y0))
+            for o in taken
+        )
+        return 1e3 * outside + overlap
+
+    for text, candidates in labels:
+        best: tuple[float, int] | None = None
+        for k, (dx, dy, ha, va) in enumerate(candidates):
+            text.set_position((dx, dy))
+            text.set_ha(ha)
+            text.set_va(va)
+            c = cost(text.get_window_extent(renderer))
+            if best is None or c < best[0]:
+                best = (c, k)
+            if c == 0.0:
+                break
+        assert best is not None
+        dx, dy, ha, va = candidates[best[1]]
+        text.set_position((dx, dy))
+        text.set_ha(ha)
+        text.set_va(va)
+        taken.append(text.get_window_extent(renderer))
+
+
+def legend_outside(ax: Any, **kwargs: Any) -> Any:
+    """A legend to the right of ``ax``, outside its frame, so that it covers no curve."""
+    return ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, **kwargs)
