@@ -22,10 +22,10 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-from matplotlib.colors import to_hex  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
-from matplotlib.text import Text  # noqa: E402
+from matplotlib.colors import to_hex
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+from matplotlib.text import Text
 
 #: overlap [px] below which two extents count as touching, not overprinting
 TOLERANCE_PX = 1.0

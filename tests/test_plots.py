@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from drivetrain_cli.report.plots import plain_log_ticks, pyplot, spread
-from drivetrain_cli.report.plots.frf import Curve, is_log_grid, magnitude_figure
+from drivetrain_cli.report.plots.frf import Curve, magnitude_figure
 from drivetrain_cli.report.plots.orders import Crossing, campbell_figure
 
 
@@ -30,11 +30,6 @@ def test_spread_keeps_order_and_gap(positions: list[float], gap: float) -> None:
     assert all(p >= q - 1e-9 for p, q in zip(placed, positions, strict=True))
 
 
-def test_is_log_grid() -> None:
-    assert is_log_grid(np.geomspace(0.5, 500.0, 200))
-    assert not is_log_grid(np.linspace(0.5, 500.0, 200))
-
-
 def test_plain_log_ticks_label_numbers() -> None:
     plt = pyplot()
     fig, ax = plt.subplots()
@@ -48,11 +43,59 @@ def test_plain_log_ticks_label_numbers() -> None:
     assert {"0.2", "0.5", "1", "2", "5", "10"} <= labels
 
 
-def test_log_grid_gives_log_frequency_axis() -> None:
-    f = np.geomspace(0.5, 500.0, 300)
-    fig = magnitude_figure([Curve("|Y|", f, 1.0 / f)], "mobility [rad/s/(N·m)]")
-    ax = fig.axes[0]
-    assert ax.get_xscale() == "log" and ax.get_xlim() == pytest.approx((0.5, 500.0))
+def test_frequency_axis_is_the_scale_asked_for() -> None:
+    """The axis follows the caller's scale, not a guess from the grid's spacing."""
+    f = np.union1d(np.geomspace(0.5, 500.0, 300), [7.6, 60.7])  # resonances merged
+    for scale in ("log", "linear"):
+        fig = magnitude_figure([Curve("|Y|", f, 1.0 / f)], "mobility [rad/s/(N·m)]", scale=scale)
+        ax = fig.axes[0]
+        assert ax.get_xscale() == scale
+        assert ax.get_xlim()[1] == pytest.approx(500.0)
+        pyplot().close(fig)
+
+
+@pytest.mark.parametrize(
+    ("options", "scale"),
+    [
+        (["--log", "--resonances"], "log"),  # issue 8 item 4: was linear
+        ([], "log"),
+        (["--linear-axis"], "linear"),
+        (["--log", "--resonances", "--linear-axis"], "linear"),
+    ],
+)
+def test_frf_axis_follows_the_options(options, scale, tmp_path: Path, monkeypatch) -> None:
+    """`frf` plots a log frequency axis unless --linear-axis; --log only sets the grid."""
+    from typer.testing import CliRunner
+
+    import drivetrain_cli.cli.core as core
+    from drivetrain_cli.cli import app
+
+    seen = []
+
+    def record(figure, *args, **kwargs):
+        seen.append([ax.get_xscale() for ax in figure.axes])
+        pyplot().close(figure)
+        return b""
+
+    monkeypatch.setattr(core, "figure_bytes", record)
+    args = ["frf", PAPER, *options, "--points", "200", "--out", str(tmp_path)]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    assert seen == [[scale, scale, scale]]  # magnitude, phase, transmissibility
+
+
+def test_frf_figure_has_phase_and_transmissibility() -> None:
+    from drivetrain_cli.report.plots.frf import frf_figure
+
+    f = np.geomspace(1.0, 100.0, 50)
+    y = {"a": 1.0 / (1j * f), "b": 1.0 / (1j * f) ** 2}
+    tr = {"a": np.ones_like(f), "b": 1.0 / (1j * f)}
+    fig = frf_figure(f, "a", y, tr, scale="log", title="t")
+    _, mid, bottom = fig.axes
+    assert "phase" in mid.get_ylabel() and "[deg]" in mid.get_ylabel()
+    assert np.degrees(np.angle(y["a"]))[0] == pytest.approx(mid.lines[0].get_ydata()[0])
+    # the excitation's own TR (1) is left out: one curve, b's
+    assert len(bottom.lines) == 2 and bottom.lines[0].get_ydata() == pytest.approx(np.abs(tr["b"]))
     pyplot().close(fig)
 
 
@@ -138,11 +181,10 @@ def _rwd_runs(config: str) -> list[list[str]]:
 
 
 def _check_runs(runs: list[list[str]], tmp_path: Path, monkeypatch) -> None:
+    from figure_checks import capture_figures
     from typer.testing import CliRunner
 
     from drivetrain_cli.cli import app
-
-    from figure_checks import capture_figures
 
     runner = CliRunner()
     problems: dict[str, list[str]] = {}

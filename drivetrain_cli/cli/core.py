@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import numpy as np
 import typer
@@ -31,6 +31,9 @@ from .common import (
     rich_console,
     variant_tags,
 )
+
+if TYPE_CHECKING:
+    from ..report.plots.frf import Scale
 
 
 def modes_payload(modal: ModalResult, shown: int, refer_to: str | None) -> dict:
@@ -166,6 +169,9 @@ def frf(
             "--resonances", help="add the natural frequencies in the band to the grid (exact peaks)"
         ),
     ] = False,
+    linear_axis: Annotated[
+        bool, typer.Option("--linear-axis", help="plot a linear frequency axis (default: log)")
+    ] = False,
     damping: Annotated[
         float | None, typer.Option("--damping", help="modal damping ratio for every mode")
     ] = None,
@@ -192,6 +198,7 @@ def frf(
             damping=damping,
             dmf=dmf,
             plots=not no_plots,
+            axis="linear" if linear_axis else "log",
         )
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
@@ -211,12 +218,14 @@ def frf_run(
     damping: float | None = None,
     dmf: bool = False,
     plots: bool = True,
+    axis: Scale = "log",
 ) -> Run:
     """Compute the FRF the config's ``frf:`` section (and the overrides) asks for; stage it.
 
     ``resonances`` merges the elastic natural frequencies inside the band into the grid, so a
     lightly damped peak is not under-read between two samples (at 5 % damping and 0.25 Hz
-    spacing the 7.6 Hz surging peak of the paper model reads ~4 % low without it).
+    spacing the 7.6 Hz surging peak of the paper model reads ~4 % low without it). ``axis``
+    is the plot's frequency axis, whatever the grid's spacing (``log`` is the grid's).
     """
     spec = loaded.config.frf
     default = spec.excite or system.roles.get("engine") or system.dofs[0]
@@ -247,14 +256,10 @@ def frf_run(
     outputs = Outputs()
     outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
     if plots:
-        from ..report.plots.frf import Curve, magnitude_figure
+        from ..report.plots.frf import frf_figure
 
-        curves = [Curve(f"|Y_{r}{exc}|", grid, np.abs(y)) for r, y in Y.items()]
-        figure = magnitude_figure(
-            curves,
-            "mobility |θ̇/T| [rad/s/(N·m)], 0-peak",
-            f"{system.name}: unit torque at {exc}",
-        )
+        title = f"{system.name}: frequency response to a unit torque at {exc}"
+        figure = frf_figure(grid, exc, Y, TR, scale=axis, title=title)
         outputs.add("frf.png", figure_bytes(figure))
     payload = {
         "excitation": exc,

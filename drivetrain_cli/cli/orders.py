@@ -169,73 +169,24 @@ def orders_run(
             "rattle_ranges": [[lo, hi] for lo, hi in ratio.ranges],
         }
     if plots:
-        figure = _orders_figure(systems[0].name, engine, names, results, torque_note)
-        outputs.add("orders.png", figure)
+        from ..report.plots.orders import orders_figure
+
+        variants = [(n, r[0], r[1], r[2]) for n, r in zip(names, results, strict=True)]
+        figure = orders_figure(
+            systems[0].name,
+            systems[0].roles,
+            engine.idle_rpm,
+            engine.operating_rpm,
+            variants,
+            torque_note,
+        )
+        outputs.add("orders.png", figure_bytes(figure))
     payload = payloads[names[0].lower()] if len(systems) == 1 else payloads
 
     def show() -> None:
         _show_orders(loaded, engine, note, torque_note, names, systems, results, order)
 
     return Run(outputs, payload, show)
-
-
-def _orders_figure(model: str, engine, names, results, torque_note) -> bytes:
-    from ..report.plots.orders import AccelCurve, Band, order_response_figure
-
-    curves, ratios, bands, drags = [], [], [], []
-    styles = {"SMF": "-", "DMF": "--"}
-    colors = {"SMF": "tab:red", "DMF": "tab:blue"}
-    compare = len(names) > 1
-    for name, (response, ratio, drag, _) in zip(names, results, strict=True):
-        tag = f"{name} " if compare else ""
-        for dof in response.problem.dofs:
-            main = dof in (ratio.engine, ratio.gearbox)
-            if compare and not main:
-                continue
-            label = f"{tag}{dof}" + (
-                " (engine)" if dof == ratio.engine else " (gearbox)" if dof == ratio.gearbox else ""
-            )
-            role = "tab:blue" if dof == ratio.engine else "tab:orange"
-            curves.append(
-                AccelCurve(
-                    label,
-                    response.rpm,
-                    response.magnitude(dof),
-                    styles[name],
-                    main,
-                    role if main else None,
-                )
-            )
-        ratios.append(
-            AccelCurve(
-                f"{tag}{ratio.gearbox}/{ratio.engine}",
-                response.rpm,
-                ratio.ratio,
-                styles[name],
-                color=colors[name],
-            )
-        )
-        bands += [Band(lo, hi, f"{tag}rattle (ratio > 1)", colors[name]) for lo, hi in ratio.ranges]
-        drags += [
-            (
-                AccelCurve(f"{tag}{d.gear}: I·|θ̈|", response.rpm, d.inertia_torque, styles[name]),
-                d.drag_torque,
-            )
-            for d in drag
-        ]
-    order = results[0][0].problem.harmonic.order
-    title = f"{model}: order {order:g} response" + (", SMF vs DMF" if compare else "")
-    figure = order_response_figure(
-        curves,
-        ratios,
-        bands,
-        engine.idle_rpm,
-        list(engine.operating_rpm),
-        title,
-        torque_note,
-        drags or None,
-    )
-    return figure_bytes(figure)
 
 
 def _ranges_text(ranges) -> str:

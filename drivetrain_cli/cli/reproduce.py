@@ -100,18 +100,18 @@ def run_reproduce(config: Path, out: Path | None, shown: str | None = None) -> i
     )
     outputs = Outputs()
     outputs.add("report.md", report)
-    outputs.add(FIGURES["fig4"], figure_bytes(plots.reduction_shapes_figure(reduction)))
+    outputs.add(FIGURES["fig4"], figure_bytes(plots.reduction_shapes_figure(reduction, "Fig 4")))
     outputs.add(
         FIGURES["fig5"],
         figure_bytes(
             plots.reduction_mobility_figure(
-                reduction, shown_responses(loaded, reduction.reduction.reduced)
+                reduction, shown_responses(loaded, reduction.reduction.reduced), "Fig 5"
             )
         ),
     )
-    outputs.add(FIGURES["fig7"], figure_bytes(plots.dmf_shapes_figure(dmf)))
-    outputs.add(FIGURES["fig8"], figure_bytes(plots.dmf_transmissibility_figure(dmf)))
-    outputs.add(FIGURES["sweep"], figure_bytes(plots.sweep_figure(sweep, name=loaded.name)))
+    outputs.add(FIGURES["fig7"], figure_bytes(plots.dmf_shapes_figure(dmf, "Fig 7")))
+    outputs.add(FIGURES["fig8"], figure_bytes(plots.dmf_transmissibility_figure(dmf, "Fig 8")))
+    outputs.add(FIGURES["sweep"], figure_bytes(plots.sweep_figure(sweep, loaded.name, "Table 6")))
     outputs.add(
         "checks.csv",
         csv_bytes(

@@ -155,3 +155,13 @@ def place_labels(
 def legend_outside(ax: Any, **kwargs: Any) -> Any:
     """A legend to the right of ``ax``, outside its frame, so that it covers no curve."""
     return ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, **kwargs)
+
+
+def wrapped(title: str, fig: Any, fontsize: float = 10.0) -> str:
+    """``title`` broken into lines that fit 85 % of the width of ``fig`` (about 0.6 em a
+    character), so that the layout, which measures the text as given, keeps it inside the
+    figure even when centred over axes that sit right of the y labels."""
+    import textwrap
+
+    width = max(20, int(0.85 * fig.get_figwidth() * 72.0 / (0.6 * fontsize)))
+    return "\n".join(textwrap.fill(line, width) for line in title.split("\n"))

@@ -1,13 +1,17 @@
-"""Frequency-response figures (paper Figs 5 and 8)."""
+"""Frequency-response figures: mobility, phase and transmissibility against frequency."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
-from . import LINESTYLES, plain_log_ticks, pyplot
+from . import LINESTYLES, legend_outside, plain_log_ticks, pyplot, wrapped
+
+#: a frequency axis: logarithmic or linear
+Scale = Literal["log", "linear"]
 
 
 @dataclass(frozen=True)
@@ -23,15 +27,24 @@ class Curve:
     style: str = ""
 
 
-def is_log_grid(frequencies_hz: np.ndarray) -> bool:
-    """True when the frequencies [Hz] are spaced geometrically (a ``--log`` grid)."""
+def _style(k: int) -> dict[str, Any]:
+    """Colour and line style of the k-th curve of the house cycle."""
+    return {"color": f"C{k % 10}", "ls": LINESTYLES[k % len(LINESTYLES)]}
+
+
+def frequency_axis(ax: Any, frequencies_hz: np.ndarray, scale: Scale) -> None:
+    """Set ``ax``'s frequency axis [Hz] to ``scale``, spanning the grid exactly (a log axis
+    from its first positive frequency, a linear one from 0 Hz when the grid nearly starts
+    there)."""
     f = np.asarray(frequencies_hz, dtype=float)
-    if f.size < 3 or f[0] <= 0.0:
-        return False
-    ratio = np.diff(np.log(f))
-    return bool(np.allclose(ratio, ratio[0], rtol=1e-6)) and not np.allclose(
-        np.diff(f), f[1] - f[0], rtol=1e-6
-    )
+    hi = float(np.max(f))
+    if scale == "log":
+        ax.set_xscale("log")
+        plain_log_ticks(ax.xaxis)
+        ax.set_xlim(float(np.min(f[f > 0.0])), hi)
+    else:
+        lo = float(np.min(f))
+        ax.set_xlim(0.0 if lo < 0.05 * hi else lo, hi)
 
 
 def magnitude_figure(
@@ -40,39 +53,25 @@ def magnitude_figure(
     title: str = "",
     marks_hz: tuple[float, ...] = (),
     mark_labels: tuple[str, ...] = (),
+    *,
+    scale: Scale,
 ) -> Any:
-    """Log-magnitude against frequency [Hz], with optional vertical marks.
+    """Log-magnitude against frequency [Hz] on a ``scale`` axis, with optional vertical marks.
 
-    The frequency axis is logarithmic when the curves' grid is (``--log``), linear otherwise, and
-    spans the grid exactly. A mark with a label in ``mark_labels`` is named in the legend; one
-    without is annotated with its frequency at the foot of the axes, away from the peaks.
+    A mark with a label in ``mark_labels`` is named in the legend; one without is annotated
+    with its frequency at the foot of the axes, away from the peaks.
     """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.0, 4.2))
     for k, c in enumerate(curves):
-        y = c.magnitude
         if c.style:
-            ax.plot(c.frequencies_hz, y, c.style, lw=1.2, label=c.label)
+            ax.plot(c.frequencies_hz, c.magnitude, c.style, lw=1.2, label=c.label)
         else:
-            ax.plot(
-                c.frequencies_hz,
-                y,
-                f"C{k % 10}",
-                ls=LINESTYLES[k % len(LINESTYLES)],
-                lw=1.2,
-                label=c.label,
-            )
+            ax.plot(c.frequencies_hz, c.magnitude, lw=1.2, label=c.label, **_style(k))
     ax.set_yscale("log")
     plain_log_ticks(ax.yaxis)
     if curves:
-        f = curves[0].frequencies_hz
-        lo, hi = float(np.min(f)), float(np.max(f))
-        if is_log_grid(f):
-            ax.set_xscale("log")
-            plain_log_ticks(ax.xaxis)
-        elif lo < 0.05 * hi:
-            lo = 0.0  # a linear axis that nearly starts at 0 Hz starts there
-        ax.set_xlim(lo, hi)
+        frequency_axis(ax, curves[0].frequencies_hz, scale)
     for k, f in enumerate(marks_hz):
         label = mark_labels[k] if k < len(mark_labels) else ""
         ax.axvline(f, color="0.3", lw=0.8, ls=(0, (1, 2)), label=label or None)
@@ -93,6 +92,60 @@ def magnitude_figure(
     ax.set_ylabel(ylabel)
     ax.legend(fontsize=8, loc="best")
     if title:
-        ax.set_title(title)
+        ax.set_title(wrapped(title, fig))
+    fig.tight_layout()
+    return fig
+
+
+def frf_figure(
+    frequencies_hz: np.ndarray,
+    excitation: str,
+    mobility: Mapping[str, np.ndarray],
+    transmissibility: Mapping[str, np.ndarray],
+    *,
+    scale: Scale,
+    title: str = "",
+) -> Any:
+    """Mobility magnitude (top), its phase (middle) and the motion transmissibility (bottom)
+    of every response to a unit torque at ``excitation``, against frequency [Hz].
+
+    mobility, transmissibility : response DOF → (p,) complex Y = θ̇/T [rad/s/(N·m)] and
+    TR = θ̇_r/θ̇_excitation [-] (paper Eqs 31-32). A response keeps its colour and line style
+    in every panel; the excitation's own transmissibility (1) is left out.
+    """
+    plt = pyplot()
+    fig, (top, mid, bottom) = plt.subplots(
+        3,
+        1,
+        figsize=(8.0, 7.6),
+        sharex=True,
+        gridspec_kw={"height_ratios": [2.0, 1.0, 1.4]},
+    )
+    f = np.asarray(frequencies_hz, dtype=float)
+    for k, (r, y) in enumerate(mobility.items()):
+        style = _style(k)
+        top.plot(
+            f, np.abs(y), lw=1.2, label=f"{r}: |Y_{r}{excitation}|, |TR_{r}{excitation}|", **style
+        )
+        mid.plot(f, np.degrees(np.angle(y)), lw=1.0, **style)
+        if r in transmissibility and r != excitation:
+            bottom.plot(f, np.abs(transmissibility[r]), lw=1.2, **style)
+    top.set_yscale("log")
+    plain_log_ticks(top.yaxis)
+    top.set_ylabel("mobility |θ̇/T|\n[rad/s/(N·m)], 0-peak")
+    mid.set_ylim(-185.0, 185.0)
+    mid.set_yticks([-180, -90, 0, 90, 180])
+    mid.set_ylabel("phase of Y [deg]")
+    bottom.set_yscale("log")
+    plain_log_ticks(bottom.yaxis)
+    bottom.axhline(1.0, color="0.3", lw=0.7)
+    bottom.set_ylabel(f"transmissibility\n|θ̇_r/θ̇_{excitation}| [-]")
+    frequency_axis(bottom, f, scale)
+    bottom.set_xlabel("frequency [Hz]")
+    legend_outside(
+        top, fontsize=7, title=f"response r (unit torque at {excitation})", title_fontsize=7
+    )
+    if title:
+        fig.suptitle(wrapped(title, fig))
     fig.tight_layout()
     return fig

@@ -1,13 +1,22 @@
-"""Engine-order figures: the Campbell diagram and the forced response to an order (paper Fig 3)."""
+"""Engine-order figures: the Campbell diagram and the forced response to an order across speed."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from . import LINESTYLES, plain_log_ticks, pyplot, spread
+from . import (
+    AROUND,
+    LINESTYLES,
+    legend_outside,
+    place_labels,
+    plain_log_ticks,
+    pyplot,
+    spread,
+)
 
 #: order-line colours: green is the operating range's, red the critical speeds'
 ORDER_COLORS = ("C0", "C1", "C4", "C5", "C9", "C8", "C6", "C7")
@@ -36,8 +45,9 @@ def campbell_figure(
     Natural frequencies are horizontal dotted lines, each named where no order line runs (left
     of the steepest order, above every line, or right of the flattest one, below every line);
     order lines f = n·rpm/60 are named at their ends; the operating range (idle to maximum
-    speed) is shaded; crossings (critical speeds) inside it are circled in red with their label,
-    those outside in grey.
+    speed) is shaded and the operating points named above the frame; crossings (critical
+    speeds) inside it are circled in red with their label, set beside the circle where it meets
+    no other text and stays inside the axes; those outside are grey.
     """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
@@ -48,19 +58,22 @@ def campbell_figure(
     ax.set_xlim(lo, hi)
     ax.set_ylim(0.0, ymax)
     ax.axvspan(*operating, color="tab:green", alpha=0.08, label="operating range")
+    points = []
     for rpm in operating_points:
         ax.axvline(rpm, color="tab:green", lw=0.9, ls="--")
-        ax.annotate(
-            f"{rpm:g} rpm",
-            (rpm, 1.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(-2, -2),
-            textcoords="offset points",
-            rotation=90,
-            va="top",
-            ha="right",
-            fontsize=7,
-            color="tab:green",
+        points.append(
+            ax.annotate(
+                f"{rpm:g} rpm",
+                (rpm, 1.0),
+                xycoords=("data", "axes fraction"),
+                xytext=(0, 2),
+                textcoords="offset points",
+                va="bottom",
+                ha="center",
+                fontsize=7,
+                color="tab:green",
+                annotation_clip=False,
+            )
         )
     speed = np.array([lo, hi])
     for k, n in enumerate(orders):
@@ -80,7 +93,8 @@ def campbell_figure(
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("frequency [Hz]")
     if title:
-        ax.set_title(title)
+        # two rows of operating-point names fit between the frame and the title
+        ax.set_title(title, pad=24.0 if operating_points else 6.0)
     fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
     box = ax.get_window_extent()
     hz_per_px, rpm_per_px = ymax / box.height, (hi - lo) / box.width
@@ -123,8 +137,8 @@ def campbell_figure(
             color="tab:red",
             label="critical speed in the operating range [rpm]",
         )
-    for c in inside:
-        # below right: between the mode's line and the next lower order line
+    # first choice below right: between the mode's line and the next lower order line
+    marks = [
         ax.annotate(
             c.label,
             (c.rpm, c.frequency_hz),
@@ -135,6 +149,8 @@ def campbell_figure(
             fontsize=7,
             color="tab:red",
         )
+        for c in sorted(inside, key=lambda c: (c.rpm, c.frequency_hz))
+    ]
     if outside:
         ax.plot(
             [c.rpm for c in outside],
@@ -146,12 +162,18 @@ def campbell_figure(
             label="critical speed outside it",
         )
     fig.legend(loc="lower center", ncol=3, fontsize=8)
+    stagger = [(0.0, 2.0, "center", "bottom"), (0.0, 11.0, "center", "bottom")]
+    stagger += [(3.0, 2.0, "left", "bottom"), (-3.0, 2.0, "right", "bottom")]
+    place_labels(fig, [(t, stagger) for t in points], avoid=[ax.title])
+    fixed = [t for t in ax.texts if t not in marks and t not in points]
+    place_labels(fig, [(t, AROUND) for t in marks], within=ax.get_window_extent(), avoid=fixed)
     return fig
 
 
 @dataclass(frozen=True)
 class AccelCurve:
-    """|θ̈| [rad/s², 0-peak] against rpm; ``style`` is a matplotlib fmt, ``bold`` a thick line."""
+    """|θ̈| [rad/s², 0-peak] against rpm; ``style`` is a matplotlib line style, ``bold`` a
+    thick line."""
 
     label: str
     rpm: np.ndarray
@@ -183,13 +205,14 @@ def order_response_figure(
 ) -> Any:
     """Accelerations against speed (top), gearbox/engine ratio (middle), loose-wheel inertia
     torque against drag torque (bottom, when given); the speed axis spans the curves, idle and
-    operating speeds are named above the frame."""
+    operating speeds are named above the frame (staggered where they would meet), legends stand
+    right of the axes and ``torque_note`` under the speed axis."""
     plt = pyplot()
     panels = 3 if drag else 2
     fig, axes = plt.subplots(
         panels,
         1,
-        figsize=(7.5, 2.6 * panels + 0.8),
+        figsize=(9.0, 2.6 * panels + 1.0),
         sharex=True,
         gridspec_kw={"height_ratios": [2.0] + [1.0] * (panels - 1)},
     )
@@ -204,40 +227,39 @@ def order_response_figure(
     # named above the frame: inside, the names would sit on the resonance peaks
     marks = [(idle_rpm, f"idle {idle_rpm:g} rpm", "0.3")] if idle_rpm is not None else []
     marks += [(rpm, f"{rpm:g} rpm", "tab:green") for rpm in operating_points]
+    names = []
     for rpm, text, color in marks:
-        top.annotate(
-            text,
-            (rpm, 1.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(0, 2),
-            textcoords="offset points",
-            va="bottom",
-            ha="center",
-            fontsize=7,
-            color=color,
-            annotation_clip=False,
+        names.append(
+            top.annotate(
+                text,
+                (rpm, 1.0),
+                xycoords=("data", "axes fraction"),
+                xytext=(0, 2),
+                textcoords="offset points",
+                va="bottom",
+                ha="center",
+                fontsize=7,
+                color=color,
+                annotation_clip=False,
+            )
         )
     for c in curves:
         top.plot(
             c.rpm,
             c.magnitude,
-            c.style,
-            lw=1.8 if c.bold else 0.8,
+            ls=c.style,
+            lw=1.8 if c.bold else 1.0,
             label=c.label,
-            alpha=1.0 if c.bold else 0.7,
+            alpha=1.0 if c.bold else 0.85,
             color=c.color,
         )
     top.set_yscale("log")
     plain_log_ticks(top.yaxis)
     top.set_ylabel("|θ̈| [rad/s², 0-peak]")
-    top.legend(fontsize=7, ncol=2, loc="best")
-    if torque_note:
-        top.annotate(
-            torque_note, (0.99, 0.02), xycoords="axes fraction", ha="right", fontsize=7, color="0.3"
-        )
+    legend_outside(top, fontsize=7, ncol=1 if len(curves) <= 12 else 2)
     mid = axes[1]
     for c in ratios:
-        mid.plot(c.rpm, c.magnitude, c.style, lw=1.4, label=c.label, color=c.color)
+        mid.plot(c.rpm, c.magnitude, ls=c.style, lw=1.4, label=c.label, color=c.color)
     mid.axhline(1.0, color="k", lw=0.8)
     mid.set_yscale("log")
     plain_log_ticks(mid.yaxis)
@@ -247,12 +269,14 @@ def order_response_figure(
         if b.label not in seen:
             mid.axvspan(b.lo, b.lo, color=b.color, alpha=0.3, label=b.label)
             seen.add(b.label)
-    mid.legend(fontsize=7, loc="best")
+    legend_outside(mid, fontsize=7)
     if drag:
         bottom = axes[2]
         owners: dict[float, list[str]] = {}
         for c, threshold in drag:
-            line = bottom.plot(c.rpm, c.magnitude, c.style, lw=1.2, label=c.label, color=c.color)[0]
+            line = bottom.plot(
+                c.rpm, c.magnitude, ls=c.style, lw=1.2, label=c.label, color=c.color
+            )[0]
             owners.setdefault(threshold, []).append(line.get_color())
         for threshold, colors in owners.items():
             bottom.axhline(
@@ -265,12 +289,111 @@ def order_response_figure(
         bottom.set_yscale("log")
         plain_log_ticks(bottom.yaxis)
         bottom.set_ylabel("I·|θ̈| [N·m, 0-peak]")
-        bottom.legend(fontsize=7, loc="best")
+        legend_outside(bottom, fontsize=7)
     speeds = [np.asarray(c.rpm, dtype=float) for c in [*curves, *ratios] if len(c.rpm)]
     if speeds:
         axes[-1].set_xlim(min(float(r.min()) for r in speeds), max(float(r.max()) for r in speeds))
-    axes[-1].set_xlabel("engine speed [rpm]")
+    axes[-1].set_xlabel("engine speed [rpm]" + (f"\n{torque_note}" if torque_note else ""))
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
+    stagger = [(0.0, 2.0, "center", "bottom"), (0.0, 11.0, "center", "bottom")]
+    stagger += [(3.0, 2.0, "left", "bottom"), (-3.0, 2.0, "right", "bottom")]
+    for _ in range(2):  # the layout makes room for the names, the names follow the layout
+        place_labels(fig, [(t, stagger) for t in names])
+        fig.tight_layout()
     return fig
+
+
+#: most acceleration curves drawn before only the DOFs with a role (and the drag gears) are
+MAX_CURVES = 8
+
+#: roles named in the legend, in this order, and the watched loose gears after them
+ROLE_ORDER = ("engine", "flywheel", "secondary", "gearbox", "output", "vehicle")
+
+
+def shown_dofs(dofs: Sequence[str], roles: Mapping[str, str], extra: Sequence[str] = ()) -> dict:
+    """DOF → legend tag of the acceleration curves to draw: every DOF up to :data:`MAX_CURVES`,
+    beyond that those with a role, the watched loose gears (role ``watch``) and ``extra`` (the
+    drag-torque gears), in DOF order."""
+    tags = {dof: role for role in reversed(ROLE_ORDER) if (dof := roles.get(role)) in dofs}
+    for gear in [w for w in roles.get("watch", "").split(",") if w] + list(extra):
+        if gear in dofs:
+            tags.setdefault(gear, "loose gear")
+    if len(dofs) <= MAX_CURVES:
+        return {d: tags.get(d, "") for d in dofs}
+    return {d: tags[d] for d in dofs if d in tags}
+
+
+def orders_figure(
+    model: str,
+    roles: Mapping[str, str],
+    idle_rpm: float | None,
+    operating_rpm: Sequence[float],
+    variants: Sequence[tuple[str, Any, Any, Sequence[Any]]],
+    torque_note: str = "",
+) -> Any:
+    """The ``orders`` figure of one or two variants (name, OrderResponse, RatioRattle,
+    DragRattles): accelerations of the DOFs that matter (:func:`shown_dofs`), the gearbox /
+    engine ratio with its rattle ranges, and the drag-torque criterion. Two variants (SMF and
+    DMF) are told apart by line style (solid, dashed) and show the ratio's two DOFs only."""
+    compare = len(variants) > 1
+    styles = ("-", "--")
+    ratio_colors = ("tab:red", "tab:blue")
+    curves, ratios, bands, drags = [], [], [], []
+    hidden = 0
+    for v, (name, response, ratio, drag) in enumerate(variants):
+        tag = f"{name} " if compare else ""
+        main = (ratio.engine, ratio.gearbox)
+        if compare:
+            chosen = {ratio.engine: "engine", ratio.gearbox: "gearbox"}
+        else:
+            chosen = shown_dofs(response.problem.dofs, roles, [d.gear for d in drag])
+            for dof in main:
+                chosen.setdefault(dof, "engine" if dof == ratio.engine else "gearbox")
+            hidden = len(response.problem.dofs) - len(chosen)
+        others = 0
+        for dof in response.problem.dofs:
+            if dof not in chosen:
+                continue
+            if dof in main:
+                color, style = ("C0" if dof == ratio.engine else "C1"), styles[v]
+            else:
+                color = f"C{2 + others % 8}"
+                style = LINESTYLES[(others + 1) % len(LINESTYLES)]
+                others += 1
+            label = f"{tag}{dof}" + (f" ({chosen[dof]})" if chosen[dof] else "")
+            curves.append(
+                AccelCurve(label, response.rpm, response.magnitude(dof), style, dof in main, color)
+            )
+        ratios.append(
+            AccelCurve(
+                f"{tag}{ratio.gearbox}/{ratio.engine}",
+                response.rpm,
+                ratio.ratio,
+                styles[v],
+                color=ratio_colors[v],
+            )
+        )
+        bands += [
+            Band(lo, hi, f"{tag}rattle (ratio > 1)", ratio_colors[v]) for lo, hi in ratio.ranges
+        ]
+        drags += [
+            (
+                AccelCurve(
+                    f"{tag}{d.gear}: I·|θ̈|",
+                    response.rpm,
+                    d.inertia_torque,
+                    styles[v],
+                    color=f"C{2 + k % 8}",
+                ),
+                d.drag_torque,
+            )
+            for k, d in enumerate(drag)
+        ]
+    order = variants[0][1].problem.harmonic.order
+    title = f"{model}: order {order:g} response" + (", SMF vs DMF" if compare else "")
+    if hidden:
+        title += f"\n{hidden} more DOF(s) in the CSV; shown: the DOFs with a role and loose gears"
+    return order_response_figure(
+        curves, ratios, bands, idle_rpm, list(operating_rpm), title, torque_note, drags or None
+    )

@@ -1,4 +1,8 @@
-"""Figures of the paper's studies: Figs 4-5 (14 vs 6 DOF), Figs 7-8 (SMF vs DMF), Table 6 sweep."""
+"""Comparison figures: full vs reduced model, single- vs dual-mass flywheel, clutch sweep.
+
+The titles name the model and what is plotted. ``figure`` (e.g. ``"Fig 4"``) is the number of
+the paper's figure a plot reproduces; only ``reproduce`` passes it.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import pyplot
+from . import pyplot, wrapped
 
 if TYPE_CHECKING:
     from ...analysis.compare import DmfComparison, ReductionComparison
@@ -45,7 +49,7 @@ def overlay_shapes_figure(
     ylabel: str = "mode shape [-], max |φ| = 1",
     split: int | None = None,
 ) -> Any:
-    """Mode shapes of two models, one panel per named mode, on a common DOF axis (Figs 4, 7).
+    """Mode shapes of two models, one panel per named mode, on a common DOF axis.
 
     ticks : label of each x position. position : x position of every DOF name (two models may
     put different DOFs at one position, e.g. the SMF flywheel f and the DMF secondary fb).
@@ -75,7 +79,7 @@ def overlay_shapes_figure(
         )
     axes[-1, 0].set_xlabel(label)
     if title:
-        fig.suptitle(title)
+        fig.suptitle(wrapped(title, fig))
     fig.tight_layout()
     return fig
 
@@ -101,7 +105,7 @@ def clutch_sweep_figure(
     matching_share: float | None = None,
     title: str = "",
 ) -> Any:
-    """Clutch-mode frequency against the time share in the softer stage (Table 6).
+    """Clutch-mode frequency against the time share in the softer stage.
 
     shares : (p,) [-], clutch_hz : (p,) [Hz]. points : (label, share, frequency [Hz]) of the
     table's columns, marked and labelled beside the descending curve (below it, so that no label
@@ -151,16 +155,22 @@ def clutch_sweep_figure(
     ax.set_ylim(bottom, top)
     ax.legend(loc="lower left", fontsize=8)
     if title:
-        ax.set_title(title)
+        ax.set_title(wrapped(title, fig))
     fig.tight_layout()
     return fig
 
 
-# --- the paper's figures from analysis results -------------------------------------------
+# --- comparison figures from analysis results --------------------------------------------
 
 
-def reduction_shapes_figure(cmp: ReductionComparison) -> Any:
-    """Fig 4: the first three elastic modes, full vs reduced, referred to the engine's shaft."""
+def _numbered(figure: str) -> str:
+    """' (Fig 4)' for a reproduced figure of the paper, '' otherwise."""
+    return f" ({figure})" if figure else ""
+
+
+def reduction_shapes_figure(cmp: ReductionComparison, figure: str = "") -> Any:
+    """The first three elastic modes, full vs reduced, referred to the engine's shaft (as the
+    paper's Fig 4)."""
     full = cmp.reduction.full
     engine = full.roles.get("engine") or full.dofs[0]
     phi, red = cmp.overlay_shapes(3, engine)
@@ -183,15 +193,19 @@ def reduction_shapes_figure(cmp: ReductionComparison) -> Any:
         panels,
         order,
         position,
-        f"{full.name}: mode shapes, {names[0]} vs {names[1]} (Fig 4), referred to {engine}\n"
+        f"{full.name}: mode shapes, {names[0]} vs {names[1]}{_numbered(figure)}, "
+        f"referred to {engine}\n"
         f"{names[1]} shapes scaled to fit the {names[0]} ones at the shared DOFs",
         ylabel="mode shape [-]",
         split=len(cmp.kept),
     )
 
 
-def reduction_mobility_figure(cmp: ReductionComparison, responses: list[str]) -> Any:
-    """Fig 5: |Y_kf| of the full (solid) and the reduced (dashed) model."""
+def reduction_mobility_figure(
+    cmp: ReductionComparison, responses: list[str], figure: str = ""
+) -> Any:
+    """|Y_r,exc| of the full (solid) and the reduced (dashed) model on a log frequency axis
+    (as the paper's Fig 5)."""
     from .frf import Curve, magnitude_figure
 
     f, exc = cmp.frequencies_hz, cmp.excitation
@@ -209,12 +223,14 @@ def reduction_mobility_figure(cmp: ReductionComparison, responses: list[str]) ->
         curves,
         "mobility |θ̇/T| [rad/s/(N·m)], 0-peak",
         f"{cmp.reduction.full.name}: mobility for a unit torque at {exc}, "
-        f"{n_full}-DOF (solid) vs {n_red}-DOF (dashed) (Fig 5)",
+        f"{n_full}-DOF (solid) vs {n_red}-DOF (dashed){_numbered(figure)}",
+        scale="log",
     )
 
 
-def dmf_shapes_figure(cmp: DmfComparison) -> Any:
-    """Fig 7: Table 5's modes, SMF vs DMF, referred to the engine shaft, max |φ| = 1."""
+def dmf_shapes_figure(cmp: DmfComparison, figure: str = "") -> Any:
+    """The named modes, SMF vs DMF, referred to the engine shaft, max |φ| = 1 (as the paper's
+    Fig 7)."""
     smf, dmf_ = cmp.smf, cmp.dmf
     shapes = {
         "smf": smf.scaled_shapes(cmp.reference_smf),
@@ -247,14 +263,15 @@ def dmf_shapes_figure(cmp: DmfComparison) -> Any:
         panels,
         ticks,
         position,
-        f"{smf.system.name}: mode shapes, {names['SMF']} vs {names['DMF']} (Fig 7, Table 5)\n"
+        f"{smf.system.name}: mode shapes, {names['SMF']} vs {names['DMF']}{_numbered(figure)}\n"
         f"referred to the engine ({cmp.reference_smf} in the SMF, {cmp.reference_dmf} in the DMF)",
     )
 
 
-def dmf_transmissibility_figure(cmp: DmfComparison) -> Any:
-    """Fig 8: |TR_if| of the SMF (solid) and DMF (dashed), the summary frequency marked with
-    both models' |TR| there."""
+def dmf_transmissibility_figure(cmp: DmfComparison, figure: str = "") -> Any:
+    """|TR| of the response against the engine, SMF (solid) and DMF (dashed), on a log
+    frequency axis, the summary frequency marked with both models' |TR| there (as the paper's
+    Fig 8)."""
     from .frf import Curve, magnitude_figure
 
     f, r = cmp.frequencies_hz, cmp.response
@@ -267,15 +284,16 @@ def dmf_transmissibility_figure(cmp: DmfComparison) -> Any:
         ],
         f"motion transmissibility |θ̇_{r}/θ̇_engine| [-]",
         f"{cmp.smf.system.name}: motion transmissibility, SMF ({n_smf}-DOF, solid) vs "
-        f"DMF ({n_dmf}-DOF, dashed) (Fig 8)",
+        f"DMF ({n_dmf}-DOF, dashed){_numbered(figure)}",
         marks_hz=(cmp.at_hz,),
         mark_labels=(at,),
+        scale="log",
     )
 
 
-def sweep_figure(result: ClutchSweep, name: str = "") -> Any:
-    """Table 6: the clutch mode against the share, the table's columns and the measurement;
-    ``name`` (the config's) leads the title."""
+def sweep_figure(result: ClutchSweep, name: str = "", figure: str = "") -> Any:
+    """The clutch mode against the share, the sweep's columns and the measurement (as the
+    paper's Table 6); ``name`` (the config's) leads the title."""
     model = "reduced" if result.reduced else "full"
     size = f" {result.rows[0].frequencies_hz.size}-DOF" if result.rows else ""
     return clutch_sweep_figure(
@@ -285,7 +303,7 @@ def sweep_figure(result: ClutchSweep, name: str = "") -> Any:
         f"k_c{result.soft.label}",
         result.measured_hz,
         result.matching_share,
-        f"{name + ': ' if name else ''}clutch mode against the time share (Table 6), "
+        f"{name + ': ' if name else ''}clutch mode against the time share{_numbered(figure)}, "
         f"{model}{size} model\n"
         f"k_eff = x·k_c{result.soft.label} + (1 − x)·k_c{result.stiff.label}",
     )
