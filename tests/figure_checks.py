@@ -9,13 +9,14 @@ labels of ticks in view, annotations inside their clip, titles, legend entries).
   colour for a patch), which no reader, and no greyscale print, can tell apart.
 
 :func:`capture_figures` wraps ``figure_bytes`` in the CLI modules, so that every figure a
-command writes is checked as it is rendered.
+command writes is checked (and its texts kept) as it is rendered.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass, field
 from typing import Any
 
 import matplotlib
@@ -102,28 +103,36 @@ def figure_problems(fig: Any) -> list[str]:
     return problems + legend_problems(fig)
 
 
+@dataclass
+class Captured:
+    """What :func:`capture_figures` saw: figure key → problems, and → every drawn text."""
+
+    problems: dict[str, list[str]] = field(default_factory=dict)
+    texts: dict[str, list[str]] = field(default_factory=dict)
+
+
 @contextmanager
-def capture_figures(monkeypatch: Any) -> Iterator[dict[str, list[str]]]:
-    """Check every figure the CLI renders; yields {figure title or index: problems}."""
+def capture_figures(monkeypatch: Any) -> Iterator[Captured]:
+    """Check every figure the CLI renders while the block runs (key: index and title)."""
+    import importlib
+    import pkgutil
+
+    import drivetrain_cli.cli as cli
     import drivetrain_cli.report.export as export
 
-    found: dict[str, list[str]] = {}
+    seen = Captured()
     original = export.figure_bytes
 
     def checked(figure: Any, *args: Any, **kwargs: Any) -> bytes:
         titles = [t.get_text() for t in [figure._suptitle] if t is not None]
         titles += [ax.get_title() or ax.get_title(loc="left") for ax in figure.axes[:1]]
-        key = f"{len(found)}: {' | '.join(t for t in titles if t)[:90]}"
-        found[key] = figure_problems(figure)
+        key = f"{len(seen.problems)}: {' | '.join(t for t in titles if t)[:90]}"
+        seen.texts[key] = [t for t, _ in drawn_texts(figure)]
+        seen.problems[key] = figure_problems(figure)
         return original(figure, *args, **kwargs)
-
-    import importlib
-    import pkgutil
-
-    import drivetrain_cli.cli as cli
 
     for info in pkgutil.iter_modules(cli.__path__):
         module = importlib.import_module(f"drivetrain_cli.cli.{info.name}")
         if hasattr(module, "figure_bytes"):
             monkeypatch.setattr(module, "figure_bytes", checked)
-    yield found
+    yield seen

@@ -189,12 +189,12 @@ def _check_runs(runs: list[list[str]], tmp_path: Path, monkeypatch) -> None:
     runner = CliRunner()
     problems: dict[str, list[str]] = {}
     for k, args in enumerate(runs):
-        with capture_figures(monkeypatch) as found:
+        with capture_figures(monkeypatch) as seen:
             result = runner.invoke(app, [*args, "--out", str(tmp_path / str(k))])
         assert result.exit_code == 0, (args, result.output)
-        assert found, f"{args} drew no figure"
+        assert seen.problems, f"{args} drew no figure"
         command = " ".join(args[:1] + args[2:])
-        problems.update({f"{command} / {key}": p for key, p in found.items() if p})
+        problems.update({f"{command} / {key}": p for key, p in seen.problems.items() if p})
     assert not problems, "\n".join(f"{k}:\n  " + "\n  ".join(v) for k, v in problems.items())
 
 
@@ -213,3 +213,100 @@ def test_propshaft_figures_are_clean(tmp_path: Path, monkeypatch) -> None:
 
 def test_reproduce_figures_are_clean(tmp_path: Path, monkeypatch) -> None:
     _check_runs([["reproduce", PAPER]], tmp_path, monkeypatch)
+
+
+def test_speed_names_near_each_other_do_not_overprint() -> None:
+    """Issue 8: 'idle 800 rpm' and '1000 rpm' printed over each other above orders.png."""
+    from figure_checks import figure_problems
+
+    from drivetrain_cli.report.plots.orders import AccelCurve, order_response_figure
+
+    rpm = np.linspace(800.0, 6000.0, 50)
+    curves = [AccelCurve("e (engine)", rpm, 1.0 + rpm / 1e3, "-", True, "C0")]
+    ratios = [AccelCurve("gi/e", rpm, 1e3 / rpm, "-", color="tab:red")]
+    fig = order_response_figure(curves, ratios, [], 800.0, [1000.0, 3000.0], "car: order 2")
+    assert figure_problems(fig) == []
+    pyplot().close(fig)
+
+
+def test_campbell_edges() -> None:
+    """Issue 8: an operating-point name clipped at the top over a mode label near the top, and
+    a critical speed near the maximum speed ('6358') cut at the right edge."""
+    from figure_checks import figure_problems
+
+    modes = [(7.0, "driveline surging"), (105.97, "clutch spring"), (232.0, "input shaft")]
+    orders = [1.0, 2.0]
+    crossings = [
+        Crossing(60.0 * f / n, f, f"{60.0 * f / n:.0f}")
+        for f, _ in modes
+        for n in orders
+        if 60.0 * f / n <= 6500.0
+    ]
+    assert "6358" in [c.label for c in crossings]
+    fig = campbell_figure(
+        modes, orders, (0.0, 6500.0), (800.0, 6500.0), [1000.0, 1100.0, 3000.0], crossings, "car"
+    )
+    assert figure_problems(fig) == []
+    pyplot().close(fig)
+
+
+def test_figure_checker_finds_each_defect() -> None:
+    """The checker itself: a cut-off title, two overprinted labels, look-alike legend entries."""
+    from figure_checks import figure_problems
+
+    fig, ax = pyplot().subplots(figsize=(3.0, 2.0))
+    ax.plot([0, 1], [0, 1], "C0-", label="a")
+    ax.plot([0, 1], [1, 0], "C0-", label="b")
+    ax.plot([0, 1], [1, 1], "C0--", label="c")  # a line style apart: fine
+    ax.legend()
+    ax.set_title("a title far too long for a figure three inches wide, cut at the right")
+    ax.text(0.5, 0.5, "first")
+    ax.text(0.5, 0.5, "second")
+    problems = figure_problems(fig)
+    pyplot().close(fig)
+    assert any("leaves the figure" in p for p in problems)
+    assert any("'first' and 'second' overlap" in p for p in problems)
+    assert [p for p in problems if "look alike" in p] == ["legend entries 'a' and 'b' look alike"]
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["reduce", PAPER],
+        ["dmf", PAPER],
+        ["clutch-sweep", PAPER],
+        ["frf", PAPER],
+        ["modes", PAPER],
+        ["campbell", PAPER],
+        ["orders", PAPER],
+    ],
+)
+def test_no_paper_figure_numbers_outside_reproduce(args, tmp_path: Path, monkeypatch) -> None:
+    """Issue 8 item 3: the titles of `reduce`, `dmf`, `clutch-sweep` ... said '(Fig 5)',
+    '(Fig 8)', 'Table 5' for any config; only `reproduce` speaks of the paper's figures."""
+    import re
+
+    from figure_checks import capture_figures
+    from typer.testing import CliRunner
+
+    from drivetrain_cli.cli import app
+
+    with capture_figures(monkeypatch) as seen:
+        result = CliRunner().invoke(app, [*args, "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    texts = [t for group in seen.texts.values() for t in group]
+    assert texts and not [t for t in texts if re.search(r"\b(Fig|Table) \d", t)]
+
+
+def test_reproduce_names_the_paper_figures(tmp_path: Path, monkeypatch) -> None:
+    from figure_checks import capture_figures
+    from typer.testing import CliRunner
+
+    from drivetrain_cli.cli import app
+
+    with capture_figures(monkeypatch) as seen:
+        result = CliRunner().invoke(app, ["reproduce", PAPER, "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    drawn = " ".join(" ".join(texts) for texts in seen.texts.values()).replace("\n", " ")
+    for name in ("(Fig 4)", "(Fig 5)", "(Fig 7)", "(Fig 8)", "(Table 6)"):
+        assert name in drawn

@@ -124,11 +124,13 @@ def frf_figure(
     f = np.asarray(frequencies_hz, dtype=float)
     for k, (r, y) in enumerate(mobility.items()):
         style = _style(k)
-        top.plot(
-            f, np.abs(y), lw=1.2, label=f"{r}: |Y_{r}{excitation}|, |TR_{r}{excitation}|", **style
-        )
-        mid.plot(f, np.degrees(np.angle(y)), lw=1.0, **style)
-        if r in transmissibility and r != excitation:
+        tr = r in transmissibility and r != excitation
+        label = f"{r}: |Y_{r}{excitation}|" + (f", |TR_{r}{excitation}|" if tr else "")
+        top.plot(f, np.abs(y), lw=1.2, label=label, **style)
+        phase = np.degrees(np.angle(y))
+        phase[1:][np.abs(np.diff(phase)) > 180.0] = np.nan  # no vertical line at a ±180° wrap
+        mid.plot(f, phase, lw=1.0, **style)
+        if tr:
             bottom.plot(f, np.abs(transmissibility[r]), lw=1.2, **style)
     top.set_yscale("log")
     plain_log_ticks(top.yaxis)

@@ -140,8 +140,8 @@ def campbell_figure(
     # first choice below right: between the mode's line and the next lower order line
     marks = [
         ax.annotate(
-            c.label,
-            (c.rpm, c.frequency_hz),
+            ", ".join(c.label for c in group),
+            (group[0].rpm, group[0].frequency_hz),
             xytext=(4, -2),
             textcoords="offset points",
             ha="left",
@@ -149,7 +149,7 @@ def campbell_figure(
             fontsize=7,
             color="tab:red",
         )
-        for c in sorted(inside, key=lambda c: (c.rpm, c.frequency_hz))
+        for group in _clusters(ax, inside, 16.0)
     ]
     if outside:
         ax.plot(
@@ -168,6 +168,21 @@ def campbell_figure(
     fixed = [t for t in ax.texts if t not in marks and t not in points]
     place_labels(fig, [(t, AROUND) for t in marks], within=ax.get_window_extent(), avoid=fixed)
     return fig
+
+
+def _clusters(ax: Any, crossings: Sequence[Crossing], radius_px: float) -> list[list[Crossing]]:
+    """Crossings in rpm order, those within ``radius_px`` of the one before them (on screen)
+    in one group, so that circles too close for a label each share one label."""
+    groups: list[list[Crossing]] = []
+    last = None
+    for c in sorted(crossings, key=lambda c: (c.rpm, c.frequency_hz)):
+        x, y = ax.transData.transform((c.rpm, c.frequency_hz))
+        if last is not None and np.hypot(x - last[0], y - last[1]) < radius_px:
+            groups[-1].append(c)
+        else:
+            groups.append([c])
+        last = (x, y)
+    return groups
 
 
 @dataclass(frozen=True)
@@ -263,7 +278,7 @@ def order_response_figure(
     mid.axhline(1.0, color="k", lw=0.8)
     mid.set_yscale("log")
     plain_log_ticks(mid.yaxis)
-    mid.set_ylabel("gearbox / engine [-]")
+    mid.set_ylabel("|θ̈_gearbox| / |θ̈_engine| [-]")
     seen: set[str] = set()
     for b in bands:
         if b.label not in seen:
@@ -393,7 +408,7 @@ def orders_figure(
     order = variants[0][1].problem.harmonic.order
     title = f"{model}: order {order:g} response" + (", SMF vs DMF" if compare else "")
     if hidden:
-        title += f"\n{hidden} more DOF(s) in the CSV; shown: the DOFs with a role and loose gears"
+        title += f"\nshown: the DOFs with a role and the loose gears ({hidden} more in the CSV)"
     return order_response_figure(
         curves, ratios, bands, idle_rpm, list(operating_rpm), title, torque_note, drags or None
     )
