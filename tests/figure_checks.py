@@ -60,7 +60,10 @@ def _look(handle: Any) -> tuple:
     """What tells a legend entry apart: colour, line style and marker (or face colour)."""
     if isinstance(handle, Line2D):
         style = handle.get_linestyle() if handle.get_linestyle() not in ("None", "") else "none"
-        return ("line", to_hex(handle.get_color()), style, handle.get_marker() or "none")
+        # a dash tuple reads back as "--": its pattern is what tells it apart
+        dashes = getattr(handle, "_unscaled_dash_pattern", None)
+        color = to_hex(handle.get_color())
+        return ("line", color, style, str(dashes), handle.get_marker() or "none")
     if isinstance(handle, Patch):
         return ("patch", to_hex(handle.get_facecolor()), handle.get_hatch())
     return ("other", id(handle))

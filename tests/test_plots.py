@@ -211,6 +211,41 @@ def test_propshaft_figures_are_clean(tmp_path: Path, monkeypatch) -> None:
     _check_runs(_rwd_runs(str(config)), tmp_path, monkeypatch)
 
 
+def _chain_config(n: int) -> str:
+    """A general network of ``n`` inertias in a chain (engine at one end, vehicle at the
+    other), a config of no template and no paper name."""
+    names = ["eng", *[f"n{k}" for k in range(1, n - 1)], "car"]
+    inertias = "\n".join(
+        f"    - {{name: {d}, inertia: {0.3 if k == 0 else 100.0 if k == n - 1 else 0.01} kg*m^2}}"
+        for k, d in enumerate(names)
+    )
+    couplings = "\n".join(
+        f"    - {{type: shaft, name: s{k}, between: [{a}, {b}], stiffness: {2e3 * (1 + k % 4):g}}}"
+        for k, (a, b) in enumerate(pairwise(names))
+    )
+    return (
+        f"name: chain{n}\nnetwork:\n  inertias:\n{inertias}\n  couplings:\n{couplings}\n"
+        "  roles: {engine: eng, gearbox: n3, output: n6, vehicle: car}\n"
+        "damping: {modal: 0.05}\n"
+        "engine: {cylinders: 6, strokes: 4, idle_rpm: 700, max_rpm: 6000, "
+        "operating_rpm: [900, 2500]}\n"
+    )
+
+
+def test_fifteen_dof_chain_figures_are_clean(tmp_path: Path, monkeypatch) -> None:
+    """A 15-DOF general network: every figure of modes, frf, campbell and orders is clean."""
+    config = tmp_path / "chain15.yaml"
+    config.write_text(_chain_config(15))
+    runs = [
+        ["modes", str(config)],
+        ["frf", str(config)],
+        ["campbell", str(config)],
+        ["orders", str(config)],
+        ["reduce", str(config), "--method", "guyan"],
+    ]
+    _check_runs(runs, tmp_path, monkeypatch)
+
+
 def test_reproduce_figures_are_clean(tmp_path: Path, monkeypatch) -> None:
     _check_runs([["reproduce", PAPER]], tmp_path, monkeypatch)
 

@@ -101,6 +101,10 @@ AROUND: tuple[tuple[float, float, str, str], ...] = (
     (-4.0, -11.0, "right", "top"),
     (4.0, 11.0, "left", "bottom"),
     (-4.0, 11.0, "right", "bottom"),
+    (4.0, -20.0, "left", "top"),
+    (-4.0, -20.0, "right", "top"),
+    (4.0, 20.0, "left", "bottom"),
+    (-4.0, 20.0, "right", "bottom"),
 )
 
 
@@ -109,15 +113,21 @@ def place_labels(
     labels: Sequence[tuple[Any, Sequence[tuple[float, float, str, str]]]],
     within: Any = None,
     avoid: Sequence[Any] = (),
-) -> None:
+) -> list[Any]:
     """Move each annotation (made with ``textcoords="offset points"``) to the first of its
     candidate (dx [pt], dy [pt], ha, va) that lies inside ``within`` (a display-space Bbox; the
-    figure's by default) and overlaps neither a label placed before it nor a text of ``avoid``;
+    figure's by default) and overlaps neither a label placed before it nor an item of ``avoid``
+    (texts, or display-space Bboxes such as markers);
     where none is free, to the candidate with the least overlap. Call after the layout is final.
+    Returns the labels that found no free place.
     """
     renderer = fig.canvas.get_renderer()
     box = within if within is not None else fig.bbox
-    taken = [t.get_window_extent(renderer) for t in avoid if t.get_visible() and t.get_text()]
+    taken = [
+        t.get_window_extent(renderer) if hasattr(t, "get_text") else t
+        for t in avoid
+        if not hasattr(t, "get_text") or (t.get_visible() and t.get_text())
+    ]
 
     def cost(extent: Any) -> float:
         outside = (
@@ -133,6 +143,7 @@ def place_labels(
         )
         return 1e3 * outside + overlap
 
+    crowded = []
     for text, candidates in labels:
         best: tuple[float, int] | None = None
         for k, (dx, dy, ha, va) in enumerate(candidates):
@@ -149,7 +160,11 @@ def place_labels(
         text.set_position((dx, dy))
         text.set_ha(ha)
         text.set_va(va)
-        taken.append(text.get_window_extent(renderer))
+        if best[0] > 0.0:
+            crowded.append(text)
+        else:
+            taken.append(text.get_window_extent(renderer))
+    return crowded
 
 
 def legend_outside(ax: Any, **kwargs: Any) -> Any:

@@ -21,6 +21,9 @@ from . import (
 #: order-line colours: green is the operating range's, red the critical speeds'
 ORDER_COLORS = ("C0", "C1", "C4", "C5", "C9", "C8", "C6", "C7")
 
+#: legend entry of the critical speeds inside the operating range
+INSIDE = "critical speed in the operating range [rpm]"
+
 
 @dataclass(frozen=True)
 class Crossing:
@@ -98,7 +101,7 @@ def campbell_figure(
     fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
     box = ax.get_window_extent()
     hz_per_px, rpm_per_px = ymax / box.height, (hi - lo) / box.width
-    gap = 11.0 * hz_per_px  # one 7 pt line of text at 120 dpi, in Hz
+    gap = 13.0 * hz_per_px  # one 7 pt line of text at 120 dpi (11.7 px) and its box, in Hz
 
     def crossed(f: float, x0: float, x1: float) -> int:
         """How many order lines run through a label's box [x0, x1] × [f, f + gap]."""
@@ -113,9 +116,14 @@ def campbell_figure(
         left = (crossed(f, lo, lo + width), -(min(60.0 * f / steep, hi) - lo))
         right = (crossed(f, hi - width, hi), -(hi - max(60.0 * f / flat, lo)))
         sides["left" if left < right else "right"].append((f, label))
-    for side, labels in sides.items():
-        heights = spread([f + 2.0 * hz_per_px for f, _ in labels], gap, 0.0, ymax - gap)
-        for (_, text), y in zip(labels, heights, strict=True):
+    # labels of both sides may meet in the middle: then they are spread as one stack
+    widest = {side: max((5.8 * len(t) for _, t in v), default=0.0) for side, v in sides.items()}
+    stacks = [[(side, f, t) for side, v in sides.items() for f, t in v]]
+    if (widest["left"] + widest["right"] + 12.0) * rpm_per_px < hi - lo:
+        stacks = [[(side, f, t) for f, t in v] for side, v in sides.items()]
+    for stack in stacks:
+        heights = spread([f + 2.0 * hz_per_px for _, f, _ in stack], gap, 0.0, ymax - gap)
+        for (side, _, text), y in zip(stack, heights, strict=True):
             ax.annotate(
                 text,
                 (lo + 4.0 * rpm_per_px if side == "left" else hi - 4.0 * rpm_per_px, y),
@@ -135,7 +143,7 @@ def campbell_figure(
             ms=5,
             mfc="none",
             color="tab:red",
-            label="critical speed in the operating range [rpm]",
+            label=INSIDE,
         )
     # first choice below right: between the mode's line and the next lower order line
     marks = [
@@ -161,12 +169,29 @@ def campbell_figure(
             color="0.45",
             label="critical speed outside it",
         )
-    fig.legend(loc="lower center", ncol=3, fontsize=8)
     stagger = [(0.0, 2.0, "center", "bottom"), (0.0, 11.0, "center", "bottom")]
     stagger += [(3.0, 2.0, "left", "bottom"), (-3.0, 2.0, "right", "bottom")]
     place_labels(fig, [(t, stagger) for t in points], avoid=[ax.title])
     fixed = [t for t in ax.texts if t not in marks and t not in points]
-    place_labels(fig, [(t, AROUND) for t in marks], within=ax.get_window_extent(), avoid=fixed)
+    box = ax.get_window_extent()
+    from matplotlib.transforms import Bbox
+
+    circles = [
+        Bbox.from_bounds(x - 4.0, y - 4.0, 8.0, 8.0)
+        for x, y in ax.transData.transform([(c.rpm, c.frequency_hz) for c in inside] or [(0, 0)])
+    ]
+    crowded = place_labels(
+        fig, [(t, AROUND) for t in marks], within=box, avoid=[*fixed, *circles[: len(inside)]]
+    )
+    for text in crowded:  # no room beside its circle: the speed is in the table and CSV
+        text.set_visible(False)
+    handles, names = ax.get_legend_handles_labels()
+    if crowded:
+        names = [
+            f"{INSIDE},\n{len(crowded)} unlabelled (too close; in the CSV)" if n == INSIDE else n
+            for n in names
+        ]
+    fig.legend(handles, names, loc="lower center", ncol=3, fontsize=8)
     return fig
 
 
