@@ -222,8 +222,8 @@ def reduction_mobility_figure(
     return magnitude_figure(
         curves,
         "mobility |θ̇/T| [rad/s/(N·m)], 0-peak",
-        f"{cmp.reduction.full.name}: mobility for a unit torque at {exc}, "
-        f"{n_full}-DOF (solid) vs {n_red}-DOF (dashed){_numbered(figure)}",
+        f"{cmp.reduction.full.name}: mobility for a unit torque at {exc}{_numbered(figure)}\n"
+        f"{n_full}-DOF (solid) vs {n_red}-DOF (dashed)",
         scale="log",
     )
 
@@ -283,8 +283,8 @@ def dmf_transmissibility_figure(cmp: DmfComparison, figure: str = "") -> Any:
             Curve(f"DMF: |TR_{r}{cmp.reference_dmf}|", f, np.abs(cmp.transmissibility_dmf), "C3--"),
         ],
         f"motion transmissibility |θ̇_{r}/θ̇_engine| [-]",
-        f"{cmp.smf.system.name}: motion transmissibility, SMF ({n_smf}-DOF, solid) vs "
-        f"DMF ({n_dmf}-DOF, dashed){_numbered(figure)}",
+        f"{cmp.smf.system.name}: motion transmissibility{_numbered(figure)}\n"
+        f"SMF ({n_smf}-DOF, solid) vs DMF ({n_dmf}-DOF, dashed)",
         marks_hz=(cmp.at_hz,),
         mark_labels=(at,),
         scale="log",
@@ -303,7 +303,7 @@ def sweep_figure(result: ClutchSweep, name: str = "", figure: str = "") -> Any:
         f"k_c{result.soft.label}",
         result.measured_hz,
         result.matching_share,
-        f"{name + ': ' if name else ''}clutch mode against the time share{_numbered(figure)}, "
-        f"{model}{size} model\n"
+        f"{name + ': ' if name else ''}clutch mode against the time share{_numbered(figure)}\n"
+        f"{model}{size} model, "
         f"k_eff = x·k_c{result.soft.label} + (1 − x)·k_c{result.stiff.label}",
     )
