@@ -345,3 +345,25 @@ def test_reproduce_names_the_paper_figures(tmp_path: Path, monkeypatch) -> None:
     drawn = " ".join(" ".join(texts) for texts in seen.texts.values()).replace("\n", " ")
     for name in ("(Fig 4)", "(Fig 5)", "(Fig 7)", "(Fig 8)", "(Table 6)"):
         assert name in drawn
+
+
+def test_orders_curves_beyond_eight_are_the_ones_that_matter() -> None:
+    """Issue 8: 15 lines in orders.png repeated colours and hid the curves. Beyond eight DOFs
+    the roles, the watched loose gears and the drag gears are drawn, under their roles; a role
+    on a node folded into a DOF (an output shaft welded to its gear) is drawn too."""
+    from drivetrain_cli.report.plots.orders import MAX_CURVES, shown_dofs
+
+    dofs = [f"d{k}" for k in range(12)]
+    roles = {"engine": "d0", "gearbox": "d2", "output": "os", "vehicle": "d11", "watch": "d5,d6"}
+    chosen = shown_dofs(dofs, roles, extra=["d7"], nodes=[*dofs, "os"])
+    assert chosen == {
+        "d0": "engine",
+        "d2": "gearbox",
+        "d5": "loose gear",
+        "d6": "loose gear",
+        "d7": "loose gear",
+        "d11": "vehicle",
+        "os": "output",
+    }
+    few = dofs[:MAX_CURVES]
+    assert list(shown_dofs(few, {"engine": "d0"})) == few

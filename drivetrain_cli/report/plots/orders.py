@@ -351,17 +351,24 @@ MAX_CURVES = 8
 ROLE_ORDER = ("engine", "flywheel", "secondary", "gearbox", "output", "vehicle")
 
 
-def shown_dofs(dofs: Sequence[str], roles: Mapping[str, str], extra: Sequence[str] = ()) -> dict:
-    """DOF → legend tag of the acceleration curves to draw: every DOF up to :data:`MAX_CURVES`,
-    beyond that those with a role, the watched loose gears (role ``watch``) and ``extra`` (the
-    drag-torque gears), in DOF order."""
-    tags = {dof: role for role in reversed(ROLE_ORDER) if (dof := roles.get(role)) in dofs}
+def shown_dofs(
+    dofs: Sequence[str],
+    roles: Mapping[str, str],
+    extra: Sequence[str] = (),
+    nodes: Sequence[str] = (),
+) -> dict[str, str]:
+    """Name → legend tag of the acceleration curves to draw: every DOF up to
+    :data:`MAX_CURVES`, beyond that those with a role, the watched loose gears (role ``watch``)
+    and ``extra`` (the drag-torque gears). A role may name a node folded into a DOF (one of
+    ``nodes``, e.g. an output shaft welded to its gear): it is drawn under its own name."""
+    known = [*dofs, *(n for n in nodes if n not in dofs)]
+    tags = {dof: role for role in reversed(ROLE_ORDER) if (dof := roles.get(role)) in known}
     for gear in [w for w in roles.get("watch", "").split(",") if w] + list(extra):
-        if gear in dofs:
+        if gear in known:
             tags.setdefault(gear, "loose gear")
     if len(dofs) <= MAX_CURVES:
-        return {d: tags.get(d, "") for d in dofs}
-    return {d: tags[d] for d in dofs if d in tags}
+        return {d: tags.get(d, "") for d in known if d in dofs or d in tags}
+    return {d: tags[d] for d in known if d in tags}
 
 
 def orders_figure(
@@ -378,6 +385,11 @@ def orders_figure(
     DMF) are told apart by line style (solid, dashed) and show the ratio's two DOFs only."""
     compare = len(variants) > 1
     styles = ("-", "--")
+    # engine and gearbox of each variant: four looks that stay apart in greyscale too
+    main_styles = {("engine", 0): "-", ("gearbox", 0): "--"}
+    if compare:
+        main_styles = {("engine", 0): "-", ("gearbox", 0): "-.", ("engine", 1): "--"}
+        main_styles[("gearbox", 1)] = ":"
     ratio_colors = ("tab:red", "tab:blue")
     curves, ratios, bands, drags = [], [], [], []
     hidden = 0
@@ -387,19 +399,19 @@ def orders_figure(
         if compare:
             chosen = {ratio.engine: "engine", ratio.gearbox: "gearbox"}
         else:
-            chosen = shown_dofs(response.problem.dofs, roles, [d.gear for d in drag])
+            system = response.problem.modal.system
+            chosen = shown_dofs(system.dofs, roles, [d.gear for d in drag], system.nodes)
             for dof in main:
                 chosen.setdefault(dof, "engine" if dof == ratio.engine else "gearbox")
-            hidden = len(response.problem.dofs) - len(chosen)
+            hidden = len([d for d in response.problem.dofs if d not in chosen])
         others = 0
-        for dof in response.problem.dofs:
-            if dof not in chosen:
-                continue
+        for dof in chosen:
             if dof in main:
-                color, style = ("C0" if dof == ratio.engine else "C1"), styles[v]
+                role = "engine" if dof == ratio.engine else "gearbox"
+                color, style = ("C0" if role == "engine" else "C1"), main_styles[(role, v)]
             else:
                 color = f"C{2 + others % 8}"
-                style = LINESTYLES[(others + 1) % len(LINESTYLES)]
+                style = LINESTYLES[(others + 2) % len(LINESTYLES)]
                 others += 1
             label = f"{tag}{dof}" + (f" ({chosen[dof]})" if chosen[dof] else "")
             curves.append(
