@@ -89,3 +89,94 @@ def spread(positions: Sequence[float], gap: float, lo: float, hi: float) -> list
     for k, p in zip(order, placed, strict=True):
         out[k] = p
     return out
+
+
+#: offsets [points] and alignments tried, in order, for a label beside a marked point
+AROUND: tuple[tuple[float, float, str, str], ...] = (
+    (4.0, -2.0, "left", "top"),
+    (-4.0, -2.0, "right", "top"),
+    (4.0, 2.0, "left", "bottom"),
+    (-4.0, 2.0, "right", "bottom"),
+    (4.0, -11.0, "left", "top"),
+    (-4.0, -11.0, "right", "top"),
+    (4.0, 11.0, "left", "bottom"),
+    (-4.0, 11.0, "right", "bottom"),
+    (4.0, -20.0, "left", "top"),
+    (-4.0, -20.0, "right", "top"),
+    (4.0, 20.0, "left", "bottom"),
+    (-4.0, 20.0, "right", "bottom"),
+)
+
+
+def place_labels(
+    fig: Any,
+    labels: Sequence[tuple[Any, Sequence[tuple[float, float, str, str]]]],
+    within: Any = None,
+    avoid: Sequence[Any] = (),
+) -> list[Any]:
+    """Move each annotation (made with ``textcoords="offset points"``) to the first of its
+    candidate (dx [pt], dy [pt], ha, va) that lies inside ``within`` (a display-space Bbox; the
+    figure's by default) and overlaps neither a label placed before it nor an item of ``avoid``
+    (texts, or display-space Bboxes such as markers);
+    where none is free, to the candidate with the least overlap. Call after the layout is final.
+    Returns the labels that found no free place.
+    """
+    renderer = fig.canvas.get_renderer()
+    box = within if within is not None else fig.bbox
+    taken = [
+        t.get_window_extent(renderer) if hasattr(t, "get_text") else t
+        for t in avoid
+        if not hasattr(t, "get_text") or (t.get_visible() and t.get_text())
+    ]
+
+    def cost(extent: Any) -> float:
+        outside = (
+            max(0.0, box.x0 - extent.x0)
+            + max(0.0, extent.x1 - box.x1)
+            + max(0.0, box.y0 - extent.y0)
+            + max(0.0, extent.y1 - box.y1)
+        )
+        overlap = sum(
+            max(0.0, min(extent.x1, o.x1) - max(extent.x0, o.x0))
+            * max(0.0, min(extent.y1, o.y1) - max(extent.y0, o.y0))
+            for o in taken
+        )
+        return 1e3 * outside + overlap
+
+    crowded = []
+    for text, candidates in labels:
+        best: tuple[float, int] | None = None
+        for k, (dx, dy, ha, va) in enumerate(candidates):
+            text.set_position((dx, dy))
+            text.set_ha(ha)
+            text.set_va(va)
+            c = cost(text.get_window_extent(renderer))
+            if best is None or c < best[0]:
+                best = (c, k)
+            if c == 0.0:
+                break
+        assert best is not None
+        dx, dy, ha, va = candidates[best[1]]
+        text.set_position((dx, dy))
+        text.set_ha(ha)
+        text.set_va(va)
+        if best[0] > 0.0:
+            crowded.append(text)
+        else:
+            taken.append(text.get_window_extent(renderer))
+    return crowded
+
+
+def legend_outside(ax: Any, **kwargs: Any) -> Any:
+    """A legend to the right of ``ax``, outside its frame, so that it covers no curve."""
+    return ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, **kwargs)
+
+
+def wrapped(title: str, fig: Any, fontsize: float = 10.0) -> str:
+    """``title`` broken into lines that fit 85 % of the width of ``fig`` (about 0.6 em a
+    character), so that the layout, which measures the text as given, keeps it inside the
+    figure even when centred over axes that sit right of the y labels."""
+    import textwrap
+
+    width = max(20, int(0.85 * fig.get_figwidth() * 72.0 / (0.6 * fontsize)))
+    return "\n".join(textwrap.fill(line, width) for line in title.split("\n"))

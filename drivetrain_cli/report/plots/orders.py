@@ -1,16 +1,28 @@
-"""Engine-order figures: the Campbell diagram and the forced response to an order (paper Fig 3)."""
+"""Engine-order figures: the Campbell diagram and the forced response to an order across speed."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from . import LINESTYLES, plain_log_ticks, pyplot, spread
+from . import (
+    AROUND,
+    LINESTYLES,
+    legend_outside,
+    place_labels,
+    plain_log_ticks,
+    pyplot,
+    spread,
+)
 
 #: order-line colours: green is the operating range's, red the critical speeds'
 ORDER_COLORS = ("C0", "C1", "C4", "C5", "C9", "C8", "C6", "C7")
+
+#: legend entry of the critical speeds inside the operating range
+INSIDE = "critical speed in the operating range [rpm]"
 
 
 @dataclass(frozen=True)
@@ -36,8 +48,9 @@ def campbell_figure(
     Natural frequencies are horizontal dotted lines, each named where no order line runs (left
     of the steepest order, above every line, or right of the flattest one, below every line);
     order lines f = n·rpm/60 are named at their ends; the operating range (idle to maximum
-    speed) is shaded; crossings (critical speeds) inside it are circled in red with their label,
-    those outside in grey.
+    speed) is shaded and the operating points named above the frame; crossings (critical
+    speeds) inside it are circled in red with their label, set beside the circle where it meets
+    no other text and stays inside the axes; those outside are grey.
     """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
@@ -48,19 +61,22 @@ def campbell_figure(
     ax.set_xlim(lo, hi)
     ax.set_ylim(0.0, ymax)
     ax.axvspan(*operating, color="tab:green", alpha=0.08, label="operating range")
+    points = []
     for rpm in operating_points:
         ax.axvline(rpm, color="tab:green", lw=0.9, ls="--")
-        ax.annotate(
-            f"{rpm:g} rpm",
-            (rpm, 1.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(-2, -2),
-            textcoords="offset points",
-            rotation=90,
-            va="top",
-            ha="right",
-            fontsize=7,
-            color="tab:green",
+        points.append(
+            ax.annotate(
+                f"{rpm:g} rpm",
+                (rpm, 1.0),
+                xycoords=("data", "axes fraction"),
+                xytext=(0, 2),
+                textcoords="offset points",
+                va="bottom",
+                ha="center",
+                fontsize=7,
+                color="tab:green",
+                annotation_clip=False,
+            )
         )
     speed = np.array([lo, hi])
     for k, n in enumerate(orders):
@@ -80,11 +96,12 @@ def campbell_figure(
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("frequency [Hz]")
     if title:
-        ax.set_title(title)
+        # two rows of operating-point names fit between the frame and the title
+        ax.set_title(title, pad=24.0 if operating_points else 6.0)
     fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
     box = ax.get_window_extent()
     hz_per_px, rpm_per_px = ymax / box.height, (hi - lo) / box.width
-    gap = 11.0 * hz_per_px  # one 7 pt line of text at 120 dpi, in Hz
+    gap = 13.0 * hz_per_px  # one 7 pt line of text at 120 dpi (11.7 px) and its box, in Hz
 
     def crossed(f: float, x0: float, x1: float) -> int:
         """How many order lines run through a label's box [x0, x1] × [f, f + gap]."""
@@ -99,9 +116,14 @@ def campbell_figure(
         left = (crossed(f, lo, lo + width), -(min(60.0 * f / steep, hi) - lo))
         right = (crossed(f, hi - width, hi), -(hi - max(60.0 * f / flat, lo)))
         sides["left" if left < right else "right"].append((f, label))
-    for side, labels in sides.items():
-        heights = spread([f + 2.0 * hz_per_px for f, _ in labels], gap, 0.0, ymax - gap)
-        for (_, text), y in zip(labels, heights, strict=True):
+    # labels of both sides may meet in the middle: then they are spread as one stack
+    widest = {side: max((5.8 * len(t) for _, t in v), default=0.0) for side, v in sides.items()}
+    stacks = [[(side, f, t) for side, v in sides.items() for f, t in v]]
+    if (widest["left"] + widest["right"] + 12.0) * rpm_per_px < hi - lo:
+        stacks = [[(side, f, t) for f, t in v] for side, v in sides.items()]
+    for stack in stacks:
+        heights = spread([f + 2.0 * hz_per_px for _, f, _ in stack], gap, 0.0, ymax - gap)
+        for (side, _, text), y in zip(stack, heights, strict=True):
             ax.annotate(
                 text,
                 (lo + 4.0 * rpm_per_px if side == "left" else hi - 4.0 * rpm_per_px, y),
@@ -121,13 +143,13 @@ def campbell_figure(
             ms=5,
             mfc="none",
             color="tab:red",
-            label="critical speed in the operating range [rpm]",
+            label=INSIDE,
         )
-    for c in inside:
-        # below right: between the mode's line and the next lower order line
+    # first choice below right: between the mode's line and the next lower order line
+    marks = [
         ax.annotate(
-            c.label,
-            (c.rpm, c.frequency_hz),
+            ", ".join(c.label for c in group),
+            (group[0].rpm, group[0].frequency_hz),
             xytext=(4, -2),
             textcoords="offset points",
             ha="left",
@@ -135,6 +157,8 @@ def campbell_figure(
             fontsize=7,
             color="tab:red",
         )
+        for group in _clusters(ax, inside, 16.0)
+    ]
     if outside:
         ax.plot(
             [c.rpm for c in outside],
@@ -145,13 +169,51 @@ def campbell_figure(
             color="0.45",
             label="critical speed outside it",
         )
-    fig.legend(loc="lower center", ncol=3, fontsize=8)
+    stagger = [(0.0, 2.0, "center", "bottom"), (0.0, 11.0, "center", "bottom")]
+    stagger += [(3.0, 2.0, "left", "bottom"), (-3.0, 2.0, "right", "bottom")]
+    place_labels(fig, [(t, stagger) for t in points], avoid=[ax.title])
+    fixed = [t for t in ax.texts if t not in marks and t not in points]
+    box = ax.get_window_extent()
+    from matplotlib.transforms import Bbox
+
+    circles = [
+        Bbox.from_bounds(x - 4.0, y - 4.0, 8.0, 8.0)
+        for x, y in ax.transData.transform([(c.rpm, c.frequency_hz) for c in inside] or [(0, 0)])
+    ]
+    crowded = place_labels(
+        fig, [(t, AROUND) for t in marks], within=box, avoid=[*fixed, *circles[: len(inside)]]
+    )
+    for text in crowded:  # no room beside its circle: the speed is in the table and CSV
+        text.set_visible(False)
+    handles, names = ax.get_legend_handles_labels()
+    if crowded:
+        names = [
+            f"{INSIDE},\n{len(crowded)} unlabelled (too close; in the CSV)" if n == INSIDE else n
+            for n in names
+        ]
+    fig.legend(handles, names, loc="lower center", ncol=3, fontsize=8)
     return fig
+
+
+def _clusters(ax: Any, crossings: Sequence[Crossing], radius_px: float) -> list[list[Crossing]]:
+    """Crossings in rpm order, those within ``radius_px`` of the one before them (on screen)
+    in one group, so that circles too close for a label each share one label."""
+    groups: list[list[Crossing]] = []
+    last = None
+    for c in sorted(crossings, key=lambda c: (c.rpm, c.frequency_hz)):
+        x, y = ax.transData.transform((c.rpm, c.frequency_hz))
+        if last is not None and np.hypot(x - last[0], y - last[1]) < radius_px:
+            groups[-1].append(c)
+        else:
+            groups.append([c])
+        last = (x, y)
+    return groups
 
 
 @dataclass(frozen=True)
 class AccelCurve:
-    """|θ̈| [rad/s², 0-peak] against rpm; ``style`` is a matplotlib fmt, ``bold`` a thick line."""
+    """|θ̈| [rad/s², 0-peak] against rpm; ``style`` is a matplotlib line style, ``bold`` a
+    thick line."""
 
     label: str
     rpm: np.ndarray
@@ -183,13 +245,14 @@ def order_response_figure(
 ) -> Any:
     """Accelerations against speed (top), gearbox/engine ratio (middle), loose-wheel inertia
     torque against drag torque (bottom, when given); the speed axis spans the curves, idle and
-    operating speeds are named above the frame."""
+    operating speeds are named above the frame (staggered where they would meet), legends stand
+    right of the axes and ``torque_note`` under the speed axis."""
     plt = pyplot()
     panels = 3 if drag else 2
     fig, axes = plt.subplots(
         panels,
         1,
-        figsize=(7.5, 2.6 * panels + 0.8),
+        figsize=(9.0, 2.6 * panels + 1.0),
         sharex=True,
         gridspec_kw={"height_ratios": [2.0] + [1.0] * (panels - 1)},
     )
@@ -204,55 +267,56 @@ def order_response_figure(
     # named above the frame: inside, the names would sit on the resonance peaks
     marks = [(idle_rpm, f"idle {idle_rpm:g} rpm", "0.3")] if idle_rpm is not None else []
     marks += [(rpm, f"{rpm:g} rpm", "tab:green") for rpm in operating_points]
+    names = []
     for rpm, text, color in marks:
-        top.annotate(
-            text,
-            (rpm, 1.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(0, 2),
-            textcoords="offset points",
-            va="bottom",
-            ha="center",
-            fontsize=7,
-            color=color,
-            annotation_clip=False,
+        names.append(
+            top.annotate(
+                text,
+                (rpm, 1.0),
+                xycoords=("data", "axes fraction"),
+                xytext=(0, 2),
+                textcoords="offset points",
+                va="bottom",
+                ha="center",
+                fontsize=7,
+                color=color,
+                annotation_clip=False,
+            )
         )
     for c in curves:
         top.plot(
             c.rpm,
             c.magnitude,
-            c.style,
-            lw=1.8 if c.bold else 0.8,
+            ls=c.style,
+            lw=1.8 if c.bold else 1.0,
             label=c.label,
-            alpha=1.0 if c.bold else 0.7,
+            alpha=1.0 if c.bold else 0.85,
             color=c.color,
         )
     top.set_yscale("log")
     plain_log_ticks(top.yaxis)
     top.set_ylabel("|θ̈| [rad/s², 0-peak]")
-    top.legend(fontsize=7, ncol=2, loc="best")
-    if torque_note:
-        top.annotate(
-            torque_note, (0.99, 0.02), xycoords="axes fraction", ha="right", fontsize=7, color="0.3"
-        )
+    legend_outside(top, fontsize=7, ncol=1 if len(curves) <= 12 else 2)
     mid = axes[1]
     for c in ratios:
-        mid.plot(c.rpm, c.magnitude, c.style, lw=1.4, label=c.label, color=c.color)
+        mid.plot(c.rpm, c.magnitude, ls=c.style, lw=1.4, label=c.label, color=c.color)
     mid.axhline(1.0, color="k", lw=0.8)
     mid.set_yscale("log")
     plain_log_ticks(mid.yaxis)
-    mid.set_ylabel("gearbox / engine [-]")
+    mid.set_ylabel("|θ̈_gearbox| / |θ̈_engine| [-]")
     seen: set[str] = set()
     for b in bands:
         if b.label not in seen:
             mid.axvspan(b.lo, b.lo, color=b.color, alpha=0.3, label=b.label)
             seen.add(b.label)
-    mid.legend(fontsize=7, loc="best")
+    legend_outside(mid, fontsize=7)
     if drag:
         bottom = axes[2]
         owners: dict[float, list[str]] = {}
         for c, threshold in drag:
-            line = bottom.plot(c.rpm, c.magnitude, c.style, lw=1.2, label=c.label, color=c.color)[0]
+            line = bottom.plot(
+                c.rpm, c.magnitude, ls=c.style, lw=1.2, label=c.label, color=c.color
+            )[0]
             owners.setdefault(threshold, []).append(line.get_color())
         for threshold, colors in owners.items():
             bottom.axhline(
@@ -265,12 +329,123 @@ def order_response_figure(
         bottom.set_yscale("log")
         plain_log_ticks(bottom.yaxis)
         bottom.set_ylabel("I·|θ̈| [N·m, 0-peak]")
-        bottom.legend(fontsize=7, loc="best")
+        legend_outside(bottom, fontsize=7)
     speeds = [np.asarray(c.rpm, dtype=float) for c in [*curves, *ratios] if len(c.rpm)]
     if speeds:
         axes[-1].set_xlim(min(float(r.min()) for r in speeds), max(float(r.max()) for r in speeds))
-    axes[-1].set_xlabel("engine speed [rpm]")
+    axes[-1].set_xlabel("engine speed [rpm]" + (f"\n{torque_note}" if torque_note else ""))
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
+    stagger = [(0.0, 2.0, "center", "bottom"), (0.0, 11.0, "center", "bottom")]
+    stagger += [(3.0, 2.0, "left", "bottom"), (-3.0, 2.0, "right", "bottom")]
+    for _ in range(2):  # the layout makes room for the names, the names follow the layout
+        place_labels(fig, [(t, stagger) for t in names])
+        fig.tight_layout()
     return fig
+
+
+#: most acceleration curves drawn before only the DOFs with a role (and the drag gears) are
+MAX_CURVES = 8
+
+#: roles named in the legend, in this order, and the watched loose gears after them
+ROLE_ORDER = ("engine", "flywheel", "secondary", "gearbox", "output", "vehicle")
+
+
+def shown_dofs(
+    dofs: Sequence[str],
+    roles: Mapping[str, str],
+    extra: Sequence[str] = (),
+    nodes: Sequence[str] = (),
+) -> dict[str, str]:
+    """Name → legend tag of the acceleration curves to draw: every DOF up to
+    :data:`MAX_CURVES`, beyond that those with a role, the watched loose gears (role ``watch``)
+    and ``extra`` (the drag-torque gears). A role may name a node folded into a DOF (one of
+    ``nodes``, e.g. an output shaft welded to its gear): it is drawn under its own name."""
+    known = [*dofs, *(n for n in nodes if n not in dofs)]
+    tags = {dof: role for role in reversed(ROLE_ORDER) if (dof := roles.get(role)) in known}
+    for gear in [w for w in roles.get("watch", "").split(",") if w] + list(extra):
+        if gear in known:
+            tags.setdefault(gear, "loose gear")
+    if len(dofs) <= MAX_CURVES:
+        return {d: tags.get(d, "") for d in known if d in dofs or d in tags}
+    return {d: tags[d] for d in known if d in tags}
+
+
+def orders_figure(
+    model: str,
+    roles: Mapping[str, str],
+    idle_rpm: float | None,
+    operating_rpm: Sequence[float],
+    variants: Sequence[tuple[str, Any, Any, Sequence[Any]]],
+    torque_note: str = "",
+) -> Any:
+    """The ``orders`` figure of one or two variants (name, OrderResponse, RatioRattle,
+    DragRattles): accelerations of the DOFs that matter (:func:`shown_dofs`), the gearbox /
+    engine ratio with its rattle ranges, and the drag-torque criterion. Two variants (SMF and
+    DMF) are told apart by line style (solid, dashed) and show the ratio's two DOFs only."""
+    compare = len(variants) > 1
+    styles = ("-", "--")
+    # engine and gearbox of each variant: four looks that stay apart in greyscale too
+    main_styles = {("engine", 0): "-", ("gearbox", 0): "--"}
+    if compare:
+        main_styles = {("engine", 0): "-", ("gearbox", 0): "-.", ("engine", 1): "--"}
+        main_styles[("gearbox", 1)] = ":"
+    ratio_colors = ("tab:red", "tab:blue")
+    curves, ratios, bands, drags = [], [], [], []
+    hidden = 0
+    for v, (name, response, ratio, drag) in enumerate(variants):
+        tag = f"{name} " if compare else ""
+        main = (ratio.engine, ratio.gearbox)
+        if compare:
+            chosen = {ratio.engine: "engine", ratio.gearbox: "gearbox"}
+        else:
+            system = response.problem.modal.system
+            chosen = shown_dofs(system.dofs, roles, [d.gear for d in drag], system.nodes)
+            for dof in main:
+                chosen.setdefault(dof, "engine" if dof == ratio.engine else "gearbox")
+            hidden = len([d for d in response.problem.dofs if d not in chosen])
+        others = 0
+        for dof in chosen:
+            if dof in main:
+                role = "engine" if dof == ratio.engine else "gearbox"
+                color, style = ("C0" if role == "engine" else "C1"), main_styles[(role, v)]
+            else:
+                color = f"C{2 + others % 8}"
+                style = LINESTYLES[(others + 2) % len(LINESTYLES)]
+                others += 1
+            label = f"{tag}{dof}" + (f" ({chosen[dof]})" if chosen[dof] else "")
+            curves.append(
+                AccelCurve(label, response.rpm, response.magnitude(dof), style, dof in main, color)
+            )
+        ratios.append(
+            AccelCurve(
+                f"{tag}{ratio.gearbox}/{ratio.engine}",
+                response.rpm,
+                ratio.ratio,
+                styles[v],
+                color=ratio_colors[v],
+            )
+        )
+        bands += [
+            Band(lo, hi, f"{tag}rattle (ratio > 1)", ratio_colors[v]) for lo, hi in ratio.ranges
+        ]
+        drags += [
+            (
+                AccelCurve(
+                    f"{tag}{d.gear}: I·|θ̈|",
+                    response.rpm,
+                    d.inertia_torque,
+                    styles[v],
+                    color=f"C{2 + k % 8}",
+                ),
+                d.drag_torque,
+            )
+            for k, d in enumerate(drag)
+        ]
+    order = variants[0][1].problem.harmonic.order
+    title = f"{model}: order {order:g} response" + (", SMF vs DMF" if compare else "")
+    if hidden:
+        title += f"\nshown: the DOFs with a role and the loose gears ({hidden} more in the CSV)"
+    return order_response_figure(
+        curves, ratios, bands, idle_rpm, list(operating_rpm), title, torque_note, drags or None
+    )
