@@ -141,14 +141,6 @@ PAPER = str(ROOT / "configs" / "paper.yaml")
 RWD = str(ROOT / "configs" / "rwd_propshaft.yaml")
 
 #: a DMF for the propshaft car, so that its dmf figures are drawn too
-RWD_DMF = """
-dmf:
-  primary_fraction: 0.6
-  secondary_fraction: 0.4
-  stiffness: 600 N*m/rad
-  clutch_stiffness: 8000 N*m/rad
-"""
-
 #: (commands) per driveline; the paper's with --dmf is the 15-DOF model
 PAPER_RUNS = [
     ["modes", PAPER],
@@ -206,9 +198,8 @@ def test_paper_figures_are_clean(chunk: int, tmp_path: Path, monkeypatch) -> Non
 
 def test_propshaft_figures_are_clean(tmp_path: Path, monkeypatch) -> None:
     """The same on the RWD propshaft car (separate crank and flywheel, 12 DOFs), with a DMF."""
-    config = tmp_path / "rwd_dmf.yaml"
-    config.write_text(Path(RWD).read_text() + RWD_DMF)
-    _check_runs(_rwd_runs(str(config)), tmp_path, monkeypatch)
+    assert "\ndmf:" in Path(RWD).read_text()  # the committed config carries its DMF
+    _check_runs(_rwd_runs(RWD), tmp_path, monkeypatch)
 
 
 def _chain_config(n: int) -> str:

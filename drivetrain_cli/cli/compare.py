@@ -113,8 +113,9 @@ def compare_run(
                 curves.append(Curve(f"{names[side_k]}: {dof}", grid, magnitude, style))
         figure = magnitude_figure(
             curves,
-            "|mobility| [rad/s/(N·m)]",
+            "mobility |θ̇/T| [rad/s/(N·m)], 0-peak",
             f"{names[0]} (solid) vs {names[1]} (dashed): unit torque at each engine DOF",
+            scale="log",
         )
         outputs.add("compare_frf.png", figure_bytes(figure))
 
