@@ -15,6 +15,7 @@ import numpy as np
 
 from ..model.assembly import System
 from .describe import describe_modes, strain_energy_fractions
+from .eigensolve import eigenpairs
 
 
 class PrecisionWarning(UserWarning):
@@ -71,24 +72,11 @@ def peak_entries(shapes: np.ndarray) -> np.ndarray:
 
 
 def rigid_body_modes(system: System) -> np.ndarray:
-    """(n, r) mass-normalised rigid-body modes, one per connected part of the DOF graph."""
-    modes = []
-    for part in system.components():
-        D = np.array([s.deflection[part] for s in system.springs if np.any(s.deflection[part])])
-        if D.size == 0:
-            local = np.ones((len(part), 1))
-        else:
-            _, sv, vt = np.linalg.svd(D)
-            tol = sv.max() * len(part) * 1e-12
-            rank = int(np.sum(sv > tol))
-            local = vt[rank:].T
-        for column in local.T:
-            mode = np.zeros(system.size)
-            mode[part] = column
-            mode /= np.sqrt(mode @ system.M @ mode)
-            pivot = mode[np.abs(mode).argmax()]
-            modes.append(mode * np.sign(pivot))
-    return np.array(modes).T if modes else np.zeros((system.size, 0))
+    """(n, r) mass-normalised rigid-body modes, one per connected part of the DOF graph.
+
+    Computed once at assembly from the parts and the speed ratios (:attr:`System.rigid_modes`).
+    """
+    return system.rigid_modes.copy()
 
 
 def kinematic_ratios(system: System, reference: str) -> np.ndarray:
@@ -125,10 +113,9 @@ def _rayleigh_quotients(system: System, shapes: np.ndarray) -> np.ndarray:
     """
     if not system.springs:
         return np.zeros(shapes.shape[1])
-    D = np.array([s.deflection for s in system.springs])
     k = np.array([s.stiffness for s in system.springs])
-    energy = k @ (D @ shapes) ** 2
-    return energy / np.einsum("ij,ij->j", shapes, system.M @ shapes)
+    energy = k @ system.deflect(shapes) ** 2
+    return energy / np.einsum("ij,ij->j", shapes, system.mass_times(shapes))
 
 
 def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
@@ -136,14 +123,9 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
 
     ``n_modes`` keeps the lowest modes (rigid-body modes included); None keeps all.
     """
-    L = np.linalg.cholesky(system.M)
-    Linv = np.linalg.inv(L)
-    A = Linv @ system.K @ Linv.T
-    A = 0.5 * (A + A.T)
-    lam, Y = np.linalg.eigh(A)
     rigid = rigid_body_modes(system)
     r = rigid.shape[1]
-    scale = max(abs(lam[-1]), np.finfo(float).tiny)
+    lam, X, scale = eigenpairs(system, n_modes)
     if r and lam[r - 1] > 1e-8 * scale:
         warnings.warn(
             f"{system.name}: rigid-body eigenvalue {lam[r - 1]:.3g} is not small against "
@@ -151,14 +133,14 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
             PrecisionWarning,
             stacklevel=2,
         )
-    if r < system.size and lam[r] < 1e-12 * scale:
+    if r < lam.size and lam[r] < 1e-12 * scale:
         warnings.warn(
             f"{system.name}: the lowest elastic eigenvalue {lam[r]:.3g} is within round-off of "
             f"zero (largest {scale:.3g}); the model is too badly scaled to resolve it",
             PrecisionWarning,
             stacklevel=2,
         )
-    elif r < system.size and eigenvalue_error_bound(lam[r], scale) > PRECISION_LIMIT:
+    elif r < lam.size and eigenvalue_error_bound(lam[r], scale) > PRECISION_LIMIT:
         warnings.warn(
             f"{system.name}: badly scaled model (highest/lowest natural frequency "
             f"{np.sqrt(scale / lam[r]):.3g}); the lowest natural frequencies may carry a relative "
@@ -166,10 +148,10 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
             PrecisionWarning,
             stacklevel=2,
         )
-    elastic = Linv.T @ Y[:, r:]
+    elastic = X[:, r:]
     if r:  # M-orthogonalise against the exact rigid-body modes (eigh only knows approximate ones)
-        elastic = elastic - rigid @ (rigid.T @ (system.M @ elastic))
-        elastic = elastic / np.sqrt(np.einsum("ij,ij->j", elastic, system.M @ elastic))
+        elastic = elastic - rigid @ (rigid.T @ system.mass_times(elastic))
+        elastic = elastic / np.sqrt(np.einsum("ij,ij->j", elastic, system.mass_times(elastic)))
     refined = _rayleigh_quotients(system, elastic)
     order = np.argsort(refined, kind="stable")  # repeated roots may swap by an ulp
     elastic = elastic[:, order]

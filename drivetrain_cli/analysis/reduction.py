@@ -267,7 +267,10 @@ def _guyan(system: System, kept: list[str]) -> System:
                 "keep one DOF of every connected part"
             )
         G[s] = -np.linalg.solve(Kss, system.K[np.ix_(s, m)])
-    springs = tuple(replace(sp, deflection=sp.deflection @ G) for sp in system.springs)
+    springs = tuple(
+        Spring.dense(sp.name, sp.group, sp.stiffness, sp.damping, sp.deflection @ G)
+        for sp in system.springs
+    )
     nodes = tuple(system.dofs[i] for i in m)
     return replace(
         system,
@@ -295,7 +298,7 @@ def _in_kept_coordinates(
     S = np.zeros((body.size, len(kept)))
     S[columns, np.arange(len(kept))] = np.array([scale_of[k] for k in kept]) / ratio
     springs = tuple(
-        Spring(sp.name, sp.group, sp.stiffness, sp.damping, sp.deflection @ S)
+        Spring.dense(sp.name, sp.group, sp.stiffness, sp.damping, sp.deflection @ S)
         for sp in body.springs
     )
     roles = {r: v for r, v in body.roles.items() if all(x in kept for x in v.split(",") if x)}

@@ -4,29 +4,66 @@ Rigid couplings (welds, rigid meshes) are constraints θ_node = T·θ_dof, elimi
 constraint transformation M = Tᵀ·J·T (Friswell et al., Dynamics of Rotating Machines, 2010, §2.4):
 inertias are reflected through the gear ratio squared. Each spring contributes k·d·dᵀ with d its
 deflection vector in DOF space: e_a − e_b for a shaft, Ra·e_a + Rb·e_b for a mesh (Eqs 13-19).
+
+Every row of T has one non-zero (a node moves with one DOF at its speed ratio), so Tᵀ·J·T is
+diagonal and each d has at most two non-zeros: assembly scatters them by index, O(springs + n).
 """
 
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 
 from ..errors import ModelError
-from .elements import Coupling, GearMesh, Shaft, is_rigid, ratio_b_over_a
+from .elements import GearMesh, Shaft, is_rigid, ratio_b_over_a
 from .network import Network
+
+RATIO_RTOL = 1e-9
+"""Relative tolerance of two speed ratios that rigid paths (or rigid-body motion) give a DOF."""
 
 
 @dataclass(frozen=True)
 class Spring:
-    """A flexible coupling seen in DOF space: strain energy ½·k·(d·θ)²."""
+    """A flexible coupling seen in DOF space: strain energy ½·k·(d·θ)².
+
+    d is stored sparse: ``values`` [1 for shafts, m for meshes] at DOF positions ``index`` of a
+    model of ``size`` DOFs; :attr:`deflection` is the dense (size,) vector.
+    """
 
     name: str
     group: str
     stiffness: float  # [N·m/rad] for shafts, [N/m] for meshes
     damping: float  # same basis as stiffness, per second
-    deflection: np.ndarray  # d, shape (n_dofs,): [1] for shafts, [m] for meshes
+    index: np.ndarray  # (p,) int, ascending
+    values: np.ndarray  # (p,) non-zero entries of d
+    size: int
+
+    @classmethod
+    def dense(
+        cls, name: str, group: str, stiffness: float, damping: float, deflection: np.ndarray
+    ) -> Spring:
+        """A spring from its dense deflection vector d, shape (n,)."""
+        d = np.asarray(deflection, dtype=float)
+        index = np.flatnonzero(d)
+        return cls(name, group, stiffness, damping, index, d[index], d.size)
+
+    @property
+    def deflection(self) -> np.ndarray:
+        """d, shape (size,): d·θ is the spring's deflection [rad for shafts, m for meshes]."""
+        d = np.zeros(self.size)
+        d[self.index] = self.values
+        return d
+
+
+@dataclass(frozen=True)
+class _Known:
+    """What assembly knows for free, so that :class:`System` need not find it in O(n²)."""
+
+    diagonal_mass: bool
+    dampers: bool
 
 
 @dataclass(frozen=True)
@@ -37,6 +74,10 @@ class System:
     coupling-damper [N·m·s/rad] matrices. T : (n_nodes, n) constraint matrix, θ_node = T·θ_dof.
     nodes : names of the network inertias (rows of T). springs : the flexible couplings.
     renamed : DOF names of the base driveline that a variant replaced (see ``Network.renamed``).
+
+    Derived once, at construction: ``parts``, the connected parts of the DOF graph (DOF indices,
+    ascending), and ``rigid_modes``, (n, r) mass-normalised rigid-body modes, one per part that
+    can turn freely (see :func:`rigid_kinematics`).
     """
 
     name: str
@@ -49,6 +90,33 @@ class System:
     springs: tuple[Spring, ...]
     roles: dict[str, str]
     renamed: dict[str, str] = field(default_factory=dict)
+    known: InitVar[_Known | None] = None
+    parts: tuple[tuple[int, ...], ...] = field(init=False, repr=False, compare=False)
+    rigid_modes: np.ndarray = field(init=False, repr=False, compare=False)
+    diagonal_mass: bool = field(init=False, repr=False, compare=False)
+    dampers: bool = field(init=False, repr=False, compare=False)
+    _padded: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self, known: _Known | None) -> None:
+        if known is None:
+            M = self.M
+            known = _Known(
+                diagonal_mass=not np.any(M - np.diag(np.diag(M))),
+                dampers=bool(np.any(self.C != 0.0)),
+            )
+        object.__setattr__(self, "diagonal_mass", known.diagonal_mass)
+        object.__setattr__(self, "dampers", known.dampers)
+        mass = np.diagonal(self.M) if known.diagonal_mass else self.M
+        parts, modes = rigid_kinematics(self.springs, self.size, mass)
+        object.__setattr__(self, "parts", parts)
+        object.__setattr__(self, "rigid_modes", modes)
+        width = max((sp.index.size for sp in self.springs), default=0)
+        idx = np.zeros((len(self.springs), width), dtype=int)
+        val = np.zeros((len(self.springs), width))
+        for row, sp in enumerate(self.springs):
+            idx[row, : sp.index.size] = sp.index
+            val[row, : sp.index.size] = sp.values
+        object.__setattr__(self, "_padded", (idx, val))
 
     @property
     def size(self) -> int:
@@ -86,115 +154,216 @@ class System:
 
     @property
     def has_dampers(self) -> bool:
-        return bool(np.any(self.C != 0.0))
+        return self.dampers
 
     def components(self) -> list[list[int]]:
         """Connected parts of the DOF graph (each moves as a rigid body at 0 Hz)."""
-        adjacency: dict[int, set[int]] = {i: set() for i in range(self.size)}
-        for spring in self.springs:
-            ends = np.flatnonzero(spring.deflection)
-            for i in ends:
-                adjacency[int(i)].update(int(j) for j in ends if j != i)
-        seen: set[int] = set()
-        parts: list[list[int]] = []
-        for start in range(self.size):
-            if start in seen:
-                continue
-            part, queue = [], deque([start])
-            seen.add(start)
-            while queue:
-                i = queue.popleft()
-                part.append(i)
-                for j in sorted(adjacency[i] - seen):
-                    seen.add(j)
-                    queue.append(j)
-            parts.append(sorted(part))
-        return parts
+        return [list(p) for p in self.parts]
+
+    def deflect(self, X: np.ndarray) -> np.ndarray:
+        """D·X for X of shape (n, m): each spring's deflection in each column, O(springs·m)."""
+        idx, val = self._padded
+        out = np.zeros((idx.shape[0], X.shape[1]), dtype=np.result_type(X, float))
+        for k in range(idx.shape[1]):
+            out += val[:, k, None] * X[idx[:, k]]
+        return out
+
+    def mass_times(self, X: np.ndarray) -> np.ndarray:
+        """M·X for X of shape (n, ...) [kg·m² times X], O(n) per column when M is diagonal."""
+        if self.diagonal_mass:
+            d = np.diagonal(self.M)
+            return d.reshape((-1,) + (1,) * (X.ndim - 1)) * X
+        return self.M @ X
+
+    def deflection_matrix(self) -> np.ndarray:
+        """(n_springs, n) D whose rows are the springs' deflection vectors d."""
+        D = np.zeros((len(self.springs), self.size))
+        for row, s in enumerate(self.springs):
+            D[row, s.index] = s.values
+        return D
 
 
-def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str]]:
-    """θ_node = T·θ_dof for the rigid couplings; DOF names are each group's first node."""
-    names = list(network.names)
-    index = {n: i for i, n in enumerate(names)}
-    rigid: dict[int, list[tuple[int, float]]] = {i: [] for i in range(len(names))}
-    for c in network.couplings:
-        if is_rigid(c):
-            r = ratio_b_over_a(c)
-            rigid[index[c.a]].append((index[c.b], r))
-            rigid[index[c.b]].append((index[c.a], 1.0 / r))
-    ratio: dict[int, tuple[int, float]] = {}
-    masters: list[int] = []
-    for start in range(len(names)):
-        if start in ratio:
+def rigid_kinematics(
+    springs: Sequence[Spring], n: int, mass: np.ndarray
+) -> tuple[tuple[tuple[int, ...], ...], np.ndarray]:
+    """Connected parts of the DOF graph and their mass-normalised rigid-body modes.
+
+    A rigid-body mode leaves every spring undeflected, d·φ = 0 (Friswell et al. 2010, §2.4).
+    For a spring on two DOFs, vi·φi + vj·φj = 0 fixes the speed ratio φj/φi = −vi/vj, so a
+    part whose springs all join two DOFs at consistent ratios has one mode in closed form, found
+    by a walk over its springs. A part with a spring on one DOF, on more than two (a condensed
+    model), or with ratios that disagree around a loop, gets the null space of its deflection
+    vectors from an SVD. Modes are scaled to φᵀ·M·φ = 1 [1/√(kg·m²)] with the largest entry
+    positive. ``mass`` is M's diagonal (n,) when M is diagonal, else M (n, n).
+    """
+    neighbours: list[list[tuple[int, float]]] = [[] for _ in range(n)]
+    special = np.zeros(n, dtype=bool)  # DOFs of springs the closed form does not cover
+    for s in springs:
+        idx = s.index
+        if idx.size == 2:
+            i, j = int(idx[0]), int(idx[1])
+            r = -float(s.values[0]) / float(s.values[1])
+            neighbours[i].append((j, r))
+            neighbours[j].append((i, 1.0 / r))
+        elif idx.size:
+            special[idx] = True
+            for i, j in zip(idx[:-1], idx[1:], strict=True):
+                neighbours[int(i)].append((int(j), np.nan))
+                neighbours[int(j)].append((int(i), np.nan))
+    ratio = np.full(n, np.nan)
+    parts: list[tuple[int, ...]] = []
+    modes: list[np.ndarray] = []
+    for start in range(n):
+        if not np.isnan(ratio[start]):
             continue
-        column = len(masters)
-        masters.append(start)
-        ratio[start] = (column, 1.0)
-        queue = deque([start])
+        ratio[start] = 1.0
+        part, queue, clean = [start], deque([start]), True
         while queue:
             i = queue.popleft()
-            for j, r in rigid[i]:
-                value = ratio[i][1] * r
-                if j not in ratio:
-                    ratio[j] = (column, value)
+            for j, r in neighbours[i]:
+                value = ratio[i] * r
+                if np.isnan(ratio[j]):
+                    ratio[j] = 1.0 if np.isnan(value) else value
+                    part.append(j)
                     queue.append(j)
-                elif not np.isclose(ratio[j][1], value, rtol=1e-9):
-                    raise ModelError(
-                        f"rigid links lock {names[j]!r}: two rigid paths give it different speed "
-                        "ratios; make one of the meshes flexible or remove a weld"
-                    )
-    T = np.zeros((len(names), len(masters)))
-    for node, (column, value) in ratio.items():
-        T[node, column] = value
-    return T, [names[m] for m in masters]
+                elif not abs(ratio[j] - value) <= 1e-12 * abs(ratio[j]):
+                    clean = False  # NaN too; the SVD decides (with its own rank tolerance)
+        index = np.array(sorted(part))
+        parts.append(tuple(int(i) for i in index))
+        if clean and not special[index].any():
+            local = ratio[index][:, None]
+        else:
+            local = _null_space(springs, index)
+        for column in local.T:
+            mode = np.zeros(n)
+            mode[index] = column
+            if mass.ndim == 1:
+                norm = float(np.sum(mass[index] * column * column))
+            else:
+                norm = float(column @ mass[np.ix_(index, index)] @ column)
+            mode /= np.sqrt(norm)
+            modes.append(mode * np.sign(mode[np.abs(mode).argmax()]))
+    rigid = np.array(modes).T if modes else np.zeros((n, 0))
+    return tuple(parts), rigid
 
 
-def _deflection(c: Coupling, T: np.ndarray, index: dict[str, int]) -> np.ndarray:
-    """d with d·θ the spring's deflection; terms that cancel to round-off are exactly 0.
+def _null_space(springs: Sequence[Spring], index: np.ndarray) -> np.ndarray:
+    """(len(index), r) basis of {x : d[index]·x = 0 for every spring touching ``index``}."""
+    position = {int(i): k for k, i in enumerate(index)}
+    rows = []
+    for s in springs:
+        if s.index.size and int(s.index[0]) in position:
+            row = np.zeros(index.size)
+            row[[position[int(i)] for i in s.index]] = s.values
+            rows.append(row)
+    if not rows:
+        return np.ones((index.size, 1))
+    _, sv, vt = np.linalg.svd(np.array(rows))
+    rank = int(np.sum(sv > sv.max() * index.size * 1e-12))
+    return vt[rank:].T
 
-    A spring whose ends are rigidly tied through another path (both ends in one DOF, at the
-    speed ratio the spring itself imposes) carries no load; without the clean-up its d would be
-    ~1e-18 and hide a rigid-body mode.
+
+def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndarray, np.ndarray]:
+    """θ_node = T·θ_dof for the rigid couplings; DOF names are each group's first node.
+
+    Returns T (n_nodes, n), the DOF names, and per node its DOF column and speed ratio (the one
+    non-zero of its row of T). Every rigid link is checked at once against the ratios found.
     """
-    if isinstance(c, GearMesh):
-        ta, tb = c.radius_a * T[index[c.a]], c.radius_b * T[index[c.b]]
+    names = list(network.names)
+    index = {n: i for i, n in enumerate(names)}
+    links = [(index[c.a], index[c.b], ratio_b_over_a(c)) for c in network.couplings if is_rigid(c)]
+    column = np.full(len(names), -1)
+    value = np.ones(len(names))
+    masters: list[int] = []
+    if links:
+        rigid: dict[int, list[tuple[int, float]]] = {}
+        for a, b, r in links:
+            rigid.setdefault(a, []).append((b, r))
+            rigid.setdefault(b, []).append((a, 1.0 / r))
+        for start in range(len(names)):
+            if column[start] >= 0:
+                continue
+            column[start] = len(masters)
+            masters.append(start)
+            queue = deque([start])
+            while queue:
+                i = queue.popleft()
+                for j, r in rigid.get(i, ()):
+                    if column[j] < 0:
+                        column[j] = column[start]
+                        value[j] = value[i] * r
+                        queue.append(j)
+        a, b, r = (np.array(v) for v in zip(*links, strict=True))
+        forward = np.isclose(value[b], value[a] * r, rtol=RATIO_RTOL)
+        backward = np.isclose(value[a], value[b] / r, rtol=RATIO_RTOL)
+        bad = np.flatnonzero(~(forward & backward))
+        if bad.size:
+            k = int(bad[0])
+            node = names[int(b[k]) if not forward[k] else int(a[k])]
+            raise ModelError(
+                f"rigid links lock {node!r}: two rigid paths give it different speed "
+                "ratios; make one of the meshes flexible or remove a weld"
+            )
     else:
-        ta, tb = T[index[c.a]], -T[index[c.b]]
-    d = ta + tb
-    d[np.abs(d) <= 1e-12 * (np.abs(ta) + np.abs(tb))] = 0.0
-    return d
+        column = np.arange(len(names))
+        masters = list(range(len(names)))
+    T = np.zeros((len(names), len(masters)))
+    T[np.arange(len(names)), column] = value
+    return T, [names[m] for m in masters], column, value
 
 
 def assemble(network: Network) -> System:
-    """Build M, K, C of ``network`` (paper Eqs 1-19 for the transmission template)."""
-    T, dofs = _constraint_matrix(network)
-    index = {n: i for i, n in enumerate(network.names)}
-    J = np.array([i.inertia for i in network.inertias])
-    M = T.T @ (J[:, None] * T)
-    springs = []
-    for c in network.couplings:
-        if is_rigid(c):
-            continue
-        assert isinstance(c, Shaft | GearMesh) and c.stiffness is not None
-        springs.append(
-            Spring(c.name, c.group or c.name, c.stiffness, c.damping, _deflection(c, T, index))
-        )
+    """Build M, K, C of ``network`` (paper Eqs 1-19 for the transmission template).
+
+    M = Tᵀ·J·T is diagonal, M_cc = Σ J·t² over the nodes of DOF c [kg·m²]; K = Σ k·d·dᵀ and
+    C = Σ c·d·dᵀ are scattered from the two entries of each d (C only if a coupling has a damper).
+    """
+    T, dofs, column, ratio = _constraint_matrix(network)
     n = len(dofs)
-    K = np.zeros((n, n))
-    C = np.zeros((n, n))
-    for s in springs:
-        outer = np.outer(s.deflection, s.deflection)
-        K += s.stiffness * outer
-        C += s.damping * outer
-    diagonal = np.diag(M)
-    for name, value in zip(dofs, diagonal, strict=True):
-        if not value > 0.0:
+    index = {name: i for i, name in enumerate(network.names)}
+    J = np.array([i.inertia for i in network.inertias])
+    diagonal = np.zeros(n)
+    np.add.at(diagonal, column, ratio * (J * ratio))
+    for name, m in zip(dofs, diagonal, strict=True):
+        if not m > 0.0:
             raise ModelError(
                 f"DOF {name!r} has zero inertia, so the mass matrix is singular; give it an "
                 "inertia or weld it to a neighbour"
             )
-    if np.linalg.cond(M) > 1e14:
+    # cond₂ of a diagonal positive M is the ratio of its extreme entries (Golub & Van Loan §2.7)
+    if diagonal.max() > 1e14 * diagonal.min():
         raise ModelError("the mass matrix is numerically singular (condition number > 1e14)")
+    M = np.zeros((n, n))
+    M[np.arange(n), np.arange(n)] = diagonal
+
+    flexible = [c for c in network.couplings if not is_rigid(c)]
+    springs: list[Spring] = []
+    entries = np.zeros((len(flexible), 4))  # ca, cb, va, vb
+    for k, c in enumerate(flexible):
+        assert isinstance(c, Shaft | GearMesh) and c.stiffness is not None
+        a, b = index[c.a], index[c.b]
+        if isinstance(c, GearMesh):
+            ta, tb = c.radius_a * ratio[a], c.radius_b * ratio[b]
+        else:
+            ta, tb = ratio[a], -ratio[b]
+        ca, cb = int(column[a]), int(column[b])
+        if ca == cb:  # both ends in one DOF: the terms cancel to round-off when tied rigidly
+            total = ta + tb
+            if abs(total) <= 1e-12 * (abs(ta) + abs(tb)):
+                total = 0.0
+            idx, val = (np.array([ca]), np.array([total])) if total else (_EMPTY_I, _EMPTY_F)
+            ta, tb = total, 0.0
+        elif ca < cb:
+            idx, val = np.array([ca, cb]), np.array([ta, tb])
+        else:
+            idx, val = np.array([cb, ca]), np.array([tb, ta])
+        entries[k] = (ca, cb, ta, tb)
+        springs.append(Spring(c.name, c.group or c.name, c.stiffness, c.damping, idx, val, n))
+    stiffness = np.array([s.stiffness for s in springs])
+    damping = np.array([s.damping for s in springs])
+    K = _scatter(n, entries, stiffness)
+    dampers = bool(np.any(damping != 0.0))
+    C = _scatter(n, entries, damping) if dampers else np.zeros((n, n))
     return System(
         name=network.name,
         dofs=tuple(dofs),
@@ -206,4 +375,50 @@ def assemble(network: Network) -> System:
         springs=tuple(springs),
         roles=dict(network.roles),
         renamed=dict(network.renamed),
+        known=_Known(diagonal_mass=True, dampers=dampers),
     )
+
+
+_EMPTY_I = np.zeros(0, dtype=int)
+_EMPTY_F = np.zeros(0)
+
+
+def _scatter(n: int, entries: np.ndarray, coefficient: np.ndarray) -> np.ndarray:
+    """(n, n) Σ coefficient·d·dᵀ from each spring's (ca, cb, va, vb), added in spring order.
+
+    Each term is (vi·vj)·k as in k·outer(d, d), so the sums equal a dense accumulation bit for bit.
+    """
+    A = np.zeros((n, n))
+    if not len(entries):
+        return A
+    ca, cb = entries[:, 0].astype(int), entries[:, 1].astype(int)
+    va, vb = entries[:, 2], entries[:, 3]
+    rows = np.stack([ca, ca, cb, cb], axis=1).ravel()
+    cols = np.stack([ca, cb, ca, cb], axis=1).ravel()
+    terms = np.stack([va * va, va * vb, vb * va, vb * vb], axis=1) * coefficient[:, None]
+    np.add.at(A, (rows, cols), terms.ravel())
+    return A
+
+
+def sparse_matrices(system: System) -> tuple[object, object]:
+    """(K, M) of ``system`` as scipy CSC matrices, K built from the springs in O(springs + n).
+
+    scipy.sparse is imported here only, for the large-model paths.
+    """
+    import scipy.sparse as sp
+
+    rows, cols, vals = [], [], []
+    for s in system.springs:
+        i, v = s.index, s.values
+        rows.append(np.repeat(i, i.size))
+        cols.append(np.tile(i, i.size))
+        vals.append(np.outer(v, v).ravel() * s.stiffness)
+    n = system.size
+    if rows:
+        K = sp.coo_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
+        ).tocsc()
+    else:
+        K = sp.csc_matrix((n, n))
+    M = sp.diags(np.diag(system.M)).tocsc() if system.diagonal_mass else sp.csc_matrix(system.M)
+    return K, M
