@@ -15,9 +15,8 @@ def strain_energy_fractions(system: System, shapes: np.ndarray) -> np.ndarray:
     """(n_springs, m) fraction of each mode's strain energy ½·k·(d·φ)² held by each spring."""
     if not system.springs:
         return np.zeros((0, shapes.shape[1]))
-    D = np.array([s.deflection for s in system.springs])
     k = np.array([s.stiffness for s in system.springs])
-    energy = k[:, None] * (D @ shapes) ** 2
+    energy = k[:, None] * system.deflect(shapes) ** 2
     total = energy.sum(axis=0)
     return energy / np.where(total > 0.0, total, 1.0)
 
@@ -26,12 +25,9 @@ def describe_modes(system: System, shapes: np.ndarray, omega: np.ndarray) -> tup
     """One short description per mode: the dominant spring group, and a second one if strong."""
     fractions = strain_energy_fractions(system, shapes)
     groups = sorted({s.group for s in system.springs})
-    by_group = np.array(
-        [
-            fractions[[i for i, s in enumerate(system.springs) if s.group == g]].sum(axis=0)
-            for g in groups
-        ]
-    ).reshape(len(groups), shapes.shape[1])
+    position = {g: i for i, g in enumerate(groups)}
+    by_group = np.zeros((len(groups), shapes.shape[1]))
+    np.add.at(by_group, [position[s.group] for s in system.springs], fractions)
     names = []
     surging = "vehicle" in system.roles and len(system.components()) == 1
     for mode in range(shapes.shape[1]):

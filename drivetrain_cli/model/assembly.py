@@ -21,6 +21,10 @@ from ..errors import ModelError
 from .elements import GearMesh, Shaft, is_rigid, ratio_b_over_a
 from .network import Network
 
+DENSE_LIMIT = 2000
+"""Models up to this many DOFs hold dense M, K, C, T; larger ones scipy.sparse CSR matrices
+(a dense 10,000-DOF matrix is 800 MB that the kernel must zero before use)."""
+
 RATIO_RTOL = 1e-9
 """Relative tolerance of two speed ratios that rigid paths (or rigid-body motion) give a DOF."""
 
@@ -72,6 +76,7 @@ class System:
 
     dofs : DOF names, length n. M, K, C : (n, n) inertia [kg·m²], stiffness [N·m/rad] and
     coupling-damper [N·m·s/rad] matrices. T : (n_nodes, n) constraint matrix, θ_node = T·θ_dof.
+    All four are dense arrays, or scipy.sparse CSR arrays beyond :data:`DENSE_LIMIT` DOFs.
     nodes : names of the network inertias (rows of T). springs : the flexible couplings.
     renamed : DOF names of the base driveline that a variant replaced (see ``Network.renamed``).
 
@@ -106,7 +111,7 @@ class System:
             )
         object.__setattr__(self, "diagonal_mass", known.diagonal_mass)
         object.__setattr__(self, "dampers", known.dampers)
-        mass = np.diagonal(self.M) if known.diagonal_mass else self.M
+        mass = _diagonal(self.M) if known.diagonal_mass else self.M
         parts, modes = rigid_kinematics(self.springs, self.size, mass)
         object.__setattr__(self, "parts", parts)
         object.__setattr__(self, "rigid_modes", modes)
@@ -135,8 +140,7 @@ class System:
         if dof in self.dofs:
             return self.dofs.index(dof)
         if dof in self.nodes:
-            column = int(np.flatnonzero(self.T[self.nodes.index(dof)])[0])
-            return column
+            return int(np.flatnonzero(self._node_row(dof))[0])
         raise ModelError(f"no DOF named {dof!r}; known DOFs: {', '.join(self.dofs)}")
 
     def selector(self, name: str) -> np.ndarray:
@@ -147,7 +151,7 @@ class System:
         response of ``name`` to it, for any receptance-like H of shape (n, ...).
         """
         if name in self.nodes:
-            return self.T[self.nodes.index(name)].copy()
+            return self._node_row(name)
         row = np.zeros(self.size)
         row[self.index(name)] = 1.0
         return row
@@ -160,6 +164,11 @@ class System:
         """Connected parts of the DOF graph (each moves as a rigid body at 0 Hz)."""
         return [list(p) for p in self.parts]
 
+    def _node_row(self, node: str) -> np.ndarray:
+        """Row of T for ``node``, dense (n,)."""
+        row = self.T[[self.nodes.index(node)]]
+        return np.asarray(row.todense() if hasattr(row, "todense") else row)[0].copy()
+
     def deflect(self, X: np.ndarray) -> np.ndarray:
         """D·X for X of shape (n, m): each spring's deflection in each column, O(springs·m)."""
         idx, val = self._padded
@@ -171,7 +180,7 @@ class System:
     def mass_times(self, X: np.ndarray) -> np.ndarray:
         """M·X for X of shape (n, ...) [kg·m² times X], O(n) per column when M is diagonal."""
         if self.diagonal_mass:
-            d = np.diagonal(self.M)
+            d = _diagonal(self.M)
             return d.reshape((-1,) + (1,) * (X.ndim - 1)) * X
         return self.M @ X
 
@@ -307,8 +316,7 @@ def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndar
     else:
         column = np.arange(len(names))
         masters = list(range(len(names)))
-    T = np.zeros((len(names), len(masters)))
-    T[np.arange(len(names)), column] = value
+    T = _matrix(len(names), len(masters), np.arange(len(names)), column, value)
     return T, [names[m] for m in masters], column, value
 
 
@@ -333,8 +341,7 @@ def assemble(network: Network) -> System:
     # cond₂ of a diagonal positive M is the ratio of its extreme entries (Golub & Van Loan §2.7)
     if diagonal.max() > 1e14 * diagonal.min():
         raise ModelError("the mass matrix is numerically singular (condition number > 1e14)")
-    M = np.zeros((n, n))
-    M[np.arange(n), np.arange(n)] = diagonal
+    M = _matrix(n, n, np.arange(n), np.arange(n), diagonal)
 
     flexible = [c for c in network.couplings if not is_rigid(c)]
     springs: list[Spring] = []
@@ -362,8 +369,8 @@ def assemble(network: Network) -> System:
     stiffness = np.array([s.stiffness for s in springs])
     damping = np.array([s.damping for s in springs])
     K = _scatter(n, entries, stiffness)
-    dampers = bool(np.any(damping != 0.0))
-    C = _scatter(n, entries, damping) if dampers else np.zeros((n, n))
+    dampers = any(s.damping != 0.0 and s.index.size for s in springs)  # C ≠ 0 exactly then
+    C = _scatter(n, entries, damping) if dampers else _matrix(n, n, _EMPTY_I, _EMPTY_I, _EMPTY_F)
     return System(
         name=network.name,
         dofs=tuple(dofs),
@@ -388,16 +395,31 @@ def _scatter(n: int, entries: np.ndarray, coefficient: np.ndarray) -> np.ndarray
 
     Each term is (vi·vj)·k as in k·outer(d, d), so the sums equal a dense accumulation bit for bit.
     """
-    A = np.zeros((n, n))
     if not len(entries):
-        return A
+        return _matrix(n, n, _EMPTY_I, _EMPTY_I, _EMPTY_F)
     ca, cb = entries[:, 0].astype(int), entries[:, 1].astype(int)
     va, vb = entries[:, 2], entries[:, 3]
     rows = np.stack([ca, ca, cb, cb], axis=1).ravel()
     cols = np.stack([ca, cb, ca, cb], axis=1).ravel()
     terms = np.stack([va * va, va * vb, vb * va, vb * vb], axis=1) * coefficient[:, None]
-    np.add.at(A, (rows, cols), terms.ravel())
+    return _matrix(n, n, rows, cols, terms.ravel())
+
+
+def _matrix(rows: int, cols: int, i: np.ndarray, j: np.ndarray, v: np.ndarray) -> object:
+    """(rows, cols) Σ v at (i, j), duplicates added in the order given: a dense array, or a
+    scipy.sparse CSR array beyond :data:`DENSE_LIMIT` (scipy imported only then)."""
+    if max(rows, cols) > DENSE_LIMIT:
+        import scipy.sparse as sp
+
+        return sp.csr_array((v, (i, j)), shape=(rows, cols))
+    A = np.zeros((rows, cols))
+    np.add.at(A.ravel(), i * cols + j, v)
     return A
+
+
+def _diagonal(A: object) -> np.ndarray:
+    """The diagonal of a dense or scipy.sparse matrix, (n,)."""
+    return A.diagonal() if hasattr(A, "tocsr") else np.diagonal(A)  # type: ignore[union-attr]
 
 
 def sparse_matrices(system: System) -> tuple[object, object]:
@@ -407,6 +429,8 @@ def sparse_matrices(system: System) -> tuple[object, object]:
     """
     import scipy.sparse as sp
 
+    if hasattr(system.K, "tocsc"):
+        return system.K.tocsc(), system.M.tocsc()  # type: ignore[attr-defined]
     rows, cols, vals = [], [], []
     for s in system.springs:
         i, v = s.index, s.values
