@@ -82,7 +82,7 @@ def test_two_disk_modal_damping_closed_form() -> None:
     assert interpolated.imag == pytest.approx(elastic.imag, rel=1e-2)
 
 
-def test_viscous_damper_goes_direct_and_matches_closed_form() -> None:
+def test_viscous_damper_matches_closed_form() -> None:
     """A dashpot c on the shaft: (k + iωc) replaces k in the 2×2 inverse."""
     J1, J2, k, c = 0.05, 0.02, 900.0, 0.8
     modal = solve_modes(assemble(two_disks(J1, J2, k, c)))
@@ -91,7 +91,7 @@ def test_viscous_damper_goes_direct_and_matches_closed_form() -> None:
     kc = k + 1j * w * c
     det = (kc - w**2 * J1) * (kc - w**2 * J2) - kc**2
     H = frequency_response(modal, f, "a", ModalDamping((0.0,)))
-    assert H.method == "direct solve"
+    assert H.method == "complex modal superposition"
     np.testing.assert_allclose(H.receptance[0], (kc - w**2 * J2) / det, rtol=1e-10)
     np.testing.assert_allclose(H.receptance[1], kc / det, rtol=1e-10)
 
@@ -122,7 +122,7 @@ def test_damped_network_matches_independent_direct_solve() -> None:
     C = s.C + s.M @ phi @ np.diag(2 * zeta * modal.omega) @ phi.T @ s.M
     force = np.eye(s.size)[0]
     result = frequency_response(modal, f, "e")
-    assert result.method == "direct solve"
+    assert result.method == "complex modal superposition"
     expected = direct_solve(s.M, s.K, C, force, f)
     np.testing.assert_allclose(
         result.receptance, expected, rtol=1e-9, atol=1e-12 * np.abs(expected).max()

@@ -4,7 +4,9 @@ Receptance H = θ/T [rad/(N·m)], mobility Y = iω·H = θ̇/T (Eq 31) [rad/s/(N
 −ω²·H = θ̈/T, and motion transmissibility TR_αj = θ̇α/θ̇j = Hαj/Hjj (Eq 32). All amplitudes are
 0-peak. With proportional damping the response is the modal sum
 H = Σ φr·φrᵀ / (ωr² − ω² + 2i·ζr·ωr·ω) (Ewins, Modal Testing, 2000, Eq 2.68); with dampers on
-couplings it is a batched direct solve of (K − ω²M + iωC)·θ = T.
+couplings it is a sum over the complex modes of the first-order system (Ewins §2.7, see
+:mod:`.complex_modes`), and :func:`direct_response` solves (K − ω²M + iωC)·θ = T per frequency
+as the reference.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.assembly import System
+from .complex_modes import modal_sum_response, state_space_modes
 from .damping import Damping, ModalDamping, damping_ratios, modal_damping_matrix
 from .modal import ModalResult
 
@@ -168,20 +171,37 @@ def frequency_response(
         H = modal.shapes @ weights
         method = "modal superposition"
     else:
-        C = system.C + modal_damping_matrix(modal, zeta)
-        Z = (
-            system.K[None, :, :]
-            - (w**2)[:, None, None] * system.M[None, :, :]
-            + 1j * w[:, None, None] * C[None, :, :]
-        )
-        rhs = np.zeros((w.size, system.size, 1), dtype=complex)
-        rhs[:, :, 0] = force
-        try:
-            H = np.linalg.solve(Z, rhs)[:, :, 0].T
-        except np.linalg.LinAlgError:
-            raise ModelError(
-                "the dynamic stiffness K − ω²M + iωC is singular on the grid (0 Hz on a free "
-                "driveline, or an undamped mode); leave that frequency out"
-            ) from None
-        method = "direct solve"
+        H = modal_sum_response(state_space_modes(modal, damping), force, w)
+        method = "complex modal superposition"
     return FrequencyResponse(system, excitation, f, H, method)
+
+
+def direct_response(
+    modal: ModalResult,
+    frequencies_hz: np.ndarray,
+    excitation: str,
+    damping: Damping | None = None,
+) -> np.ndarray:
+    """(n, f) receptance by a direct solve of (K − ω²M + iωC)·θ = T at each frequency [rad/(N·m)].
+
+    C is the system's dampers plus the modal damping matrix (Clough & Penzien 1993, ch. 12).
+    O(n³·f) time and O(f·n²) memory: the reference that the modal sums are tested against.
+    """
+    system = modal.system
+    zeta = damping_ratios(modal, damping or ModalDamping())
+    C = system.C + modal_damping_matrix(modal, zeta)
+    w = 2.0 * np.pi * np.asarray(frequencies_hz, dtype=float)
+    Z = (
+        system.K[None, :, :]
+        - (w**2)[:, None, None] * system.M[None, :, :]
+        + 1j * w[:, None, None] * C[None, :, :]
+    )
+    rhs = np.zeros((w.size, system.size, 1), dtype=complex)
+    rhs[:, :, 0] = unit_torque(system, excitation)
+    try:
+        return np.linalg.solve(Z, rhs)[:, :, 0].T
+    except np.linalg.LinAlgError:
+        raise ModelError(
+            "the dynamic stiffness K − ω²M + iωC is singular on the grid (0 Hz on a free "
+            "driveline, or an undamped mode); leave that frequency out"
+        ) from None

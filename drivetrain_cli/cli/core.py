@@ -8,6 +8,7 @@ import numpy as np
 import typer
 
 from ..analysis import ModalResult, frequency_response, kinematic_ratios, solve_modes
+from ..analysis.complex_modes import damped_modes
 from ..analysis.peaks import resonance_peaks
 from ..config import LoadedConfig
 from ..model import System
@@ -84,7 +85,7 @@ def modes_run(
     plots: bool = True,
 ) -> Run:
     """Solve the modes of ``system`` and stage ``modes.csv``, ``mode_shapes.csv`` and the plot."""
-    modal = solve_modes(system)
+    modal = solve_modes(system, n_modes)  # a large model solves only the modes listed
     if refer_to is not None:
         system.index(refer_to)
     shown = min(n_modes or system.size, system.size)
@@ -94,7 +95,7 @@ def modes_run(
         "modes.csv",
         csv_bytes(
             {
-                "mode": list(range(system.size)),
+                "mode": list(range(len(modal.omega))),
                 "frequency_hz": modal.frequencies_hz,
                 "omega_rad_s": modal.omega,
                 "description": list(modal.descriptions),
@@ -108,7 +109,7 @@ def modes_run(
                 "dof": list(system.dofs),
                 **{
                     f"mode_{k} ({modal.frequencies_hz[k]:.3f} Hz)": shapes[:, k]
-                    for k in range(system.size)
+                    for k in range(len(modal.omega))
                 },
             }
         ),
@@ -145,7 +146,20 @@ def modes_run(
             )
         )
 
-    return Run(outputs, modes_payload(modal, shown, refer_to), show)
+    payload = modes_payload(modal, shown, refer_to)
+    full = system.has_dampers and len(modal.omega) == system.size
+    damped = damped_modes(modal).columns() if full else {}
+    if damped:
+        payload["damped_modes"] = [dict(zip(damped, row, strict=True)) for row in zip(*damped.values())]
+
+    def show_all() -> None:
+        show()
+        if damped:
+            from ..report.tables import table
+
+            rich_console().print(table(f"{system.name}: damped modes (dampers on couplings)", damped))
+
+    return Run(outputs, payload, show_all)
 
 
 def frf(

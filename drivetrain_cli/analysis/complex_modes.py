@@ -1,0 +1,145 @@
+"""Complex (state-space) modes of a non-proportionally damped driveline M·θ̈ + C·θ̇ + K·θ = T.
+
+With dampers on couplings, C is not diagonal in the undamped modes and the modes become complex
+(Ewins, Modal Testing, 2000, §2.7; Tisseur & Meerbergen, SIAM Review 43(2), 2001, §3.4). The
+rigid-body modes R carry no damping (C·R = 0: dampers sit on couplings, and modal damping spares
+rigid motion), so they separate exactly: θ = R·q_r + Φ·q with Φ the mass-normalised elastic modes,
+q̈_r = Rᵀ·T and q̈ + C̃·q̇ + Ω²·q = Φᵀ·T, where C̃ = Φᵀ·C·Φ + diag(2ζ·ω) [1/s].
+The elastic part is written first order, ẏ = S·y + [0; Φᵀ·T] with y = [q; q̇] and
+S = [[0, I], [−Ω², −C̃]] (2m × 2m), and S = V·diag(λ)·V⁻¹ is diagonalised once. Then
+λ_r = −ζ_r·ω_r ± i·ω_r·√(1 − ζ_r²): ω_r = |λ_r| [rad/s], ζ_r = −Re λ_r/|λ_r| [-], and the damped
+natural frequency is Im λ_r [rad/s] (Ewins Eq 2.83).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from .damping import Damping, damping_ratios
+from .modal import ModalResult
+
+
+@dataclass(frozen=True)
+class StateSpaceModes:
+    """The diagonalised first-order system of the elastic modes of ``modal``.
+
+    eigenvalues : (2m,) λ [rad/s], complex. vectors : (2m, 2m) V, y = V·z.
+    elastic : (n, m) the mass-normalised undamped elastic modes Φ the states are taken in.
+    rigid : (n, r) the rigid-body modes R, undamped.
+    """
+
+    modal: ModalResult
+    eigenvalues: np.ndarray
+    vectors: np.ndarray
+    elastic: np.ndarray
+    rigid: np.ndarray
+
+
+@dataclass(frozen=True)
+class DampedModes:
+    """Damped modes, one per oscillating conjugate pair (Im λ > 0) or per real root, by |λ|.
+
+    natural_hz : (p,) ω_r/2π = |λ|/2π [Hz]. damped_hz : (p,) Im λ/2π [Hz] (0 for a real root).
+    ratios : (p,) ζ = −Re λ/|λ| [-] (1 for a real root: the motion does not oscillate; an
+    overdamped mode gives two real roots). eigenvalues : (p,) λ [rad/s].
+    """
+
+    eigenvalues: np.ndarray
+    natural_hz: np.ndarray
+    damped_hz: np.ndarray
+    ratios: np.ndarray
+
+    def columns(self) -> dict[str, object]:
+        """The tabular view: one row per damped mode, units in the names."""
+        return {
+            "damped mode": list(range(len(self.ratios))),
+            "natural frequency [Hz]": self.natural_hz,
+            "damped frequency [Hz]": self.damped_hz,
+            "damping ratio [-]": self.ratios,
+        }
+
+
+def damping_in_modal_coordinates(modal: ModalResult, damping: Damping | None) -> np.ndarray:
+    """(m, m) C̃ = Φᵀ·C·Φ + diag(2ζ·ω) [1/s] over the elastic modes Φ of ``modal``."""
+    system = modal.system
+    phi = modal.shapes[:, modal.n_rigid :]
+    C = system.C
+    Ct = phi.T @ (C @ phi) if system.has_dampers else np.zeros((phi.shape[1],) * 2)
+    if damping is not None:
+        zeta = damping_ratios(modal, damping)[modal.n_rigid :]
+        Ct = Ct + np.diag(2.0 * zeta * modal.omega[modal.n_rigid :])
+    return 0.5 * (Ct + Ct.T)
+
+
+def state_space_modes(modal: ModalResult, damping: Damping | None = None) -> StateSpaceModes:
+    """Diagonalise S = [[0, I], [−Ω², −C̃]] of the elastic modes of ``modal`` (all modes kept).
+
+    ``damping`` adds a modal damping model to the system's dampers (as the FRF does).
+    """
+    system = modal.system
+    if modal.shapes.shape[1] != system.size:
+        raise ModelError("complex modes need every mode of the system; solve without n_modes")
+    r = modal.n_rigid
+    rigid, phi = modal.shapes[:, :r], modal.shapes[:, r:]
+    if r and system.has_dampers:
+        leak = np.abs(system.C @ rigid).max()
+        if leak > 1e-9 * max(np.abs(system.C).max(), np.finfo(float).tiny) * np.abs(rigid).max():
+            raise ModelError("the dampers resist a rigid-body motion; C·R must vanish")
+    m = phi.shape[1]
+    S = np.zeros((2 * m, 2 * m))
+    S[:m, m:] = np.eye(m)
+    S[m:, :m] = -np.diag(modal.omega[r:] ** 2)
+    S[m:, m:] = -damping_in_modal_coordinates(modal, damping)
+    lam, V = np.linalg.eig(S)
+    return StateSpaceModes(modal, lam, V, phi, rigid)
+
+
+def damped_modes(modal: ModalResult, damping: Damping | None = None) -> DampedModes:
+    """Damped natural frequencies [Hz] and damping ratios [-] of the complex modes of ``modal``.
+
+    ω_r = |λ_r|, ζ_r = −Re λ_r/ω_r, ω_d = Im λ_r (Ewins 2000, Eq 2.83), one per conjugate pair.
+    Without dampers and ``damping``, ζ = 0 and ω_d = ω_r. Sorted by ω_r.
+    """
+    lam = state_space_modes(modal, damping).eigenvalues
+    scale = max(np.abs(lam).max(initial=0.0), np.finfo(float).tiny)
+    real = np.abs(lam.imag) <= 1e-12 * scale
+    keep = lam[(lam.imag > 0.0) & ~real]
+    roots = np.concatenate([keep, lam[real].real + 0j])
+    roots = roots[np.argsort(np.abs(roots), kind="stable")]
+    natural = np.abs(roots)
+    ratios = np.where(natural > 0.0, -roots.real / np.where(natural > 0.0, natural, 1.0), 0.0)
+    ratios = np.where(np.abs(roots.imag) <= 1e-12 * scale, 1.0, ratios)
+    ratios[np.abs(roots.real) <= 1e-12 * scale] = 0.0  # a mode no damper reaches, to round-off
+    return DampedModes(roots, natural / (2.0 * np.pi), np.abs(roots.imag) / (2.0 * np.pi), ratios)
+
+
+def modal_sum_response(modes: StateSpaceModes, force: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """(n, f) receptance θ/T [rad/(N·m)] to the generalised force ``force`` (n,) at ``omega`` (f,).
+
+    H(ω) = −R·Rᵀ·T/ω² + Φ·V₁·diag(1/(iω − λ))·V⁻¹·[0; Φᵀ·T] with V₁ the first m rows of V:
+    a modal sum over the 2m complex modes, O(n·m·f) time and O(n·f) memory.
+    """
+    m = modes.elastic.shape[1]
+    b = np.zeros(2 * m, dtype=complex)
+    b[m:] = modes.elastic.T @ force
+    g = np.linalg.solve(modes.vectors, b)
+    lam = modes.eigenvalues
+    gap = 1j * omega[None, :] - lam[:, None]
+    reached = np.abs(g) > 1e-14 * max(np.abs(g).max(initial=0.0), np.finfo(float).tiny)
+    tiny = reached[:, None] & (np.abs(gap) <= 1e-12 * np.maximum(np.abs(lam)[:, None], 1.0))
+    if np.any(tiny):
+        k = int(np.nonzero(tiny)[1][0])
+        raise ModelError(
+            f"the receptance is unbounded at {omega[k] / (2.0 * np.pi):g} Hz (an undamped "
+            "natural frequency); add damping or leave that frequency out of the grid"
+        )
+    P = modes.elastic @ (modes.vectors[:m] * g[None, :])
+    H = P @ (1.0 / gap)
+    if modes.rigid.shape[1]:
+        rigid = modes.rigid @ (modes.rigid.T @ force)
+        with np.errstate(divide="ignore"):
+            H = H - rigid[:, None] / (omega[None, :] ** 2)
+    return H

@@ -1,0 +1,103 @@
+"""Complex (state-space) modes and the damped FRF as their modal sum (Ewins 2000, §2.7),
+against closed forms and the direct solve of (K − ω²M + iωC)·θ = T (hypothesis)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from test_properties import Case, networks
+
+from drivetrain_cli.analysis import frequency_response, solve_modes
+from drivetrain_cli.analysis.complex_modes import damped_modes
+from drivetrain_cli.analysis.damping import ModalDamping, RayleighDamping
+from drivetrain_cli.analysis.frf import direct_response
+from drivetrain_cli.config import load
+from drivetrain_cli.model import GearMesh, Inertia, Network, Shaft, assemble
+
+TWO_PI = 2.0 * np.pi
+
+
+def test_two_disks_with_a_dashpot_have_the_closed_form_damped_mode() -> None:
+    """Relative motion of two disks: J = J1·J2/(J1 + J2), ωn = √(k/J), ζ = c/(2√(k·J)),
+    ωd = ωn·√(1 − ζ²) (Ewins Eq 2.83)."""
+    J1, J2, k, c = 0.05, 0.02, 900.0, 0.8
+    net = Network("two", (Inertia("a", J1), Inertia("b", J2)), (Shaft("k", "a", "b", k, c),))
+    modes = damped_modes(solve_modes(assemble(net)))
+    J = J1 * J2 / (J1 + J2)
+    wn, zeta = np.sqrt(k / J), c / (2.0 * np.sqrt(k * J))
+    assert modes.natural_hz == pytest.approx([wn / TWO_PI], rel=1e-12)
+    assert modes.ratios == pytest.approx([zeta], rel=1e-12)
+    assert modes.damped_hz == pytest.approx([wn * np.sqrt(1 - zeta**2) / TWO_PI], rel=1e-12)
+
+
+def test_overdamped_mode_gives_two_real_roots() -> None:
+    """ζ > 1: λ = ωn·(−ζ ± √(ζ² − 1)), two non-oscillating roots, ζ reported as 1, ωd = 0."""
+    J1, J2, k = 0.05, 0.02, 900.0
+    J = J1 * J2 / (J1 + J2)
+    c = 3.0 * 2.0 * np.sqrt(k * J)
+    net = Network("two", (Inertia("a", J1), Inertia("b", J2)), (Shaft("k", "a", "b", k, c),))
+    modes = damped_modes(solve_modes(assemble(net)))
+    wn = np.sqrt(k / J)
+    roots = wn * (-3.0 + np.array([1.0, -1.0]) * np.sqrt(8.0))
+    np.testing.assert_allclose(modes.eigenvalues.real, roots, rtol=1e-10)
+    np.testing.assert_array_equal(modes.damped_hz, 0.0)
+    np.testing.assert_array_equal(modes.ratios, 1.0)
+
+
+def test_proportional_damping_gives_the_modal_ratios() -> None:
+    """Without dampers, 5 % modal damping: every complex mode has ζ = 0.05 and ωn the undamped."""
+    undamped = with_dampers(load("configs/rwd_propshaft.yaml").network(), [0.0])
+    modal = solve_modes(assemble(undamped))
+    assert not modal.system.has_dampers
+    modes = damped_modes(modal, ModalDamping((0.05,)))
+    np.testing.assert_allclose(modes.ratios, 0.05, rtol=1e-9)
+    np.testing.assert_allclose(modes.natural_hz, modal.frequencies_hz[modal.n_rigid :], rtol=1e-9)
+
+
+def with_dampers(network: Network, values: list[float]) -> Network:
+    couplings = []
+    for k, c in enumerate(network.couplings):
+        if isinstance(c, Shaft | GearMesh) and getattr(c, "stiffness", None) is not None:
+            scale = 1.0 if isinstance(c, Shaft) else 1e5  # N·s/m on a mesh
+            c = replace(c, damping=values[k % len(values)] * scale)
+        couplings.append(c)
+    return replace(network, couplings=tuple(couplings))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    networks(),
+    st.lists(st.floats(0.0, 20.0), min_size=1, max_size=4),
+    st.sampled_from([ModalDamping((0.0,)), ModalDamping((0.05,)), RayleighDamping(0.0, 1e-5)]),
+)
+def test_complex_modal_sum_equals_the_direct_solve(case: Case, dampers, damping) -> None:
+    net = with_dampers(case.network, dampers)
+    s = assemble(net)
+    modal = solve_modes(s)
+    f = np.geomspace(0.3, 3000.0, 60)
+    for excite in (s.dofs[0], s.dofs[-1]):
+        try:
+            expected = direct_response(modal, f, excite, damping)
+        except Exception:  # an undamped mode on the grid: both must refuse
+            with pytest.raises(Exception, match="unbounded|singular"):
+                frequency_response(modal, f, excite, damping)
+            continue
+        H = frequency_response(modal, f, excite, damping).receptance
+        scale = np.abs(expected).max(axis=0)
+        np.testing.assert_allclose(H, expected, rtol=0.0, atol=1e-8 * scale.max())
+        np.testing.assert_allclose(np.abs(H - expected).max(axis=0) / scale, 0.0, atol=1e-7)
+
+
+def test_damped_paper_variant_equals_the_direct_solve() -> None:
+    """The rwd_propshaft driveline with a damper on every shaft: modal sum = direct solve."""
+    net = with_dampers(load("configs/rwd_propshaft.yaml").network(), [0.5, 2.0, 0.0])
+    modal = solve_modes(assemble(net))
+    f = np.geomspace(0.5, 2000.0, 200)
+    H = frequency_response(modal, f, modal.system.dofs[0])
+    assert H.method == "complex modal superposition"
+    expected = direct_response(modal, f, modal.system.dofs[0])
+    np.testing.assert_allclose(H.receptance, expected, rtol=1e-9, atol=1e-13)
