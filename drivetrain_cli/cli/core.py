@@ -13,13 +13,14 @@ from ..analysis.peaks import resonance_peaks
 from ..config import LoadedConfig
 from ..model import System
 from ..model.elements import GearMesh, Shaft, Weld
-from ..report.export import Outputs, csv_bytes, figure_bytes
+from ..report.export import Outputs, csv_bytes, figure_bytes, npz_bytes
 from .common import (
     ConfigArg,
     DmfOpt,
     EngagedOpt,
     JsonOpt,
     NoPlotsOpt,
+    OptionError,
     OutOpt,
     ReducedOpt,
     Run,
@@ -189,6 +190,9 @@ def frf(
     out: OutOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
+    table_format: Annotated[
+        str, typer.Option("--format", help="frf table as csv, or npz (numpy, exact, large grids)")
+    ] = "csv",
 ) -> None:
     """Mobility and transmissibility for a unit harmonic torque (paper Eqs 29-32, Fig 5)."""
     with guarded():
@@ -206,6 +210,7 @@ def frf(
             damping=damping,
             dmf=dmf,
             plots=not no_plots,
+            table_format=table_format,
         )
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
@@ -225,6 +230,7 @@ def frf_run(
     damping: float | None = None,
     dmf: bool = False,
     plots: bool = True,
+    table_format: str = "csv",
 ) -> Run:
     """Compute the FRF the config's ``frf:`` section (and the overrides) asks for; stage it.
 
@@ -232,6 +238,8 @@ def frf_run(
     lightly damped peak is not under-read between two samples (at 5 % damping and 0.25 Hz
     spacing the 7.6 Hz surging peak of the paper model reads ~4 % low without it).
     """
+    if table_format not in ("csv", "npz"):
+        raise OptionError(f"--format {table_format!r} is not known; allowed: csv, npz")
     spec = loaded.config.frf
     default = spec.excite or system.roles.get("engine") or system.dofs[0]
     # the config's names were written for the base driveline: they follow a variant (the
@@ -259,7 +267,10 @@ def frf_run(
         columns[f"TR_{r}{exc}_abs [-]"] = np.abs(tr)
         columns[f"TR_{r}{exc}_deg [deg]"] = np.degrees(np.angle(tr))
     outputs = Outputs()
-    outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
+    if table_format == "npz":
+        outputs.add("frf.npz", npz_bytes(columns))  # type: ignore[arg-type]
+    else:
+        outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
     if plots:
         from ..report.plots.frf import Curve, magnitude_figure
 

@@ -11,6 +11,7 @@ import io
 import json
 import math
 import os
+import re
 import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -30,18 +31,47 @@ def fmt(value: float) -> str:
     return repr(value)
 
 
+CSV_CHUNK = 4096
+"""Rows formatted at a time: the text of one chunk is held in memory, never all cells at once."""
+
+JSON_INLINE = 32
+"""Arrays longer than this are written on one line (compact), shorter ones one value a line."""
+
+
 def csv_bytes(columns: Mapping[str, Sequence[float] | np.ndarray | Sequence[str]]) -> bytes:
-    """A CSV with one column per entry; floats round-trip exactly."""
+    """A CSV with one column per entry; floats round-trip exactly (shortest ``repr``).
+
+    Columns are formatted whole (``repr`` over a list of Python floats runs in C), in chunks of
+    :data:`CSV_CHUNK` rows, so time and memory grow with the cells, not with Python calls.
+    """
     names = list(columns)
-    data = [list(columns[n]) for n in names]
+    data = [_column(columns[n]) for n in names]
     rows = len(data[0]) if data else 0
     if any(len(d) != rows for d in data):
         raise ValueError("CSV columns differ in length")
-    out = io.StringIO()
-    out.write(",".join(_quote(n) for n in names) + "\n")
-    for r in range(rows):
-        out.write(",".join(_cell(d[r]) for d in data) + "\n")
-    return out.getvalue().encode()
+    parts = [",".join(_quote(n) for n in names) + "\n"]
+    for start in range(0, rows, CSV_CHUNK):
+        cells = [_texts(d[start : start + CSV_CHUNK]) for d in data]
+        parts.append("\n".join(map(",".join, zip(*cells, strict=True))) + "\n")
+    return "".join(parts).encode()
+
+
+def _column(values: object) -> np.ndarray | list:
+    """A float or integer ndarray where the column is numeric, else the list of its values."""
+    if isinstance(values, np.ndarray) and values.dtype.kind in "fiu":
+        return values.astype(float) if values.dtype.kind == "f" else values
+    items = list(values)  # type: ignore[call-overload]
+    if items and all(isinstance(v, float | np.floating) for v in items):
+        return np.array(items, dtype=float)
+    if items and all(isinstance(v, int | np.integer) and not isinstance(v, bool) for v in items):
+        return np.array(items, dtype=np.int64)
+    return items
+
+
+def _texts(values: np.ndarray | list) -> list[str]:
+    if isinstance(values, np.ndarray):
+        return list(map(repr if values.dtype.kind == "f" else str, values.tolist()))
+    return [_cell(v) for v in values]
 
 
 def _cell(value: object) -> str:
@@ -59,6 +89,11 @@ def _quote(text: str) -> str:
 def to_jsonable(value: object) -> object:
     """numpy arrays and scalars to lists and floats, recursively; NaN and ±inf become null."""
     if isinstance(value, np.ndarray):
+        if value.dtype.kind in "fiub":
+            listed = value.tolist()
+            if value.dtype.kind != "f" or np.isfinite(value).all():
+                return listed
+            return _finite_or_none(listed)
         return [to_jsonable(v) for v in value.tolist()]
     if isinstance(value, Mapping):
         return {str(k): to_jsonable(v) for k, v in value.items()}
@@ -71,9 +106,51 @@ def to_jsonable(value: object) -> object:
     return value
 
 
+def _finite_or_none(listed: object) -> object:
+    if isinstance(listed, list):
+        return [_finite_or_none(v) for v in listed]
+    return listed if math.isfinite(listed) else None  # type: ignore[arg-type]
+
+
+_SLOT = re.compile(r'"\\u0000(\d+)\\u0000"')
+
+
 def json_text(value: object) -> str:
-    """JSON with full float precision (repr), stable key order as given."""
-    return json.dumps(to_jsonable(value), indent=2, allow_nan=False) + "\n"
+    """JSON with full float precision (repr), stable key order as given.
+
+    Indented, except that a numeric array longer than :data:`JSON_INLINE` goes on one line,
+    written by the json module's C encoder.
+    """
+    inline: list[str] = []
+
+    def slot(item: object) -> object:
+        if isinstance(item, np.ndarray) and item.dtype.kind in "fiu" and item.size > JSON_INLINE:
+            inline.append(json.dumps(to_jsonable(item), allow_nan=False))
+            return f"\x00{len(inline) - 1}\x00"
+        if isinstance(item, Mapping):
+            return {str(k): slot(v) for k, v in item.items()}
+        if isinstance(item, list | tuple):
+            return [slot(v) for v in item]
+        return to_jsonable(item)
+
+    text = json.dumps(slot(value), indent=2, allow_nan=False) + "\n"
+    return _SLOT.sub(lambda m: inline[int(m.group(1))], text) if inline else text
+
+
+def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
+    """An uncompressed .npz (numpy's zip of .npy files) of ``arrays``, bit-exact, no timestamps.
+
+    Read back with ``numpy.load``; names are kept as given (units and all).
+    """
+    import zipfile
+
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_STORED) as archive:
+        for name, array in arrays.items():
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            with archive.open(info, "w", force_zip64=True) as handle:
+                np.lib.format.write_array(handle, np.asarray(array), allow_pickle=False)
+    return buffer.getvalue()
 
 
 def figure_bytes(figure: object, fmt_: str = "png") -> bytes:
