@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import glob
 import json
+import os
 import sys
 from collections.abc import Iterator
+from functools import partial
 from pathlib import Path
 from typing import Annotated
 
@@ -56,7 +58,15 @@ def batch(
     out: Annotated[
         Path, typer.Option("--out", help="output folder; one sub-folder per config")
     ] = Path("outputs/batch"),
-    jobs: Annotated[int, typer.Option("--jobs", min=1, help="parallel worker processes")] = 1,
+    jobs: Annotated[
+        int | None,
+        typer.Option(
+            "--jobs",
+            min=1,
+            help="parallel worker processes [default: the cores, when there are more configs]",
+            show_default=False,
+        ),
+    ] = None,
     junit: JunitOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
@@ -143,20 +153,59 @@ def junit_target(junit: Path) -> Path:
     return junit
 
 
-def _reports(configs: list[str], jobs: int, plots: bool) -> Iterator:
-    """Each config's :class:`ConfigReport`, in the order of ``configs``."""
+def cores() -> int:
+    """CPU cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def default_jobs(configs: int, jobs: int | None) -> int:
+    """``--jobs`` as given, else the core count when there are more configs than cores, else 1
+    (a pool's start-up does not pay off for fewer configs than workers)."""
+    if jobs is not None:
+        return jobs
+    n = cores()
+    return n if configs > n else 1
+
+
+def _reports(configs: list[str], jobs: int | None, plots: bool) -> Iterator:
+    """Each config's :class:`ConfigReport`, in the order of ``configs``.
+
+    In parallel: one pool for the whole batch, forked where the platform allows it (the
+    workers inherit the imported modules instead of importing them again), each worker taking
+    the configs in chunks, the reports coming back in order, so the outputs equal ``--jobs 1``.
+    """
     from .runner import run_config
 
-    if jobs == 1 or len(configs) < 2:
+    workers = min(default_jobs(len(configs), jobs), len(configs))
+    if workers < 2:
         for path in configs:
             yield run_config(path, plots)
         return
     import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
 
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(min(jobs, len(configs)), mp_context=context) as pool:
-        yield from pool.map(run_config, configs, [plots] * len(configs))
+    methods = multiprocessing.get_all_start_methods()
+    fork = "fork" in methods and sys.platform != "darwin"
+    if fork:
+        _preload(plots)
+    context = multiprocessing.get_context("fork" if fork else "spawn")
+    chunk = max(1, len(configs) // (4 * workers))
+    with context.Pool(workers) as pool:
+        yield from pool.imap(partial(run_config, plots=plots), configs, chunksize=chunk)
+
+
+def _preload(plots: bool) -> None:
+    """Import what every config needs once, before the workers fork."""
+    import scipy.linalg  # noqa: F401
+
+    from .. import analysis, config  # noqa: F401
+
+    if plots:
+        from ..report.plots import pyplot
+
+        pyplot()
 
 
 def _progress(reports: Iterator, total: int, quiet: bool) -> Iterator:
