@@ -16,6 +16,7 @@ from drivetrain_cli.analysis.complex_modes import damped_modes
 from drivetrain_cli.analysis.damping import ModalDamping, RayleighDamping
 from drivetrain_cli.analysis.frf import direct_response
 from drivetrain_cli.config import load
+from drivetrain_cli.errors import ModelError
 from drivetrain_cli.model import GearMesh, Inertia, Network, Shaft, assemble
 
 TWO_PI = 2.0 * np.pi
@@ -82,8 +83,8 @@ def test_complex_modal_sum_equals_the_direct_solve(case: Case, dampers, damping)
     for excite in (s.dofs[0], s.dofs[-1]):
         try:
             expected = direct_response(modal, f, excite, damping)
-        except Exception:  # an undamped mode on the grid: both must refuse
-            with pytest.raises(Exception, match="unbounded|singular"):
+        except ModelError:  # an undamped mode on the grid: both must refuse
+            with pytest.raises(ModelError, match=r"unbounded|singular"):
                 frequency_response(modal, f, excite, damping)
             continue
         H = frequency_response(modal, f, excite, damping).receptance

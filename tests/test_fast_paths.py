@@ -145,7 +145,7 @@ def test_inconsistent_rigid_loop_is_refused_naming_the_node() -> None:
             Shaft("s", "a", "b", 1.0),
         ),
     )
-    with pytest.raises(ModelError, match="rigid links lock '(a|b|c)'"):
+    with pytest.raises(ModelError, match=r"rigid links lock '(a|b|c)'"):
         assemble(net)
 
 

@@ -151,14 +151,17 @@ def modes_run(
     full = system.has_dampers and len(modal.omega) == system.size
     damped = damped_modes(modal).columns() if full else {}
     if damped:
-        payload["damped_modes"] = [dict(zip(damped, row, strict=True)) for row in zip(*damped.values())]
+        rows = zip(*damped.values(), strict=True)
+        payload["damped_modes"] = [dict(zip(damped, row, strict=True)) for row in rows]
 
     def show_all() -> None:
         show()
         if damped:
             from ..report.tables import table
 
-            rich_console().print(table(f"{system.name}: damped modes (dampers on couplings)", damped))
+            rich_console().print(
+                table(f"{system.name}: damped modes (dampers on couplings)", damped)
+            )
 
     return Run(outputs, payload, show_all)
 

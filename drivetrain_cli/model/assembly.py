@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Sequence
+from itertools import pairwise
 from dataclasses import InitVar, dataclass, field
 
 import numpy as np
@@ -216,9 +217,9 @@ def rigid_kinematics(
             neighbours[j].append((i, 1.0 / r))
         elif idx.size:
             special[idx] = True
-            for i, j in zip(idx[:-1], idx[1:], strict=True):
-                neighbours[int(i)].append((int(j), np.nan))
-                neighbours[int(j)].append((int(i), np.nan))
+            for i, j in pairwise(idx.tolist()):
+                neighbours[i].append((j, np.nan))
+                neighbours[j].append((i, np.nan))
     ratio = np.full(n, np.nan)
     parts: list[tuple[int, ...]] = []
     modes: list[np.ndarray] = []
