@@ -13,8 +13,8 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Sequence
-from itertools import pairwise
 from dataclasses import InitVar, dataclass, field
+from itertools import pairwise
 
 import numpy as np
 
