@@ -75,12 +75,14 @@ def reduce_network(
     full = assemble(network)
     kept = _kept_dofs(full, list(keep) if keep else default_keep(network))
     rigid = _rigidize(network, full, kept)
-    scale_of = _referral(rigid, kept)
+    rigid_system = assemble(rigid)  # the only other assembly: its groups serve every step
+    group = _groups(rigid_system)
+    scale_of = _referral(rigid, kept, rigid_system, group)
     if method == "lumped":
-        reduced_network = _merge_parallel(_condense(rigid, kept))
+        reduced_network = _merge_parallel(_condense(rigid, kept, rigid_system, group))
         body = assemble(reduced_network)
     else:
-        body = _guyan(assemble(rigid), kept)
+        body = _guyan(rigid_system, kept)
     reduced = _in_kept_coordinates(body, kept, scale_of, tagged(network.name, "reduced"))
     scale = np.array([scale_of[k] for k in kept])
     return Reduction(full, reduced, tuple(kept), scale, method)
@@ -129,17 +131,18 @@ def _rigidize(network: Network, full: System, kept: list[str]) -> Network:
     return replace(network, couplings=tuple(couplings))
 
 
-def _groups(network: Network) -> tuple[System, dict[str, int]]:
-    system = assemble(network)
-    return system, {
-        n: int(np.flatnonzero(row)[0]) for n, row in zip(system.nodes, system.T, strict=True)
+def _groups(system: System) -> dict[str, int]:
+    """The DOF (column of T) each node of ``system`` moves with."""
+    return {
+        n: int(c) for n, c in zip(system.nodes, np.argmax(system.T != 0.0, axis=1), strict=True)
     }
 
 
-def _referral(rigid: Network, kept: list[str]) -> dict[str, float]:
+def _referral(
+    rigid: Network, kept: list[str], system: System, group: dict[str, int]
+) -> dict[str, float]:
     """θ_node(kept) = s·θ'_kept: across shafts the rigid-body motion stays flat, across a
     flexible mesh each side keeps its own coordinate."""
-    system, group = _groups(rigid)
     ratio = {n: system.T[i, group[n]] for i, n in enumerate(system.nodes)}
     anchor = {group[k]: k for k in kept}
     scale: dict[int, float] = {}
@@ -164,16 +167,18 @@ def _referral(rigid: Network, kept: list[str]) -> dict[str, float]:
     return {k: scale[group[k]] * ratio[k] for k in kept}
 
 
-def _condense(rigid: Network, kept: list[str]) -> Network:
-    """Remove every DOF outside ``kept`` that sits between two shafts (step 2, lumped)."""
+def _condense(rigid: Network, kept: list[str], system: System, group: dict[str, int]) -> Network:
+    """Remove every DOF outside ``kept`` that sits between two shafts (step 2, lumped).
+
+    Removing a single-inertia DOF joins shafts only, so the rigid groups of ``system`` (the
+    assembled ``rigid``) stay valid for the nodes that remain: no re-assembly per step.
+    """
     network = rigid
-    while True:
-        system, group = _groups(network)
-        keep_groups = {group[k] for k in kept}
-        removable = [g for g in range(system.size) if g not in keep_groups]
-        if not removable:
-            return network
-        g = removable[0]
+    group = dict(group)
+    keep_groups = {group[k] for k in kept}
+    for g in range(system.size):
+        if g in keep_groups:
+            continue
         members = [n for n in network.names if group[n] == g]
         springs = [
             c
@@ -185,11 +190,19 @@ def _condense(rigid: Network, kept: list[str]) -> Network:
             or len(springs) not in (1, 2)
             or not all(isinstance(c, Shaft) for c in springs)
         ):
+            held = (
+                f" (it holds {', '.join(members)}, tied by rigid links and by meshes made "
+                "rigid because an end is not kept)"
+                if len(members) > 1
+                else ""
+            )
             raise ModelError(
-                f"DOF {system.dofs[g]!r} cannot be lumped away (it is not a single inertia "
-                "between at most two shafts); keep it, or use --method guyan"
+                f"DOF {system.dofs[g]!r} cannot be lumped away{held}: only a single inertia "
+                "between at most two shafts can; keep it, or use --method guyan"
             )
         network = _remove_node(network, members[0], springs)  # type: ignore[arg-type]
+        del group[members[0]]
+    return network
 
 
 def _flexible(c: Coupling) -> bool:
@@ -271,15 +284,17 @@ def _guyan(system: System, kept: list[str]) -> System:
         Spring.dense(sp.name, sp.group, sp.stiffness, sp.damping, sp.deflection @ G)
         for sp in system.springs
     )
-    nodes = tuple(system.dofs[i] for i in m)
+    # a kept node may have been folded into another's DOF by a rigidized mesh: it stays a node
+    # of the reduced model, moving with that DOF at its speed ratio (its row of T)
+    ratio = [system.selector(k)[i] for k, i in zip(kept, m, strict=True)]
     return replace(
         system,
-        dofs=nodes,
+        dofs=tuple(system.dofs[i] for i in m),
         M=G.T @ system.M @ G,
         K=G.T @ system.K @ G,
         C=G.T @ system.C @ G,
-        T=np.eye(len(m)),
-        nodes=nodes,
+        T=np.diag(ratio),
+        nodes=tuple(kept),
         springs=springs,
     )
 
