@@ -1,90 +1,168 @@
-"""Timings of the core (issue 2, section 8). A script: prints numbers, asserts nothing.
+"""Timings of the core (issues 2 and 11). A script: prints figures, asserts nothing.
 
-    python benchmarks/bench_core.py
+    python benchmarks/bench_core.py [--rounds N]
 
-1. one eigen-solution of the paper model (median of many runs);
-2. the FRF of every DOF to a unit torque at the flywheel on 10,000 frequencies (median);
-3. the wall time of the whole process `drivetrain modes configs/paper.yaml --json --no-plots`
-   (median of 7), next to a bare `python -c "import numpy, scipy.linalg"` for scale.
-Targets from the issue: FRF within 2x of ~3 ms, the `modes` process within 0.5 s.
+Every figure is printed with a baseline measured in the same run, interleaved, as medians, and
+their ratio (the machine is shared, so the ratio is the figure to read):
+
+1. one eigen-solution of the paper model from an assembled System, against
+   ``scipy.linalg.eigh(K, M)`` on the same matrices (target <= 3x);
+2. from a Network, assemble + solve, against openTorsion's build + solve of the same model
+   (a 14-DOF chain both can express; target <= 0.5x; skipped when openTorsion is not installed),
+   and the paper Network's assemble + solve next to it;
+3. the YAML load of configs/paper.yaml (parse + validate + build), against a bare
+   ``yaml.safe_load`` of the same text (target <= 1 ms);
+4. the FRF of every DOF on 10,000 frequencies, against numpy modal superposition
+   (target <= 1.5x);
+5. the process ``drivetrain modes configs/paper.yaml --json --no-plots``, against a bare
+   ``python -c 'import numpy, scipy.linalg'`` (target <= 1.3x).
 """
 
 from __future__ import annotations
 
+import argparse
 import shutil
-import statistics
-import subprocess
 import sys
 import tempfile
-import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+import scipy.linalg
+import yaml
+from _timing import interleaved, line, processes
 
 from drivetrain_cli.analysis import frequency_grid, frequency_response, solve_modes
 from drivetrain_cli.config import load
-from drivetrain_cli.model import assemble
+from drivetrain_cli.model import Inertia, Network, Shaft, assemble
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "configs" / "paper.yaml"
 
 
-def timings(func: Callable[[], object], runs: int) -> tuple[float, float]:
-    """(median, minimum) wall time of ``func`` [s]; the minimum shows the cost on an idle
-    machine, the median what a shared one gives."""
-    func()  # warm-up
-    times = []
-    for _ in range(runs):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), min(times)
+def chain_pair(n: int = 14):
+    """The same n-DOF chain for drivetrain (a Network) and openTorsion (a build function)."""
+    inertias = [0.01 * (1 + i) for i in range(n)]
+    stiffness = [1e4 * (1 + i) for i in range(n - 1)]
+    network = Network(
+        "chain",
+        tuple(Inertia(f"n{i}", J) for i, J in enumerate(inertias)),
+        tuple(Shaft(f"s{i}", f"n{i}", f"n{i + 1}", k) for i, k in enumerate(stiffness)),
+    )
+    try:
+        import opentorsion as ot
+    except ImportError:
+        return network, None
 
+    def ot_build_solve():
+        shafts = [ot.Shaft(i, i + 1, k=k) for i, k in enumerate(stiffness)]
+        disks = [ot.Disk(i, J) for i, J in enumerate(inertias)]
+        return ot.Assembly(shafts, disk_elements=disks).undamped_modal_analysis()
 
-def process_seconds(command: list[str], runs: int, cwd: Path) -> float:
-    subprocess.run(command, check=True, capture_output=True, cwd=cwd)  # warm the file cache
-    times = []
-    for _ in range(runs):
-        start = time.perf_counter()
-        subprocess.run(command, check=True, capture_output=True, cwd=cwd)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    return network, ot_build_solve
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--rounds", type=int, default=15)
+    rounds = parser.parse_args().rounds
+
     system = assemble(load(PAPER).network())
+    K, M = system.K, system.M
+    t = interleaved(
+        {"ours": lambda: solve_modes(system), "eigh": lambda: scipy.linalg.eigh(K, M)},
+        rounds,
+        inner=200,
+    )
+    line(
+        "1. eigen-solution, paper model (System -> ModalResult)",
+        t["ours"],
+        t["eigh"],
+        "<= 3x scipy.linalg.eigh(K, M)",
+    )
+
+    network, ot_solve = chain_pair()
+    paper_network = load(PAPER).network()
+    cases = {
+        "ours": lambda: solve_modes(assemble(network)),
+        "paper": lambda: solve_modes(assemble(paper_network)),
+    }
+    if ot_solve is not None:
+        cases["ot"] = ot_solve
+    t = interleaved(cases, rounds, inner=100)
+    if ot_solve is not None:
+        from importlib.metadata import version
+
+        line(
+            f"2. assemble + solve, 14-DOF chain (openTorsion {version('opentorsion')})",
+            t["ours"],
+            t["ot"],
+            "<= 0.5x openTorsion build + solve",
+        )
+        line(
+            "   assemble + solve, paper Network (14 DOFs, geared)",
+            t["paper"],
+            t["ot"],
+            "reference: openTorsion's chain",
+        )
+    else:
+        print("2. openTorsion is not installed: pip install opentorsion==0.3.2 to measure")
+        print(f"   assemble + solve, paper Network: {t['paper'] * 1e3:.3f} ms")
+
+    text = PAPER.read_text()
+    t = interleaved(
+        {"load": lambda: load(PAPER).network(), "yaml": lambda: yaml.safe_load(text)},
+        rounds,
+        inner=20,
+    )
+    line(
+        "3. YAML load of configs/paper.yaml (parse, validate, build)",
+        t["load"],
+        t["yaml"],
+        "<= 1 ms; baseline yaml.safe_load",
+    )
+
     modal = solve_modes(system)
     grid = frequency_grid(0.5, 500.0, 10_000)
+    force = system.selector("f")
+    zeta = np.where(modal.omega > 0.0, 0.05, 0.0)
 
-    eig, eig_min = timings(lambda: solve_modes(system), runs=2000)
-    print(
-        f"eigen-solution, paper model ({system.size} DOFs): median {eig * 1e6:7.1f} us,"
-        f" min {eig_min * 1e6:7.1f} us  (2000 runs)"
+    def numpy_modal_sum():
+        w = 2 * np.pi * grid
+        wr = modal.omega
+        denominator = wr[:, None] ** 2 - w[None, :] ** 2 + 2j * (zeta * wr)[:, None] * w[None, :]
+        return modal.shapes @ ((modal.shapes.T @ force)[:, None] / denominator)
+
+    t = interleaved(
+        {"ours": lambda: frequency_response(modal, grid, "f"), "numpy": numpy_modal_sum},
+        rounds,
+        inner=5,
     )
-    frf, frf_min = timings(lambda: frequency_response(modal, grid, "f"), runs=200)
-    H = frequency_response(modal, grid, "f").receptance
-    print(
-        f"FRF, {H.shape[0]} DOFs x {H.shape[1]} frequencies:    median {frf * 1e3:7.2f} ms,"
-        f" min {frf_min * 1e3:7.2f} ms  (200 runs; target < 6 ms)"
+    line(
+        "4. FRF, 14 DOFs x 10,000 frequencies",
+        t["ours"],
+        t["numpy"],
+        "<= 1.5x numpy modal superposition",
     )
 
     exe = shutil.which("drivetrain")
     cli = [exe] if exe else [sys.executable, "-m", "drivetrain_cli"]
     with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "out"
-        command = [*cli, "modes", str(PAPER), "--json", "--no-plots", "--out", str(out)]
-        wall = process_seconds(command, runs=7, cwd=Path(tmp))
-        bare = process_seconds(
-            [sys.executable, "-c", "import numpy, scipy.linalg"], runs=7, cwd=Path(tmp)
+        out = str(Path(tmp) / "out")
+        t = processes(
+            {
+                "modes": [*cli, "modes", str(PAPER), "--json", "--no-plots", "--out", out],
+                "bare": [sys.executable, "-c", "import numpy, scipy.linalg"],
+            },
+            max(5, rounds // 2),
+            Path(tmp),
         )
-        python = process_seconds([sys.executable, "-c", "pass"], runs=7, cwd=Path(tmp))
-    print(
-        f"process `{' '.join(Path(c).name for c in command[:3])} ... --json --no-plots`:"
-        f" {wall:6.3f} s  (median of 7; target < 0.5 s)"
+    line(
+        "5. process `drivetrain modes paper.yaml --json --no-plots`",
+        t["modes"],
+        t["bare"],
+        "<= 1.3x python -c 'import numpy, scipy.linalg'",
+        unit="s",
     )
-    print(f"  bare python -c 'import numpy, scipy.linalg':    {bare:6.3f} s")
-    print(f"  bare python -c 'pass':                          {python:6.3f} s")
     print(f"numpy {np.__version__}, python {sys.version.split()[0]}")
 
 
