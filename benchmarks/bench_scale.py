@@ -51,11 +51,11 @@ def chain(n: int, damping: float = 0.0) -> Network:
 
 def chain_yaml(n: int) -> str:
     lines = [f"name: chain{n}", "network:", "  inertias:"]
-    lines += [f"    - {{name: n{k}, inertia: {1.0 + 0.5 * np.sin(k)!r}}}" for k in range(n)]
+    lines += [f"    - {{name: n{k}, inertia: {float(1.0 + 0.5 * np.sin(k))!r}}}" for k in range(n)]
     lines.append("  couplings:")
     lines += [
         f"    - {{type: shaft, between: [n{k}, n{k + 1}], stiffness: "
-        f"{1e4 * (1.0 + 0.3 * np.cos(k))!r}}}"
+        f"{float(1e4 * (1.0 + 0.3 * np.cos(k)))!r}}}"
         for k in range(n - 1)
     ]
     return "\n".join(lines) + "\n"

@@ -177,3 +177,25 @@ def test_analyses_registry(tmp_path: Path) -> None:
     assert float(clutch["full_hz"]) == pytest.approx(60.747, abs=5e-4)
     written = ["mac.csv", "reduce.csv", "reduce.png", "reduce_shapes.png"]  # as `reduce` writes
     assert sorted(p.name for p in (out / "red").iterdir()) == written
+
+
+def test_default_jobs_and_chunked_pool_equal_serial(tmp_path: Path, monkeypatch) -> None:
+    """--jobs defaults to the cores when there are more configs; any worker count (forked
+    pool, chunks) writes the bytes of --jobs 1."""
+    from drivetrain_cli.cli import batch as batch_module
+
+    assert batch_module.default_jobs(3, 1) == 1
+    monkeypatch.setattr(batch_module, "cores", lambda: 2)
+    assert batch_module.default_jobs(3, None) == 2
+    assert batch_module.default_jobs(2, None) == 1
+    src = tmp_path / "src"
+    for k in range(5):
+        write(src, f"c{k}", below=40.0 if k == 3 else 60.0)
+    runs = {}
+    for jobs in (["--jobs", "1"], [], ["--jobs", "3"]):
+        out = tmp_path / f"out{len(runs)}"
+        code, _ = batch(str(src), "--out", str(out), "--no-plots", *jobs)
+        assert code == 1
+        runs[len(runs)] = files(out)
+    assert runs[0] == runs[1] == runs[2]
+    assert len(runs[0]) > 5

@@ -140,3 +140,12 @@ def test_modes_csv_round_trips(tmp_path: Path) -> None:
     back = np.array([float(r[1]) for r in rows[1:]])
     assert same_bits(back, modal.frequencies_hz)
     assert not any(math.isnan(v) for v in back)
+
+
+def test_json_inlines_long_lists_of_floats() -> None:
+    """A long list of Python floats (a mode shape's .tolist()) goes on one line, exactly."""
+    values = [float(v) for v in np.geomspace(1e-300, 1e300, 200)] + [0.1, -0.0]
+    text = json_text({"shape": values, "short": [0.5, 1.5]})
+    assert json.dumps(values) in text
+    assert same_bits(np.array(json.loads(text)["shape"]), np.array(values))
+    assert '"short": [\n    0.5,\n    1.5\n  ]' in text

@@ -130,6 +130,8 @@ def json_text(value: object) -> str:
         if isinstance(item, Mapping):
             return {str(k): slot(v) for k, v in item.items()}
         if isinstance(item, list | tuple):
+            if len(item) > JSON_INLINE and all(type(v) is float for v in item):
+                return slot(np.array(item, dtype=float))
             return [slot(v) for v in item]
         return to_jsonable(item)
 
