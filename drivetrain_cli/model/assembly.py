@@ -212,36 +212,43 @@ def rigid_kinematics(
         idx = s.index
         if idx.size == 2:
             i, j = int(idx[0]), int(idx[1])
-            r = -float(s.values[0]) / float(s.values[1])
-            neighbours[i].append((j, r))
-            neighbours[j].append((i, 1.0 / r))
+            vi, vj = s.values.tolist()
+            neighbours[i].append((j, -vi / vj))
+            neighbours[j].append((i, -vj / vi))
         elif idx.size:
             special[idx] = True
             for i, j in pairwise(idx.tolist()):
                 neighbours[i].append((j, np.nan))
                 neighbours[j].append((i, np.nan))
-    ratio = np.full(n, np.nan)
+    nan = float("nan")
+    ratio: list[float] = [nan] * n  # plain floats: the walk is scalar work
+    seen = [False] * n
     parts: list[tuple[int, ...]] = []
+    found: list[bool] = []  # whether each part's walk found consistent ratios
     modes: list[np.ndarray] = []
     for start in range(n):
-        if not np.isnan(ratio[start]):
+        if seen[start]:
             continue
-        ratio[start] = 1.0
+        seen[start], ratio[start] = True, 1.0
         part, queue, clean = [start], deque([start]), True
         while queue:
             i = queue.popleft()
             for j, r in neighbours[i]:
                 value = ratio[i] * r
-                if np.isnan(ratio[j]):
-                    ratio[j] = 1.0 if np.isnan(value) else value
+                if not seen[j]:
+                    seen[j] = True
+                    ratio[j] = 1.0 if value != value else value
                     part.append(j)
                     queue.append(j)
                 elif not abs(ratio[j] - value) <= 1e-12 * abs(ratio[j]):
                     clean = False  # NaN too; the SVD decides (with its own rank tolerance)
-        index = np.array(sorted(part))
-        parts.append(tuple(int(i) for i in index))
+        parts.append(tuple(sorted(part)))
+        found.append(clean)
+    values = np.array(ratio)
+    for part, clean in zip(parts, found, strict=True):
+        index = np.array(part)
         if clean and not special[index].any():
-            local = ratio[index][:, None]
+            local = values[index][:, None]
         else:
             local = _null_space(springs, index)
         for column in local.T:
