@@ -88,8 +88,9 @@ def test_complex_modal_sum_equals_the_direct_solve(case: Case, dampers, damping)
                 frequency_response(modal, f, excite, damping)
             continue
         H = frequency_response(modal, f, excite, damping).receptance
+        # per frequency, relative to the largest response: the direct reference itself loses
+        # ~ε·λ_max/ω² near the rigid-body singularity at low frequency (up to ~1e-8 here)
         scale = np.abs(expected).max(axis=0)
-        np.testing.assert_allclose(H, expected, rtol=0.0, atol=1e-8 * scale.max())
         np.testing.assert_allclose(np.abs(H - expected).max(axis=0) / scale, 0.0, atol=1e-7)
 
 

@@ -136,10 +136,36 @@ def modal_sum_response(modes: StateSpaceModes, force: np.ndarray, omega: np.ndar
             f"the receptance is unbounded at {omega[k] / (2.0 * np.pi):g} Hz (an undamped "
             "natural frequency); add damping or leave that frequency out of the grid"
         )
-    P = modes.elastic @ (modes.vectors[:m] * g[None, :])
-    H = P @ (1.0 / gap)
+    H = _pairwise_sum(modes.elastic, modes.vectors[:m], g, lam, omega)
     if modes.rigid.shape[1]:
         rigid = modes.rigid @ (modes.rigid.T @ force)
         with np.errstate(divide="ignore"):
             H = H - rigid[:, None] / (omega[None, :] ** 2)
+    return H
+
+
+def _pairwise_sum(
+    phi: np.ndarray, V1: np.ndarray, g: np.ndarray, lam: np.ndarray, omega: np.ndarray
+) -> np.ndarray:
+    """Φ·V₁·diag(g)·[1/(iω − λ)], shape (n, f), in real arithmetic over conjugate pairs.
+
+    S and the force are real, so LAPACK returns a complex mode and its partner as exact
+    conjugates with conjugate residues a and ā; their sum a·u + ā·v, u = 1/(iω − λ),
+    v = 1/(iω − λ̄), is Re a·(u + v) + i·Im a·(u − v): half the work of the sum over all 2m.
+    """
+    upper, real = lam.imag > 0.0, lam.imag == 0.0
+    jw = 1j * omega[None, :]
+    H = np.zeros((phi.shape[0], omega.size), dtype=complex)
+    if np.count_nonzero(upper) != np.count_nonzero(lam.imag < 0.0):  # not in pairs: sum all
+        upper, real = np.zeros(lam.size, dtype=bool), np.ones(lam.size, dtype=bool)
+    if np.any(real):
+        H += (phi @ (V1[:, real] * g[real])) @ (1.0 / (jw - lam[real][:, None]))
+    if np.any(upper):
+        a = phi @ (V1[:, upper] * g[upper])
+        u = 1.0 / (jw - lam[upper][:, None])
+        v = 1.0 / (jw - np.conj(lam[upper])[:, None])
+        plus, minus = u + v, u - v
+        ar, ai = np.ascontiguousarray(a.real), np.ascontiguousarray(a.imag)
+        H.real += ar @ plus.real - ai @ minus.imag
+        H.imag += ar @ plus.imag + ai @ minus.real
     return H
