@@ -97,9 +97,8 @@ def strain_energy_fractions(system: System, shapes: np.ndarray) -> np.ndarray:
     """(n_springs, m) fraction of each mode's strain energy ½·k·(d·φ)² held by each spring."""
     if not system.springs:
         return np.zeros((0, shapes.shape[1]))
-    D = np.array([s.deflection for s in system.springs])
     k = np.array([s.stiffness for s in system.springs])
-    energy = k[:, None] * (D @ shapes) ** 2
+    energy = k[:, None] * system.deflect(shapes) ** 2
     total = energy.sum(axis=0)
     return energy / np.where(total > 0.0, total, 1.0)
 
@@ -137,7 +136,10 @@ def characterise(
     """
     springs = system.springs
     groups = sorted({s.group for s in springs})
-    members = [np.array([s.group == g for s in springs]) for g in groups]
+    position = {g: i for i, g in enumerate(groups)}
+    by_group = np.zeros((len(groups), omega.size))  # (groups, m) share of each group
+    if springs:
+        np.add.at(by_group, [position[s.group] for s in springs], fractions)
     kinds = group_kinds(system)
     surging = "vehicle" in system.roles and len(system.components()) == 1
     out = []
@@ -152,7 +154,7 @@ def characterise(
             for i in order
             if col[i] > 0.0
         )
-        totals = np.array([col[m].sum() for m in members])
+        totals = by_group[:, mode]
         ranked = tuple(
             (groups[g], float(totals[g]))
             for g in np.argsort(-totals, kind="stable")

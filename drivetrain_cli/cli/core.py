@@ -8,17 +8,19 @@ import numpy as np
 import typer
 
 from ..analysis import ModalResult, frequency_response, kinematic_ratios, solve_modes
+from ..analysis.complex_modes import damped_modes
 from ..analysis.peaks import resonance_peaks
 from ..config import LoadedConfig
 from ..model import System
 from ..model.elements import GearMesh, Shaft, Weld
-from ..report.export import Outputs, csv_bytes, figure_bytes
+from ..report.export import Outputs, csv_bytes, figure_bytes, npz_bytes
 from .common import (
     ConfigArg,
     DmfOpt,
     EngagedOpt,
     JsonOpt,
     NoPlotsOpt,
+    OptionError,
     OutOpt,
     ReducedOpt,
     Run,
@@ -96,7 +98,7 @@ def modes_run(
     plots: bool = True,
 ) -> Run:
     """Solve the modes of ``system`` and stage ``modes.csv``, ``mode_shapes.csv`` and the plot."""
-    modal = solve_modes(system)
+    modal = solve_modes(system, n_modes)  # a large model solves only the modes listed
     if refer_to is not None:
         system.index(refer_to)
     shown = min(n_modes or system.size, system.size)
@@ -108,7 +110,7 @@ def modes_run(
         "modes.csv",
         csv_bytes(
             {
-                "mode": list(range(system.size)),
+                "mode": list(range(len(modal.omega))),
                 "frequency_hz": modal.frequencies_hz,
                 "omega_rad_s": modal.omega,
                 "description": list(modal.descriptions),
@@ -122,7 +124,7 @@ def modes_run(
                 "dof": list(system.dofs),
                 **{
                     f"mode_{k} ({modal.frequencies_hz[k]:.3f} Hz)": shapes[:, k]
-                    for k in range(system.size)
+                    for k in range(len(modal.omega))
                 },
             }
         ),
@@ -166,7 +168,23 @@ def modes_run(
                 f"{MAX_SHAPE_PANELS} panels; mode_shapes.csv holds every mode"
             )
 
-    return Run(outputs, modes_payload(modal, shown, refer_to), show)
+    payload = modes_payload(modal, shown, refer_to)
+    full = system.has_dampers and len(modal.omega) == system.size
+    damped = damped_modes(modal).columns() if full else {}
+    if damped:
+        rows = zip(*damped.values(), strict=True)
+        payload["damped_modes"] = [dict(zip(damped, row, strict=True)) for row in rows]
+
+    def show_all() -> None:
+        show()
+        if damped:
+            from ..report.tables import table
+
+            rich_console().print(
+                table(f"{system.name}: damped modes (dampers on couplings)", damped)
+            )
+
+    return Run(outputs, payload, show_all)
 
 
 def frf(
@@ -199,6 +217,9 @@ def frf(
     out: OutOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
+    table_format: Annotated[
+        str, typer.Option("--format", help="frf table as csv, or npz (numpy, exact, large grids)")
+    ] = "csv",
 ) -> None:
     """Mobility and transmissibility for a unit harmonic torque (paper Eqs 29-32, Fig 5)."""
     with guarded():
@@ -217,6 +238,7 @@ def frf(
             dmf=dmf,
             plots=not no_plots,
             axis="linear" if linear_axis else "log",
+            table_format=table_format,
         )
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
@@ -237,6 +259,7 @@ def frf_run(
     dmf: bool = False,
     plots: bool = True,
     axis: Scale = "log",
+    table_format: str = "csv",
 ) -> Run:
     """Compute the FRF the config's ``frf:`` section (and the overrides) asks for; stage it.
 
@@ -245,6 +268,8 @@ def frf_run(
     spacing the 7.6 Hz surging peak of the paper model reads ~4 % low without it). ``axis``
     is the plot's frequency axis, whatever the grid's spacing (``log`` is the grid's).
     """
+    if table_format not in ("csv", "npz"):
+        raise OptionError(f"--format {table_format!r} is not known; allowed: csv, npz")
     spec = loaded.config.frf
     default = spec.excite or system.roles.get("engine") or system.dofs[0]
     # the config's names were written for the base driveline: they follow a variant (the
@@ -272,7 +297,10 @@ def frf_run(
         columns[f"TR_{r}{exc}_abs [-]"] = np.abs(tr)
         columns[f"TR_{r}{exc}_deg [deg]"] = np.degrees(np.angle(tr))
     outputs = Outputs()
-    outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
+    if table_format == "npz":
+        outputs.add("frf.npz", npz_bytes(columns))  # type: ignore[arg-type]
+    else:
+        outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
     if plots:
         from ..report.plots.frf import frf_figure
 
