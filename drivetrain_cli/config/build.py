@@ -116,6 +116,7 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
                 pair.output_radius,
                 kg,
                 group=f"mesh: {loose if key != gear else f'gear {key}'}",
+                backlash=pair.backlash or 0.0,
             )
         )
     reverse_nodes: list[Inertia] = []
@@ -138,7 +139,16 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
         couplings.append(Weld("fixed R", shaft_node[other], held))
         kg = rv.mesh_stiffness or tm.mesh_stiffness
         meshes.append(
-            GearMesh("mesh R1", "ir", "ri", rv.input_radius, rv.idler_radius, kg, group="mesh: ri")
+            GearMesh(
+                "mesh R1",
+                "ir",
+                "ri",
+                rv.input_radius,
+                rv.idler_radius,
+                kg,
+                group="mesh: ri",
+                backlash=rv.backlash or 0.0,
+            )
         )
         meshes.append(
             GearMesh(
@@ -149,6 +159,7 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
                 rv.output_radius,
                 kg,
                 group="mesh: ri" if gear == "R" else f"mesh: {loose}",
+                backlash=rv.backlash or 0.0,
             )
         )
         if gear != "R":  # in reverse the idler carries the power
@@ -244,7 +255,15 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
         elif c.type == "mesh":
             couplings.append(
                 GearMesh(
-                    label, a, b, c.radii[0], c.radii[1], c.stiffness, c.damping, c.group or label
+                    label,
+                    a,
+                    b,
+                    c.radii[0],
+                    c.radii[1],
+                    c.stiffness,
+                    c.damping,
+                    c.group or label,
+                    backlash=c.backlash or 0.0,
                 )
             )
         else:

@@ -34,6 +34,7 @@ from .quantities import (
     TorsionalDamping,
     TorsionalStiffness,
 )
+from .simulate import Backlash, Simulate
 
 
 class Strict(BaseModel):
@@ -105,6 +106,7 @@ class GearPair(Strict):
         description="shaft that carries the loose wheel (the one a synchronizer locks)"
     )
     mesh_stiffness: LinearStiffness | None = Field(None, description="overrides the common k_g")
+    backlash: Backlash = None
 
 
 class ReverseGear(Strict):
@@ -116,6 +118,7 @@ class ReverseGear(Strict):
     output_inertia: InertiaOrZero = 0.0
     loose_on: Literal["input", "output"] = "output"
     mesh_stiffness: LinearStiffness | None = None
+    backlash: Backlash = None
 
 
 class FinalDrive(Strict):
@@ -217,6 +220,7 @@ class NetMesh(Strict):
     rigid: bool = False
     damping: LinearDamping = 0.0
     group: str | None = None
+    backlash: Backlash = None
 
     @model_validator(mode="after")
     def _stiff_or_rigid(self) -> NetMesh:
@@ -350,6 +354,7 @@ class DrivetrainConfig(Strict):
     frf: FrfSpec = FrfSpec()
     engine: Engine | None = None
     rattle: Rattle | None = None
+    simulate: Simulate | None = None
     analyses: list[AnalysisName] | None = None
     checks: list[Check] = Field(
         default_factory=list, description="design checks (config/checks.py)"

@@ -43,7 +43,8 @@ class GearMesh:
     Meshing gears counter-rotate, so the mesh deflection is Ra·θa + Rb·θb and the stiffness terms
     are kg·[Ra², Ra·Rb; Ra·Rb, Rb²] (paper Eqs 13-19). ``stiffness`` is the linear mesh stiffness
     [N/m]; ``None`` makes the mesh rigid: θb = -(Ra/Rb)·θa. ``damping`` [N·s/m] along the line of
-    action.
+    action. ``backlash`` [m] is the total clearance between the flanks along the line of action;
+    the linear analyses ignore it, the time domain (``analysis/time``) uses it.
     """
 
     name: str
@@ -54,6 +55,7 @@ class GearMesh:
     stiffness: float | None
     damping: float = 0.0
     group: str = ""
+    backlash: float = 0.0
 
     @property
     def rigid(self) -> bool:

@@ -1,0 +1,1 @@
+"""Time-domain simulation of the nonlinear driveline: backlash, staged springs, drag."""

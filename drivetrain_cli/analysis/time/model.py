@@ -1,0 +1,179 @@
+"""The driveline as a nonlinear time-domain model: M·θ̈ + C·θ̇ + K·θ + Dᵀ·f(D·θ, D·θ̇) = T(t).
+
+θ [rad] is the vibratory motion about the mean rotation Ω·r·t (r the speed ratio of each DOF
+to the engine in rigid-body motion). The linear couplings keep their K and C. Each nonlinear
+coupling is a row d of a deflection matrix D (the same d the assembly uses, k·d·dᵀ being its
+linear stiffness), and its law (:mod:`drivetrain_cli.model.nonlinear`) gives the force f along d
+from x = D·θ and v = D·θ̇ for all elements at once; Dᵀ·f is the generalised force (virtual work,
+Friswell et al., Dynamics of Rotating Machines, 2010, §2.4). Loose wheels carry drag torques
+through their selector rows S, Sᵀ·T_drag.
+
+Damping: the modal ratios of the linear model (paper Eq 29) are applied to the modes of the
+*tangent* model in which every backlash mesh is removed, so that no viscous damping acts across a
+clearance in free flight; a backlash mesh has its own contact damping (its coupling damping if
+given, else c = 2ζ_c·√(k·m_e), m_e = 1/(d·M⁻¹·d) the mesh's effective mass, Kahraman & Singh
+1990). A staged spring's modal damping is that of its tangent stiffness at the mean torque.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ...errors import ModelError
+from ...model.assembly import System, assemble
+from ...model.clutch import ClutchCurve
+from ...model.elements import GearMesh
+from ...model.network import Network
+from ...model.nonlinear import BacklashMeshes, Drag, StagedSprings
+from ..damping import Damping, ModalDamping, damping_ratios, modal_damping_matrix
+from ..modal import kinematic_ratios, rigid_body_modes, solve_modes
+
+LINEAR_NOTE = "linear analyses ignore gear backlash (the mesh is taken in contact)"
+
+
+@dataclass(frozen=True)
+class TimeModel:
+    """Matrices and nonlinear laws of one driveline, ready for :func:`rhs`.
+
+    system : the linear model (every mesh in contact), for DOF names, roles and the FRF.
+    K, C : (n, n) linear part [N·m/rad], [N·m·s/rad], nonlinear couplings taken out.
+    backlash, D_b : the backlash meshes and their (k_b, n) deflection rows [m/rad].
+    staged, D_s : the staged springs and their (k_s, n) rows [-].
+    drag, S_w, ratio_w : the drag laws, (k_w, n) selector rows of the wheels, and their speed
+        ratios to the engine [-]. names_b, names_s, names_w : element names.
+    K_tangent : (n, n) the tangent stiffness at the operating point, backlash meshes in contact.
+    C_contact : (n, n) the contact dampers of the backlash meshes as if in contact.
+    """
+
+    system: System
+    K: np.ndarray
+    C: np.ndarray
+    backlash: BacklashMeshes
+    D_b: np.ndarray
+    names_b: tuple[str, ...]
+    ends_b: tuple[tuple[str, str], ...]
+    staged: StagedSprings
+    D_s: np.ndarray
+    names_s: tuple[str, ...]
+    drag: Drag
+    S_w: np.ndarray
+    ratio_w: np.ndarray
+    names_w: tuple[str, ...]
+    K_tangent: np.ndarray
+    C_contact: np.ndarray
+    ratio: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return self.system.size
+
+    def energy(self, theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        """Kinetic plus strain energy [J] of states (n, s): ½θ̇ᵀMθ̇ + ½θᵀKθ + nonlinear parts."""
+        M = self.system.M
+        e = 0.5 * np.einsum("is,ij,js->s", omega, M, omega)
+        e += 0.5 * np.einsum("is,ij,js->s", theta, self.K, theta)
+        if self.D_b.shape[0]:
+            e += self.backlash.energy(self.D_b @ theta).sum(axis=0)
+        if self.D_s.shape[0]:
+            e += self.staged.energy(self.D_s @ theta).sum(axis=0)
+        return e
+
+
+def effective_masses(system: System, D: np.ndarray) -> np.ndarray:
+    """(k,) m_e = 1/(d·M⁻¹·d) [kg] of each row d [m/rad] of D (Kahraman & Singh 1990)."""
+    return 1.0 / np.einsum("ki,ij,kj->k", D, np.linalg.inv(system.M), D)
+
+
+def build_time_model(
+    network: Network,
+    *,
+    clutch_group: str | None = None,
+    clutch_curve: ClutchCurve | None = None,
+    clutch_preload: float = 0.0,
+    clutch_friction: np.ndarray | None = None,
+    drag: dict[str, tuple[float, float]] | None = None,
+    damping: Damping | None = None,
+    contact_damping: float = 0.05,
+    mean_clutch_angle: float = 0.0,
+    slip_speed: float = 0.5,
+) -> TimeModel:
+    """The time-domain model of ``network``.
+
+    clutch_group, clutch_curve : the shafts of this group (exactly one) follow ``clutch_curve``
+        (with ``clutch_preload`` [N·m] and ``clutch_friction`` (N,) [N·m] per stage) instead of
+        their linear stiffness; ``mean_clutch_angle`` [rad] is where its tangent is taken.
+    drag : loose wheel → (T_0 [N·m], c_v [N·m·s/rad]). damping : modal ratios (default 5 %).
+    contact_damping : ζ_c [-] of a backlash mesh without damping of its own.
+    slip_speed : ω_ε [rad/s] of the drag and clutch-friction regularisation.
+    """
+    system = assemble(network)
+    K, C = system.K.copy(), system.C.copy()
+    couplings = {c.name: c for c in network.couplings}
+    rows_b, k_b, c_b, gap_b, names_b, ends_b = [], [], [], [], [], []
+    rows_s, names_s = [], []
+    for spring in system.springs:
+        c = couplings[spring.name]
+        d = spring.deflection
+        if isinstance(c, GearMesh) and c.backlash > 0.0:
+            K -= spring.stiffness * np.outer(d, d)
+            C -= spring.damping * np.outer(d, d)
+            rows_b.append(d)
+            k_b.append(spring.stiffness)
+            c_b.append(spring.damping)
+            gap_b.append(c.backlash)
+            names_b.append(spring.name)
+            ends_b.append((c.a, c.b))
+        elif clutch_curve is not None and spring.group == clutch_group:
+            K -= spring.stiffness * np.outer(d, d)
+            rows_s.append(d)
+            names_s.append(spring.name)
+    if clutch_curve is not None and len(rows_s) != 1:
+        raise ModelError(
+            f"the staged clutch law needs exactly one spring in group {clutch_group!r}, "
+            f"found {len(rows_s)}"
+        )
+    n = system.size
+    D_b = np.array(rows_b).reshape(-1, n)
+    D_s = np.array(rows_s).reshape(-1, n)
+    c_b_arr = np.array(c_b, dtype=float)
+    if D_b.shape[0]:
+        critical = 2.0 * np.sqrt(np.array(k_b) * effective_masses(system, D_b))
+        c_b_arr = np.where(c_b_arr > 0.0, c_b_arr, contact_damping * critical)
+    backlash = BacklashMeshes(np.array(gap_b), np.array(k_b), c_b_arr)
+    if clutch_curve is not None:
+        friction = np.zeros(clutch_curve.size) if clutch_friction is None else clutch_friction
+        staged = StagedSprings(
+            (clutch_curve,), np.array([clutch_preload]), (np.asarray(friction),), slip_speed
+        )
+        k_tan = staged.tangent(np.array([mean_clutch_angle]))
+    else:
+        staged = StagedSprings.plain(())
+        k_tan = np.zeros(0)
+    K_free = K + D_s.T @ (k_tan[:, None] * D_s)
+    kept = tuple(s for s in system.springs if s.name not in names_b)
+    tangent = replace(system, K=K_free, C=C, springs=kept)
+    modal = solve_modes(tangent)
+    C_time = C + modal_damping_matrix(modal, damping_ratios(modal, damping or ModalDamping()))
+    wheels = dict(drag or {})
+    S_w = np.array([system.selector(w) for w in wheels]).reshape(-1, n)
+    engine = system.roles.get("engine", system.dofs[0])
+    ratio = kinematic_ratios(system, engine)
+    ratio_w = S_w @ ratio
+    law = Drag(
+        np.array([v[0] for v in wheels.values()], dtype=float),
+        np.array([v[1] for v in wheels.values()], dtype=float),
+        slip_speed,
+    )
+    K_tangent = K_free + D_b.T @ (backlash.stiffness[:, None] * D_b)
+    C_contact = D_b.T @ (backlash.damping[:, None] * D_b)
+    return TimeModel(
+        system, K, C_time, backlash, D_b, tuple(names_b), tuple(ends_b), staged, D_s,
+        tuple(names_s), law, S_w, ratio_w, tuple(wheels), K_tangent, C_contact, ratio,
+    )  # fmt: skip
+
+
+def rigid_modes(model: TimeModel) -> np.ndarray:
+    """(n, r) mass-normalised rigid-body modes of the linear model (every mesh in contact)."""
+    return rigid_body_modes(model.system)
