@@ -45,26 +45,31 @@ transmission:
       output_radius: 63.20 mm      # Table 3, R_o1
       output_inertia: 2.60e-3 kg*m^2   # Table 2, I_o1
       loose_on: output
+      backlash: 0.1 mm             # assumed, not the paper's (time domain only)
     2:
       input_radius: 29.51 mm       # Table 3, R_i2
       output_radius: 51.99 mm      # Table 3, R_o2
       output_inertia: 1.39e-3 kg*m^2   # Table 2, I_o2
       loose_on: output
+      backlash: 0.1 mm             # assumed, not the paper's (time domain only)
     3:
       input_radius: 35.50 mm       # Table 3, R_i3
       output_radius: 46.01 mm      # Table 3, R_o3
       input_inertia: 5.80e-4 kg*m^2    # Table 2, I_i3
       loose_on: input
+      backlash: 0.1 mm             # assumed, not the paper's (time domain only)
     4:
       input_radius: 41.95 mm       # Table 3, R_i4
       output_radius: 39.55 mm      # Table 3, R_o4
       input_inertia: 8.73e-4 kg*m^2    # Table 2, I_i4
       loose_on: input
+      backlash: 0.1 mm             # assumed, not the paper's (time domain only)
     5:
       input_radius: 45.92 mm       # Table 3, R_i5
       output_radius: 35.58 mm      # Table 3, R_o5
       output_inertia: 5.23e-4 kg*m^2   # Table 2, I_o5
       loose_on: output
+      backlash: 0.1 mm             # assumed, not the paper's (time domain only)
   reverse:
     input_radius: 16.36 mm         # Table 3, R_ir
     idler_radius: 40.14 mm         # Table 3, R_ri
@@ -72,6 +77,7 @@ transmission:
     idler_inertia: 4.35e-4 kg*m^2  # Table 2, I_ri
     output_inertia: 1.33e-3 kg*m^2 # Table 2, I_or
     loose_on: output
+    backlash: 0.1 mm               # assumed, not the paper's (time domain only)
   final_drive:
     pinion_radius: 26.63 mm        # Table 3, R_od
     ring_radius: 103.37 mm         # Table 3, R_d
@@ -133,3 +139,13 @@ rattle:                            # Sec 3.1 criterion: gearbox (i) against engi
     or: 0.3 N*m
     ri: 0.2 N*m
     i4: 0.3 N*m
+
+simulate:                          # ASSUMED time-domain settings, not the paper's (issue 13)
+  scenarios:
+    wot: {kind: steady, rpm: 1800, mean_torque: 150 N*m}   # assumed WOT mean torque
+    idle: {kind: idle, mean_torque: 15 N*m, drag_factor: 3, harmonic_scale: 0.3}  # cold oil
+  duration: 0.5                    # [s] simulated, settling included
+  settle: 0.2                      # [s] discarded before the metrics
+  method: RK45
+  rtol: 1.0e-6
+  contact_damping: 0.05            # mesh damping ratio in contact (the paper's 5 %, assumed)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import typer
 
 from . import batch, campbell, core, dmf, orders, reduce, reproduce, sweep
+from . import simulate as time_domain
 
 app = typer.Typer(
     name="drivetrain",
@@ -26,6 +27,7 @@ app.command()(batch.check)
 app.command()(batch.schema)
 app.command()(campbell.campbell)
 app.command()(orders.orders)
+app.command()(time_domain.simulate)
 
 
 def main() -> None:

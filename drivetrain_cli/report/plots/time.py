@@ -1,0 +1,104 @@
+"""Time-domain figures: deflection in the backlash band, phase plane, impact map, order spectrum."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from . import LINESTYLES, pyplot
+
+
+def _grid(count: int) -> tuple[Any, np.ndarray]:
+    plt = pyplot()
+    cols = min(3, max(1, count))
+    rows = int(np.ceil(count / cols)) or 1
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.6 * rows), squeeze=False)
+    for ax in axes.flat[count:]:
+        ax.set_visible(False)
+    return fig, axes.flat
+
+
+def backlash_figure(t: np.ndarray, ratio: np.ndarray, names: Sequence[str], title: str = "") -> Any:
+    """Mesh deflection s·x/b [-] (k, s) against time [s]: inside ±1 the wheel flies free."""
+    fig, axes = _grid(len(names))
+    for ax, r, name in zip(axes, ratio, names, strict=False):
+        ax.plot(t, r, lw=0.7, color="C0")
+        ax.axhspan(-1.0, 1.0, color="0.85", zorder=0, label="clearance")
+        ax.set_title(name)
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("deflection / half backlash [-]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def phase_figure(
+    ratio: np.ndarray, speed: np.ndarray, names: Sequence[str], title: str = ""
+) -> Any:
+    """Phase plane: s·x/b [-] across, ẋ [m/s] up, per mesh."""
+    fig, axes = _grid(len(names))
+    for ax, r, v, name in zip(axes, ratio, speed, names, strict=False):
+        ax.plot(r, v, lw=0.5, color="C1")
+        for edge in (-1.0, 1.0):
+            ax.axvline(edge, color="0.5", ls=LINESTYLES[1], lw=0.8)
+        ax.set_title(name)
+        ax.set_xlabel("deflection / half backlash [-]")
+        ax.set_ylabel("mesh speed along line of action [m/s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def impact_figure(
+    hits: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]],
+    names: Sequence[str],
+    title: str = "",
+) -> Any:
+    """Impact map: firing-cycle angle [deg] across, impact speed [m/s] up; drive ●, coast ×."""
+    fig, axes = _grid(len(names))
+    for ax, (angle, speed, drive), name in zip(axes, hits, names, strict=False):
+        ax.scatter(angle[drive], speed[drive], s=6, marker="o", color="C0", label="drive flank")
+        ax.scatter(angle[~drive], speed[~drive], s=10, marker="x", color="C3", label="coast flank")
+        ax.set_xlim(0.0, 360.0)
+        ax.set_title(f"{name}: {angle.size} impacts")
+        ax.set_xlabel("angle in the firing cycle [deg]")
+        ax.set_ylabel("impact speed [m/s]")
+        if angle.size:
+            ax.legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def spectrum_figure(
+    orders: np.ndarray, amplitudes: np.ndarray, names: Sequence[str], title: str = ""
+) -> Any:
+    """Order spectrum by FFT of the steady part: order [per rev] across, 0-peak amplitude up."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7.0, 3.6))
+    for k, (a, name) in enumerate(zip(amplitudes, names, strict=True)):
+        ax.semilogy(orders, np.maximum(a, 1e-30), lw=0.8, ls=LINESTYLES[k % len(LINESTYLES)])
+        ax.lines[-1].set_label(name)
+    ax.set_xlim(0.0, min(20.0, float(orders[-1]) if orders.size else 20.0))
+    ax.set_xlabel("engine order [per rev]")
+    ax.set_ylabel("mesh deflection [m, 0-peak]")
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def contrast_figure(rpm: np.ndarray, rates: dict[str, np.ndarray], title: str = "") -> Any:
+    """Impacts per firing cycle [-] against speed [rpm], one curve per model variant."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(6.0, 3.4))
+    for k, (label, rate) in enumerate(rates.items()):
+        ax.plot(rpm, rate, marker="o", ls=LINESTYLES[k % len(LINESTYLES)], label=label)
+    ax.set_xlabel("engine speed [rpm]")
+    ax.set_ylabel("impacts per firing cycle, all wheels [-]")
+    ax.legend()
+    ax.set_title(title)
+    fig.tight_layout()
+    return fig
