@@ -146,6 +146,6 @@ simulate:                          # ASSUMED time-domain settings, not the paper
     idle: {kind: idle, mean_torque: 15 N*m, drag_factor: 3, harmonic_scale: 0.3}  # cold oil
   duration: 0.5                    # [s] simulated, settling included
   settle: 0.2                      # [s] discarded before the metrics
-  method: RK45
+  method: auto                     # DP54-numba if numba is installed, else scipy RK45
   rtol: 1.0e-6
   contact_damping: 0.05            # mesh damping ratio in contact (the paper's 5 %, assumed)

@@ -46,15 +46,19 @@ def test_backlash_energy_is_the_force_potential(x):
     """dE/dx = f for v = 0 (the strain energy ½·k·g² is the potential of the law)."""
     law, h = meshes(), 1e-9
     e = law.energy(np.array([x - h, x + h]))
-    assert (e[1] - e[0]) / (2 * h) == pytest.approx(law.force(np.array([x]), np.zeros(1))[0], abs=1e-2)
+    assert (e[1] - e[0]) / (2 * h) == pytest.approx(
+        law.force(np.array([x]), np.zeros(1))[0], abs=1e-2
+    )
 
 
 def test_ramp_sign():
-    np.testing.assert_array_equal(ramp_sign(np.array([-2.0, -0.25, 0.0, 0.5, 3.0]), 0.5), [-1, -0.5, 0, 1, 1])
+    np.testing.assert_array_equal(
+        ramp_sign(np.array([-2.0, -0.25, 0.0, 0.5, 3.0]), 0.5), [-1, -0.5, 0, 1, 1]
+    )
 
 
 def test_staged_spring_hysteresis_loop_area():
-    """A cycle of amplitude A inside one stage encloses 4·H·A (Coulomb friction, Den Hartog 1931)."""
+    """A cycle of amplitude A in one stage encloses 4·H·A (Coulomb friction, Den Hartog 1931)."""
     curve = ClutchCurve(np.array([100.0, 600.0]), np.array([0.05]), ("1", "2"))
     H, A = 3.0, 0.02
     law = StagedSprings((curve,), np.zeros(1), (np.array([H, 10.0]),), slip_speed=1e-4)

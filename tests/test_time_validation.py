@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from drivetrain_cli.analysis import ModalDamping, frequency_response, solve_modes
-from drivetrain_cli.analysis.time.integrate import Excitation, simulate
+from drivetrain_cli.analysis.time import kernel
+from drivetrain_cli.analysis.time.integrate import COMPILED, Excitation, simulate
 from drivetrain_cli.analysis.time.metrics import harmonic_fit
 from drivetrain_cli.analysis.time.model import build_time_model
 from drivetrain_cli.config import load
@@ -16,6 +17,7 @@ from drivetrain_cli.model import GearMesh, Inertia, Network, Shaft
 from drivetrain_cli.model.clutch import ClutchCurve
 
 UNDAMPED = ModalDamping((0.0,))
+FAST = COMPILED if kernel.available() else "DOP853"  # the same error control, compiled or not
 IW, IG, RA, RB, KG, GAP = 2.0e-3, 5.0e-3, 0.03, 0.05, 1.0e6, 2.0e-4  # SI; GAP total clearance
 
 
@@ -26,7 +28,9 @@ def pair(extra_shaft: bool = False) -> Network:
     if extra_shaft:
         inertias.append(Inertia("h", 4.0e-3))
         couplings.append(Shaft("shaft", "g", "h", 300.0))
-    return Network("clearance", tuple(inertias), tuple(couplings), {"engine": "h" if extra_shaft else "g"})
+    return Network(
+        "clearance", tuple(inertias), tuple(couplings), {"engine": "h" if extra_shaft else "g"}
+    )
 
 
 def free(model, theta0: np.ndarray, duration: float, **kw):
@@ -76,7 +80,7 @@ def test_undamped_free_vibration_conserves_energy():
     lowest = modal.omega[modal.omega > 0.0].min()
     theta0 = np.array([4 * GAP / RA, 0.0, -2.0e-3])
     duration = 1000 * 2 * np.pi / lowest
-    h = free(model, theta0, duration, method="DOP853", rtol=1e-11)
+    h = free(model, theta0, duration, method=FAST, rtol=1e-11)
     e = model.energy(h.theta, h.omega)
     assert np.max(np.abs(e / e[0] - 1.0)) <= 1e-6
     x = model.D_b[0] @ h.theta
@@ -91,7 +95,7 @@ def linear_model(path: str):
         replace(c, backlash=0.0) if isinstance(c, GearMesh) else c for c in net.couplings
     )
     net = replace(net, couplings=couplings)
-    clutch = [c for c in net.couplings if isinstance(c, Shaft) and c.group == "clutch spring"][0]
+    clutch = next(c for c in net.couplings if isinstance(c, Shaft) and c.group == "clutch spring")
     model = build_time_model(
         net,
         clutch_group="clutch spring",

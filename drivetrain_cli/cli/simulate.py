@@ -220,14 +220,23 @@ def simulate_run(
     plots: bool = True,
 ) -> Run:
     """Run every speed; stage the histories (one speed), metrics, plots and the JSON."""
+    from ..analysis.time.integrate import COMPILED
+    from ..analysis.time.kernel import available
     from ..analysis.time.study import rattle_run
 
     engine, _ = engine_of(loaded)
     fo = firing(engine)
+    method = spec.method
+    if method == "auto":
+        method = COMPILED if available() else "RK45"
+        if method == "RK45":
+            notes.append("numba is not installed: scipy RK45 (slow; pip install numba)")
+    elif method == COMPILED and not available():
+        raise OptionError("simulate.method DP54-numba needs numba: pip install numba")
     runs = []
     for rpm in speeds:
         ex = excitation(loaded, model, scenario, rpm)
-        runs.append(rattle_run(model, ex, name, fo, duration, spec.settle, spec.method, spec.rtol))
+        runs.append(rattle_run(model, ex, name, fo, duration, spec.settle, method, spec.rtol))
     outputs = Outputs()
     if len(runs) == 1:
         run = runs[0]

@@ -58,7 +58,9 @@ class Simulate(BaseModel):
     settle: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = Field(
         0.2, description="start discarded by the metrics [s]"
     )
-    method: Literal["RK45", "DOP853", "Radau", "LSODA"] = "RK45"
+    method: Literal["auto", "DP54-numba", "RK45", "DOP853", "Radau", "LSODA"] = Field(
+        "auto", description="integrator; auto: DP54-numba if numba is installed, else RK45"
+    )
     rtol: Annotated[float, Field(ge=1e-12, le=1e-2)] = 1e-6
     contact_damping: Annotated[float, Field(ge=0.0, lt=1.0)] = Field(
         0.05, description="damping ratio of a backlash mesh in contact without its own damping"

@@ -20,6 +20,8 @@ import numpy as np
 from ...errors import ModelError
 from .model import TimeModel, rigid_modes
 
+COMPILED = "DP54-numba"  # the optional compiled integrator (analysis/time/kernel.py)
+
 
 @dataclass(frozen=True)
 class Excitation:
@@ -211,14 +213,15 @@ def simulate(
     start: tuple[np.ndarray, np.ndarray] | None = None,
     max_step: float = np.inf,
 ) -> TimeHistory:
-    """Integrate ``duration`` [s] with scipy's ``solve_ivp``; the metrics skip ``settle`` [s].
+    """Integrate ``duration`` [s]; the metrics skip ``settle`` [s].
+
+    ``method`` is a scipy ``solve_ivp`` method (RK45, DOP853, Radau, LSODA) or ``"DP54-numba"``,
+    the same Dormand–Prince pair compiled (:mod:`.kernel`, needs numba).
 
     atol is rtol·1e-3 rad on angles and rtol·1 rad/s on speeds. ``start`` overrides the linear
     steady start (θ, θ̇). Every accepted step is kept, so that contacts are resolved as finely
     as the error control resolved them.
     """
-    from scipy.integrate import solve_ivp
-
     if not (duration > 0.0 and 0.0 <= settle < duration):
         raise ModelError(f"need duration > settle >= 0 s, got {duration:g} and {settle:g}")
     F = mean_forces(model, ex)
@@ -229,15 +232,25 @@ def simulate(
     y0 = np.concatenate(start)
     n = model.n
     atol = np.concatenate([np.full(n, 1e-3 * rtol), np.full(n, rtol)])
-    rhs = make_rhs(model, ex, F)
+    tolerances = f"rtol {rtol:g}, atol {1e-3 * rtol:g} rad / {rtol:g} rad/s"
     began = time.perf_counter()
+    if method == COMPILED:
+        from . import kernel
+
+        t, y, nfev = kernel.integrate(kernel.pack(model, ex, F), y0, duration, rtol, atol)
+        wall = time.perf_counter() - began
+        text = f"Dormand-Prince 5(4) compiled with numba, {tolerances}"
+        return TimeHistory(model, ex, t, y[:n], y[n:], settle, text, method, rtol, nfev, wall)
+    from scipy.integrate import solve_ivp
+
+    rhs = make_rhs(model, ex, F)
     sol = solve_ivp(
         rhs, (0.0, duration), y0, method=method, rtol=rtol, atol=atol, max_step=max_step
     )
     wall = time.perf_counter() - began
     if not sol.success:
         raise ModelError(f"the integration failed: {sol.message}")
-    text = f"scipy solve_ivp {method}, rtol {rtol:g}, atol {1e-3 * rtol:g} rad / {rtol:g} rad/s"
+    text = f"scipy solve_ivp {method}, {tolerances}"
     return TimeHistory(
         model, ex, sol.t, sol.y[:n], sol.y[n:], settle, text, method, rtol, int(sol.nfev), wall
     )

@@ -1,0 +1,124 @@
+"""The compiled right-hand side and Dormand–Prince 5(4) loop (numba); see :mod:`.kernel`.
+
+Imported only by :func:`drivetrain_cli.analysis.time.kernel.integrate`, so that numba is never
+loaded unless the compiled integrator is asked for. Cached to disk by numba after the first run.
+"""
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True)
+def rhs(t, y, p, out):
+    (A, f_mean, f_exc, w, amps, Db, Bb, half, kb, cb, Ds, Bs, trans, stiff, edge,
+     preload, fric, slip, pre_angle, Sw, Bw, base, t0, cv) = p  # fmt: skip
+    n = f_mean.size
+    exc = 0.0
+    for h in range(w.size):
+        exc += amps[h] * np.cos(w[h] * t)
+    for i in range(n):  # explicit loops: no temporary arrays per call
+        acc = f_mean[i] + f_exc[i] * exc
+        for q in range(2 * n):
+            acc += A[i, q] * y[q]
+        out[n + i] = acc
+        out[i] = y[n + i]
+    for j in range(Db.shape[0]):
+        x = 0.0
+        v = 0.0
+        for q in range(n):
+            x += Db[j, q] * y[q]
+            v += Db[j, q] * y[n + q]
+        b = half[j]
+        f = 0.0
+        if b == 0.0:
+            f = kb[j] * x + cb[j] * v
+        elif x > b:
+            f = max(kb[j] * (x - b) + cb[j] * v, 0.0)
+        elif x < -b:
+            f = min(kb[j] * (x + b) + cb[j] * v, 0.0)
+        if f != 0.0:
+            for i in range(n):
+                out[n + i] -= Bb[i, j] * f
+    for j in range(Ds.shape[0]):
+        d = 0.0
+        v = 0.0
+        for q in range(n):
+            d += Ds[j, q] * y[q]
+            v += Ds[j, q] * y[n + q]
+        a = abs(d)
+        s = 0
+        while s < trans.shape[1] and a >= trans[j, s]:
+            s += 1
+        inner = 0.0 if s == 0 else trans[j, s - 1]
+        torque = edge[j, s] + stiff[j, s] * (a - inner)
+        torque = torque if d >= 0.0 else -torque
+        torque += preload[j] * min(max(d / pre_angle, -1.0), 1.0)
+        torque += fric[j, s] * min(max(v / slip, -1.0), 1.0)
+        for i in range(n):
+            out[n + i] -= Bs[i, j] * torque
+    for j in range(Sw.shape[0]):
+        speed = base[j]
+        for q in range(n):
+            speed += Sw[j, q] * y[n + q]
+        drag = -t0[j] * min(max(speed / slip, -1.0), 1.0) - cv[j] * speed
+        for i in range(n):
+            out[n + i] += Bw[i, j] * drag
+
+
+@numba.njit(cache=True)
+def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, b5, e_tab):
+    m = y0.size
+    ts = np.empty(cap)
+    ys = np.empty((cap, m))
+    k = np.empty((7, m))
+    y = y0.copy()
+    t = t0_
+    ts[0] = t
+    ys[0] = y
+    count = 1
+    nfev = 0
+    rhs(t, y, p, k[0])
+    nfev += 1
+    h = h0
+    stage = np.empty(m)
+    y_new = np.empty(m)
+    while t < t1 and count < cap:
+        if t + h > t1:
+            h = t1 - t
+        rejected = False
+        while True:
+            for i in range(1, 7):
+                for q in range(m):
+                    acc = y[q]
+                    for j in range(i):
+                        acc += h * a_tab[i, j] * k[j, q]
+                    stage[q] = acc
+                rhs(t + c_nodes[i] * h, stage, p, k[i])
+                nfev += 1
+            y_new[:] = stage  # row 6 of the tableau is the 5th-order solution (FSAL)
+            acc = 0.0
+            for q in range(m):
+                e = 0.0
+                for j in range(7):
+                    e += e_tab[j] * k[j, q]
+                sc = atol[q] + rtol * max(abs(y[q]), abs(y_new[q]))
+                acc += (h * e / sc) ** 2
+            norm = np.sqrt(acc / m)
+            if norm <= 1.0:
+                factor = 10.0 if norm == 0.0 else min(10.0, 0.9 * norm**-0.2)
+                if rejected:
+                    factor = min(1.0, factor)
+                t += h
+                for q in range(m):
+                    y[q] = y_new[q]
+                    k[0, q] = k[6, q]
+                    ys[count, q] = y_new[q]
+                ts[count] = t
+                count += 1
+                h *= factor
+                break
+            h *= max(0.2, 0.9 * norm**-0.2)
+            rejected = True
+            if h < 1e-15 * max(1.0, abs(t)):
+                return ts[:count], ys[:count], nfev, -1
+    return ts[:count], ys[:count], nfev, 0 if t >= t1 else 1

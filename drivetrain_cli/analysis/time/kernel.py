@@ -1,0 +1,105 @@
+"""Optional compiled integrator (numba): the same right-hand side and laws, Dormand–Prince 5(4).
+
+Why a compiled kernel: on the 14-DOF model with backlash on every loose wheel, every impact and
+every contact oscillation (mesh modes of 3-6 kHz) must be resolved, about 6·10⁴ accepted steps
+per simulated second. SciPy's ``solve_ivp`` spends 30-60 µs of Python per stage on a 28-state
+system whatever the right-hand side costs, which caps the real-time factor near 0.05 (measured
+by ``benchmarks/bench_time.py``). The kernel runs the same laws and the same error control in
+machine code, at about a microsecond per stage.
+
+Method: the explicit Runge–Kutta pair of Dormand & Prince, "A family of embedded Runge–Kutta
+formulae", J. Comput. Appl. Math. 6, 1980 (RK5(4)7M, FSAL), with the error control of Hairer,
+Nørsett & Wanner, Solving Ordinary Differential Equations I, 2nd ed., 1993, §II.4: RMS norm of
+err/(atol + rtol·max(|y|, |y_new|)), step factor 0.9·‖err‖^(−1/5) within [0.2, 10], no growth
+right after a rejection — the rules of scipy's RK45, so that tolerances mean the same thing.
+numba is imported only here, only when this method is asked for.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...errors import ModelError
+
+# Dormand–Prince 5(4) tableau (Dormand & Prince 1980, Table 2)
+C_NODES = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+A_TAB = np.zeros((7, 7))
+A_TAB[1, :1] = [1 / 5]
+A_TAB[2, :2] = [3 / 40, 9 / 40]
+A_TAB[3, :3] = [44 / 45, -56 / 15, 32 / 9]
+A_TAB[4, :4] = [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729]
+A_TAB[5, :5] = [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656]
+A_TAB[6, :6] = [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]
+B5 = A_TAB[6].copy()
+B4 = np.array([5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
+E_TAB = B5 - B4
+
+
+def available() -> bool:
+    """True if numba can be imported."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def pack(model, ex, F_mean: np.ndarray) -> tuple:
+    """The model's arrays as one tuple for the compiled right-hand side (see :func:`make_rhs`)."""
+    system = model.system
+    Minv = np.linalg.inv(system.M)
+    A = -np.hstack([Minv @ model.K, Minv @ model.C])
+    curves = model.staged.curves
+    stages = max((c.size for c in curves), default=1)
+    ks = len(curves)
+    trans = np.full((ks, stages - 1), np.inf)
+    stiff = np.zeros((ks, stages))
+    edge = np.zeros((ks, stages))
+    fric = np.zeros((ks, stages))
+    for j, c in enumerate(curves):
+        trans[j, : c.size - 1] = c.transitions
+        stiff[j, : c.size] = c.stiffness
+        stiff[j, c.size :] = c.stiffness[-1]
+        edge[j, : c.size] = c._edge_torques()
+        fric[j, : c.size] = model.staged.friction[j]
+    arrays = [
+        A, Minv @ F_mean, Minv @ system.selector(ex.at), ex.orders * ex.speed, ex.amplitudes,
+        model.D_b, Minv @ model.D_b.T, model.backlash.half, model.backlash.stiffness,
+        model.backlash.damping, model.D_s, Minv @ model.D_s.T, trans, stiff, edge,
+        model.staged.preload, fric,
+    ]  # fmt: skip
+    tail = [model.S_w, Minv @ model.S_w.T, ex.speed * model.ratio_w, model.drag.constant]
+    tail.append(model.drag.viscous)
+    slip = float(model.drag.slip_speed if model.S_w.shape[0] else model.staged.slip_speed)
+
+    def f(a: np.ndarray) -> np.ndarray:
+        return np.ascontiguousarray(np.asarray(a, dtype=float))
+
+    return (*map(f, arrays), slip, float(model.staged.preload_angle), *map(f, tail))
+
+
+def integrate(
+    params: tuple, y0: np.ndarray, duration: float, rtol: float, atol: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Accepted steps t (s,), y (2n, s) and the evaluation count, from 0 to ``duration`` [s]."""
+    if not available():
+        raise ModelError("the compiled integrator needs numba: pip install numba")
+    from .jit import integrate as run
+
+    t, y = 0.0, np.asarray(y0, dtype=float)
+    ts, ys, total = [np.array([0.0])], [y[None, :]], 0
+    h = 1e-6 * duration
+    while True:
+        tt, yy, nfev, status = run(
+            t, duration, y, h, rtol, atol, params, 200_000, A_TAB, C_NODES, B5, E_TAB
+        )
+        total += nfev
+        ts.append(tt[1:])
+        ys.append(yy[1:])
+        if status == -1:
+            raise ModelError(f"the compiled integrator's step vanished at t = {tt[-1]:g} s")
+        t, y = float(tt[-1]), yy[-1].copy()
+        if status == 0:
+            break
+        h = max(float(tt[-1] - tt[-2]), 1e-12) if tt.size > 1 else h
+    return np.concatenate(ts), np.concatenate(ys).T, total
