@@ -98,6 +98,7 @@ def build_time_model(
     contact_damping: float = 0.05,
     mean_clutch_angle: float = 0.0,
     slip_speed: float = 0.5,
+    system: System | None = None,
 ) -> TimeModel:
     """The time-domain model of ``network``.
 
@@ -107,14 +108,17 @@ def build_time_model(
     drag : loose wheel → (T_0 [N·m], c_v [N·m·s/rad]). damping : modal ratios (default 5 %).
     contact_damping : ζ_c [-] of a backlash mesh without damping of its own.
     slip_speed : ω_ε [rad/s] of the drag and clutch-friction regularisation.
+    system : an assembled model of ``network`` to use instead of its full assembly, e.g. a
+        reduction whose springs keep the couplings' names (each spring's law is looked up by
+        name in ``network``).
     """
-    system = assemble(network)
+    system = assemble(network) if system is None else system
     K, C = system.K.copy(), system.C.copy()
     couplings = {c.name: c for c in network.couplings}
     rows_b, k_b, c_b, gap_b, names_b, ends_b = [], [], [], [], [], []
     rows_s, names_s = [], []
     for spring in system.springs:
-        c = couplings[spring.name]
+        c = couplings.get(spring.name)  # a merged spring of a reduction is linear
         d = spring.deflection
         if isinstance(c, GearMesh) and c.backlash > 0.0:
             K -= spring.stiffness * np.outer(d, d)
