@@ -56,6 +56,9 @@ def simulate(
     points: Annotated[int, typer.Option("--points", help="speeds of an --rpm LO:HI sweep")] = 6,
     engaged: EngagedOpt = None,
     dmf: DmfOpt = False,
+    compare_dmf: Annotated[
+        bool, typer.Option("--compare-dmf", help="SMF and DMF at every speed (JSON: smf, dmf)")
+    ] = False,
     out: OutOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
@@ -67,10 +70,60 @@ def simulate(
         name, chosen = pick_scenario(loaded, spec, scenario)
         speeds = parse_speeds(rpm, loaded, chosen, points)
         length = spec.duration if duration is None else check_duration(duration, spec.settle)
-        model, notes = time_model(loaded, chosen, speeds[0], engaged, dmf)
-        run = simulate_run(loaded, model, spec, name, chosen, speeds, length, notes, not no_plots)
-        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf), "simulate")
+        if compare_dmf:
+            if dmf:
+                raise OptionError("--compare-dmf runs both flywheels; drop --dmf")
+            run = compare_run(loaded, spec, name, chosen, speeds, length, engaged, not no_plots)
+            folder = output_folder(
+                out, loaded.name, *variant_tags(engaged, False), "simulate-smf-vs-dmf"
+            )
+        else:
+            model, notes = time_model(loaded, chosen, speeds[0], engaged, dmf)
+            run = simulate_run(
+                loaded, model, spec, name, chosen, speeds, length, notes, not no_plots
+            )
+            folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf), "simulate")
         finish(run.outputs, folder, run.payload, as_json, run.show)
+
+
+def compare_run(
+    loaded: LoadedConfig,
+    spec: Simulate,
+    name: str,
+    scenario: Scenario,
+    speeds: list[float],
+    duration: float,
+    engaged: str | None,
+    plots: bool = True,
+) -> Run:
+    """SMF and DMF over ``speeds``: impacts per firing cycle of all wheels, CSV, figure, JSON."""
+    payload: dict[str, Any] = {}
+    rates: dict[str, np.ndarray] = {}
+    shows = []
+    for variant in ("smf", "dmf"):
+        model, notes = time_model(loaded, scenario, speeds[0], engaged, variant == "dmf")
+        run = simulate_run(loaded, model, spec, name, scenario, speeds, duration, notes, False)
+        runs = run.payload.get("runs", [run.payload])
+        payload[variant] = run.payload
+        rates[f"{variant.upper()}: {model.system.name}"] = np.array(
+            [sum(w["impacts_per_cycle"] for w in r["wheels"]) for r in runs]
+        )
+        shows.append(run.show)
+    outputs = Outputs()
+    columns = {"rpm": speeds} | {f"impacts_per_cycle {k}": list(v) for k, v in rates.items()}
+    outputs.add("rattle_smf_vs_dmf.csv", csv_bytes(columns))
+    if plots:
+        from ..report.plots.time import contrast_figure
+
+        title = f"{loaded.name}: rattle in time, scenario {name!r}"
+        figure = contrast_figure(np.array(speeds), rates, title)
+        outputs.add("rattle_smf_vs_dmf.png", figure_bytes(figure))
+
+    def show() -> None:
+        for item in shows:
+            item()
+
+    return Run(outputs, payload, show)
 
 
 def pick_scenario(loaded: LoadedConfig, spec: Simulate, name: str | None) -> tuple[str, Scenario]:
