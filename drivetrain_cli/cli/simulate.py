@@ -340,19 +340,17 @@ def simulate_run(
             console.print(f"[dim]{note}[/dim]")
         for r in runs:
             c = r.columns()
-            view = {
+            view = {  # the CSV and JSON hold every metric; the table the main ones
                 "mesh": c["mesh"],
                 "wheel": c["dof"],
-                "impacts/s drive": [f"{v:.1f}" for v in c["impacts_per_s"]],
-                "impacts/s coast": [f"{v:.1f}" for v in c["coast_impacts_per_s"]],
-                "per cycle": [f"{v:.2f}" for v in c["impacts_per_cycle"]],
-                "v rms [m/s]": [f"{v:.3g}" for v in c["impact_velocity_rms_m_s"]],
-                "v max [m/s]": [f"{v:.3g}" for v in c["impact_velocity_max_m_s"]],
+                "drive/s": [f"{v:.0f}" for v in c["impacts_per_s"]],
+                "coast/s": [f"{v:.0f}" for v in c["coast_impacts_per_s"]],
+                "/cycle": [f"{v:.1f}" for v in c["impacts_per_cycle"]],
+                "v rms m/s": [f"{v:.3f}" for v in c["impact_velocity_rms_m_s"]],
                 "contact": [f"{v:.2f}" for v in c["contact_fraction"]],
                 "free": [f"{v:.2f}" for v in c["free_fraction"]],
-                "back": [f"{v:.2f}" for v in c["back_flank_fraction"]],
-                "F std [N]": [f"{v:.3g}" for v in c["mesh_force_std_n"]],
-                "linear I·θ̈/T_d": [f"{v:.2f}" for v in c["linear_inertia_drag_ratio"]],
+                "F std N": [f"{v:.0f}" for v in c["mesh_force_std_n"]],
+                "Iθ̈/T_d": [f"{v:.2f}" for v in c["linear_inertia_drag_ratio"]],
             }
             console.print(table(f"rattle at {r.rpm:g} rpm (steady part)", view))
 
