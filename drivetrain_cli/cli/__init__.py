@@ -18,6 +18,7 @@ from . import (
     reduce,
     reproduce,
     sensitivity,
+    simulate,
     study,
     sweep,
     tolerance,
@@ -51,6 +52,7 @@ COMMANDS = (
     ("sensitivity", sensitivity.sensitivity),
     ("tolerance", tolerance.tolerance),
     ("compare", compare.compare),
+    ("simulate", simulate.simulate),
 )
 for _name, _command in COMMANDS:
     app.command(_name, cls=StrictCommand)(_command)
