@@ -37,7 +37,7 @@ def models():
     )
     drag = {g: (t, 0.0) for g, t in loaded.config.rattle.drag_torques.items()}
     common = dict(
-        clutch_group="clutch spring",
+        clutch=loaded.network().roles["clutch"],
         clutch_curve=curve,
         mean_clutch_angle=float(curve.angle(150.0)),
     )

@@ -91,8 +91,10 @@ def test_a_driveline_that_is_not_the_paper(tmp_path: Path) -> None:
         "\n",
         "      stiffness: 3.0e8 N/m\n      backlash: 0.1 mm\n",
     )
+    anchor = "  operating_rpm: [1500, 3000]\n"
+    assert anchor in text
+    text = text.replace(anchor, anchor + "  harmonics:\n    - {order: 2, amplitude: 60 N*m}\n")
     text += (
-        "  harmonics:\n    - {order: 2, amplitude: 60 N*m}\n"
         "simulate:\n  scenarios:\n    cruise: {kind: steady, rpm: 2000, mean_torque: 120 N*m}\n"
         "  duration: 0.25\n  settle: 0.1\n"
     )

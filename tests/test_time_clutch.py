@@ -61,7 +61,7 @@ def fixed_point(net, curve, mean_torque: float) -> float:
 def simulated(net, curve, mean_torque: float) -> tuple[float, float]:
     """First-harmonic amplitude [rad] and mean [rad] of the clutch angle, steady part."""
     model = build_time_model(
-        net, clutch_group=GROUP, clutch_curve=curve,
+        net, clutch=net.roles["clutch"], clutch_curve=curve,
         mean_clutch_angle=float(curve.angle(mean_torque)),
     )  # fmt: skip
     ex = Excitation("f", RPM, mean_torque, np.array([2.0]), np.array([TORQUE]), "v")

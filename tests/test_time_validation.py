@@ -95,10 +95,11 @@ def linear_model(path: str):
         replace(c, backlash=0.0) if isinstance(c, GearMesh) else c for c in net.couplings
     )
     net = replace(net, couplings=couplings)
-    clutch = next(c for c in net.couplings if isinstance(c, Shaft) and c.group == "clutch spring")
+    clutch = next(c for c in net.couplings if c.name == net.roles["clutch"])
+    assert isinstance(clutch, Shaft)
     model = build_time_model(
         net,
-        clutch_group="clutch spring",
+        clutch=clutch.name,
         clutch_curve=ClutchCurve.linear(clutch.stiffness),
         damping=ModalDamping((0.05,)),
     )

@@ -185,7 +185,6 @@ def time_model(
     loaded: LoadedConfig, scenario: Scenario, rpm: float, engaged: str | None, dmf: bool
 ) -> tuple[TimeModel, list[str]]:
     """The time-domain model of the config variant, and notes on what it holds."""
-    from ..analysis.sweep import CLUTCH_GROUP
     from ..analysis.time.model import LINEAR_NOTE, build_time_model
     from ..model.clutch import ClutchCurve
 
@@ -228,7 +227,7 @@ def time_model(
     mean_angle = float(curve.angle(scenario.mean_torque)) if curve is not None else 0.0
     model = build_time_model(
         network,
-        clutch_group=CLUTCH_GROUP if curve is not None else None,
+        clutch=network.roles.get("clutch") if curve is not None else None,
         clutch_curve=curve,
         clutch_preload=spec.clutch_preload,
         clutch_friction=friction,

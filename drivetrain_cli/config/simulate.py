@@ -10,7 +10,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from .quantities import Length, Rpm, Torque, TorsionalDamping
+from .quantities import Length, Speed, Torque, TorsionalDamping
 
 Backlash = Annotated[
     Length | None,
@@ -30,7 +30,7 @@ class Scenario(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     kind: Literal["steady", "idle"] = "steady"
-    rpm: Rpm | None = Field(None, description="crank speed (steady; default operating_rpm[0])")
+    rpm: Speed | None = Field(None, description="crank speed (steady; default operating_rpm[0])")
     mean_torque: Torque = Field(0.0, description="mean engine torque at the engine DOF")
     drag_factor: Annotated[float, Field(gt=0.0, le=100.0)] = Field(
         1.0, description="multiplies every drag torque (idle: cold oil, e.g. 3)"

@@ -89,7 +89,7 @@ def effective_masses(system: System, D: np.ndarray) -> np.ndarray:
 def build_time_model(
     network: Network,
     *,
-    clutch_group: str | None = None,
+    clutch: str | None = None,
     clutch_curve: ClutchCurve | None = None,
     clutch_preload: float = 0.0,
     clutch_friction: np.ndarray | None = None,
@@ -102,7 +102,8 @@ def build_time_model(
 ) -> TimeModel:
     """The time-domain model of ``network``.
 
-    clutch_group, clutch_curve : the shafts of this group (exactly one) follow ``clutch_curve``
+    clutch, clutch_curve : the spring of this coupling name (the ``clutch`` role) follows
+        ``clutch_curve``
         (with ``clutch_preload`` [N·m] and ``clutch_friction`` (N,) [N·m] per stage) instead of
         their linear stiffness; ``mean_clutch_angle`` [rad] is where its tangent is taken.
     drag : loose wheel → (T_0 [N·m], c_v [N·m·s/rad]). damping : modal ratios (default 5 %).
@@ -129,14 +130,14 @@ def build_time_model(
             gap_b.append(c.backlash)
             names_b.append(spring.name)
             ends_b.append((c.a, c.b))
-        elif clutch_curve is not None and spring.group == clutch_group:
+        elif clutch_curve is not None and spring.name == clutch:
             K -= spring.stiffness * np.outer(d, d)
             rows_s.append(d)
             names_s.append(spring.name)
     if clutch_curve is not None and len(rows_s) != 1:
         raise ModelError(
-            f"the staged clutch law needs exactly one spring in group {clutch_group!r}, "
-            f"found {len(rows_s)}"
+            f"the staged clutch law needs the clutch coupling {clutch!r} as a spring of the "
+            f"model, found {len(rows_s)}"
         )
     n = system.size
     D_b = np.array(rows_b).reshape(-1, n)
