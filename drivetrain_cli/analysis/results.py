@@ -1,0 +1,293 @@
+"""The views every results object shares: table, dict, DataFrame, plot, save and load.
+
+A results object is a frozen dataclass that holds SI arrays and names. It declares its tabular
+view once, :meth:`Results.columns` (units in every header), and its ``--json`` payload,
+:meth:`Results.payload`; everything else is derived here:
+
+- ``table()``: a :class:`ResultTable` (title + columns) that prints in a terminal (rich) and in
+  Jupyter (``_repr_html_``); the CLI prints exactly this.
+- ``to_dict()``: the CLI's JSON document, ``{"kind", "schema_version", **payload}``.
+- ``to_dataframe()``: the columns as a pandas DataFrame (pandas imported on call, optional).
+- ``plot(ax=None)``: the CLI's figure, drawn by ``report/plots`` (matplotlib imported on call);
+  returns the figure, never shows it.
+- ``save(path)`` / :func:`load`: the whole object, by suffix (``.json`` or ``.npz``), rebuilt
+  field by field with its class.
+
+Naming rule for every results object: stored data and argument-free views are attributes or
+properties (``frequencies_hz``, ``mobility``); anything that takes arguments is a method
+(``scaled_shapes(refer_to)``, ``response(quantity, dof)``).
+
+This module imports numpy only; pandas, matplotlib and the file writers are imported inside the
+methods that need them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import html
+import json
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ..errors import DrivetrainError
+
+SCHEMA_VERSION = 1
+_REGISTRY: dict[str, type] = {}
+_EXTRA: list[type] = []
+
+
+class ResultsError(DrivetrainError):
+    """A results file that cannot be read back, or a missing optional dependency."""
+
+
+@dataclass(frozen=True)
+class ResultTable:
+    """A titled table of named columns (units in the names), as the CLI prints it."""
+
+    title: str
+    columns: Mapping[str, Sequence[Any]]
+
+    @property
+    def rows(self) -> list[tuple[Any, ...]]:
+        names = list(self.columns)
+        count = len(self.columns[names[0]]) if names else 0
+        return [tuple(self.columns[n][r] for n in names) for r in range(count)]
+
+    def __rich__(self) -> Any:
+        from ..report.tables import table
+
+        return table(self.title, self.columns)
+
+    def _repr_html_(self, max_rows: int = 50) -> str:
+        head = "".join(f"<th>{html.escape(str(n))}</th>" for n in self.columns)
+        body = "".join(
+            "<tr>" + "".join(f"<td>{html.escape(_cell(v))}</td>" for v in row) + "</tr>"
+            for row in self.rows[:max_rows]
+        )
+        more = len(self.rows) - max_rows
+        tail = f"<p>… {more} more rows</p>" if more > 0 else ""
+        return (
+            f"<p><b>{html.escape(self.title)}</b></p><table><thead><tr>{head}</tr></thead>"
+            f"<tbody>{body}</tbody></table>{tail}"
+        )
+
+
+def _cell(value: Any) -> str:
+    if isinstance(value, float | np.floating):
+        return f"{float(value):.6g}"
+    return str(value)
+
+
+class Results:
+    """Base of the frozen results dataclasses; subclasses set ``kind`` and the two views."""
+
+    kind: ClassVar[str] = ""
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if cls.kind:
+            _REGISTRY[cls.kind] = cls
+
+    # --- what a subclass declares -------------------------------------------------------------
+
+    @property
+    def title(self) -> str:
+        """One line naming the model and the analysis."""
+        return self.kind
+
+    def columns(self) -> dict[str, Sequence[Any]]:
+        """The tabular view: named columns of equal length, units in the names."""
+        raise NotImplementedError
+
+    def payload(self) -> dict[str, Any]:
+        """The JSON payload (plain types once passed through ``to_jsonable``), SI units."""
+        return {name: list(values) for name, values in self.columns().items()}
+
+    def _figure(self, ax: Any = None) -> Any:
+        raise ResultsError(f"{self.kind} results have no figure")
+
+    # --- views derived from those ---------------------------------------------------------------
+
+    def table(self) -> ResultTable:
+        """The rows the CLI prints, with their title."""
+        return ResultTable(self.title, self.columns())
+
+    def to_dict(self) -> dict[str, Any]:
+        """The CLI's ``--json`` document."""
+        from ..report.export import to_jsonable
+
+        document = {"kind": self.kind, "schema_version": SCHEMA_VERSION, **self.payload()}
+        return to_jsonable(document)  # type: ignore[return-value]
+
+    def to_dataframe(self) -> Any:
+        """The table as a pandas DataFrame (pandas is optional: ``pip install pandas``)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ResultsError(
+                "to_dataframe() needs pandas, an optional dependency: pip install pandas "
+                "(or pip install 'drivetrain-cli[pandas]')"
+            ) from None
+        return pd.DataFrame({k: list(v) for k, v in self.columns().items()})
+
+    def plot(self, ax: Any = None) -> Any:
+        """The CLI's figure of these results; returns the matplotlib Figure, never shows it."""
+        return self._figure(ax)
+
+    def save(self, path: str | Path) -> Path:
+        """Write the whole object to ``path`` (``.json`` or ``.npz``); :func:`load` reads it."""
+        path = Path(path)
+        state: dict[str, Any] = {
+            "kind": self.kind,
+            "schema_version": SCHEMA_VERSION,
+            "state": encode(self),
+        }
+        if path.suffix == ".json":
+            path.write_text(json.dumps(state, allow_nan=False))
+        elif path.suffix == ".npz":
+            arrays: dict[str, np.ndarray] = {}
+            state["state"] = _split_arrays(state["state"], arrays)
+            np.savez_compressed(path, __state__=np.array(json.dumps(state)), **arrays)
+        else:
+            raise ResultsError(f"cannot save to {path.name!r}: use a .json or .npz file")
+        return path
+
+    def __repr__(self) -> str:
+        columns = self.columns()
+        rows = len(next(iter(columns.values()))) if columns else 0
+        return f"<{type(self).__name__} {self.title!r}: {rows} rows × {len(columns)} columns>"
+
+    def _repr_html_(self) -> str:
+        return self.table()._repr_html_()
+
+
+def load(path: str | Path) -> Results:
+    """Read a results object written by :meth:`Results.save`."""
+    path = Path(path)
+    try:
+        if path.suffix == ".npz":
+            with np.load(path, allow_pickle=False) as data:
+                state = json.loads(str(data["__state__"]))
+                state["state"] = _join_arrays(state["state"], data)
+        elif path.suffix == ".json":
+            state = json.loads(path.read_text())
+        else:
+            raise ResultsError(f"cannot load {path.name!r}: use a .json or .npz file")
+    except (OSError, ValueError, KeyError) as exc:
+        raise ResultsError(f"cannot read {path}: {exc}") from None
+    kind = state.get("kind")
+    if kind not in _REGISTRY:
+        raise ResultsError(f"{path}: unknown results kind {kind!r}; known: {sorted(_REGISTRY)}")
+    if state.get("schema_version") != SCHEMA_VERSION:
+        raise ResultsError(
+            f"{path}: schema_version {state.get('schema_version')!r}; this drivetrain reads "
+            f"{SCHEMA_VERSION}"
+        )
+    return decode(state["state"])
+
+
+def serializable(cls: type) -> type:
+    """Class decorator: allow a helper dataclass (not a Results) inside saved results."""
+    _EXTRA.append(cls)
+    return cls
+
+
+def _classes() -> dict[str, type]:
+    """Dataclasses that may appear inside a results object, by qualified name."""
+    from ..model import assembly, elements, network
+
+    found: dict[str, type] = {}
+    for module in (elements, network, assembly):
+        for value in vars(module).values():
+            if dataclasses.is_dataclass(value) and isinstance(value, type):
+                found[f"{value.__module__}.{value.__qualname__}"] = value
+    for cls in [*_REGISTRY.values(), *_EXTRA]:
+        found[f"{cls.__module__}.{cls.__qualname__}"] = cls
+    return found
+
+
+def encode(value: Any) -> Any:
+    """JSON-ready form: dataclasses as {"__class__", "fields"}, arrays as {"__array__"}."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        cls = type(value)
+        fields = {
+            f.name: encode(getattr(value, f.name)) for f in dataclasses.fields(value) if f.init
+        }
+        return {"__class__": f"{cls.__module__}.{cls.__qualname__}", "fields": fields}
+    if isinstance(value, np.ndarray):
+        if np.iscomplexobj(value):
+            return {
+                "__array__": "complex",
+                "shape": list(value.shape),
+                "re": value.real.ravel().tolist(),
+                "im": value.imag.ravel().tolist(),
+            }
+        return {"__array__": str(value.dtype), "shape": list(value.shape), "data": value.tolist()}
+    if isinstance(value, np.generic):
+        return encode(value.item())
+    if isinstance(value, tuple):
+        return {"__tuple__": [encode(v) for v in value]}
+    if isinstance(value, list):
+        return [encode(v) for v in value]
+    if isinstance(value, Mapping):
+        return {"__dict__": [[encode(k), encode(v)] for k, v in value.items()]}
+    if isinstance(value, float) and not np.isfinite(value):
+        return {"__float__": repr(value)}
+    return value
+
+
+def decode(value: Any, classes: dict[str, type] | None = None) -> Any:
+    """Inverse of :func:`encode`."""
+    classes = classes if classes is not None else _classes()
+    if isinstance(value, list):
+        return [decode(v, classes) for v in value]
+    if not isinstance(value, dict):
+        return value
+    if "__class__" in value:
+        name = value["__class__"]
+        if name not in classes:
+            raise ResultsError(f"cannot rebuild {name!r}: not a drivetrain results class")
+        fields = {k: decode(v, classes) for k, v in value["fields"].items()}
+        return classes[name](**fields)
+    if "__array__" in value:
+        shape = tuple(value["shape"])
+        if value["__array__"] == "complex":
+            re = np.asarray(value["re"], dtype=float)
+            im = np.asarray(value["im"], dtype=float)
+            return (re + 1j * im).reshape(shape)
+        return np.asarray(value["data"], dtype=value["__array__"]).reshape(shape)
+    if "__tuple__" in value:
+        return tuple(decode(v, classes) for v in value["__tuple__"])
+    if "__dict__" in value:
+        return {decode(k, classes): decode(v, classes) for k, v in value["__dict__"]}
+    if "__float__" in value:
+        return float(value["__float__"])
+    raise ResultsError(f"cannot decode {sorted(value)}")
+
+
+def _split_arrays(value: Any, arrays: dict[str, np.ndarray]) -> Any:
+    """Move encoded arrays out of ``value`` into ``arrays`` (for .npz), leaving references."""
+    if isinstance(value, list):
+        return [_split_arrays(v, arrays) for v in value]
+    if not isinstance(value, dict):
+        return value
+    if "__array__" in value:
+        key = f"a{len(arrays)}"
+        arrays[key] = decode(value, {})
+        return {"__npz__": key}
+    return {k: _split_arrays(v, arrays) for k, v in value.items()}
+
+
+def _join_arrays(value: Any, data: Any) -> Any:
+    """Inverse of :func:`_split_arrays`: references back to encoded arrays."""
+    if isinstance(value, list):
+        return [_join_arrays(v, data) for v in value]
+    if not isinstance(value, dict):
+        return value
+    if "__npz__" in value:
+        return encode(np.asarray(data[value["__npz__"]]))
+    return {k: _join_arrays(v, data) for k, v in value.items()}
