@@ -155,7 +155,7 @@ def reproduce_report(
         table(
             (
                 "column",
-                f"share in k_c{sweep.soft.label} [%]",
+                f"share in {sweep.soft.symbol} [%]",
                 "k_eff [N·m/rad]",
                 "clutch mode [Hz]",
             ),
@@ -171,7 +171,7 @@ def reproduce_report(
         else:
             match = (
                 f"the share that reproduces it is {100 * sweep.matching_share:.2f} % in "
-                f"k_c{sweep.soft.label} (k_eff = {sweep.matching_stiffness:.1f} N·m/rad)."
+                f"{sweep.soft.symbol} (k_eff = {sweep.matching_stiffness:.1f} N·m/rad)."
             )
         out.append(f"\nMeasured clutch mode: {sweep.measured_hz:g} Hz; {match}\n")
     out += [
@@ -215,7 +215,7 @@ def reproduce_report(
         ),
         "\nTable 6's shares under other readings of 'time share' (clutch mode, Hz):\n\n",
         table(
-            ("reading", *(f"{100 * x:g} % in k_c{sweep.soft.label}" for x in _shares(readings))),
+            ("reading", *(f"{100 * x:g} % in {sweep.soft.symbol}" for x in _shares(readings))),
             [
                 [name, *(_hz(r.clutch_hz) for r in group)]
                 for name, group in _by_reading(readings).items()

@@ -300,10 +300,10 @@ def sweep_figure(result: ClutchSweep, name: str = "", figure: str = "") -> Any:
         result.curve_shares,
         result.curve_hz,
         [(r.label.split(" = ")[-1], r.share, r.clutch_hz) for r in result.rows],
-        f"k_c{result.soft.label}",
+        result.soft.symbol,
         result.measured_hz,
         result.matching_share,
         f"{name + ': ' if name else ''}clutch mode against the time share{_numbered(figure)}\n"
         f"{model}{size} model, "
-        f"k_eff = x·k_c{result.soft.label} + (1 − x)·k_c{result.stiff.label}",
+        f"k_eff = x·{result.soft.symbol} + (1 − x)·{result.stiff.symbol}",
     )
