@@ -367,8 +367,9 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
         kinds, values = [], []
         for c in network.couplings:
             if isinstance(c, Shaft):
-                kinds.append("shaft")
-                values.append(f"k = {c.stiffness:g} N·m/rad")
+                kinds.append("staged" if c.curve is not None else "shaft")
+                staged = f" (tangent; {c.curve.size} stages)" if c.curve is not None else ""
+                values.append(f"k = {c.stiffness:g} N·m/rad{staged}")
             elif isinstance(c, GearMesh):
                 kinds.append("mesh")
                 stiff = "rigid" if c.rigid else f"k = {c.stiffness:g} N/m"

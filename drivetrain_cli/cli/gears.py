@@ -48,10 +48,13 @@ class GearModes:
 
 def gear_names(loaded: LoadedConfig) -> list[str]:
     """Forward gears as the config lists them, then R (if the config has one) and N."""
-    tm = loaded.config.transmission
+    tm, net = loaded.config.transmission, loaded.config.network
     if tm is None:
+        if net is not None and net.gears:
+            return [*net.gears, "N"]
         raise ConfigError(
-            "gears needs a 'transmission:' config (a network config has a single, fixed path)",
+            "gears needs a 'transmission:' config or a network with 'gears:' (this network has "
+            "a single, fixed path)",
             file=loaded.path,
         )
     return [*tm.gears, *(["R"] if tm.reverse is not None else []), "N"]

@@ -45,15 +45,22 @@ class LoadedConfig:
         if isinstance(engaged, int):
             engaged = str(engaged)
         if engaged is not None:
-            if config.transmission is None:
-                raise ConfigError("--engaged needs a 'transmission:' config", file=self.path)
-            tm = config.transmission.model_copy(update={"engaged": engaged})
-            config = config.model_copy(update={"transmission": tm})
+            if config.transmission is not None:
+                tm = config.transmission.model_copy(update={"engaged": engaged})
+                config = config.model_copy(update={"transmission": tm})
+            elif config.network is not None and config.network.gears:
+                net = config.network.model_copy(update={"engaged": engaged})
+                config = config.model_copy(update={"network": net})
+            else:
+                raise ConfigError(
+                    "--engaged needs a 'transmission:' config or a network with 'gears:'",
+                    file=self.path,
+                )
         name = self.name if engaged is None else tagged(self.name, f"gear {engaged}")
         try:
             return build_network(config, name, dmf=dmf)
         except ConfigError as exc:
-            if engaged is not None and exc.field == "transmission.engaged":
+            if engaged is not None and exc.field in ("transmission.engaged", "network.engaged"):
                 # the bad gear came from the command line, not from the file's line
                 raise ConfigError(f"--engaged {engaged}: {exc.message}", file=self.path) from None
             raise self.locate(exc) from None

@@ -10,12 +10,14 @@ vehicle (Eqs 11-12, 18-19).
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
 from ..model.elements import Coupling
 from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, with_dmf
+from .network_staged import NEUTRAL_GEARS, stage_curve, staged_note
 from .schema import DMF, DrivetrainConfig, NetworkSpec, Transmission
 
 NEUTRAL = {"N", "n", "neutral"}
@@ -40,18 +42,28 @@ def build_network(config: DrivetrainConfig, name: str, *, dmf: bool = False) -> 
             base = network.inertia(plan.replaced).inertia
             primary = spec.primary_inertia or base * (spec.primary_fraction or 0.0)
             secondary = spec.secondary_inertia or base * (spec.secondary_fraction or 0.0)
+            curve = None if spec.stages is None else stage_curve(spec.stages, spec.preload)
+            stiffness = spec.stiffness or curve.tangent_at(spec.operating_torque)  # type: ignore[union-attr]
             network = with_dmf(
                 network,
                 primary,
                 secondary,
-                spec.stiffness,
+                stiffness,
                 spec.clutch_stiffness,
                 spec.damping,
                 replaces=plan.replaced,
                 clutch=plan.clutch,
+                curve=curve,
             )
+            if curve is not None:
+                note = staged_note("dmf spring", curve, spec.operating_torque)
+                network = replace(network, notes=(*network.notes, note))
     elif dmf:
         raise ConfigError("--dmf needs a 'dmf:' section in the config", field="dmf")
+    lash = [c.name for c in network.couplings if isinstance(c, GearMesh) and c.backlash > 0.0]
+    if lash:
+        note = f"backlash on {', '.join(lash)}: the linear analyses ignore it (simulate uses it)"
+        network = replace(network, notes=(*network.notes, note))
     return network
 
 
@@ -246,6 +258,50 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
     return Network(name, tuple(inertias + fixed), tuple(couplings), roles, notes)
 
 
+def network_gear(spec: NetworkSpec) -> str | None:
+    """The engaged gear of a network with ``gears:``: a key of ``gears`` or ``'N'``; None
+    without gears. Never a guess: gears without ``engaged`` are refused, naming them."""
+    gear = spec.engaged
+    if not spec.gears:
+        if gear is not None:
+            raise ConfigError(
+                f"engaged {gear!r} needs 'gears:' in the network", field="network.engaged"
+            )
+        return None
+    allowed = ", ".join([*spec.gears, "N"])
+    if gear is None:
+        raise ConfigError(
+            f"the network declares gears; say which is engaged: one of {allowed}",
+            field="network.gears",
+        )
+    if gear in NEUTRAL_GEARS:
+        return "N"
+    if gear not in spec.gears:
+        raise ConfigError(
+            f"gear {gear!r} is not defined; allowed: {allowed}", field="network.engaged"
+        )
+    return gear
+
+
+def _gear_couplings(spec: NetworkSpec, names: list[str]) -> tuple[set[str], list[str]]:
+    """Coupling names absent in the engaged gear, and the notes that say which gear it is."""
+    gear = network_gear(spec)
+    if gear is None:
+        return set(), []
+    for key, g in spec.gears.items():
+        for j, cname in enumerate(g.couplings):
+            if cname not in names:
+                raise ConfigError(
+                    f"gear {key!r} names coupling {cname!r}, which is not in network.couplings; "
+                    f"couplings: {', '.join(names)}",
+                    field=f"network.gears.{key}.couplings.{j}",
+                )
+    present = set(spec.gears[gear].couplings) if gear != "N" else set()
+    absent = {c for g in spec.gears.values() for c in g.couplings} - present
+    path = "neutral: no gear coupling" if gear == "N" else f"gear couplings: {', '.join(present)}"
+    return absent, [f"engaged: {gear}", path]
+
+
 def general_network(spec: NetworkSpec, name: str) -> Network:
     """The ``network:`` section as a network, with field paths on reference errors."""
     names = [i.name for i in spec.inertias]
@@ -257,6 +313,7 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
             )
         seen.add(item.name)
     couplings: list[Coupling] = []
+    notes: list[str] = []
     used: set[str] = set()
     for k, c in enumerate(spec.couplings):
         for end, node in enumerate(c.between):
@@ -278,6 +335,11 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
         used.add(label)
         if c.type == "shaft":
             couplings.append(Shaft(label, a, b, c.stiffness, c.damping, c.group or label))
+        elif c.type == "staged":
+            curve = c.curve
+            k_tan = curve.tangent_at(c.operating_torque)
+            couplings.append(Shaft(label, a, b, k_tan, c.damping, c.group or label, curve))
+            notes.append(staged_note(label, curve, c.operating_torque))
         elif c.type == "mesh":
             couplings.append(
                 GearMesh(
@@ -294,6 +356,35 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
             )
         else:
             couplings.append(Weld(label, a, b))
+    absent, gear_notes = _gear_couplings(spec, [c.name for c in couplings])
+    couplings = [c for c in couplings if c.name not in absent]
+    notes = gear_notes + notes
+    inertias = [Inertia(i.name, i.inertia, i.label) for i in spec.inertias]
+    for k, ab in enumerate(spec.absorbers):
+        if ab.host not in seen:
+            raise ConfigError(
+                f"unknown DOF {ab.host!r}; known DOFs: {', '.join(names)}",
+                field=f"network.absorbers.{k}.host",
+            )
+        if ab.type == "tuned":
+            if ab.name in seen:
+                raise ConfigError(
+                    f"the absorber's DOF {ab.name!r} exists already",
+                    field=f"network.absorbers.{k}.name",
+                )
+            seen.add(ab.name)
+            inertias.append(Inertia(ab.name, ab.inertia, f"tuned absorber on {ab.host}"))
+            group = f"absorber {ab.name}"
+            couplings.append(Shaft(group, ab.host, ab.name, ab.stiffness, ab.damping, group))
+            f_a = (ab.stiffness / ab.inertia) ** 0.5 / (2.0 * math.pi)
+            notes.append(f"tuned absorber {ab.name!r} on {ab.host!r}: tuned to {f_a:.4g} Hz")
+        else:
+            n_t = (ab.pivot_radius / ab.pendulum_length) ** 0.5
+            notes.append(
+                f"pendulum absorber {ab.name!r} on {ab.host!r}, tuned to order {n_t:.4g}: "
+                "orders and campbell apply it order by order; the other linear analyses "
+                "leave it out"
+            )
     connected = {n for c in couplings for n in (c.a, c.b)}
     if len(names) > 1:
         for k, n in enumerate(names):
@@ -318,9 +409,8 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
             raise ConfigError(f"unknown DOF {w!r}", field=f"network.roles.watch.{k}")
     roles["watch"] = ",".join(roles_spec.watch)
     roles.setdefault("engine", names[0])
-    inertias = tuple(Inertia(i.name, i.inertia, i.label) for i in spec.inertias)
     try:
-        network = Network(name, inertias, tuple(couplings), roles)
+        network = Network(name, tuple(inertias), tuple(couplings), roles, tuple(notes))
     except ModelError as exc:
         raise ConfigError(str(exc), field="network") from None
     if roles_spec.clutch is None:

@@ -16,7 +16,14 @@ from typing import Any
 
 from ..errors import ConfigError, ConfigWarning, ModelError
 from ..model import Network, assemble
-from .build import NEUTRAL, build_network, engaged_gear, general_network, transmission_network
+from .build import (
+    NEUTRAL,
+    build_network,
+    engaged_gear,
+    general_network,
+    network_gear,
+    transmission_network,
+)
 from .schema import DrivetrainConfig, NetworkSpec
 
 DMF = "DMF (--dmf)"
@@ -77,6 +84,13 @@ class _Variants:
             for gear in [*tm.gears, *(["R"] if tm.reverse else []), "N"]:
                 if gear != own:
                     self.by_label[_gear_label(gear)] = transmission_network(tm, name, gear)
+        net = sections.network
+        if net is not None and net.gears:  # a network's gears, as the template's
+            own = network_gear(net)
+            for gear in [*net.gears, "N"]:
+                if gear != own:
+                    other = net.model_copy(update={"engaged": gear})
+                    self.by_label[_gear_label(gear)] = general_network(other, name)
         if sections.dmf is not None:
             config = DrivetrainConfig.model_construct(
                 transmission=tm, network=sections.network, dmf=sections.dmf
@@ -352,16 +366,22 @@ def _check(sections: Sections, k: int, check: Any, variants: _Variants, found: F
     where = f"checks.{k}"
     label: str | None = None
     if check.engaged is not None:
-        tm = sections.transmission
-        if tm is None:
-            found.error(f"{where}.engaged", "'engaged' needs a 'transmission:' config")
+        tm, net = sections.transmission, sections.network
+        if tm is None and (net is None or not net.gears):
+            found.error(
+                f"{where}.engaged", "'engaged' needs a 'transmission:' config or network gears"
+            )
             return
         try:
-            gear = engaged_gear(tm, check.engaged)
+            if tm is not None:
+                gear, own = engaged_gear(tm, check.engaged), engaged_gear(tm)
+            else:
+                gear = network_gear(net.model_copy(update={"engaged": check.engaged}))
+                own = network_gear(net)
         except ConfigError as exc:
             found.error(f"{where}.engaged", exc.message)
             return
-        if gear != engaged_gear(tm):
+        if gear != own:
             label = _gear_label(gear)
     if check.dmf:
         if sections.dmf is None:
@@ -408,6 +428,8 @@ def _parts(sections: Sections, base: Network, found: Findings) -> None:
     """A warning when the config's own model falls into separate parts outside neutral."""
     tm = sections.transmission
     if tm is not None and tm.engaged in NEUTRAL:
+        return
+    if sections.network is not None and sections.network.engaged in NEUTRAL:
         return
     try:
         system = assemble(base)

@@ -19,6 +19,7 @@ from pydantic import (
 
 from .checks import Check
 from .engine import Rattle
+from .network_staged import Absorber, NetGear, NetStaged, StagedStage, check_stages
 from .quantities import (
     Angle,
     Fraction,
@@ -243,7 +244,7 @@ class NetWeld(Strict):
     between: tuple[str, str]
 
 
-NetCoupling = Annotated[NetShaft | NetMesh | NetWeld, Field(discriminator="type")]
+NetCoupling = Annotated[NetShaft | NetMesh | NetWeld | NetStaged, Field(discriminator="type")]
 
 
 class Roles(Strict):
@@ -262,6 +263,25 @@ class NetworkSpec(Strict):
     inertias: list[NetInertia] = Field(min_length=1)
     couplings: list[NetCoupling] = Field(default_factory=list)
     roles: Roles = Roles()
+    gears: dict[str, NetGear] = Field(
+        default_factory=dict, description="gears: the couplings present only in each gear"
+    )
+    engaged: GearText | None = Field(None, description="the engaged gear, or 'N' for neutral")
+    absorbers: list[Absorber] = Field(
+        default_factory=list, description="tuned and centrifugal pendulum vibration absorbers"
+    )
+
+    @field_validator("engaged", mode="before")
+    @classmethod
+    def _engaged_text(cls, value: object) -> object:
+        return str(value) if isinstance(value, int) and not isinstance(value, bool) else value
+
+    @field_validator("gears", mode="before")
+    @classmethod
+    def _gear_keys(cls, value: object) -> object:
+        if isinstance(value, dict):
+            return {str(k) if isinstance(k, int) else k: v for k, v in value.items()}
+        return value
 
 
 # --- studies ------------------------------------------------------------------------------------
@@ -282,12 +302,23 @@ class DMF(Strict):
     primary_inertia: InertiaQ | None = None
     secondary_fraction: Fraction | None = Field(None, description="I_fb as a fraction of I_f")
     secondary_inertia: InertiaQ | None = None
-    stiffness: TorsionalStiffness = Field(description="DMF spring k_f")
+    stiffness: TorsionalStiffness | None = Field(None, description="DMF spring k_f (linear)")
+    stages: list[StagedStage] | None = Field(
+        None, description="staged arc spring instead of 'stiffness', softest stage first"
+    )
+    preload: Torque = Field(0.0, description="arc spring preload [N·m] (with 'stages')")
+    operating_torque: Torque = Field(
+        0.0, description="mean torque [N·m] where the staged arc spring's tangent is taken"
+    )
     damping: TorsionalDamping = 0.0
     clutch_stiffness: TorsionalStiffness = Field(description="clutch stiffness used with a DMF")
 
     @model_validator(mode="after")
     def _one_of_each(self) -> DMF:
+        if (self.stiffness is None) == (self.stages is None):
+            raise ValueError("give exactly one of 'stiffness' and 'stages' for the DMF spring")
+        if self.stages is not None:
+            check_stages(self.stages)
         for side in ("primary", "secondary"):
             given = [getattr(self, f"{side}_fraction"), getattr(self, f"{side}_inertia")]
             if sum(v is not None for v in given) != 1:

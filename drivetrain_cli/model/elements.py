@@ -5,7 +5,7 @@ Units are SI throughout: kg·m², N·m/rad, N/m, m, N·m·s/rad.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 
 @dataclass(frozen=True)
@@ -26,6 +26,8 @@ class Shaft:
     """Torsional spring (and optional dashpot) between DOFs ``a`` and ``b``.
 
     stiffness [N·m/rad]; damping [N·m·s/rad]. Potential energy ½·k·(θa - θb)².
+    curve : a staged spring's torque-angle curve (:class:`~drivetrain_cli.model.clutch.ClutchCurve`),
+    or None; ``stiffness`` is then the tangent the linear analyses use.
     """
 
     name: str
@@ -34,6 +36,7 @@ class Shaft:
     stiffness: float
     damping: float = 0.0
     group: str = ""
+    curve: object | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)

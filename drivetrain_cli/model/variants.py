@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from ..errors import ModelError
+from .clutch import ClutchCurve
 from .elements import Coupling, Inertia, Shaft
 from .network import Network, tagged
 
@@ -150,6 +151,7 @@ def with_dmf(
     *,
     replaces: str | None = None,
     clutch: str | None = None,
+    curve: ClutchCurve | None = None,
 ) -> Network:
     """Split the flywheel into a primary (``Ra``) and a secondary (``Rb``) mass (Fig 6).
 
@@ -157,7 +159,8 @@ def with_dmf(
     damping : of the DMF spring [N·m·s/rad]. clutch_stiffness : the clutch shaft's stiffness
     with the DMF [N·m/rad]. replaces, clutch : see :func:`plan_dmf` (default: the ``flywheel``
     and ``clutch`` roles). Roles that named R name the primary; ``primary`` and ``secondary``
-    roles are added.
+    roles are added. curve : a staged arc spring (its torque-angle curve); ``stiffness`` is
+    then its tangent at the operating mean torque.
     """
     plan = plan_dmf(network, replaces, clutch)
     r = plan.replaced
@@ -170,7 +173,13 @@ def with_dmf(
             inertias.append(item)
     couplings: list[Coupling] = [
         Shaft(
-            "dmf spring", plan.primary, plan.secondary, stiffness, damping, "flywheel (DMF spring)"
+            "dmf spring",
+            plan.primary,
+            plan.secondary,
+            stiffness,
+            damping,
+            "flywheel (DMF spring)",
+            curve,
         )
     ]
     for c in network.couplings:
@@ -194,6 +203,19 @@ def with_dmf(
             f"clutch {plan.clutch!r}; engine torque at {roles['engine']}",
         ),
         renamed={**network.renamed, r: plan.primary},
+    )
+
+
+def staged_curve(network: Network, clutch: str | None = None) -> ClutchCurve:
+    """The torque-angle curve of the staged spring ``clutch`` (a coupling name or a group of one
+    shaft; default the ``clutch`` role). ModelError naming the staged couplings if it has none."""
+    spring = clutch_of(network, clutch)
+    if isinstance(spring.curve, ClutchCurve):
+        return spring.curve
+    staged = [c.name for c in network.couplings if isinstance(getattr(c, "curve", None), ClutchCurve)]
+    raise ModelError(
+        f"coupling {spring.name!r} is a linear shaft, not a staged spring; staged springs: "
+        f"{', '.join(staged) or 'none'}"
     )
 
 
