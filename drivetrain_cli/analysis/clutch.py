@@ -18,7 +18,11 @@ ch. 5); that is not done. Two linearisations of the curve T(δ):
   Δk_b·R(u_b), u_b = (b − δ_m)/A, R(u) = 1/2 − [asin u + u·√(1−u²)]/π for |u| < 1
   (R = 1 below, 0 above). For a symmetric two-stage spring (k1 for |δ| < a, k2 beyond, δ_m = 0)
   this is k_eq = k2 + (k1 − k2)·(2/π)·[asin(a/A) + (a/A)·√(1 − (a/A)²)] for A > a, the
-  dead-zone / saturation describing function of Gelb & Vander Velde, ch. 2.
+  dead-zone / saturation describing function of Gelb & Vander Velde, ch. 2. A preload P
+  (:attr:`ClutchCurve.preload`) adds the relay term 4P/(πA)·√(1 − (δ_m/A)²) for |δ_m| < A; the
+  time share sees no preload (a step has no slope). Friction hysteresis gives the describing
+  function a quadrature (damping) part only, which is left out of both stiffnesses. δ_m is
+  :meth:`ClutchCurve.operating_angle`, 0 while |T_mean| ≤ P.
 
 Integrating by parts, k_eq = (1/π)∫T'(δ)·cos²ψ dψ while k_share = (1/2π)∫T'(δ) dψ: both average
 the local slope, the time share uniformly in time (weighting the turning points, where δ dwells),
@@ -35,10 +39,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from ..model import Network
 from ..model.assembly import System
 from ..model.clutch import ClutchCurve
 from .damping import Damping, ModalDamping
-from .describe import CLUTCH
+from .describe import CLUTCH, group_kind
 from .frf import frequency_response
 from .mac import TrackedMode, mac_matrix, track_mode
 from .modal import ModalResult, solve_modes
@@ -87,7 +92,11 @@ def describing_stiffness(
         raise ModelError("clutch amplitudes must be > 0 rad")
     b, jump = curve.breakpoints()
     u = (b[:, None] - mean_angle) / A[None, :]
-    return curve.stiffness[-1] + jump @ _ramp(u)
+    # the preload step P·sign(δ): an ideal relay, 4P/(πA)·√(1 − (δ_m/A)²) while the swing
+    # crosses δ = 0 (Gelb & Vander Velde 1968, ch. 5, the relay with a bias input)
+    c = np.clip(mean_angle / A, -1.0, 1.0)
+    relay = 4.0 * curve.preload / (np.pi * A) * np.sqrt(1.0 - c * c)
+    return curve.stiffness[-1] + jump @ _ramp(u) + relay
 
 
 def clutch_mode(modal: ModalResult) -> int:
@@ -158,7 +167,21 @@ class AmplitudeSweep:
     frequency_df_hz: np.ndarray
 
 
-def clutch_frequencies(system_for: SystemFor, stiffness: Sequence[float]) -> np.ndarray:
+def spring_mode(network: Network, clutch: str | None = None) -> str:
+    """The mode selector (:meth:`ModalResult.select`) of a swept staged spring: ``clutch`` for
+    the clutch role, else the kind its group names (``flywheel`` for a DMF arc spring), else the
+    mode its group leads."""
+    from ..model.variants import clutch_of
+
+    spring = clutch_of(network, clutch)
+    if spring.name == network.roles.get("clutch"):
+        return CLUTCH
+    return group_kind(spring.group, "") or spring.group
+
+
+def clutch_frequencies(
+    system_for: SystemFor, stiffness: Sequence[float], selector: str = CLUTCH
+) -> np.ndarray:
     """Clutch-mode natural frequency [Hz] of the model built with each clutch ``stiffness``.
 
     The models are solved from the stiffest clutch down and the clutch mode is tracked through
@@ -168,7 +191,7 @@ def clutch_frequencies(system_for: SystemFor, stiffness: Sequence[float]) -> np.
     k = np.asarray(stiffness, dtype=float)
     steps = np.unique(k)[::-1]
     modals = [solve_modes(system_for(float(value))) for value in steps]
-    tracked = track_selected_mode(modals)
+    tracked = track_selected_mode(modals, selector)
     hz = {
         float(value): float(m.frequencies_hz[i])
         for value, m, i in zip(steps, modals, tracked.index, strict=True)
@@ -181,18 +204,19 @@ def amplitude_sweep(
     mean_torque: float,
     amplitudes: np.ndarray,
     system_for: SystemFor,
+    selector: str = CLUTCH,
 ) -> AmplitudeSweep:
     """Stage shares, k_share, k_eq and clutch-mode frequencies against amplitude A [rad].
 
     ``system_for(k)`` builds the driveline with clutch stiffness k [N·m/rad]. δ_m is where the
     static curve carries ``mean_torque`` [N·m]. The clutch mode is tracked over the stiffnesses
-    (:func:`clutch_frequencies`).
+    (:func:`clutch_frequencies`); ``selector`` names the mode (:func:`spring_mode`).
     """
     A = np.asarray(amplitudes, dtype=float)
-    dm = float(curve.angle(mean_torque))
+    dm = curve.operating_angle(mean_torque)
     k_share = share_stiffness(curve, dm, A)
     k_df = describing_stiffness(curve, dm, A)
-    hz = clutch_frequencies(system_for, np.concatenate([k_share, k_df]))
+    hz = clutch_frequencies(system_for, np.concatenate([k_share, k_df]), selector)
     return AmplitudeSweep(
         curve,
         float(mean_torque),
@@ -251,6 +275,7 @@ def self_consistent_amplitude(
     excitation: str,
     damping: Damping | None = None,
     points: int = 240,
+    selector: str = CLUTCH,
 ) -> tuple[FixedPoint, ...]:
     """Every amplitude A [rad] with A = |δ_FRF(k(A))| for both linearisations.
 
@@ -269,7 +294,7 @@ def self_consistent_amplitude(
     """
     if not torque > 0.0:
         raise ModelError("the self-consistent amplitude needs a harmonic torque > 0 N·m")
-    dm = float(curve.angle(mean_torque))
+    dm = curve.operating_angle(mean_torque)
     cache: dict[float, float] = {}
 
     def a_frf(k: float) -> float:
@@ -306,7 +331,8 @@ def self_consistent_amplitude(
             slope = (g(root + h) - g(root - h)) / (2.0 * h)
             roots.append((name, root, float(stiff(np.array([root]))[0]), float(slope)))
     # the clutch mode at each root, tracked down the stiffness span the roots lie in
-    hz = clutch_frequencies(system_for, [*k_span, *(k for _, _, k, _ in roots)])[k_span.size :]
+    hz = clutch_frequencies(system_for, [*k_span, *(k for _, _, k, _ in roots)], selector)
+    hz = hz[k_span.size :]
     return tuple(
         FixedPoint(
             name,

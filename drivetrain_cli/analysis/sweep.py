@@ -28,7 +28,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model import Network, System, assemble
 from ..model.variants import clutch_of, with_coupling_stiffness, with_stiffness
-from .clutch import clutch_mode, nearest_mode, track_selected_mode, weighted_shapes
+from .clutch import clutch_mode, nearest_mode, spring_mode, track_selected_mode, weighted_shapes
 from .describe import CLUTCH, group_kind
 from .modal import ModalResult, solve_modes
 
@@ -127,12 +127,14 @@ def clutch_sweep(
     measured_hz: float | None = None,
     reduced: bool = True,
     curve_points: int = 41,
+    clutch: str | None = None,
 ) -> ClutchSweep:
     """Table 6: each stage alone, then each time share ``shares`` (fractions in the softer stage).
 
     first, second : the two stages, in the order the table names them (k_c3, k_c4).
     labels : one label per share (default 'x:1-x' in percent). The clutch mode is tracked by
-    MAC over ``curve_points`` equal steps of the share plus every row's share.
+    MAC over ``curve_points`` equal steps of the share plus every row's share. clutch : the
+    coupling swept (default the ``clutch`` role).
     """
     if first.stiffness == second.stiffness:
         raise ModelError("the two clutch stages have the same stiffness; nothing to sweep")
@@ -141,7 +143,7 @@ def clutch_sweep(
             raise ModelError(f"time share {x} is outside [0, 1]")
     soft, stiff = sorted((first, second), key=lambda s: s.stiffness)
     solve = model_solver(reduced)
-    clutch = clutch_of(network).name
+    clutch = clutch_of(network, clutch).name
 
     def k_at(x: float) -> float:
         return effective_stiffness(soft.stiffness, stiff.stiffness, x)
@@ -153,7 +155,7 @@ def clutch_sweep(
     near = np.abs(grid[:, None] - np.asarray(shares, dtype=float)[None, :]).min(axis=1) < 1e-9
     grid = np.union1d(grid[~near], np.asarray(shares, dtype=float))  # the rows' shares exactly
     modals = [at(float(x)) for x in grid]
-    tracked = track_selected_mode(modals)
+    tracked = track_selected_mode(modals, spring_mode(network, clutch))
     curve_hz = np.array([m.frequencies_hz[i] for m, i in zip(modals, tracked.index, strict=True)])
     names = labels or [f"{100 * x:g}:{100 * (1 - x):g}" for x in shares]
     columns = [(s.symbol, 1.0 if s is soft else 0.0) for s in (first, second)] + list(

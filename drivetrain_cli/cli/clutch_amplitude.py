@@ -47,15 +47,17 @@ def clutch_amplitude(
     out: Path | None = None,
     as_json: bool = False,
     no_plots: bool = False,
+    clutch: str | None = None,
 ) -> None:
     """`clutch-sweep --amplitude A1:A2[:N] --mean-torque T`: k_share(A), k_eq(A), frequencies,
     and the self-consistent amplitude at the operating point. Call inside ``guarded()``."""
     from ..units import UnitError, parse_quantity
 
     loaded = load(config)
-    if dmf:
+    if dmf and clutch is None:
         raise OptionError(
-            "--amplitude sweeps the multi-stage clutch of the SMF driveline; drop --dmf"
+            "--amplitude sweeps the multi-stage clutch of the SMF driveline; drop --dmf, or "
+            "name a staged spring of the DMF driveline with --clutch (e.g. 'dmf spring')"
         )
     lo, hi, n = parse_span(amplitude, "--amplitude", "angle", max_n=MAX_AMPLITUDES)
     if not (lo >= MIN_AMPLITUDE and hi <= MAX_AMPLITUDE):
@@ -68,7 +70,7 @@ def clutch_amplitude(
         tm = parse_quantity(mean_torque, "torque")
     except UnitError as exc:
         raise OptionError(f"--mean-torque: {exc}") from None
-    curve = clutch_curve_of(loaded)
+    curve = clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged)
     limit = float(curve.torque(MAX_AMPLITUDE))
     if not (math.isfinite(tm) and abs(tm) <= limit):
         raise OptionError(
@@ -77,9 +79,17 @@ def clutch_amplitude(
         )
     measured = measured_frequency(loaded, measured)
     run = clutch_amplitude_run(
-        loaded, (lo, hi, n or 60), tm, reduced, engaged, measured, plots=not no_plots
+        loaded,
+        (lo, hi, n or 60),
+        tm,
+        reduced,
+        engaged,
+        measured,
+        plots=not no_plots,
+        clutch=clutch,
+        dmf=dmf,
     )
-    folder = output_folder(out, loaded.name, *variant_tags(engaged, False, reduced), "clutch-sweep")
+    folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced), "clutch-sweep")
     finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
@@ -92,12 +102,28 @@ def measured_frequency(loaded: LoadedConfig, measured: float | None) -> float | 
     return None if tm is None else tm.clutch.measured_hz
 
 
-def clutch_curve_of(loaded: LoadedConfig):
-    """The config's multi-stage clutch (paper Fig 9) as a :class:`ClutchCurve`."""
+def clutch_curve_of(
+    loaded: LoadedConfig,
+    clutch: str | None = None,
+    *,
+    dmf: bool = False,
+    engaged: str | None = None,
+):
+    """The multi-stage clutch (paper Fig 9) as a :class:`ClutchCurve`: the staged spring
+    ``clutch`` (a coupling name, default the ``clutch`` role) of a network, else the template's
+    transmission.clutch.stages."""
     from ..model.clutch import ClutchCurve
 
     tm = loaded.config.transmission
-    if tm is None or tm.clutch.stages is None:
+    if clutch is not None or tm is None:
+        from ..errors import ModelError
+        from ..model.variants import staged_curve
+
+        try:
+            return staged_curve(loaded.network(dmf=dmf, engaged=engaged), clutch)
+        except ModelError as exc:
+            raise OptionError(f"--clutch: {exc}" if clutch else str(exc)) from None
+    if tm.clutch.stages is None:
         raise loaded.locate(
             ConfigError(
                 "the amplitude sweep needs a multi-stage clutch: transmission.clutch.stages",
@@ -112,12 +138,19 @@ def clutch_curve_of(loaded: LoadedConfig):
     )
 
 
-def clutch_system_factory(loaded: LoadedConfig, engaged: str | None, reduced: bool):
-    """k [N·m/rad] → the model with that clutch stiffness; and the clutch's two DOF names."""
+def clutch_system_factory(
+    loaded: LoadedConfig,
+    engaged: str | None,
+    reduced: bool,
+    name: str | None = None,
+    dmf: bool = False,
+):
+    """k [N·m/rad] → the model with that clutch stiffness; and the clutch's two DOF names.
+    ``name`` picks the staged spring (default: the ``clutch`` role)."""
     from ..model.variants import clutch_of, with_coupling_stiffness
 
-    network = loaded.network(engaged=engaged)
-    clutch = clutch_of(network)  # the template's clutch role: no name matching
+    network = loaded.network(engaged=engaged, dmf=dmf)
+    clutch = clutch_of(network, name)  # the clutch role, or the coupling named
     ends = (clutch.a, clutch.b)
     solve = solver(loaded, reduced)
 
@@ -135,14 +168,17 @@ def clutch_amplitude_run(
     engaged: str | None = None,
     measured: float | None = None,
     plots: bool = True,
+    clutch: str | None = None,
+    dmf: bool = False,
 ) -> Run:
     """Stage the amplitude sweep (CSV, PNG) and the self-consistent fixed points."""
-    from ..analysis.clutch import amplitude_sweep, self_consistent_amplitude
+    from ..analysis.clutch import amplitude_sweep, self_consistent_amplitude, spring_mode
 
-    curve = clutch_curve_of(loaded)
-    system_for, ends = clutch_system_factory(loaded, engaged, reduced)
+    curve = clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged)
+    system_for, ends = clutch_system_factory(loaded, engaged, reduced, clutch, dmf)
+    selector = spring_mode(loaded.network(engaged=engaged, dmf=dmf), clutch)
     A = np.geomspace(grid[0], grid[1], grid[2])
-    sweep = amplitude_sweep(curve, mean_torque, A, system_for)
+    sweep = amplitude_sweep(curve, mean_torque, A, system_for, selector)
     engine, _ = engine_of(loaded)
     fo = firing(engine)
     harmonic = torque_harmonic(engine, fo)
@@ -167,6 +203,7 @@ def clutch_amplitude_run(
             ends,
             excitation,
             damping_model(loaded, None),
+            selector=selector,
         )
         point_note = (
             f"operating point {operating:g} rpm: order {fo:g} at {f_exc:g} Hz, "

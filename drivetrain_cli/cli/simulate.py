@@ -181,6 +181,17 @@ def check_duration(value: float, settle: float) -> float:
     return value
 
 
+def _staged_clutch(network):
+    """The curve of the network's ``clutch`` role if that coupling is a staged spring."""
+    from ..model.clutch import ClutchCurve
+
+    name = network.roles.get("clutch")
+    for c in network.couplings:
+        if c.name == name and isinstance(getattr(c, "curve", None), ClutchCurve):
+            return c.curve
+    return None
+
+
 def time_model(
     loaded: LoadedConfig, scenario: Scenario, rpm: float, engaged: str | None, dmf: bool
 ) -> tuple[TimeModel, list[str]]:
@@ -203,7 +214,12 @@ def time_model(
         notes.append(f"clutch: the {curve.size}-stage curve of transmission.clutch.stages")
     elif dmf:
         notes.append("DMF: its spring and the clutch are linear (dmf.stiffness, clutch_stiffness)")
+    staged = _staged_clutch(network) if tm is None else None
+    preload = spec.clutch_preload
     friction = None
+    if staged is not None:  # a network's staged clutch carries its own preload and friction
+        curve, preload, friction = staged, staged.preload, staged.friction
+        notes.append(f"clutch: the {curve.size}-stage staged spring {network.roles['clutch']!r}")
     if spec.clutch_friction is not None:
         if curve is None or len(spec.clutch_friction) != curve.size:
             raise loaded.locate(
@@ -224,12 +240,12 @@ def time_model(
     skipped = [g for g in drags if g not in nodes]
     if skipped:
         notes.append(f"drag torques of {', '.join(skipped)} skipped: not in the model")
-    mean_angle = float(curve.angle(scenario.mean_torque)) if curve is not None else 0.0
+    mean_angle = curve.operating_angle(scenario.mean_torque) if curve is not None else 0.0
     model = build_time_model(
         network,
         clutch=network.roles.get("clutch") if curve is not None else None,
         clutch_curve=curve,
-        clutch_preload=spec.clutch_preload,
+        clutch_preload=preload,
         clutch_friction=friction,
         drag=drag,
         damping=damping_model(loaded, None),

@@ -42,12 +42,29 @@ if TYPE_CHECKING:
 DEFAULT_SHARES = "30:70,20:80,10:90"
 
 
-def clutch_stages(loaded: LoadedConfig, names: tuple[str, str] | None) -> tuple[Stage, Stage]:
-    """The two stages to combine: ``names`` from transmission.clutch.stages (default: last two)."""
+def clutch_stages(
+    loaded: LoadedConfig,
+    names: tuple[str, str] | None,
+    clutch: str | None = None,
+    *,
+    dmf: bool = False,
+    engaged: str | None = None,
+) -> tuple[Stage, Stage]:
+    """The two stages to combine: ``names`` from transmission.clutch.stages, or from the staged
+    spring ``clutch`` of a network (default: the ``clutch`` role); default the last two."""
     from ..analysis.sweep import Stage
 
     tm = loaded.config.transmission
-    stages = tm.clutch.stages if tm is not None else None
+    stages = tm.clutch.stages if tm is not None and clutch is None else None
+    if not stages and (clutch is not None or tm is None):
+        from .clutch_amplitude import clutch_curve_of
+
+        curve = clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged)
+        if curve.size < 2:
+            raise OptionError(f"the staged spring has one stage ({curve.labels[0]}); nothing to sweep")
+        stages = [
+            Stage(lab, float(k)) for lab, k in zip(curve.labels, curve.stiffness, strict=True)
+        ]
     if not stages:
         raise ConfigError(
             "clutch-sweep needs the clutch's stages (transmission.clutch.stages)",
@@ -102,11 +119,12 @@ def sweep_results(
     labels: list[str],
     measured: float | None,
     reduced: bool,
+    clutch: str | None = None,
 ) -> ClutchSweep:
     """Table 6: each stage alone and each share, and the share matching ``measured``."""
     from ..analysis.sweep import clutch_sweep as sweep
 
-    return sweep(network, stages[0], stages[1], shares, labels, measured, reduced)
+    return sweep(network, stages[0], stages[1], shares, labels, measured, reduced, clutch=clutch)
 
 
 def sweep_payload(result: ClutchSweep) -> dict[str, Any]:
@@ -139,19 +157,20 @@ def clutch_sweep_run(
     dmf: bool = False,
     reduced: bool = False,
     plots: bool = True,
+    clutch: str | None = None,
 ) -> Run:
     """Table 6's sweep, staged as clutch_sweep.csv/png with its JSON document and table.
 
     measured : clutch-mode frequency [Hz] to match (default: transmission.clutch.measured_hz;
     with neither, no matching share).
     """
-    pair = clutch_stages(loaded, stages)
+    pair = clutch_stages(loaded, stages, clutch, dmf=dmf, engaged=engaged)
     measured = measured_frequency(loaded, measured)
     xs, labels = parse_shares(shares, *pair)
     network = loaded.network(dmf=dmf, engaged=engaged)
     if reduced:  # the sweep reduces each row; say once, in terms of the roles, why it cannot
         reduced_system(loaded, network)
-    result = sweep_results(network, pair, xs, labels, measured, reduced)
+    result = sweep_results(network, pair, xs, labels, measured, reduced, clutch)
     if measured is not None and result.matching_share is None:
         import warnings
 
@@ -244,6 +263,12 @@ def clutch_sweep(
         str | None,
         typer.Option("--mean-torque", help="mean clutch torque for --amplitude, N*m [0]"),
     ] = None,
+    clutch: Annotated[
+        str | None,
+        typer.Option(
+            "--clutch", help="the staged spring to sweep: a coupling name [the clutch role]"
+        ),
+    ] = None,
 ) -> None:
     """Clutch stages and time shares: k_eff and natural frequencies (paper Sec 3.4, Table 6)."""
     with guarded():
@@ -266,6 +291,7 @@ def clutch_sweep(
                 out=out,
                 as_json=as_json,
                 no_plots=no_plots,
+                clutch=clutch,
             )
             return
         if mean_torque is not None:
@@ -283,6 +309,7 @@ def clutch_sweep(
             dmf=dmf,
             reduced=reduced,
             plots=not no_plots,
+            clutch=clutch,
         )
         folder = output_folder(
             out, loaded.name, *variant_tags(engaged, dmf, reduced), "clutch-sweep"
