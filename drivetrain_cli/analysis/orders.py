@@ -7,12 +7,16 @@ paper's Sec. 3.1: 4 cylinders, four-stroke, 1800 rpm → 60 Hz). A mode of natur
 meets order n at the critical speed N = 60·f_n/n [rpm] (the Campbell diagram: Campbell, "The
 protection of steam-turbine disk wheels from axial vibration", Trans. ASME 46, 1924). The linear
 model's frequencies do not depend on speed, so the modes are horizontal lines on the diagram.
+A centrifugal pendulum absorber changes its host's inertia with the order, J_host + J_eff(n)
+(:mod:`~drivetrain_cli.model.absorbers`): each order then has its own lines and its own response
+(:mod:`.absorbers`), never a constant inertia.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -20,6 +24,9 @@ from ..errors import ModelError
 from .damping import Damping, ModalDamping
 from .frf import frequency_response
 from .modal import ModalResult
+
+if TYPE_CHECKING:
+    from ..model.absorbers import PendulumAbsorber
 
 
 def bracketed_root(
@@ -82,11 +89,16 @@ class CriticalSpeed:
 
 
 def critical_speeds(
-    modal: ModalResult, orders: list[float] | tuple[float, ...], rpm_range: tuple[float, float]
+    modal: ModalResult,
+    orders: list[float] | tuple[float, ...],
+    rpm_range: tuple[float, float],
+    absorbers: Sequence[PendulumAbsorber] = (),
 ) -> tuple[CriticalSpeed, ...]:
     """Every crossing N = 60·f_n/order inside ``rpm_range`` [rpm], elastic modes only.
 
-    Sorted by rpm, then order.
+    With pendulum ``absorbers``, f_n are the natural frequencies of the model at that order
+    (:func:`~.absorbers.order_modes`; ``mode`` indexes that order's elastic modes). Sorted by rpm,
+    then order.
     """
     lo, hi = rpm_range
     if not 0.0 <= lo < hi:
@@ -95,11 +107,20 @@ def critical_speeds(
     for order in orders:
         if order <= 0.0:
             raise ModelError(f"engine orders must be > 0, got {order}")
-        for k in np.flatnonzero(modal.omega > 0.0):
-            f = float(modal.frequencies_hz[k])
-            rpm = 60.0 * f / order
+        if absorbers:
+            from .absorbers import order_modes
+
+            index, hz, text = order_modes(modal.system, absorbers, float(order))
+            lines = [(int(k), ft) for k, ft in zip(index, zip(hz, text, strict=True), strict=True)]
+        else:
+            lines = [
+                (int(k), (modal.frequencies_hz[k], modal.descriptions[k]))
+                for k in np.flatnonzero(modal.omega > 0.0)
+            ]
+        for k, (f, description) in lines:
+            rpm = 60.0 * float(f) / order
             if lo <= rpm <= hi:
-                found.append(CriticalSpeed(int(k), modal.descriptions[k], f, float(order), rpm))
+                found.append(CriticalSpeed(k, description, float(f), float(order), rpm))
     return tuple(sorted(found, key=lambda c: (c.rpm, c.order)))
 
 
@@ -145,12 +166,14 @@ class TorqueHarmonic:
 
 @dataclass(frozen=True)
 class OrderProblem:
-    """A harmonic engine-order torque at one DOF of a model with given damping."""
+    """A harmonic engine-order torque at one DOF of a model with given damping; pendulum
+    ``absorbers`` act at this order (:func:`~.absorbers.order_receptance`)."""
 
     modal: ModalResult
     harmonic: TorqueHarmonic
     excitation: str
     damping: Damping = DEFAULT_DAMPING
+    absorbers: tuple[PendulumAbsorber, ...] = ()
 
     @property
     def dofs(self) -> tuple[str, ...]:
@@ -159,6 +182,13 @@ class OrderProblem:
     def receptance(self, rpm: np.ndarray) -> np.ndarray:
         """(n, r) θ/T [rad/(N·m)] at f = order·rpm/60."""
         f = order_frequency(self.harmonic.order, rpm)
+        if self.absorbers:
+            from .absorbers import order_receptance
+
+            order = self.harmonic.order
+            return order_receptance(
+                self.modal, f, self.excitation, self.damping, self.absorbers, order
+            )
         return frequency_response(self.modal, f, self.excitation, self.damping).receptance
 
     def acceleration(self, rpm: np.ndarray | float) -> np.ndarray:

@@ -106,7 +106,9 @@ def campbell_run(
     orders = orders or default_orders(engine)
     lo, hi = rpm_range or (0.0, engine.max_rpm)
     modal = solve_modes(system)
-    found = critical_speeds(modal, orders, (lo, hi))
+    from ..config.network_staged import pendulum_absorbers
+
+    found = critical_speeds(modal, orders, (lo, hi), pendulum_absorbers(loaded.config.network))
     columns: dict[str, Any] = {
         "mode": [c.mode for c in found],
         "description": [c.description for c in found],

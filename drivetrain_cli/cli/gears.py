@@ -78,7 +78,10 @@ def gear_modes(
     except ModelError:
         clutch = None
     engine, _ = engine_of(loaded)
-    found = critical_speeds(modal, orders, (engine.idle_rpm, engine.max_rpm))
+    from ..config.network_staged import pendulum_absorbers
+
+    pendulums = pendulum_absorbers(loaded.config.network)
+    found = critical_speeds(modal, orders, (engine.idle_rpm, engine.max_rpm), pendulums)
     return GearModes(gear, modal, surging, clutch, found)
 
 

@@ -106,9 +106,12 @@ def _one_variant(
     from ..analysis import solve_modes
     from ..analysis.orders import OrderProblem, order_response
     from ..analysis.rattle import drag_rattle, ratio_rattle
+    from ..config.network_staged import pendulum_absorbers
 
     excitation = system.roles.get("engine") or system.dofs[0]
-    problem = OrderProblem(solve_modes(system), harmonic, excitation, damping_model(loaded, None))
+    pendulums = pendulum_absorbers(loaded.config.network)
+    damping = damping_model(loaded, None)
+    problem = OrderProblem(solve_modes(system), harmonic, excitation, damping, pendulums)
     response = order_response(problem, np.linspace(*rpm_range, points))
     engine, gearbox = rattle_dofs(loaded, system)
     ratio = ratio_rattle(response, engine, gearbox)

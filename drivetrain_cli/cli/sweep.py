@@ -61,7 +61,9 @@ def clutch_stages(
 
         curve = clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged)
         if curve.size < 2:
-            raise OptionError(f"the staged spring has one stage ({curve.labels[0]}); nothing to sweep")
+            raise OptionError(
+                f"the staged spring has one stage ({curve.labels[0]}); nothing to sweep"
+            )
         stages = [
             Stage(lab, float(k)) for lab, k in zip(curve.labels, curve.stiffness, strict=True)
         ]

@@ -15,6 +15,7 @@ from dataclasses import replace
 
 from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
+from ..model.absorbers import tuned_absorber, tuned_frequency_hz
 from ..model.elements import Coupling
 from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, with_dmf
 from .network_staged import NEUTRAL_GEARS, stage_curve, staged_note
@@ -373,13 +374,13 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
                     field=f"network.absorbers.{k}.name",
                 )
             seen.add(ab.name)
-            inertias.append(Inertia(ab.name, ab.inertia, f"tuned absorber on {ab.host}"))
-            group = f"absorber {ab.name}"
-            couplings.append(Shaft(group, ab.host, ab.name, ab.stiffness, ab.damping, group))
-            f_a = (ab.stiffness / ab.inertia) ** 0.5 / (2.0 * math.pi)
+            disk, spring = tuned_absorber(ab.name, ab.host, ab.inertia, ab.stiffness, ab.damping)
+            inertias.append(disk)
+            couplings.append(spring)
+            f_a = tuned_frequency_hz(ab.inertia, ab.stiffness)
             notes.append(f"tuned absorber {ab.name!r} on {ab.host!r}: tuned to {f_a:.4g} Hz")
         else:
-            n_t = (ab.pivot_radius / ab.pendulum_length) ** 0.5
+            n_t = math.sqrt(ab.pivot_radius / ab.pendulum_length)
             notes.append(
                 f"pendulum absorber {ab.name!r} on {ab.host!r}, tuned to order {n_t:.4g}: "
                 "orders and campbell apply it order by order; the other linear analyses "

@@ -20,6 +20,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from ..model.absorbers import PendulumAbsorber
 from ..model.clutch import ClutchCurve
 from .quantities import Angle, InertiaQ, Length, Torque, TorsionalDamping, TorsionalStiffness
 
@@ -170,3 +171,13 @@ class PendulumSpec(_Strict):
 
 
 Absorber = Annotated[TunedAbsorber | PendulumSpec, Field(discriminator="type")]
+
+
+def pendulum_absorbers(network: object) -> tuple[PendulumAbsorber, ...]:
+    """The pendulum absorbers of a ``network:`` section (none for a template or no section)."""
+    specs = getattr(network, "absorbers", None) or []
+    return tuple(
+        PendulumAbsorber(a.name, a.host, a.mass, a.pivot_radius, a.pendulum_length)
+        for a in specs
+        if a.type == "pendulum"
+    )

@@ -212,7 +212,9 @@ def staged_curve(network: Network, clutch: str | None = None) -> ClutchCurve:
     spring = clutch_of(network, clutch)
     if isinstance(spring.curve, ClutchCurve):
         return spring.curve
-    staged = [c.name for c in network.couplings if isinstance(getattr(c, "curve", None), ClutchCurve)]
+    staged = [
+        c.name for c in network.couplings if isinstance(getattr(c, "curve", None), ClutchCurve)
+    ]
     raise ModelError(
         f"coupling {spring.name!r} is a linear shaft, not a staged spring; staged springs: "
         f"{', '.join(staged) or 'none'}"
