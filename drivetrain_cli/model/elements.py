@@ -26,8 +26,9 @@ class Shaft:
     """Torsional spring (and optional dashpot) between DOFs ``a`` and ``b``.
 
     stiffness [N·m/rad]; damping [N·m·s/rad]. Potential energy ½·k·(θa - θb)².
-    curve : a staged spring's torque-angle curve (:class:`~drivetrain_cli.model.clutch.ClutchCurve`),
-    or None; ``stiffness`` is then the tangent the linear analyses use.
+    curve : a staged spring's torque-angle curve
+    (:class:`~drivetrain_cli.model.clutch.ClutchCurve`), or None; ``stiffness`` is then the
+    tangent the linear analyses use.
     """
 
     name: str
