@@ -50,7 +50,9 @@ def test_each_gear_is_the_separately_written_network(
     assert f"engaged: {gear}" in geared.notes
 
 
-@pytest.mark.parametrize(("gear", "ratio"), [(3, (30 / 45) * (43 / 39)), (4, (30 / 45) * (36 / 44))])
+@pytest.mark.parametrize(
+    ("gear", "ratio"), [(3, (30 / 45) * (43 / 39)), (4, (30 / 45) * (36 / 44))]
+)
 def test_rigid_body_speed_ratio_of_each_gear(gear: int, ratio: float) -> None:
     """Main shaft / input shaft speed in the rigid-body mode: two counter-rotating meshes,
     (R_pinion/R_gear)·(R_fixed/R_loose), by hand from the radii."""

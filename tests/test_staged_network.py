@@ -77,8 +77,8 @@ def test_network_staged_coupling_is_a_shaft_at_its_tangent() -> None:
 
 
 def test_operating_torque_moves_the_tangent(tmp_path: Path) -> None:
-    text = Path(TWO_GEAR).read_text().replace(
-        "operating_torque: 100 N*m", "operating_torque: 10 N*m"
+    text = (
+        Path(TWO_GEAR).read_text().replace("operating_torque: 100 N*m", "operating_torque: 10 N*m")
     )
     path = tmp_path / "idle.yaml"
     path.write_text(text)
@@ -144,8 +144,10 @@ def test_clutch_option_refuses_a_linear_shaft() -> None:
 
 
 def test_dmf_takes_stiffness_or_stages(tmp_path: Path) -> None:
-    text = Path(DMF).read_text().replace(
-        "  preload: 2 N*m", "  stiffness: 300 N*m/rad\n  preload: 2 N*m"
+    text = (
+        Path(DMF)
+        .read_text()
+        .replace("  preload: 2 N*m", "  stiffness: 300 N*m/rad\n  preload: 2 N*m")
     )
     path = tmp_path / "both.yaml"
     path.write_text(text)
@@ -165,8 +167,10 @@ def test_bad_stage_angles_name_the_field(tmp_path: Path) -> None:
 
 
 def test_backlash_is_noted_once(tmp_path: Path) -> None:
-    text = Path(TWO_GEAR).read_text().replace(
-        "      group: \"mesh: 4th\"", "      group: \"mesh: 4th\"\n      backlash: 0.1 mm"
+    text = (
+        Path(TWO_GEAR)
+        .read_text()
+        .replace('      group: "mesh: 4th"', '      group: "mesh: 4th"\n      backlash: 0.1 mm')
     )
     path = tmp_path / "lash.yaml"
     path.write_text(text)

@@ -122,7 +122,15 @@ def clutch_curve_of(
         try:
             return staged_curve(loaded.network(dmf=dmf, engaged=engaged), clutch)
         except ModelError as exc:
-            raise OptionError(f"--clutch: {exc}" if clutch else str(exc)) from None
+            if clutch is not None:
+                raise OptionError(f"--clutch: {exc}") from None
+            raise loaded.locate(
+                ConfigError(
+                    "clutch-sweep needs the clutch's stages (it needs a multi-stage clutch: a "
+                    f"'type: staged' coupling as the clutch role, or --clutch NAME): {exc}",
+                    field="network.roles.clutch",
+                )
+            ) from None
     if tm.clutch.stages is None:
         raise loaded.locate(
             ConfigError(
