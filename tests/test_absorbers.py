@@ -168,3 +168,18 @@ def test_orders_and_campbell_commands_on_the_cpva_config() -> None:
     result = runner.invoke(app, ["validate", CPVA])
     assert "pendulum absorber 'cpva' on 'f', tuned to order 2" in result.output
     assert "tuned absorber 'crank_damper' on 'e': tuned to 250 Hz" in result.output
+
+
+def test_a_reduction_that_removes_the_host_is_refused() -> None:
+    from drivetrain_cli.analysis.reduction import reduce_network
+    from drivetrain_cli.errors import ModelError
+
+    loaded = load(CPVA)
+    (p,) = pendulum_absorbers(loaded.config.network)
+    reduced = reduce_network(loaded.network(), keep=["e", "gi", "os", "v"], method="guyan").reduced
+    with pytest.raises(ModelError, match="its host 'f' is not in"):
+        order_modes(reduced, (p,), 1.0)
+    kept = reduce_network(loaded.network(), keep=["e", "f", "gi", "os", "v"], method="guyan")
+    _, hz, _ = order_modes(kept.reduced, (p,), 2.0)
+    # the flywheel held still grounds the driveline: one mode fewer, and no rigid-body mode
+    assert hz.size == kept.reduced.size - 1 and hz[0] > 0.5

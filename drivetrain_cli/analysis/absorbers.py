@@ -29,6 +29,17 @@ from .frf import frequency_response
 from .modal import ModalResult, solve_modes
 
 
+def _host_row(system: System, absorber: PendulumAbsorber) -> tuple[str, np.ndarray]:
+    """The host's name in ``system`` and its selector s; a ModelError if it is not in it."""
+    host = system.resolve(absorber.host)
+    if host not in system.dofs and host not in system.nodes:
+        raise ModelError(
+            f"pendulum absorber {absorber.name!r}: its host {absorber.host!r} is not in "
+            f"{system.name} (a reduction removed it?); keep it, e.g. reduce --keep {absorber.host}"
+        )
+    return host, system.selector(host)
+
+
 def order_receptance(
     modal: ModalResult,
     frequencies_hz: np.ndarray,
@@ -41,7 +52,7 @@ def order_receptance(
     attached at engine ``order`` (module docstring)."""
     system = modal.system
     f = np.asarray(frequencies_hz, dtype=float)
-    hosts = [system.resolve(a.host) for a in absorbers]
+    hosts = [_host_row(system, a)[0] for a in absorbers]
     names = list(dict.fromkeys([excitation, *hosts]))
     cols = {n: frequency_response(modal, f, n, damping).receptance for n in names}
     w2 = (2.0 * np.pi * f) ** 2
@@ -67,7 +78,7 @@ def order_system(
     K = np.array(_dense(system.K), dtype=float)
     pinned = []
     for a in absorbers:
-        s = system.selector(system.resolve(a.host))
+        s = _host_row(system, a)[1]
         j = a.effective_inertia(order)
         if np.isinf(j):
             pinned.append(s)
