@@ -48,10 +48,13 @@ class GearModes:
 
 def gear_names(loaded: LoadedConfig) -> list[str]:
     """Forward gears as the config lists them, then R (if the config has one) and N."""
-    tm = loaded.config.transmission
+    tm, net = loaded.config.transmission, loaded.config.network
     if tm is None:
+        if net is not None and net.gears:
+            return [*net.gears, "N"]
         raise ConfigError(
-            "gears needs a 'transmission:' config (a network config has a single, fixed path)",
+            "gears needs a 'transmission:' config or a network with 'gears:' (this network has "
+            "a single, fixed path)",
             file=loaded.path,
         )
     return [*tm.gears, *(["R"] if tm.reverse is not None else []), "N"]
@@ -75,7 +78,10 @@ def gear_modes(
     except ModelError:
         clutch = None
     engine, _ = engine_of(loaded)
-    found = critical_speeds(modal, orders, (engine.idle_rpm, engine.max_rpm))
+    from ..config.network_staged import pendulum_absorbers
+
+    pendulums = pendulum_absorbers(loaded.config.network)
+    found = critical_speeds(modal, orders, (engine.idle_rpm, engine.max_rpm), pendulums)
     return GearModes(gear, modal, surging, clutch, found)
 
 
