@@ -79,6 +79,27 @@ class FrequencyResponse:
             ratio[self.dofs.index(name)] = 1.0  # exactly, not x/x in complex arithmetic
         return ratio
 
+    def to_uff(
+        self,
+        path: str,
+        binary: bool = False,
+        responses: list[str] | None = None,
+        quantity: str = "mobility",
+    ) -> None:
+        """Write the FRFs as UFF dataset 58 (58b if ``binary``), one per response (default every
+        DOF); ``quantity`` receptance, mobility or accelerance. Needs the ``uff`` extra (pyuff);
+        the fields are documented in :mod:`drivetrain_cli.report.uff`."""
+        from ..report.uff import write_uff
+
+        write_uff(self, path, responses, quantity, binary)  # type: ignore[arg-type]
+
+    def to_mat(self, path: str, responses: list[str] | None = None) -> None:
+        """Write the FRFs as a .mat file (variables in :mod:`drivetrain_cli.report.matlab`)."""
+        from ..report.matlab import frf_mat
+
+        with open(path, "wb") as handle:
+            handle.write(frf_mat(self, responses))
+
     def row(self, dof: str) -> int:
         if dof not in self.dofs:
             raise ModelError(f"no DOF named {dof!r}; known DOFs: {', '.join(self.dofs)}")

@@ -89,6 +89,13 @@ class ModalResult:
         peak = peak_entries(shapes)
         return shapes / np.where(peak == 0.0, 1.0, peak)
 
+    def to_mat(self, path: str) -> None:
+        """Write the modes as a .mat file (variables in :mod:`drivetrain_cli.report.matlab`)."""
+        from ..report.matlab import modes_mat
+
+        with open(path, "wb") as handle:
+            handle.write(modes_mat(self))
+
     def matching(self, selector: str) -> tuple[int, ...]:
         """Modes ``selector`` names (any case): a kind (:data:`~.describe.KINDS`) names the modes
         of that kind only; any other name the modes whose dominant group, or the spring holding

@@ -13,6 +13,7 @@ from . import (
     compare,
     core,
     dmf,
+    export,
     gears,
     orders,
     reduce,
@@ -53,6 +54,7 @@ COMMANDS = (
     ("tolerance", tolerance.tolerance),
     ("compare", compare.compare),
     ("simulate", simulate.simulate),
+    ("export", export.export),
 )
 for _name, _command in COMMANDS:
     app.command(_name, cls=StrictCommand)(_command)

@@ -33,6 +33,7 @@ from .common import (
     rich_console,
     variant_tags,
 )
+from .export import FrfExportOpt, ModesExportOpt, stage_frf_exports, stage_modes_exports
 
 if TYPE_CHECKING:
     from ..report.plots.frf import Scale
@@ -81,11 +82,13 @@ def modes(
     out: OutOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
+    export: ModesExportOpt = None,
 ) -> None:
     """Natural frequencies and mode shapes (paper Eqs 1-19, Table 4, Fig 4)."""
     with guarded():
         loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
         run = modes_run(system, n_modes=n_modes, refer_to=refer_to, plots=not no_plots)
+        stage_modes_exports(run.outputs, system, n_modes, export)
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
@@ -220,6 +223,7 @@ def frf(
     table_format: Annotated[
         str, typer.Option("--format", help="frf table as csv, or npz (numpy, exact, large grids)")
     ] = "csv",
+    export: FrfExportOpt = None,
 ) -> None:
     """Mobility and transmissibility for a unit harmonic torque (paper Eqs 29-32, Fig 5)."""
     with guarded():
@@ -239,6 +243,7 @@ def frf(
             plots=not no_plots,
             axis="linear" if linear_axis else "log",
             table_format=table_format,
+            export=export,
         )
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
@@ -260,6 +265,7 @@ def frf_run(
     plots: bool = True,
     axis: Scale = "log",
     table_format: str = "csv",
+    export: list[str] | None = None,
 ) -> Run:
     """Compute the FRF the config's ``frf:`` section (and the overrides) asks for; stage it.
 
@@ -301,6 +307,7 @@ def frf_run(
         outputs.add("frf.npz", npz_bytes(columns))  # type: ignore[arg-type]
     else:
         outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
+    stage_frf_exports(outputs, result, responses, export)
     if plots:
         from ..report.plots.frf import frf_figure
 
