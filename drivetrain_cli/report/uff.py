@@ -38,11 +38,11 @@ values and misses the end of the dataset. :func:`uff_bytes` therefore rewrites f
 58b ID line with the true count (same I12 width, so nothing else moves), and the tests read the
 result with a reader that follows the format's counts. Records 7-11 are not padded to 80
 columns by pyuff (in 58 and 58b alike); readers read them as lines, and they are left so.
-Two more traps of pyuff 2.5.8, avoided here: writing a 58b in mode "overwrite" erases its own
-header (each dataset is therefore added to a new file), the handle that writes its closing
-``    -1`` is left open for the garbage collector (a ResourceWarning, silenced here), and NaN or ±inf data are silently
-replaced by numbers (``np.nan_to_num``); an FRF never holds them (frequency_response refuses an
-unbounded receptance).
+Three more traps of pyuff 2.5.8, avoided here: writing a 58b in mode "overwrite" erases its
+own header (each dataset is therefore added to a new file); the handle that writes its closing
+``    -1`` is left to the garbage collector (a ResourceWarning, silenced here); and NaN or ±inf
+data are silently replaced by numbers (``np.nan_to_num``), which an FRF never holds
+(frequency_response refuses an unbounded receptance).
 """
 
 from __future__ import annotations
