@@ -217,6 +217,9 @@ def test_export_command_refuses_bad_options(tmp_path: Path, extra: list[str], me
 
 def test_python_control_one_liner(tmp_path: Path) -> None:
     """The README's one-liners build python-control systems with our FRF and step response."""
+    readme = (ROOT / "README.md").read_text()
+    assert 'control.ss(d["A"], d["B"], d["C"], d["D"])' in readme
+    assert 'control.ss(d["Ad"], d["Bd"], d["C"], d["D"], float(d["dt"]))' in readme
     control = pytest.importorskip("control")
     args = ["export", str(PAPER), "--state-space", "--output", "h", "--dt", "0.0002"]
     assert runner.invoke(app, [*args, "--out", str(tmp_path)]).exit_code == 0
