@@ -33,6 +33,9 @@ ACCUMULATE = {
     ("campbell", "--orders"),
     ("clutch-sweep", "--shares"),
     ("sweep", "--set"),
+    ("frf", "--export"),
+    ("modes", "--export"),
+    ("export", "--output"),
 }
 
 

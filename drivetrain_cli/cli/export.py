@@ -44,7 +44,7 @@ FrfExportOpt = Annotated[
 ]
 ModesExportOpt = Annotated[
     list[str] | None,
-    typer.Option("--export", help="also write the modes as mat (modes.mat)"),
+    typer.Option("--export", help="also write the modes as mat (modes.mat); may repeat"),
 ]
 
 
