@@ -17,6 +17,8 @@ from ..model import GearMesh, Inertia, Network, Shaft, Weld
 from ..model.elements import Coupling
 from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, with_dmf
 from .schema import DMF, DrivetrainConfig, NetworkSpec, Transmission
+from .schema_rwd import RwdTransmission
+from .template_rwd import crank_part, rwd_network
 
 NEUTRAL = {"N", "n", "neutral"}
 REVERSE = {"R", "r", "reverse"}
@@ -71,7 +73,7 @@ def _dmf_plan(network: Network, spec: DMF) -> DmfPlan:
         raise ConfigError(str(exc), field="dmf") from None
 
 
-def engaged_gear(tm: Transmission, engaged: str | None = None) -> str:
+def engaged_gear(tm: Transmission | RwdTransmission, engaged: str | None = None) -> str:
     """Normalised engaged gear: a key of ``gears``, ``'R'`` or ``'N'``."""
     gear = tm.engaged if engaged is None else engaged
     if gear in NEUTRAL:
@@ -91,21 +93,29 @@ def engaged_gear(tm: Transmission, engaged: str | None = None) -> str:
     return gear
 
 
-def transmission_network(tm: Transmission, name: str, engaged: str | None = None) -> Network:
-    """Compile the manual-transmission template (paper Fig 1) into a network.
+def transmission_network(
+    tm: Transmission | RwdTransmission, name: str, engaged: str | None = None
+) -> Network:
+    """Compile the manual-transmission template (paper Fig 1) into a network; ``layout: rwd``
+    compiles in :mod:`~drivetrain_cli.config.template_rwd`.
 
     DOF order for third gear follows paper Eq 2: f, h, i, o, loose wheels on the output shaft,
-    reverse idler and wheel, loose wheels on the input shaft, d, jl, jr, v.
+    reverse idler and wheel, loose wheels on the input shaft, d, jl, jr, v (after the crank
+    ``e``, if given).
     """
     gear = engaged_gear(tm, engaged)
+    if isinstance(tm, RwdTransmission):
+        return rwd_network(tm, name, gear)
     shaft_node = {"input": "i", "output": "o"}
-    inertias = [
+    inertias, crank, engine = crank_part(tm.crank)
+    inertias += [
         Inertia("f", tm.flywheel.inertia, "flywheel"),
         Inertia("h", tm.clutch.hub_inertia, "clutch hub"),
         Inertia("i", tm.input_shaft.inertia, "input shaft"),
         Inertia("o", tm.output_shaft.inertia, "output shaft"),
     ]
     couplings: list[Coupling] = [
+        *crank,
         Shaft("clutch", "f", "h", tm.clutch.stiffness, tm.clutch.damping, "clutch spring"),
         Shaft(
             "input shaft", "h", "i", tm.input_shaft.stiffness, tm.input_shaft.damping, "input shaft"
@@ -136,8 +146,7 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
                 f"mesh {key}",
                 f"i{key}",
                 f"o{key}",
-                pair.input_radius,
-                pair.output_radius,
+                *pair.radii,
                 kg,
                 group=f"mesh: {loose if key != gear else f'gear {key}'}",
                 backlash=pair.backlash or 0.0,
@@ -223,10 +232,11 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
         pair = tm.gears[key]
         if key != gear:
             watch.append(f"{shaft_node[pair.loose_on]}{key}")
+    start = "e -crankshaft- f" if crank else "f"
     path = (
         "neutral: no gear carries power; input and output shafts turn freely"
         if gear == "N"
-        else f"power path: f -clutch- h -k_i- i -gear {gear}- o -final drive- d -axles- v"
+        else f"power path: {start} -clutch- h -k_i- i -gear {gear}- o -final drive- d -axles- v"
     )
     notes = (
         f"engaged: {gear}",
@@ -234,7 +244,7 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
         "loose (unloaded) wheels: " + (", ".join(loose_names) or "none"),
     )
     roles = {
-        "engine": "f",
+        "engine": engine,
         "flywheel": "f",
         "clutch": "clutch",
         "hub": "h",

@@ -20,6 +20,7 @@ from pydantic import BaseModel, ValidationError
 
 from ..errors import ConfigError, ConfigErrors, DrivetrainError
 from .schema import DrivetrainConfig
+from .template_rwd import rwd_field
 
 if TYPE_CHECKING:
     from . import LoadedConfig
@@ -270,6 +271,19 @@ def _pick(tp: object, node: object) -> object:
             field = m.model_fields.get("type")
             if field is not None and node.get("type") in typing.get_args(field.annotation):
                 return m
+        layouts = {m: m.model_fields.get("layout") for m in models}
+        for m, field in layouts.items():  # a template layout: the one named, else the default
+            if (
+                field is not None
+                and field.is_required()
+                and node.get("layout") in typing.get_args(field.annotation)
+            ):
+                return m
+        default = [
+            m for m, field in layouts.items() if field is not None and not field.is_required()
+        ]
+        if len(default) == 1:
+            return default[0]
     return models[0] if len(models) == 1 else tp
 
 
@@ -403,6 +417,8 @@ def locate_model_error(loaded: LoadedConfig, exc: DrivetrainError) -> ConfigErro
         if name in names:
             field = f"network.inertias.{names.index(name)}"
             field += ".inertia" if "inertia" in message else ""
+    elif named and getattr(config.transmission, "layout", "fwd") == "rwd":
+        field = rwd_field(named.group(1))
     else:
         field = _template_field(named.group(1)) if named else "transmission"
     return loaded.locate(ConfigError(message, field=field))

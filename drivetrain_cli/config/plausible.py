@@ -181,6 +181,7 @@ def _mesh_fields(config: DrivetrainConfig) -> dict[str, str]:
     out = {f"mesh {key}": f"transmission.gears.{key}" for key in config.transmission.gears}  # type: ignore[union-attr]
     out |= {
         "final drive": "transmission.final_drive",
+        "headset": "transmission.headset",
         "mesh R1": "transmission.reverse",
         "mesh R2": "transmission.reverse",
     }

@@ -18,6 +18,7 @@ from ..errors import ConfigError, ConfigWarning, ModelError
 from ..model import Network, assemble
 from .build import NEUTRAL, build_network, engaged_gear, general_network, transmission_network
 from .schema import DrivetrainConfig, NetworkSpec
+from .template_rwd import rwd_nodes
 
 DMF = "DMF (--dmf)"
 NETWORK_ROLES = ("engine", "gearbox", "output", "vehicle", "flywheel")
@@ -188,6 +189,11 @@ def _raw_names(data: object) -> list[str] | None:
     if isinstance(tm, dict) and network is None:
         gears = tm.get("gears")
         keys = [str(k) for k in gears] if isinstance(gears, dict) else []
+        if tm.get("layout") == "rwd":
+            prop = tm.get("propshaft")
+            n = prop.get("segments", 1) if isinstance(prop, dict) else 1
+            n = n if isinstance(n, int) and 1 <= n <= 200 else 1
+            return rwd_nodes(keys, tm.get("reverse") is not None, n)
         reverse = ["ir", "ri", "or"] if tm.get("reverse") is not None else []
         return [*TEMPLATE_NODES, *(f"{s}{k}" for k in keys for s in "io"), *reverse]
     return None

@@ -11,7 +11,9 @@ from typing import Annotated, Literal
 from pydantic import (
     BaseModel,
     ConfigDict,
+    Discriminator,
     Field,
+    Tag,
     WithJsonSchema,
     field_validator,
     model_validator,
@@ -19,6 +21,7 @@ from pydantic import (
 
 from .checks import Check
 from .engine import Rattle
+from .gear_size import GearRatio, Teeth, pair_radii
 from .quantities import (
     Angle,
     Fraction,
@@ -47,6 +50,14 @@ class Strict(BaseModel):
 
 class Flywheel(Strict):
     inertia: InertiaQ = Field(description="flywheel inertia I_f")
+
+
+class Crank(Strict):
+    """The crankshaft as a DOF of its own (``e``) before the flywheel: the engine excites it."""
+
+    inertia: InertiaQ = Field(description="crankshaft, pistons and rods (equivalent) [kg·m²]")
+    stiffness: TorsionalStiffness = Field(description="crank nose to flywheel flange [N·m/rad]")
+    damping: TorsionalDamping = 0.0
 
 
 class ClutchStage(Strict):
@@ -104,8 +115,14 @@ class OutputShaft(Strict):
 
 
 class GearPair(Strict):
-    input_radius: Length
-    output_radius: Length
+    """A gear pair sized by its radii, by teeth and centre distance, or by ratio and one
+    radius (:mod:`~drivetrain_cli.config.gear_size`)."""
+
+    input_radius: Length | None = None
+    output_radius: Length | None = None
+    teeth: Teeth | None = None
+    centre_distance: Length | None = None
+    ratio: GearRatio | None = Field(None, description="output_radius / input_radius [-]")
     input_inertia: InertiaOrZero = 0.0
     output_inertia: InertiaOrZero = 0.0
     loose_on: Literal["input", "output"] = Field(
@@ -113,6 +130,22 @@ class GearPair(Strict):
     )
     mesh_stiffness: LinearStiffness | None = Field(None, description="overrides the common k_g")
     backlash: Backlash = None
+
+    @model_validator(mode="after")
+    def _one_size(self) -> GearPair:
+        self.radii  # noqa: B018 - raises ValueError unless exactly one form is given
+        return self
+
+    @property
+    def radii(self) -> tuple[float, float]:
+        """(input, output) pitch radii [m]."""
+        return pair_radii(
+            ("input_radius", "output_radius"),
+            (self.input_radius, self.output_radius),
+            self.teeth,
+            self.centre_distance,
+            self.ratio,
+        )
 
 
 class ReverseGear(Strict):
@@ -161,6 +194,13 @@ GearText = Annotated[
 
 
 class Transmission(Strict):
+    """The front-wheel-drive transaxle (paper Fig 1); ``layout: rwd`` is
+    :class:`~drivetrain_cli.config.schema_rwd.RwdTransmission`."""
+
+    layout: Literal["fwd", "rwd"] = Field(
+        "fwd", description="fwd: transaxle (default); rwd: longitudinal gearbox and rear axle"
+    )
+    crank: Crank | None = Field(None, description="a crankshaft DOF before the flywheel")
     flywheel: Flywheel
     clutch: Clutch
     input_shaft: InputShaft
@@ -179,24 +219,61 @@ class Transmission(Strict):
         default_factory=list, description="unloaded gears to keep in a reduction, e.g. ['5']"
     )
 
+    @field_validator("layout")
+    @classmethod
+    def _fwd(cls, value: str) -> str:
+        if value != "fwd":
+            raise ValueError("layout 'rwd' is read by RwdTransmission (schema_rwd)")
+        return value
+
     @field_validator("engaged", mode="before")
     @classmethod
     def _engaged_text(cls, value: object) -> object:
-        return str(value) if isinstance(value, int) and not isinstance(value, bool) else value
+        return gear_text(value)
 
     @field_validator("gears", mode="before")
     @classmethod
     def _gear_keys(cls, value: object) -> object:
-        if isinstance(value, dict):
-            return {str(k) if isinstance(k, int) else k: v for k, v in value.items()}
-        return value
+        return gear_keys(value)
 
     @field_validator("watch", mode="before")
     @classmethod
     def _watch_text(cls, value: object) -> object:
-        if isinstance(value, list):
-            return [str(v) if isinstance(v, int) else v for v in value]
-        return value
+        return watch_text(value)
+
+
+def gear_text(value: object) -> object:
+    """``engaged: 3`` as the text ``'3'``."""
+    return str(value) if isinstance(value, int) and not isinstance(value, bool) else value
+
+
+def gear_keys(value: object) -> object:
+    """Gear numbers written as YAML integers as text keys."""
+    if isinstance(value, dict):
+        return {str(k) if isinstance(k, int) else k: v for k, v in value.items()}
+    return value
+
+
+def watch_text(value: object) -> object:
+    if isinstance(value, list):
+        return [str(v) if isinstance(v, int) else v for v in value]
+    return value
+
+
+from .schema_rwd import RwdTransmission  # noqa: E402 - it builds on the classes above
+
+
+def _layout(value: object) -> str:
+    """The template a ``transmission:`` section asks for (absent: ``fwd``); an unknown layout
+    goes to ``fwd``, whose ``layout`` field names the allowed ones."""
+    layout = value.get("layout") if isinstance(value, dict) else getattr(value, "layout", None)
+    return "rwd" if layout == "rwd" else "fwd"
+
+
+TransmissionSpec = Annotated[
+    Annotated[Transmission, Tag("fwd")] | Annotated[RwdTransmission, Tag("rwd")],
+    Discriminator(_layout),
+]
 
 
 # --- general network ----------------------------------------------------------------------------
@@ -373,7 +450,7 @@ class DrivetrainConfig(Strict):
         pattern=r"^[A-Za-z0-9_][A-Za-z0-9_ .+-]{0,79}$",
     )
     description: str = ""
-    transmission: Transmission | None = None
+    transmission: TransmissionSpec | None = None
     network: NetworkSpec | None = None
     dmf: DMF | None = None
     damping: DampingSpec = DampingSpec()
