@@ -335,3 +335,33 @@ def test_bad_fwd_gear_form_names_the_forms(tmp_path: Path) -> None:
         "teeth and centre_distance" in text
         and "given: output_radius, teeth, centre_distance" in text
     )
+
+
+@pytest.mark.parametrize("n", [1, 2, 5, 12])
+def test_propshaft_elements_keep_its_inertia_and_stiffness(tmp_path: Path, n: int) -> None:
+    """n lumped elements: the node inertias sum to J with J/(2n) at each end, and the n springs
+    in series give k (Σ 1/k_j = 1/k)."""
+    path = write(tmp_path, "segments: 4 ", f"segments: {n} ")
+    network = load(path).network()
+    springs = [
+        c for c in network.couplings if isinstance(c, Shaft) and c.group == "propeller shaft"
+    ]
+    assert len(springs) == n
+    assert sum(1.0 / s.stiffness for s in springs) == pytest.approx(1.0 / 2.5e4, rel=1e-14)
+    inner = [i.inertia for i in network.inertias if i.name.startswith("ps")]
+    assert len(inner) == n - 1
+    ends = network.inertia("m").inertia - 5.0e-3 + network.inertia("pn").inertia - 2.5e-3
+    assert ends == pytest.approx(7.0e-3 / n, rel=1e-12)
+    assert sum(inner) + ends == pytest.approx(7.0e-3, rel=1e-12)
+
+
+def test_names_are_checked_against_the_rwd_dofs_when_a_section_fails(tmp_path: Path) -> None:
+    path = write(tmp_path, "    tyre_stiffness: 4.0e4 N*m/rad", "    tyre_stiffness: soft")
+    path.write_text(path.read_text() + "\nfrf: {excite: o}\n")
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2, result.output
+    text = " ".join(result.output.split())
+    assert "transmission.wheels.tyre_stiffness" in text
+    known = text.split("frf.excite: unknown DOF 'o'; known DOFs: ")[1].split(", ")
+    assert {"pn", "m1", "m6", "ps3", "wl", "v"} <= set(known)
+    assert "m5" not in known and "ps4" not in known  # 5th is direct; four elements

@@ -193,7 +193,9 @@ def _raw_names(data: object) -> list[str] | None:
             prop = tm.get("propshaft")
             n = prop.get("segments", 1) if isinstance(prop, dict) else 1
             n = n if isinstance(n, int) and 1 <= n <= 200 else 1
-            return rwd_nodes(keys, tm.get("reverse") is not None, n)
+            items = gears.items() if isinstance(gears, dict) else []
+            pairs = [str(k) for k, g in items if not (isinstance(g, dict) and g.get("direct"))]
+            return rwd_nodes(pairs, "reverse" in tm, n, "crank" in tm)
         reverse = ["ir", "ri", "or"] if tm.get("reverse") is not None else []
         return [*TEMPLATE_NODES, *(f"{s}{k}" for k in keys for s in "io"), *reverse]
     return None

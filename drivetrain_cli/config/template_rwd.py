@@ -251,9 +251,10 @@ def rwd_field(dof: str) -> str:
     return "transmission.propshaft.inertia" if dof.startswith("ps") else "transmission"
 
 
-def rwd_nodes(gears: list[str], reverse: bool, segments: int) -> list[str]:
-    """Every node name of the RWD template (for references of a section that did not
-    validate)."""
+def rwd_nodes(gears: list[str], reverse: bool, segments: int, crank: bool) -> list[str]:
+    """Every node name of the RWD template with gear pairs ``gears`` (for the references of a
+    section that did not validate)."""
     nodes = [*_FIELDS, *(f"{s}{k}" for k in gears for s in "cm")]
     nodes = [n for n in nodes if reverse or n not in ("ri", "cr", "mr")]
+    nodes = [n for n in nodes if crank or n != "e"]
     return nodes + [f"ps{j}" for j in range(1, segments)]
