@@ -25,6 +25,7 @@ from .build import (
     transmission_network,
 )
 from .schema import DrivetrainConfig, NetworkSpec
+from .template_rwd import rwd_nodes
 
 DMF = "DMF (--dmf)"
 NETWORK_ROLES = ("engine", "gearbox", "output", "vehicle", "flywheel")
@@ -202,6 +203,13 @@ def _raw_names(data: object) -> list[str] | None:
     if isinstance(tm, dict) and network is None:
         gears = tm.get("gears")
         keys = [str(k) for k in gears] if isinstance(gears, dict) else []
+        if tm.get("layout") == "rwd":
+            prop = tm.get("propshaft")
+            n = prop.get("segments", 1) if isinstance(prop, dict) else 1
+            n = n if isinstance(n, int) and 1 <= n <= 200 else 1
+            items = gears.items() if isinstance(gears, dict) else []
+            pairs = [str(k) for k, g in items if not (isinstance(g, dict) and g.get("direct"))]
+            return rwd_nodes(pairs, "reverse" in tm, n, "crank" in tm)
         reverse = ["ir", "ri", "or"] if tm.get("reverse") is not None else []
         return [*TEMPLATE_NODES, *(f"{s}{k}" for k in keys for s in "io"), *reverse]
     return None
