@@ -13,6 +13,7 @@ from drivetrain_cli.cli import app
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 PAPER = str(CONFIGS / "paper.yaml")
 ENGINE = str(CONFIGS / "paper_engine.yaml")
+HEAD = {"kind", "schema_version"}  # every results document starts with these
 
 
 def run(*args: str) -> tuple[int, str, str]:
@@ -32,7 +33,7 @@ def test_campbell_paper_reduced_clutch_meets_firing_order(tmp_path: Path) -> Non
     assert "1818" in out and "clutch" in out
     assert (tmp_path / "campbell.csv").is_file() and (tmp_path / "campbell.png").is_file()
     payload = run_json("campbell", PAPER, "--reduced", "--orders", "2", "--out", str(tmp_path))
-    assert set(payload) == {"orders", "rpm_range", "critical_speeds"}
+    assert set(payload) == {*HEAD, "orders", "rpm_range", "critical_speeds"}
     assert payload["orders"] == [2.0] and payload["rpm_range"] == [0.0, 6000.0]
     for c in payload["critical_speeds"]:
         assert set(c) == {"mode", "description", "frequency_hz", "order", "rpm"}
@@ -65,7 +66,7 @@ def test_orders_smf_rattles_at_1800_and_dmf_not_above_idle(tmp_path: Path) -> No
     smf = run_json(
         "orders", PAPER, "--reduced", "--order", "2", "--no-plots", "--out", str(tmp_path)
     )
-    assert set(smf) == {"order", "rpm", "acceleration", "rattle_ranges", "notes"}
+    assert set(smf) == {*HEAD, "order", "rpm", "acceleration", "rattle_ranges", "notes"}
     assert smf["order"] == 2.0 and len(smf["rpm"]) == 400
     assert set(smf["acceleration"]) == {"f", "h", "i", "o5", "o", "v"}
     assert all(len(v) == 400 for v in smf["acceleration"].values())
@@ -90,8 +91,8 @@ def test_orders_compare_dmf_with_drag_torques(tmp_path: Path) -> None:
     payload = run_json(
         "orders", ENGINE, "--compare-dmf", "--points", "80", "--no-plots", "--out", str(tmp_path)
     )
-    assert set(payload) == {"smf", "dmf"}
-    for part in payload.values():
+    assert set(payload) == {*HEAD, "smf", "dmf"}
+    for part in (payload["smf"], payload["dmf"]):
         assert set(part) == {"order", "rpm", "acceleration", "rattle_ranges", "notes"}
     header = (tmp_path / "orders_smf.csv").read_text().splitlines()[0]
     for gear in ("o1", "o2", "o5", "or", "ri", "i4"):

@@ -112,7 +112,14 @@ def test_cli_json_has_exactly_the_documented_keys(tmp_path) -> None:
     )
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
-    assert list(data) == ["rows", "veering_shares", "measured_hz", "matching_share"]
+    assert list(data) == [
+        "kind",
+        "schema_version",
+        "rows",
+        "veering_shares",
+        "measured_hz",
+        "matching_share",
+    ]
     keys = ["label", "share", "stiffness", "frequency_hz", "clutch_mode", "veering"]
     assert [list(r) for r in data["rows"]] == [keys] * 5
     assert [r["clutch_mode"] for r in data["rows"]] == [2] * 5

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -20,6 +21,8 @@ from ..errors import ModelError
 from .damping import Damping, ModalDamping
 from .frf import frequency_response
 from .modal import ModalResult
+from .own_figure import new_figure_only
+from .results import Results, ResultTable, serializable
 
 
 def bracketed_root(
@@ -70,6 +73,7 @@ def order_frequency(order: float, rpm: np.ndarray | float) -> np.ndarray:
     return order * np.asarray(rpm, dtype=float) / 60.0
 
 
+@serializable
 @dataclass(frozen=True)
 class CriticalSpeed:
     """Elastic mode ``mode`` (index into the modal result) meets ``order`` at ``rpm``."""
@@ -101,6 +105,132 @@ def critical_speeds(
             if lo <= rpm <= hi:
                 found.append(CriticalSpeed(int(k), modal.descriptions[k], f, float(order), rpm))
     return tuple(sorted(found, key=lambda c: (c.rpm, c.order)))
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class CampbellDiagram(Results):
+    """The elastic modes against engine orders, and the critical speeds inside a speed range.
+
+    name : the model's name. orders : engine orders [per rev]. rpm_range : (lo, hi) [rpm].
+    idle_rpm, max_rpm : the engine's operating range [rpm]; operating_rpm : its operating points
+    [rpm]; firing : its firing order [per rev]; engine : a note naming the engine.
+    modes_hz : (m,) elastic natural frequencies [Hz], with their ``descriptions``.
+    speeds : every crossing N = 60·f_n/order inside ``rpm_range`` (:func:`critical_speeds`).
+    """
+
+    kind = "campbell"
+
+    name: str
+    orders: tuple[float, ...]
+    rpm_range: tuple[float, float]
+    idle_rpm: float
+    max_rpm: float
+    operating_rpm: tuple[float, ...]
+    firing: float
+    engine: str
+    modes_hz: np.ndarray
+    descriptions: tuple[str, ...]
+    speeds: tuple[CriticalSpeed, ...]
+
+    def region(self, rpm: float) -> str:
+        """Where ``rpm`` [rpm] lies against the engine's idle and maximum speeds."""
+        if rpm < self.idle_rpm:
+            return "below idle"
+        return "above max" if rpm > self.max_rpm else "operating range"
+
+    @property
+    def title(self) -> str:
+        lo, hi = self.rpm_range
+        return f"{self.name}: critical speeds in {lo:g}-{hi:g} rpm (elastic modes)"
+
+    @property
+    def summary(self) -> str:
+        """The line printed above the table: engine, firing order, speeds and orders."""
+        return (
+            f"{self.engine}; firing engine order {self.firing:g}; idle {self.idle_rpm:g} rpm, "
+            f"max {self.max_rpm:g} rpm; orders {', '.join(f'{o:g}' for o in self.orders)}"
+        )
+
+    def columns(self) -> dict[str, Any]:
+        return {
+            "mode": [c.mode for c in self.speeds],
+            "description": [c.description for c in self.speeds],
+            "frequency_hz": [c.frequency_hz for c in self.speeds],
+            "order": [c.order for c in self.speeds],
+            "rpm": [c.rpm for c in self.speeds],
+            "region": [self.region(c.rpm) for c in self.speeds],
+        }
+
+    def table(self) -> ResultTable:
+        c = self.columns()
+        view = {
+            "mode": c["mode"],
+            "description": c["description"],
+            "frequency [Hz]": c["frequency_hz"],
+            "order": [f"{o:g}" for o in c["order"]],
+            "speed [rpm]": [f"{r:.0f}" for r in c["rpm"]],
+            "region": c["region"],
+        }
+        return ResultTable(self.title, view)
+
+    def payload(self) -> dict[str, Any]:
+        return {
+            "orders": list(self.orders),
+            "rpm_range": list(self.rpm_range),
+            "critical_speeds": [
+                {
+                    "mode": c.mode,
+                    "description": c.description,
+                    "frequency_hz": c.frequency_hz,
+                    "order": c.order,
+                    "rpm": c.rpm,
+                }
+                for c in self.speeds
+            ],
+        }
+
+    def _figure(self, ax: Any = None) -> Any:
+        from ..report.plots.orders import Crossing, campbell_figure
+
+        new_figure_only(ax, self.kind)
+        lo, hi = self.rpm_range
+        return campbell_figure(
+            [(float(f), d) for f, d in zip(self.modes_hz, self.descriptions, strict=True)],
+            list(self.orders),
+            (lo, hi),
+            (self.idle_rpm, self.max_rpm),
+            [r for r in self.operating_rpm if lo <= r <= hi],  # the axis spans lo-hi
+            [Crossing(c.rpm, c.frequency_hz, f"{c.rpm:.0f}") for c in self.speeds],
+            f"{self.name}: Campbell diagram (firing engine order {self.firing:g})",
+        )
+
+
+def campbell(
+    modal: ModalResult,
+    orders: list[float] | tuple[float, ...],
+    rpm_range: tuple[float, float],
+    *,
+    idle_rpm: float,
+    max_rpm: float,
+    firing: float,
+    operating_rpm: tuple[float, ...] = (),
+    engine: str = "",
+) -> CampbellDiagram:
+    """The :class:`CampbellDiagram` of ``modal`` for ``orders`` over ``rpm_range`` [rpm]."""
+    elastic = range(modal.n_rigid, modal.omega.size)
+    return CampbellDiagram(
+        modal.system.name,
+        tuple(float(o) for o in orders),
+        (float(rpm_range[0]), float(rpm_range[1])),
+        float(idle_rpm),
+        float(max_rpm),
+        tuple(float(r) for r in operating_rpm),
+        float(firing),
+        engine,
+        np.array([float(modal.frequencies_hz[k]) for k in elastic]),
+        tuple(modal.descriptions[k] for k in elastic),
+        critical_speeds(modal, orders, rpm_range),
+    )
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..errors import ModelError
 from .orders import OrderResponse, bracketed_root
+from .results import serializable
 
 Range = tuple[float, float]
 
@@ -66,6 +67,7 @@ def exceedance_ranges(
     return tuple(ranges)
 
 
+@serializable
 @dataclass(frozen=True)
 class RatioRattle:
     """Paper Sec. 3.1: rattle where |θ̈_gearbox|/|θ̈_engine| > 1.
@@ -100,6 +102,7 @@ def ratio_rattle(response: OrderResponse, engine: str, gearbox: str) -> RatioRat
     )
 
 
+@serializable
 @dataclass(frozen=True)
 class DragRattle:
     """One loose wheel: inertia [kg·m²], drag torque [N·m], inertia torque I·|θ̈| (r,) [N·m]."""

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -31,8 +32,11 @@ from ..model.variants import clutch_of, with_coupling_stiffness, with_stiffness
 from .clutch import clutch_mode, nearest_mode, track_selected_mode, weighted_shapes
 from .describe import CLUTCH, group_kind
 from .modal import ModalResult, solve_modes
+from .own_figure import new_figure_only
+from .results import Results, ResultTable, serializable
 
 
+@serializable
 @dataclass(frozen=True)
 class Stage:
     """A clutch stage: its label (e.g. '3') and stiffness [N·m/rad]."""
@@ -47,7 +51,8 @@ class Stage:
         return f"k_c{self.label}" if self.label.isdigit() else f"k_c[{self.label}]"
 
 
-@dataclass(frozen=True)
+@serializable
+@dataclass(frozen=True, eq=False)
 class SweepRow:
     """One column of Table 6: a stage alone (share 1 or 0) or a time share.
 
@@ -69,8 +74,8 @@ class SweepRow:
         return float(self.frequencies_hz[self.clutch_mode])
 
 
-@dataclass(frozen=True)
-class ClutchSweep:
+@dataclass(frozen=True, repr=False, eq=False)
+class ClutchSweep(Results):
     """Rows of Table 6, the clutch-mode curve over the share, and the share matching a measurement.
 
     curve_shares, curve_hz : (p,) the clutch-mode frequency [Hz] against the share [-], the mode
@@ -80,7 +85,10 @@ class ClutchSweep:
     :data:`~.mac.VEERING_MAC`, or its dominant spring group changes).
     matching_share : root of f_clutch(x) = measured_hz in [0, 1], None if the measurement is
     outside the range the two stages span. matching_stiffness : k_eff there [N·m/rad].
+    first, second : the stages in the order asked for; name : the model's name.
     """
+
+    kind = "clutch-sweep"
 
     soft: Stage
     stiff: Stage
@@ -93,11 +101,77 @@ class ClutchSweep:
     matching_share: float | None
     matching_stiffness: float | None
     reduced: bool
+    first: Stage | None = None
+    second: Stage | None = None
+    name: str = ""
 
     @property
     def veering_shares(self) -> np.ndarray:
         """Shares [-] where the tracked clutch mode veers."""
         return self.curve_shares[self.curve_veering]
+
+    @property
+    def title(self) -> str:
+        first, second = self.first or self.soft, self.second or self.stiff
+        model = "reduced" if self.reduced else "full"
+        return f"{self.name}: clutch stages {first.symbol}, {second.symbol} ({model} model)"
+
+    @property
+    def summary(self) -> str:
+        """The matching share, printed under the table ('' without a measurement or match)."""
+        if self.matching_share is None:
+            return ""
+        return (
+            f"measured {self.measured_hz:g} Hz: share in {self.soft.symbol} = "
+            f"{100 * self.matching_share:.2f} % (k_eff = {self.matching_stiffness:.1f} N·m/rad)"
+        )
+
+    def columns(self) -> dict[str, Any]:
+        n = max(r.frequencies_hz.size for r in self.rows)
+        return {
+            "label": [r.label for r in self.rows],
+            f"share_in_{self.soft.symbol} [-]": [r.share for r in self.rows],
+            "stiffness [N*m/rad]": [r.stiffness for r in self.rows],
+            "clutch_mode_hz": [r.clutch_hz for r in self.rows],
+            **{f"f{k}_hz": [r.frequencies_hz[k] for r in self.rows] for k in range(n)},
+        }
+
+    def table(self) -> ResultTable:
+        rows = self.rows
+        view = {
+            "column": [r.label for r in rows],
+            f"in {self.soft.symbol} [%]": [f"{100.0 * r.share:g}" for r in rows],
+            "k_eff [N·m/rad]": [f"{r.stiffness:.2f}" for r in rows],
+            "clutch mode [Hz]": [r.clutch_hz for r in rows],
+            "lowest modes [Hz]": [
+                ", ".join(f"{f:.1f}" for f in r.frequencies_hz[:4]) + ", ..." for r in rows
+            ],
+        }
+        return ResultTable(self.title, view)
+
+    def payload(self) -> dict[str, Any]:
+        return {
+            "rows": [
+                {
+                    "label": r.label,
+                    "share": r.share,
+                    "stiffness": r.stiffness,
+                    "frequency_hz": r.frequencies_hz,
+                    "clutch_mode": r.clutch_mode,
+                    "veering": r.veering,
+                }
+                for r in self.rows
+            ],
+            "veering_shares": self.veering_shares,
+            "measured_hz": self.measured_hz,
+            "matching_share": self.matching_share,
+        }
+
+    def _figure(self, ax: Any = None) -> Any:
+        from ..report.plots.clutch import sweep_figure
+
+        new_figure_only(ax, self.kind)
+        return sweep_figure(self, name=self.name)
 
 
 def effective_stiffness(k_soft: float, k_stiff: float, share: float) -> float:
@@ -200,6 +274,9 @@ def clutch_sweep(
         share,
         k_match,
         reduced,
+        first,
+        second,
+        network.name,
     )
 
 

@@ -7,8 +7,6 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from ..config import LoadedConfig
-from ..config.schema import Engine
-from ..report.export import Outputs, csv_bytes, figure_bytes
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -23,12 +21,13 @@ from .common import (
     guarded,
     output_folder,
     prepare,
-    rich_console,
     variant_tags,
 )
 from .engine import RpmOpt, check_order, default_orders, engine_of, firing, parse_rpm
+from .views import engine_or_default, results_run
 
 if TYPE_CHECKING:
+    from ..analysis.orders import CampbellDiagram
     from ..model import System
 
 OrdersOpt = Annotated[
@@ -84,11 +83,27 @@ def campbell(
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
-def region(engine: Engine, rpm: float) -> str:
-    """Where ``rpm`` [rpm] lies against the engine's idle and maximum speeds."""
-    if rpm < engine.idle_rpm:
-        return "below idle"
-    return "above max" if rpm > engine.max_rpm else "operating range"
+def campbell_result(
+    loaded: LoadedConfig | None,
+    modal: Any,
+    orders: list[float] | None = None,
+    rpm_range: tuple[float, float] | None = None,
+) -> CampbellDiagram:
+    """Critical speeds N = 60·f_n/order of every elastic mode of ``modal`` inside ``rpm_range``
+    [rpm] (default 0 to the engine's maximum), for ``orders`` (default :func:`default_orders`)."""
+    from ..analysis.orders import campbell as diagram
+
+    engine, note = engine_or_default(loaded)
+    return diagram(
+        modal,
+        orders or default_orders(engine),
+        rpm_range or (0.0, engine.max_rpm),
+        idle_rpm=engine.idle_rpm,
+        max_rpm=engine.max_rpm,
+        firing=firing(engine),
+        operating_rpm=tuple(engine.operating_rpm),
+        engine=note,
+    )
 
 
 def campbell_run(
@@ -98,76 +113,8 @@ def campbell_run(
     rpm_range: tuple[float, float] | None = None,
     plots: bool = True,
 ) -> Run:
-    """Critical speeds N = 60·f_n/order of every elastic mode inside ``rpm_range`` [rpm]."""
+    """``campbell.csv``/``.png``, the JSON document and the table of :func:`campbell_result`."""
     from ..analysis import solve_modes
-    from ..analysis.orders import critical_speeds
 
-    engine, note = engine_of(loaded)
-    orders = orders or default_orders(engine)
-    lo, hi = rpm_range or (0.0, engine.max_rpm)
-    modal = solve_modes(system)
-    found = critical_speeds(modal, orders, (lo, hi))
-    columns: dict[str, Any] = {
-        "mode": [c.mode for c in found],
-        "description": [c.description for c in found],
-        "frequency_hz": [c.frequency_hz for c in found],
-        "order": [c.order for c in found],
-        "rpm": [c.rpm for c in found],
-        "region": [region(engine, c.rpm) for c in found],
-    }
-    outputs = Outputs()
-    outputs.add("campbell.csv", csv_bytes(columns))
-    if plots:
-        from ..report.plots.orders import Crossing, campbell_figure
-
-        elastic = [
-            (float(modal.frequencies_hz[k]), modal.descriptions[k])
-            for k in range(modal.n_rigid, modal.omega.size)
-        ]
-        marks = [Crossing(c.rpm, c.frequency_hz, f"{c.rpm:.0f}") for c in found]
-        figure = campbell_figure(
-            elastic,
-            orders,
-            (lo, hi),
-            (engine.idle_rpm, engine.max_rpm),
-            [r for r in engine.operating_rpm if lo <= r <= hi],  # the axis spans lo-hi
-            marks,
-            f"{system.name}: Campbell diagram (firing engine order {firing(engine):g})",
-        )
-        outputs.add("campbell.png", figure_bytes(figure))
-    payload = {
-        "orders": orders,
-        "rpm_range": [lo, hi],
-        "critical_speeds": [
-            {
-                "mode": c.mode,
-                "description": c.description,
-                "frequency_hz": c.frequency_hz,
-                "order": c.order,
-                "rpm": c.rpm,
-            }
-            for c in found
-        ],
-    }
-
-    def show() -> None:
-        from ..report.tables import table
-
-        console = rich_console()
-        console.print(
-            f"{note}; firing engine order {firing(engine):g}; idle {engine.idle_rpm:g} rpm, "
-            f"max {engine.max_rpm:g} rpm; orders {', '.join(f'{o:g}' for o in orders)}"
-        )
-        view = {
-            "mode": columns["mode"],
-            "description": columns["description"],
-            "frequency [Hz]": columns["frequency_hz"],
-            "order": [f"{o:g}" for o in columns["order"]],
-            "speed [rpm]": [f"{r:.0f}" for r in columns["rpm"]],
-            "region": columns["region"],
-        }
-        console.print(
-            table(f"{system.name}: critical speeds in {lo:g}-{hi:g} rpm (elastic modes)", view)
-        )
-
-    return Run(outputs, payload, show)
+    result = campbell_result(loaded, solve_modes(system), orders, rpm_range)
+    return results_run(result, "campbell.csv", "campbell.png", plots, before=[result.summary])

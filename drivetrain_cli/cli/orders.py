@@ -10,7 +10,7 @@ import typer
 from ..config import LoadedConfig, load
 from ..config.schema import Engine
 from ..errors import ConfigError
-from ..report.export import Outputs, csv_bytes, figure_bytes
+from ..report.export import csv_bytes
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -31,8 +31,10 @@ from .common import (
     variant_tags,
 )
 from .engine import RpmOpt, check_order, engine_of, firing, parse_rpm, torque_harmonic
+from .views import engine_or_default, results_run
 
 if TYPE_CHECKING:
+    from ..analysis.order_rattle import OrderRattle
     from ..analysis.orders import OrderResponse, TorqueHarmonic
     from ..model import System
 
@@ -75,9 +77,9 @@ def orders(
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
-def rattle_dofs(loaded: LoadedConfig, system: System) -> tuple[str, str]:
+def rattle_dofs(loaded: LoadedConfig | None, system: System) -> tuple[str, str]:
     """Engine and gearbox DOFs of the ratio criterion: ``rattle:`` or the model's roles."""
-    spec = loaded.config.rattle
+    spec = loaded.config.rattle if loaded is not None else None
     chosen = {}
     for role in ("engine", "gearbox"):
         name = getattr(spec, role) if spec is not None else None
@@ -86,34 +88,45 @@ def rattle_dofs(loaded: LoadedConfig, system: System) -> tuple[str, str]:
             name = system.roles.get(role)
             field = f"network.roles.{role}"
         if not name:
-            raise loaded.locate(
-                ConfigError(f"no {role} DOF for the rattle criterion; set rattle.{role}")
+            raise _located(
+                loaded, ConfigError(f"no {role} DOF for the rattle criterion; set rattle.{role}")
             )
         if name not in system.dofs:
-            raise loaded.locate(
+            raise _located(
+                loaded,
                 ConfigError(
                     f"{name!r} is not a DOF of {system.name}; DOFs: {', '.join(system.dofs)}",
                     field=field,
-                )
+                ),
             )
         chosen[role] = name
     return chosen["engine"], chosen["gearbox"]
 
 
+def _located(loaded: LoadedConfig | None, error: ConfigError) -> ConfigError:
+    return loaded.locate(error) if loaded is not None else error
+
+
 def _one_variant(
-    loaded: LoadedConfig, system: System, harmonic: TorqueHarmonic, rpm_range, points
+    loaded: LoadedConfig | None,
+    modal: Any,
+    damping: Any,
+    harmonic: TorqueHarmonic,
+    rpm_range: tuple[float, float],
+    points: int,
 ) -> tuple[OrderResponse, Any, tuple, list[str]]:
-    from ..analysis import solve_modes
     from ..analysis.orders import OrderProblem, order_response
     from ..analysis.rattle import drag_rattle, ratio_rattle
 
+    system = modal.system
     excitation = system.roles.get("engine") or system.dofs[0]
-    problem = OrderProblem(solve_modes(system), harmonic, excitation, damping_model(loaded, None))
+    problem = OrderProblem(modal, harmonic, excitation, damping)
     response = order_response(problem, np.linspace(*rpm_range, points))
     engine, gearbox = rattle_dofs(loaded, system)
     ratio = ratio_rattle(response, engine, gearbox)
     notes: list[str] = []
-    drags = loaded.config.rattle.drag_torques if loaded.config.rattle else {}
+    rattle = loaded.config.rattle if loaded is not None else None
+    drags = rattle.drag_torques if rattle else {}
     usable = {g: t for g, t in drags.items() if g in system.dofs}
     skipped = [g for g in drags if g not in system.dofs]
     if skipped:
@@ -131,17 +144,20 @@ def _one_variant(
     return response, ratio, drag, notes
 
 
-def orders_run(
-    loaded: LoadedConfig,
-    systems: list[System],
+def order_result(
+    loaded: LoadedConfig | None,
+    modals: list[Any],
     dmf_flags: list[bool],
     order: float | None,
     rpm_range: tuple[float, float],
     points: int = 400,
-    plots: bool = True,
-) -> Run:
-    """Accelerations, rattle ranges and drag-torque margins for one order, per model variant."""
-    engine, note = engine_of(loaded)
+    damping: Any = None,
+) -> OrderRattle:
+    """Accelerations, rattle ranges and drag-torque margins for one order, per model variant
+    (one solved ``modal`` each); ``damping`` defaults to the config's."""
+    from ..analysis.order_rattle import OrderRattle, order_variant
+
+    engine, note = engine_or_default(loaded)
     order = check_order(order, "--order") if order is not None else firing(engine)
     harmonic = torque_harmonic(engine, order)
     torque_note = (
@@ -156,56 +172,70 @@ def orders_run(
             f"operating points outside {rpm_range[0]:g}-{rpm_range[1]:g} rpm, not shown: "
             f"{', '.join(f'{r:g}' for r in outside)} rpm"
         )
-    shown = engine.model_copy(update={"operating_rpm": inside})  # the points the run covers
-    results = [_one_variant(loaded, s, harmonic, rpm_range, points) for s in systems]
-    names = ["DMF" if d else "SMF" for d in dmf_flags]
-    outputs = Outputs()
-    payloads = {}
-    for name, system, (response, ratio, drag, variant_notes) in zip(
-        names, systems, results, strict=True
-    ):
-        columns: dict[str, Any] = {
-            "rpm": response.rpm,
-            "frequency_hz": response.frequency_hz,
-            "torque_Nm_0pk": response.torque,
-        }
-        for dof in system.dofs:
-            columns[f"accel_{dof} [rad/s^2 0-pk]"] = response.magnitude(dof)
-        columns[f"ratio_{ratio.gearbox}/{ratio.engine} [-]"] = ratio.ratio
-        columns["rattle_ratio"] = [int(r > 1.0) for r in ratio.ratio]
-        for d in drag:
-            columns[f"inertia_torque_{d.gear} [N*m]"] = d.inertia_torque
-            columns[f"rattle_drag_{d.gear}"] = [int(t > d.drag_torque) for t in d.inertia_torque]
-        suffix = f"_{name.lower()}" if len(systems) > 1 else ""
-        outputs.add(f"orders{suffix}.csv", csv_bytes(columns))
-        payloads[name.lower()] = {
-            "order": float(order),
-            "rpm": response.rpm,
-            "acceleration": {dof: response.magnitude(dof) for dof in system.dofs},
-            "rattle_ranges": [[lo, hi] for lo, hi in ratio.ranges],
-            "notes": [*notes, *variant_notes],
-        }
-    if plots:
-        from ..report.plots.orders import orders_figure
+    if damping is None:
+        from ..analysis.orders import DEFAULT_DAMPING
 
-        variants = [(n, r[0], r[1], r[2]) for n, r in zip(names, results, strict=True)]
-        figure = orders_figure(
-            systems[0].name,
-            systems[0].roles,
-            engine.idle_rpm,
-            shown.operating_rpm,
-            variants,
-            torque_note,
+        damping = damping_model(loaded, None) if loaded is not None else DEFAULT_DAMPING
+    variants = []
+    for modal, dmf in zip(modals, dmf_flags, strict=True):
+        response, ratio, drag, variant_notes = _one_variant(
+            loaded, modal, damping, harmonic, rpm_range, points
         )
-        outputs.add("orders.png", figure_bytes(figure))
-    payload = payloads[names[0].lower()] if len(systems) == 1 else payloads
+        name = "DMF" if dmf else "SMF"
+        variants.append(order_variant(name, response, ratio, drag, inside, variant_notes))
+    system = modals[0].system
+    return OrderRattle(
+        system.name,
+        dict(system.roles),
+        float(order),
+        firing(engine),
+        note,
+        torque_note,
+        engine.idle_rpm,
+        tuple(inside),
+        tuple(notes),
+        tuple(variants),
+    )
 
-    def show() -> None:
-        _show_orders(loaded, shown, note, torque_note, names, systems, results, order)
-        for line in notes:
-            rich_console().print(f"note: {line}")
 
-    return Run(outputs, payload, show)
+def orders_run(
+    loaded: LoadedConfig,
+    systems: list[System],
+    dmf_flags: list[bool],
+    order: float | None,
+    rpm_range: tuple[float, float],
+    points: int = 400,
+    plots: bool = True,
+) -> Run:
+    """``orders.csv`` (``orders_smf/_dmf.csv`` side by side), ``orders.png``, the JSON document
+    and the tables of :func:`order_result`."""
+    from ..analysis import solve_modes
+
+    result = order_result(
+        loaded, [solve_modes(s) for s in systems], dmf_flags, order, rpm_range, points
+    )
+    before = [result.summary] + [
+        f"[dim]{v.name}: {line}[/dim]" for v in result.variants for line in v.notes
+    ]
+
+    def extra() -> None:
+        console = rich_console()
+        for v in result.variants if result.operating_rpm else ():
+            console.print(v.operating_table(result.order))
+
+    run = results_run(
+        result,
+        None,
+        "orders.png",
+        plots,
+        before=before,
+        after=[f"note: {line}" for line in result.notes],
+        extra=extra,
+    )
+    for v in result.variants:
+        suffix = f"_{v.name.lower()}" if len(result.variants) > 1 else ""
+        run.outputs.add(f"orders{suffix}.csv", csv_bytes(v.columns()))
+    return run
 
 
 def held_flat(harmonic: TorqueHarmonic, rpm_range: tuple[float, float]) -> list[str]:
@@ -237,41 +267,3 @@ def operating_points(
     lo, hi = rpm_range
     inside = [r for r in engine.operating_rpm if lo <= r <= hi]
     return inside, [r for r in engine.operating_rpm if not lo <= r <= hi]
-
-
-def _ranges_text(ranges) -> str:
-    return ", ".join(f"{lo:.0f}-{hi:.0f} rpm" for lo, hi in ranges) or "none"
-
-
-def _show_orders(loaded, engine, note, torque_note, names, systems, results, order) -> None:
-    from ..report.tables import table
-
-    console = rich_console()
-    firing_order = firing(engine)
-    console.print(f"{note}; order {order:g} (firing engine order {firing_order:g}); {torque_note}")
-    rows: dict[str, list] = {"model": [], "criterion": [], "rattle ranges": []}
-    for name, (_, ratio, drag, notes) in zip(names, results, strict=True):
-        rows["model"].append(name)
-        rows["criterion"].append(f"|θ̈_{ratio.gearbox}| > |θ̈_{ratio.engine}| (paper Sec. 3.1)")
-        rows["rattle ranges"].append(_ranges_text(ratio.ranges))
-        for d in drag:
-            rows["model"].append(name)
-            rows["criterion"].append(f"I·|θ̈_{d.gear}| > T_drag = {d.drag_torque:g} N·m")
-            rows["rattle ranges"].append(_ranges_text(d.ranges))
-        for line in notes:
-            console.print(f"[dim]{name}: {line}[/dim]")
-    console.print(table(f"{systems[0].name}: rattle risk, order {order:g}", rows))
-    points = list(engine.operating_rpm)  # those inside the speed range
-    for name, system, (response, ratio, _, _) in zip(names, systems, results, strict=True):
-        if not points:
-            break
-        at = {r: response.problem.acceleration(r)[:, 0] for r in points}
-        view: dict[str, list] = {"rpm": points, "f [Hz]": [order * r / 60.0 for r in points]}
-        for dof in (ratio.engine, ratio.gearbox):
-            j = system.index(dof)
-            view[f"|θ̈_{dof}| [rad/s²]"] = [float(np.abs(at[r][j])) for r in points]
-        view["ratio [-]"] = [
-            float(abs(at[r][system.index(ratio.gearbox)]) / abs(at[r][system.index(ratio.engine)]))
-            for r in points
-        ]
-        console.print(table(f"{name}: at the operating points", view))

@@ -8,13 +8,12 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from ..config import LoadedConfig, load
 from ..errors import ConfigError
-from ..report.export import Outputs, csv_bytes, figure_bytes
 from .clutch_amplitude import clutch_amplitude, measured_frequency
 from .common import (
     ConfigArg,
@@ -31,9 +30,9 @@ from .common import (
     guarded,
     output_folder,
     reduced_system,
-    rich_console,
     variant_tags,
 )
+from .views import results_run
 
 if TYPE_CHECKING:
     from ..analysis.sweep import ClutchSweep, Stage
@@ -109,26 +108,6 @@ def sweep_results(
     return sweep(network, stages[0], stages[1], shares, labels, measured, reduced)
 
 
-def sweep_payload(result: ClutchSweep) -> dict[str, Any]:
-    """The `clutch-sweep --json` document."""
-    return {
-        "rows": [
-            {
-                "label": r.label,
-                "share": r.share,
-                "stiffness": r.stiffness,
-                "frequency_hz": r.frequencies_hz,
-                "clutch_mode": r.clutch_mode,
-                "veering": r.veering,
-            }
-            for r in result.rows
-        ],
-        "veering_shares": result.veering_shares,
-        "measured_hz": result.measured_hz,
-        "matching_share": result.matching_share,
-    }
-
-
 def clutch_sweep_run(
     loaded: LoadedConfig,
     *,
@@ -160,53 +139,8 @@ def clutch_sweep_run(
             f"mode at {measured:g} Hz",
             stacklevel=1,
         )
-    n = max(r.frequencies_hz.size for r in result.rows)
-    outputs = Outputs()
-    outputs.add(
-        "clutch_sweep.csv",
-        csv_bytes(
-            {
-                "label": [r.label for r in result.rows],
-                f"share_in_{result.soft.symbol} [-]": [r.share for r in result.rows],
-                "stiffness [N*m/rad]": [r.stiffness for r in result.rows],
-                "clutch_mode_hz": [r.clutch_hz for r in result.rows],
-                **{f"f{k}_hz": [r.frequencies_hz[k] for r in result.rows] for k in range(n)},
-            }
-        ),
-    )
-    if plots:
-        from ..report.plots import clutch as plots
-
-        outputs.add("clutch_sweep.png", figure_bytes(plots.sweep_figure(result, name=loaded.name)))
-
-    def show() -> None:
-        from ..report.tables import table
-
-        console = rich_console()
-        console.print(
-            table(
-                f"{network.name}: clutch stages {pair[0].symbol}, {pair[1].symbol} "
-                f"({'reduced' if reduced else 'full'} model)",
-                {
-                    "column": [r.label for r in result.rows],
-                    f"in {result.soft.symbol} [%]": [f"{100.0 * r.share:g}" for r in result.rows],
-                    "k_eff [N·m/rad]": [f"{r.stiffness:.2f}" for r in result.rows],
-                    "clutch mode [Hz]": [r.clutch_hz for r in result.rows],
-                    "lowest modes [Hz]": [
-                        ", ".join(f"{f:.1f}" for f in r.frequencies_hz[:4]) + ", ..."
-                        for r in result.rows
-                    ],
-                },
-            )
-        )
-        if result.matching_share is not None:
-            console.print(
-                f"measured {result.measured_hz:g} Hz: share in {result.soft.symbol} = "
-                f"{100 * result.matching_share:.2f} % (k_eff = "
-                f"{result.matching_stiffness:.1f} N·m/rad)"
-            )
-
-    return Run(outputs, sweep_payload(result), show)
+    after = [result.summary] if result.summary else []
+    return results_run(result, "clutch_sweep.csv", "clutch_sweep.png", plots, after=after)
 
 
 def clutch_sweep(

@@ -1,0 +1,208 @@
+"""The results of the ``orders`` analysis: the response to one engine order across speed and
+the rattle ranges of each model variant (SMF, DMF), as plain arrays that save and load.
+
+Criteria and formulas: :mod:`.rattle` (paper Sec. 3.1; Singh, Xie & Comparin 1989);
+accelerations are 0-peak [rad/s²], torques [N·m], speeds [rpm].
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+
+from .orders import OrderResponse
+from .own_figure import new_figure_only
+from .rattle import DragRattle, RatioRattle
+from .results import Results, ResultTable, serializable
+
+
+@serializable
+@dataclass(frozen=True, eq=False)
+class OrderVariant:
+    """One model variant's response to the order.
+
+    name : 'SMF' or 'DMF'. dofs : the model's DOFs; magnitude : DOF or node name → (r,) |θ̈|
+    [rad/s², 0-peak] on ``rpm``. frequency_hz, torque : (r,) [Hz], [N·m 0-peak].
+    points : (p,) operating speeds [rpm]; at_points : (2, p) |θ̈| of the ratio's engine and
+    gearbox DOFs there, solved at those speeds exactly. notes : what this variant left out.
+    """
+
+    name: str
+    dofs: tuple[str, ...]
+    nodes: tuple[str, ...]
+    rpm: np.ndarray
+    frequency_hz: np.ndarray
+    torque: np.ndarray
+    magnitude: Mapping[str, np.ndarray]
+    ratio: RatioRattle
+    drag: tuple[DragRattle, ...]
+    points: np.ndarray
+    at_points: np.ndarray
+    notes: tuple[str, ...]
+
+    def columns(self) -> dict[str, Any]:
+        """The variant's CSV: speed, frequency, torque, every DOF's |θ̈|, the criteria."""
+        columns: dict[str, Any] = {
+            "rpm": self.rpm,
+            "frequency_hz": self.frequency_hz,
+            "torque_Nm_0pk": self.torque,
+        }
+        for dof in self.dofs:
+            columns[f"accel_{dof} [rad/s^2 0-pk]"] = self.magnitude[dof]
+        columns[f"ratio_{self.ratio.gearbox}/{self.ratio.engine} [-]"] = self.ratio.ratio
+        columns["rattle_ratio"] = [int(r > 1.0) for r in self.ratio.ratio]
+        for d in self.drag:
+            columns[f"inertia_torque_{d.gear} [N*m]"] = d.inertia_torque
+            columns[f"rattle_drag_{d.gear}"] = [int(t > d.drag_torque) for t in d.inertia_torque]
+        return columns
+
+    def payload(self, order: float, notes: tuple[str, ...]) -> dict[str, Any]:
+        return {
+            "order": float(order),
+            "rpm": self.rpm,
+            "acceleration": {dof: self.magnitude[dof] for dof in self.dofs},
+            "rattle_ranges": [[lo, hi] for lo, hi in self.ratio.ranges],
+            "notes": [*notes, *self.notes],
+        }
+
+    def operating_table(self, order: float) -> ResultTable:
+        """|θ̈| of the ratio's two DOFs and their ratio at the operating points."""
+        engine, gearbox = self.at_points
+        view: dict[str, list] = {
+            "rpm": [float(r) for r in self.points],
+            "f [Hz]": [order * float(r) / 60.0 for r in self.points],
+            f"|θ̈_{self.ratio.engine}| [rad/s²]": [float(a) for a in engine],
+            f"|θ̈_{self.ratio.gearbox}| [rad/s²]": [float(a) for a in gearbox],
+            "ratio [-]": [float(g / e) for e, g in zip(engine, gearbox, strict=True)],
+        }
+        return ResultTable(f"{self.name}: at the operating points", view)
+
+
+def order_variant(
+    name: str,
+    response: OrderResponse,
+    ratio: RatioRattle,
+    drag: tuple[DragRattle, ...],
+    points: list[float],
+    notes: list[str],
+) -> OrderVariant:
+    """Reduce ``response`` to the arrays the results keep; ``points`` [rpm] are solved exactly."""
+    system = response.problem.modal.system
+    names = [*system.dofs, *(n for n in system.nodes if n not in system.dofs)]
+    at = np.zeros((2, len(points)))
+    for k, rpm in enumerate(points):
+        a = response.problem.acceleration(rpm)[:, 0]
+        at[0, k] = abs(system.selector(ratio.engine) @ a)
+        at[1, k] = abs(system.selector(ratio.gearbox) @ a)
+    return OrderVariant(
+        name,
+        tuple(system.dofs),
+        tuple(system.nodes),
+        response.rpm,
+        response.frequency_hz,
+        response.torque,
+        {n: response.magnitude(n) for n in names},
+        ratio,
+        tuple(drag),
+        np.asarray(points, dtype=float),
+        at,
+        tuple(notes),
+    )
+
+
+def _ranges_text(ranges: tuple[tuple[float, float], ...]) -> str:
+    return ", ".join(f"{lo:.0f}-{hi:.0f} rpm" for lo, hi in ranges) or "none"
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class OrderRattle(Results):
+    """Forced response to one engine order across speed, and rattle ranges, per variant.
+
+    order, firing : the order and the engine's firing order [per rev]. engine, torque_note :
+    what engine and which torque amplitude. idle_rpm : [rpm]; operating_rpm : the operating
+    points inside the speed range [rpm]. notes : notes of the whole run.
+    """
+
+    kind = "orders"
+
+    name: str
+    roles: Mapping[str, str]
+    order: float
+    firing: float
+    engine: str
+    torque_note: str
+    idle_rpm: float
+    operating_rpm: tuple[float, ...]
+    notes: tuple[str, ...]
+    variants: tuple[OrderVariant, ...]
+
+    @property
+    def title(self) -> str:
+        return f"{self.name}: rattle risk, order {self.order:g}"
+
+    @property
+    def summary(self) -> str:
+        """The line printed above the table."""
+        return (
+            f"{self.engine}; order {self.order:g} (firing engine order {self.firing:g}); "
+            f"{self.torque_note}"
+        )
+
+    def columns(self) -> dict[str, Any]:
+        """The first variant's CSV (``variants[k].columns()`` for the others)."""
+        return self.variants[0].columns()
+
+    def table(self) -> ResultTable:
+        rows: dict[str, list] = {"model": [], "criterion": [], "rattle ranges": []}
+        for v in self.variants:
+            rows["model"].append(v.name)
+            rows["criterion"].append(
+                f"|θ̈_{v.ratio.gearbox}| > |θ̈_{v.ratio.engine}| (paper Sec. 3.1)"
+            )
+            rows["rattle ranges"].append(_ranges_text(v.ratio.ranges))
+            for d in v.drag:
+                rows["model"].append(v.name)
+                rows["criterion"].append(f"I·|θ̈_{d.gear}| > T_drag = {d.drag_torque:g} N·m")
+                rows["rattle ranges"].append(_ranges_text(d.ranges))
+        return ResultTable(self.title, rows)
+
+    def to_dataframe(self) -> Any:
+        """Every variant's columns, one block of rows per variant (``variant`` column)."""
+        frames = []
+        for v in self.variants:
+            frames.append({"variant": [v.name] * v.rpm.size, **v.columns()})
+        first = super().to_dataframe()  # raises the clear error without pandas
+        import pandas as pd
+
+        if len(frames) == 1:
+            return first
+        return pd.concat([pd.DataFrame(f) for f in frames], ignore_index=True)
+
+    def payload(self) -> dict[str, Any]:
+        documents = {v.name.lower(): v.payload(self.order, self.notes) for v in self.variants}
+        return documents[self.variants[0].name.lower()] if len(documents) == 1 else documents
+
+    def _figure(self, ax: Any = None) -> Any:
+        from ..report.plots.orders import orders_figure
+
+        new_figure_only(ax, self.kind)
+        drawn = []
+        for v in self.variants:
+            system = SimpleNamespace(dofs=v.dofs, nodes=v.nodes)
+            response = SimpleNamespace(
+                rpm=v.rpm,
+                magnitude=v.magnitude.__getitem__,
+                problem=SimpleNamespace(
+                    dofs=v.dofs,
+                    modal=SimpleNamespace(system=system),
+                    harmonic=SimpleNamespace(order=self.order),
+                ),
+            )
+            drawn.append((v.name, response, v.ratio, v.drag))
+        return orders_figure(
+            self.name, self.roles, self.idle_rpm, self.operating_rpm, drawn, self.torque_note
+        )
