@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from drivetrain_cli.cli import app
-from drivetrain_cli.cli.clutch_amplitude import shown_rows
+from drivetrain_cli.analysis.clutch_results import shown_rows
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..config import LoadedConfig, load
 from ..errors import ConfigError
-from ..report.export import Outputs, csv_bytes, figure_bytes
+from ..report.export import csv_bytes
 from .common import (
     OptionError,
     Run,
@@ -27,8 +27,10 @@ from .common import (
     variant_tags,
 )
 from .engine import engine_of, firing, torque_harmonic
+from .views import results_run
 
 if TYPE_CHECKING:
+    from ..analysis.clutch_results import ClutchAmplitude
     from ..model import System
 
 MIN_AMPLITUDE, MAX_AMPLITUDE = math.radians(1e-6), 2.0 * math.pi  # 0-peak clutch angles [rad]
@@ -137,7 +139,32 @@ def clutch_amplitude_run(
     plots: bool = True,
 ) -> Run:
     """Stage the amplitude sweep (CSV, PNG) and the self-consistent fixed points."""
+    result = amplitude_result(loaded, grid, mean_torque, reduced, engaged, measured)
+
+    def extra() -> None:
+        console = rich_console()
+        console.print(result.point)
+        if result.fixed:
+            console.print(result.fixed_table())
+
+    run = results_run(result, "clutch_amplitude.csv", "clutch_amplitude.png", plots, extra=extra)
+    if result.fixed:
+        run.outputs.add("clutch_fixed_points.csv", csv_bytes(result.fixed_columns()))
+    return run
+
+
+def amplitude_result(
+    loaded: LoadedConfig,
+    grid: tuple[float, float, int],
+    mean_torque: float,
+    reduced: bool = False,
+    engaged: str | None = None,
+    measured: float | None = None,
+) -> ClutchAmplitude:
+    """The amplitude sweep on the log grid ``grid`` = (lo, hi, n) [rad] at ``mean_torque``
+    [N·m], and the self-consistent amplitudes at the first operating point."""
     from ..analysis.clutch import amplitude_sweep, self_consistent_amplitude
+    from ..analysis.clutch_results import clutch_amplitude_result
 
     curve = clutch_curve_of(loaded)
     system_for, ends = clutch_system_factory(loaded, engaged, reduced)
@@ -172,144 +199,4 @@ def clutch_amplitude_run(
             f"operating point {operating:g} rpm: order {fo:g} at {f_exc:g} Hz, "
             f"{torque:g} N·m 0-peak at {excitation}"
         )
-    labels = list(curve.labels)
-    columns: dict[str, Any] = {"amplitude_rad": A, "amplitude_deg": np.degrees(A)}
-    for j, lab in enumerate(labels):
-        columns[f"share_stage_{lab} [-]"] = sweep.shares[j]
-    columns["k_share [N*m/rad]"] = sweep.stiffness_share
-    columns["k_df [N*m/rad]"] = sweep.stiffness_df
-    columns["f_clutch_share_hz"] = sweep.frequency_share_hz
-    columns["f_clutch_df_hz"] = sweep.frequency_df_hz
-    outputs = Outputs()
-    outputs.add("clutch_amplitude.csv", csv_bytes(columns))
-    fp_rows = [_fixed_row(p, labels, measured) for p in fixed]
-    if fp_rows:
-        outputs.add("clutch_fixed_points.csv", csv_bytes(_fixed_view(fp_rows)))
-    if plots:
-        from ..report.plots.clutch import amplitude_figure
-
-        bounds = np.concatenate([curve.transitions, -curve.transitions])
-        edges = sorted({float(abs(b - sweep.mean_angle)) for b in bounds})
-        figure = amplitude_figure(
-            A,
-            {
-                "time share Σx_j·k_j": sweep.stiffness_share,
-                "describing function": sweep.stiffness_df,
-            },
-            {"time share": sweep.frequency_share_hz, "describing function": sweep.frequency_df_hz},
-            [(lab, float(k)) for lab, k in zip(labels, curve.stiffness, strict=True)],
-            edges,
-            measured,
-            [(p.method, p.amplitude, p.frequency_hz) for p in fixed],
-            f"{loaded.name} ({'reduced' if reduced else 'full'} model): clutch at mean torque "
-            f"{mean_torque:g} N·m "
-            f"(δ_m = {np.degrees(sweep.mean_angle):.3g}°)",
-        )
-        outputs.add("clutch_amplitude.png", figure_bytes(figure))
-    payload = {
-        "mean_torque": mean_torque,
-        "mean_angle": sweep.mean_angle,
-        "amplitude": A,
-        "shares": {lab: sweep.shares[j] for j, lab in enumerate(labels)},
-        "stiffness_share": sweep.stiffness_share,
-        "stiffness_df": sweep.stiffness_df,
-        "frequency_share_hz": sweep.frequency_share_hz,
-        "frequency_df_hz": sweep.frequency_df_hz,
-        "measured_hz": measured,
-        "fixed_points": fp_rows,
-    }
-
-    def show() -> None:
-        from ..report.tables import table
-
-        console = rich_console()
-        pick, step = shown_rows(A.size)
-        view: dict[str, list] = {
-            "A [deg]": [float(np.degrees(A[i])) for i in pick],
-            "stage shares": [share_text(labels, sweep.shares[:, i], 2) for i in pick],
-            "k_share": [float(sweep.stiffness_share[i]) for i in pick],
-            "k_df": [float(sweep.stiffness_df[i]) for i in pick],
-            "f_share": [float(sweep.frequency_share_hz[i]) for i in pick],
-            "f_df": [float(sweep.frequency_df_hz[i]) for i in pick],
-        }
-        sampled = f"; 1 in {step} of {A.size} amplitudes and the last (all in the CSV)"
-        console.print(
-            table(
-                f"{loaded.name}: clutch stiffness k [N·m/rad] and clutch mode f [Hz] against "
-                f"amplitude A (0-peak), T_m = {mean_torque:g} N·m, "
-                f"δ_m = {np.degrees(sweep.mean_angle):.4g}°; 'j:x': time share x of stage j"
-                + (sampled if step > 1 else ""),
-                view,
-                digits=3,
-            )
-        )
-        console.print(point_note)
-        if fp_rows:
-            fp_view = _fixed_view(fp_rows)
-            fp_view["shares"] = [
-                share_text(labels, [r["share_by_stage"][lab] for lab in labels], 2) for r in fp_rows
-            ]
-            console.print(
-                table(
-                    "self-consistent amplitudes (every branch): clutch stiffness k [N·m/rad], "
-                    "clutch mode f [Hz]"
-                    + (f", beside measured {measured:g} Hz" if measured else ""),
-                    dict(zip(_FIXED_HEADS, fp_view.values(), strict=True)),
-                    digits=3,
-                )
-            )
-
-    return Run(outputs, payload, show)
-
-
-_FIXED_KEYS = (
-    "method",
-    "amplitude_deg",
-    "stiffness",
-    "frequency_hz",
-    "minus_measured_hz",
-    "stable",
-    "shares",
-)
-_FIXED_HEADS = ("method", "A [deg]", "k", "f", "f - measured", "branch", "stage shares")
-
-
-def _fixed_view(rows: list[dict[str, Any]]) -> dict[str, list]:
-    """Columns of the fixed-point table (CSV and terminal)."""
-    view = {k: [r[k] for r in rows] for k in _FIXED_KEYS}
-    view["stable"] = ["stable" if s else "unstable" for s in view["stable"]]
-    view["minus_measured_hz"] = [
-        float("nan") if v is None else v for v in view["minus_measured_hz"]
-    ]
-    return view
-
-
-SHOWN_ROWS = 12  # terminal rows of a sweep, and its last amplitude (the CSV holds them all)
-
-
-def shown_rows(n: int, most: int = SHOWN_ROWS) -> tuple[list[int], int]:
-    """Every ``step``-th of ``n`` rows and the last one, ``step`` = ceil(n / most); and ``step``."""
-    step = max(1, math.ceil(n / most))
-    rows = list(range(0, n, step))
-    return (rows if rows[-1] == n - 1 else [*rows, n - 1]), step
-
-
-def share_text(labels: list[str], shares: Any, decimals: int) -> str:
-    """'3:0.30 4:0.70': each stage with a time share > 0 [-] and its share."""
-    return " ".join(
-        f"{lab}:{x:.{decimals}f}" for lab, x in zip(labels, shares, strict=True) if x > 0.0
-    )
-
-
-def _fixed_row(p, labels: list[str], measured: float | None) -> dict[str, Any]:
-    return {
-        "method": p.method,
-        "amplitude_rad": p.amplitude,
-        "amplitude_deg": math.degrees(p.amplitude),
-        "stiffness": p.stiffness,
-        "frequency_hz": p.frequency_hz,
-        "minus_measured_hz": p.frequency_hz - measured if measured is not None else None,
-        "stable": p.stable,
-        "shares": share_text(labels, p.shares, 3),
-        "share_by_stage": dict(zip(labels, p.shares.tolist(), strict=True)),
-    }
+    return clutch_amplitude_result(loaded.name, reduced, sweep, measured, fixed, point_note)
