@@ -9,8 +9,10 @@ that fits several modes) raises :class:`~drivetrain_cli.errors.ModelError`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -19,6 +21,7 @@ from .damping import Damping
 from .frf import frequency_response
 from .mac import mac_matrix, pair_modes
 from .modal import ModalResult
+from .results import Results, ResultTable, serializable
 
 
 @dataclass(frozen=True)
@@ -221,3 +224,109 @@ def reduction_agreement(
         f"{value:.3f} % apart, {abs(margin):.3f} % {verdict} the {limit:g} % limit"
     )
     return CheckResult("reduction", margin >= 0.0, value, limit, margin, "%", message)
+
+
+@serializable
+@dataclass(frozen=True)
+class CheckOutcome:
+    """One check of a config as reported: ``status`` is 'passed', 'failed' or 'error'.
+
+    value, limit, margin : as in :class:`CheckResult`, NaN for an error; line : the check's
+    line in the config file, or None.
+    """
+
+    name: str
+    kind: str
+    status: str
+    value: float
+    limit: float
+    margin: float
+    unit: str
+    message: str
+    line: int | None
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "type": self.kind,
+            "status": self.status,
+            "value": _finite(self.value),
+            "limit": _finite(self.limit),
+            "margin": _finite(self.margin),
+            "unit": self.unit,
+            "message": self.message,
+            "line": self.line,
+        }
+
+
+def _finite(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class CheckReport(Results):
+    """The design checks of one config: each outcome, and the verdict.
+
+    path, name : the config file and its model's name. status : 'error' if a check could not be
+    evaluated, else 'failed' if one failed, else 'passed' (also with no checks).
+    """
+
+    kind = "check"
+
+    path: str
+    name: str
+    outcomes: tuple[CheckOutcome, ...]
+
+    @property
+    def status(self) -> str:
+        statuses = {o.status for o in self.outcomes}
+        return "error" if "error" in statuses else "failed" if "failed" in statuses else "passed"
+
+    @property
+    def exit_code(self) -> int:
+        """0 every check passed, 1 one failed, 2 one could not be evaluated."""
+        return {"passed": 0, "failed": 1}[self.status] if self.status != "error" else 2
+
+    @property
+    def title(self) -> str:
+        if not self.outcomes:
+            return f"{self.path}: no checks (add a 'checks:' section)"
+        passed = sum(o.status == "passed" for o in self.outcomes)
+        return f"{self.path}: {passed}/{len(self.outcomes)} checks passed"
+
+    @property
+    def messages(self) -> list[str]:
+        """One line per check: its status, its name and what it measured."""
+        return [f"{o.status}: {o.name}: {o.message}" for o in self.outcomes]
+
+    def columns(self) -> dict[str, Any]:
+        outcomes = self.outcomes
+        return {
+            "check": [o.name for o in outcomes],
+            "type": [o.kind for o in outcomes],
+            "status": [o.status for o in outcomes],
+            "value": [o.value for o in outcomes],
+            "limit": [o.limit for o in outcomes],
+            "margin": [o.margin for o in outcomes],
+            "unit": [o.unit for o in outcomes],
+            "message": [o.message for o in outcomes],
+            "line": [o.line for o in outcomes],
+        }
+
+    def table(self) -> ResultTable:
+        c = self.columns()
+        keys = ("check", "status", "value", "limit", "margin", "unit")
+        return ResultTable(self.title, {k: c[k] for k in keys})
+
+    def payload(self) -> dict[str, Any]:
+        """The `check --json` document (the batch report of one config, checks only)."""
+        return {
+            "path": self.path,
+            "name": self.name,
+            "status": self.status,
+            "analyses": [],
+            "files": [],
+            "checks": [o.as_dict() for o in self.outcomes],
+            "errors": [],
+            "warnings": [],
+        }

@@ -269,49 +269,29 @@ def check(
 ) -> None:
     """Evaluate the design checks of the config's checks: section; exit 1 when one fails."""
     from ..config import load
-    from .runner import ConfigReport, Models, evaluate_checks
+    from .runner import ConfigReport, check_report
 
     code = 0
     with guarded():
         if junit is not None:
             junit_target(junit)
         loaded = load(config)
-        outcomes = evaluate_checks(Models(loaded))
-        statuses = {o.status for o in outcomes}
-        code = 2 if "error" in statuses else 1 if "failed" in statuses else 0
-        status = {0: "passed", 1: "failed", 2: "error"}[code]
-        report = ConfigReport(loaded.path, loaded.name, status, checks=tuple(outcomes))
+        result = check_report(loaded)
+        code = result.exit_code
         if junit is not None:
+            report = ConfigReport(loaded.path, loaded.name, result.status, checks=result.outcomes)
             _write_junit(junit, [report])
         if as_json:
-            sys.stdout.write(json_text(report.as_dict()))
+            sys.stdout.write(json_text(result.to_dict()))
         else:
-            _show_checks(loaded.path, outcomes)
+            console = rich_console()
+            if result.outcomes:
+                console.print(result.table())
+            else:
+                console.print(result.title)
+            for line in result.messages:
+                console.print(line, highlight=False, soft_wrap=True)
     raise typer.Exit(code)
-
-
-def _show_checks(path: str, outcomes: list) -> None:
-    from ..report.tables import table
-
-    console = rich_console()
-    if not outcomes:
-        console.print(f"{path}: no checks (add a 'checks:' section)")
-        return
-    console.print(
-        table(
-            f"{path}: {sum(o.status == 'passed' for o in outcomes)}/{len(outcomes)} checks passed",
-            {
-                "check": [o.name for o in outcomes],
-                "status": [o.status for o in outcomes],
-                "value": [o.value for o in outcomes],
-                "limit": [o.limit for o in outcomes],
-                "margin": [o.margin for o in outcomes],
-                "unit": [o.unit for o in outcomes],
-            },
-        )
-    )
-    for o in outcomes:
-        console.print(f"{o.status}: {o.name}: {o.message}", highlight=False, soft_wrap=True)
 
 
 def _write_junit(target: Path, reports: list) -> None:

@@ -7,13 +7,13 @@ the very functions the commands of the same name use. Adding an analysis is one 
 
 from __future__ import annotations
 
-import math
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+from ..analysis.checks import CheckOutcome
 from ..config import LoadedConfig, load
 from ..config.loader import locate_model_error
 from ..config.references import analysis_lacks
@@ -21,6 +21,9 @@ from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
 from ..model import System
 from ..report.export import Outputs, json_text
 from .common import Run, damping_model, frf_grid, variant_system
+
+if TYPE_CHECKING:
+    from ..analysis.checks import CheckReport
 
 DEFAULT_ANALYSES = ("modes", "frf")
 
@@ -172,38 +175,6 @@ def run_analyses(models: Models, names: list[str], plots: bool = True) -> tuple[
     return outputs, payloads
 
 
-@dataclass(frozen=True)
-class CheckOutcome:
-    """One check of a config as reported: ``status`` is 'passed', 'failed' or 'error'."""
-
-    name: str
-    kind: str
-    status: str
-    value: float
-    limit: float
-    margin: float
-    unit: str
-    message: str
-    line: int | None
-
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "type": self.kind,
-            "status": self.status,
-            "value": _finite(self.value),
-            "limit": _finite(self.limit),
-            "margin": _finite(self.margin),
-            "unit": self.unit,
-            "message": self.message,
-            "line": self.line,
-        }
-
-
-def _finite(value: float) -> float | None:
-    return value if math.isfinite(value) else None
-
-
 def check_label(check: Any) -> str:
     """A readable name for a check without a ``name:``."""
     if check.name:
@@ -304,6 +275,14 @@ def evaluate_checks(models: Models) -> list[CheckOutcome]:
             CheckOutcome(label, r.kind, status, r.value, r.limit, r.margin, r.unit, r.message, line)
         )
     return outcomes
+
+
+def check_report(loaded: LoadedConfig, models: Models | None = None) -> CheckReport:
+    """The :class:`~drivetrain_cli.analysis.checks.CheckReport` of every check of ``loaded``."""
+    from ..analysis.checks import CheckReport
+
+    outcomes = evaluate_checks(models or Models(loaded))
+    return CheckReport(loaded.path, loaded.name, tuple(outcomes))
 
 
 @dataclass(frozen=True)
