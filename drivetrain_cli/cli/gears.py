@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
+import numpy as np
 import typer
 
 from ..config import LoadedConfig, load
 from ..errors import ConfigError, ModelError
-from ..report.export import Outputs, csv_bytes, figure_bytes
+from ..report.export import figure_bytes
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -22,14 +23,15 @@ from .common import (
     finish,
     guarded,
     output_folder,
-    rich_console,
     solver,
     variant_tags,
 )
 from .engine import default_orders, engine_of
+from .views import results_run
 
 if TYPE_CHECKING:
     from ..analysis import ModalResult
+    from ..analysis.gear_table import GearTable
     from ..analysis.orders import CriticalSpeed
 
 ModesOpt = Annotated[int, typer.Option("--modes", help="elastic modes listed per gear")]
@@ -79,6 +81,36 @@ def gear_modes(
     return GearModes(gear, modal, surging, clutch, found)
 
 
+def gear_table(
+    loaded: LoadedConfig, *, dmf: bool = False, reduced: bool = False, n_modes: int = 4
+) -> GearTable:
+    """Every gear's modes and critical speeds inside the engine's idle to maximum speed."""
+    from ..analysis.gear_table import GearRow, GearTable
+
+    if n_modes < 1:
+        raise OptionError(f"--modes must be at least 1, got {n_modes}")
+    engine, note = engine_of(loaded)
+    orders = default_orders(engine)
+    results = [
+        gear_modes(loaded, g, dmf=dmf, reduced=reduced, orders=orders) for g in gear_names(loaded)
+    ]
+    rows = tuple(
+        GearRow(
+            g.gear,
+            g.modal.n_rigid,
+            np.asarray(g.modal.frequencies_hz, dtype=float),
+            tuple(g.modal.descriptions),
+            g.surging,
+            g.clutch,
+            g.crossings,
+        )
+        for g in results
+    )
+    name = results[0].modal.system.name.split(" (gear")[0]
+    span = (float(engine.idle_rpm), float(engine.max_rpm))
+    return GearTable(name, note, tuple(orders), span, n_modes, rows)
+
+
 def gears_run(
     loaded: LoadedConfig,
     *,
@@ -88,131 +120,11 @@ def gears_run(
     plots: bool = True,
 ) -> Run:
     """Every gear's modes, staged as gears.csv/png and campbell_gears.png with JSON and table."""
-    if n_modes < 1:
-        raise OptionError(f"--modes must be at least 1, got {n_modes}")
-    engine, note = engine_of(loaded)
-    orders = default_orders(engine)
-    results = [
-        gear_modes(loaded, g, dmf=dmf, reduced=reduced, orders=orders) for g in gear_names(loaded)
-    ]
-
-    def hz(modal: ModalResult, k: int | None) -> float | None:
-        return None if k is None else float(modal.frequencies_hz[k])
-
-    payload = {
-        "orders": orders,
-        "rpm_range": [engine.idle_rpm, engine.max_rpm],
-        "gears": [
-            {
-                "gear": g.gear,
-                "n_rigid": g.modal.n_rigid,
-                "surging_hz": hz(g.modal, g.surging),
-                "clutch_hz": hz(g.modal, g.clutch),
-                "modes": [
-                    {"description": g.modal.descriptions[k], "frequency_hz": hz(g.modal, k)}
-                    for k in range(g.modal.n_rigid, g.modal.omega.size)
-                ],
-                "critical_speeds": [_crossing(c) for c in g.crossings],
-            }
-            for g in results
-        ],
-    }
-    columns: dict[str, Any] = {
-        "gear": [g.gear for g in results],
-        "rigid_body_modes": [g.modal.n_rigid for g in results],
-        "surging_hz": [hz(g.modal, g.surging) or float("nan") for g in results],
-        "clutch_hz": [hz(g.modal, g.clutch) or float("nan") for g in results],
-    }
-    for j in range(n_modes):
-        columns[f"mode{j + 1}_hz"] = [
-            hz(g.modal, g.modal.n_rigid + j) if g.modal.n_rigid + j < g.modal.omega.size
-            else float("nan")
-            for g in results
-        ]  # fmt: skip
-    outputs = Outputs()
-    outputs.add("gears.csv", csv_bytes(columns))
+    result = gear_table(loaded, dmf=dmf, reduced=reduced, n_modes=n_modes)
+    run = results_run(result, "gears.csv", "gears.png", plots, before=[result.summary])
     if plots:
-        from ..report.plots import studies
-
-        elastic = [list(g.modal.frequencies_hz[g.modal.n_rigid :]) for g in results]
-        name = results[0].modal.system.name.split(" (")[0]
-        outputs.add(
-            "gears.png",
-            figure_bytes(
-                studies.gears_figure(
-                    [g.gear for g in results],
-                    [e[:n_modes] for e in elastic],
-                    f"{name}: natural frequencies per gear",
-                )
-            ),
-        )
-        outputs.add(
-            "campbell_gears.png",
-            figure_bytes(
-                studies.campbell_multiples(
-                    [g.gear for g in results],
-                    elastic,
-                    orders,
-                    (0.0, engine.max_rpm),
-                    (engine.idle_rpm, engine.max_rpm),
-                    f"{name}: Campbell diagram per gear",
-                )
-            ),
-        )
-
-    def show() -> None:
-        from ..report.tables import table
-
-        console = rich_console()
-        console.print(
-            f"{note}; orders {', '.join(f'{o:g}' for o in orders)}; critical speeds inside "
-            f"{engine.idle_rpm:g}-{engine.max_rpm:g} rpm"
-        )
-        view: dict[str, Any] = {
-            "gear": [g.gear for g in results],
-            "rigid": [g.modal.n_rigid for g in results],
-            "surging [Hz]": [_cell(hz(g.modal, g.surging)) for g in results],
-            "clutch mode [Hz]": [_cell(hz(g.modal, g.clutch)) for g in results],
-        }
-        for j in range(n_modes):
-            view[f"mode {j + 1} [Hz]"] = [
-                f"{g.modal.frequencies_hz[g.modal.n_rigid + j]:.2f} "
-                f"{g.modal.descriptions[g.modal.n_rigid + j]}"
-                if g.modal.n_rigid + j < g.modal.omega.size
-                else "-"
-                for g in results
-            ]
-        view["critical speeds [rpm] (order)"] = [
-            ", ".join(f"{c.rpm:.0f} ({c.order:g})" for c in g.crossings) or "-" for g in results
-        ]
-        title = f"{results[0].modal.system.name.split(' (gear')[0]}: modes in every gear"
-        console.print(table(title, view))
-
-    return Run(outputs, payload, show)
-
-
-def _crossing(c: CriticalSpeed) -> dict[str, Any]:
-    return {
-        "mode": c.mode,
-        "description": c.description,
-        "frequency_hz": c.frequency_hz,
-        "order": c.order,
-        "rpm": c.rpm,
-    }
-
-
-def _crossing(c: CriticalSpeed) -> dict[str, Any]:
-    return {
-        "mode": c.mode,
-        "description": c.description,
-        "frequency_hz": c.frequency_hz,
-        "order": c.order,
-        "rpm": c.rpm,
-    }
-
-
-def _cell(value: float | None) -> str:
-    return "-" if value is None else f"{value:.2f}"
+        run.outputs.add("campbell_gears.png", figure_bytes(result.campbell_plot()))
+    return run
 
 
 def gears(

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import numpy as np
 import typer
 
 from ..config import LoadedConfig, load
-from ..report.export import Outputs, csv_bytes, figure_bytes
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -22,10 +21,13 @@ from .common import (
     finish,
     guarded,
     output_folder,
-    rich_console,
     solver,
     variant_tags,
 )
+from .views import results_run
+
+if TYPE_CHECKING:
+    from ..analysis.study_results import Elasticities
 
 ModesOpt = Annotated[
     int | None, typer.Option("--modes", help="lowest elastic modes to show (default: all)")
@@ -41,13 +43,27 @@ def sensitivity_run(
     n_modes: int | None = None,
     plots: bool = True,
 ) -> Run:
-    """Elasticities of every elastic mode, staged as sensitivity.csv/png with JSON and table.
+    """Elasticities of every elastic mode, staged as sensitivity.csv/png with JSON and table."""
+    result = elasticities(loaded, engaged=engaged, dmf=dmf, reduced=reduced, n_modes=n_modes)
+    return results_run(result, "sensitivity.csv", "sensitivity.png", plots, after=result.summary)
+
+
+def elasticities(
+    loaded: LoadedConfig,
+    *,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+    n_modes: int | None = None,
+) -> Elasticities:
+    """Elasticities of the ``n_modes`` lowest elastic modes (default all).
 
     Full model: every spring and every network inertia (through T). Reduced model: its springs
     and the lumped inertias of its DOFs (the reduction's M is diagonal).
     """
     from ..analysis import solve_modes
     from ..analysis.sensitivity import sensitivities
+    from ..analysis.study_results import Elasticities
 
     network = loaded.network(dmf=dmf, engaged=engaged)
     system = solver(loaded, reduced)(network)
@@ -63,58 +79,16 @@ def sensitivity_run(
     if m < 1:
         raise OptionError(f"--modes must be at least 1, got {m}")
     m = min(m, result.modes.size)
-    e = result.elasticity[:, :m]
-    names = [p.name for p in result.parameters]
-    kinds = [p.kind for p in result.parameters]
-    payload = {
-        "parameters": [
-            {"name": p.name, "kind": p.kind, "value": p.value} for p in result.parameters
-        ],
-        "modes": [
-            {
-                "description": result.descriptions[k],
-                "frequency_hz": result.frequencies_hz[k],
-                "elasticity": e[:, k],
-                "df_dp": result.dfreq[:, k],
-                "most_sensitive": names[int(np.abs(e[:, k]).argmax())],
-            }
-            for k in range(m)
-        ],
-    }
-    columns: dict[str, Any] = {
-        "parameter": names,
-        "kind": kinds,
-        "value [SI]": [p.value for p in result.parameters],
-    }
-    for k in range(m):
-        columns[f"mode {k + 1} {result.frequencies_hz[k]:.6g} Hz elasticity [-]"] = e[:, k]
-        columns[f"mode {k + 1} df/dp [Hz/SI]"] = result.dfreq[:, k]
-    outputs = Outputs()
-    outputs.add("sensitivity.csv", csv_bytes(columns))
-    if plots:
-        from ..report.plots.studies import elasticity_bars
-
-        titles = [f"{result.frequencies_hz[k]:.2f} Hz: {result.descriptions[k]}" for k in range(m)]
-        figure = elasticity_bars(names, e, titles, f"{system.name}: elasticities (p/f)·∂f/∂p")
-        outputs.add("sensitivity.png", figure_bytes(figure))
-
-    def show() -> None:
-        from ..report.tables import table
-
-        console = rich_console()
-        view: dict[str, Any] = {"parameter": names, "kind": kinds}
-        for k in range(m):
-            view[f"{result.frequencies_hz[k]:.2f} Hz"] = [f"{v:+.3f}" for v in e[:, k]]
-        console.print(
-            table(f"{system.name}: elasticities (p/f)·∂f/∂p [-] (Fox & Kapoor 1968)", view)
-        )
-        for mode in payload["modes"]:
-            console.print(
-                f"{mode['frequency_hz']:.2f} Hz ({mode['description']}): most sensitive to "
-                f"{mode['most_sensitive']}"
-            )
-
-    return Run(outputs, payload, show)
+    return Elasticities(
+        system.name,
+        tuple(p.name for p in result.parameters),
+        tuple(p.kind for p in result.parameters),
+        np.array([p.value for p in result.parameters], dtype=float),
+        np.asarray(result.frequencies_hz[:m], dtype=float),
+        tuple(result.descriptions[:m]),
+        result.elasticity[:, :m],
+        result.dfreq[:, :m],
+    )
 
 
 def sensitivity(

@@ -19,7 +19,6 @@ import typer
 from ..config import LoadedConfig, load
 from ..config.paths import PathError, numeric_fields, parse_value, with_values
 from ..errors import ModelError
-from ..report.export import Outputs, csv_bytes, figure_bytes
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -36,10 +35,12 @@ from .common import (
     solver,
     variant_tags,
 )
+from .views import results_run
 
 if TYPE_CHECKING:
     from ..analysis import ModalResult
     from ..analysis.batched import Builder, Mapper
+    from ..analysis.study_results import ParameterSweep
     from ..model import System
 
 MAX_VARIANTS = 10_000_000  # grid points of one sweep
@@ -166,8 +167,27 @@ def sweep_run(
     dask: str | None = None,
 ) -> Run:
     """The sweep, staged as sweep.csv/png with its JSON document and table."""
+    result = parameter_sweep(
+        loaded, sets, log=log, engaged=engaged, dmf=dmf, reduced=reduced, track=track, dask=dask
+    )
+    return results_run(result, "sweep.csv", "sweep.png", plots, before=result.notes)
+
+
+def parameter_sweep(
+    loaded: LoadedConfig,
+    sets: list[str],
+    *,
+    log: bool = False,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+    track: bool = True,
+    dask: str | None = None,
+) -> ParameterSweep:
+    """Natural frequencies over the grid of ``sets`` ('PATH=LO:HI:N', one or two)."""
     from ..analysis import solve_modes
     from ..analysis.batched import grid_values, linearise, solve_variants
+    from ..analysis.study_results import ParameterSweep
 
     if not 1 <= len(sets) <= 2:
         raise OptionError("give one --set for a 1-D sweep or two for a 2-D grid")
@@ -207,68 +227,25 @@ def sweep_run(
         from ..analysis.orders import firing_order
 
         firing = firing_order(engine.cylinders, engine.strokes)
-    modes = []
-    for k, label in enumerate(labels):
-        entry: dict[str, Any] = {"description": label, "frequency_hz": freqs[..., k]}
-        if firing is not None:
-            entry["firing_order_rpm"] = 60.0 * freqs[..., k] / firing
-        modes.append(entry)
-    payload: dict[str, Any] = {
-        "parameters": [{"path": a.path, "values": a.values} for a in axes],
-        "modes": modes,
-        "clutch_mode": clutch,
-        "tracked": track,
-        "rebuilt": list(result.rebuilt),
-        "effects": {p.name: p.how for p in params},
-    }
-    if firing is not None:
-        payload["firing_order"] = firing
-    grid = np.meshgrid(*[a.values for a in axes], indexing="ij")
-    columns: dict[str, Any] = {a.path: g.ravel() for a, g in zip(axes, grid, strict=True)}
-    for k, label in enumerate(labels):
-        columns[f"mode {k + 1} [Hz]: {label}"] = freqs[..., k].ravel()
-    outputs = Outputs()
-    outputs.add("sweep.csv", csv_bytes(columns))
-    if plots:
-        from ..report.plots import studies
-
-        title = f"{base.name}: natural frequencies"
-        if len(axes) == 1:
-            fig = studies.sweep_lines(
-                axes[0].path, axes[0].values, freqs, labels, clutch, log, title
-            )
-        else:
-            fig = studies.sweep_contours(
-                (axes[0].path, axes[1].path), axes[0].values, axes[1].values, freqs, labels, title
-            )
-        outputs.add("sweep.png", figure_bytes(fig))
-
-    def show() -> None:
-        from ..report.tables import table
-        from .common import rich_console
-
-        console = rich_console()
-        for p in params:
-            how = p.note or {"spring": "k·d·dᵀ", "inertia": "through T", "affine": "affine"}[p.how]
-            console.print(f"{p.name}: {how}")
-        flat = freqs.reshape(-1, freqs.shape[-1])
-        view: dict[str, Any] = {
-            "mode": [f"{k + 1}{' (clutch)' if k == clutch else ''}" for k in range(len(labels))],
-            "description": labels,
-            "at first point [Hz]": flat[0],
-            "at last point [Hz]": flat[-1],
-            "min [Hz]": flat.min(axis=0),
-            "max [Hz]": flat.max(axis=0),
-        }
-        if firing is not None:
-            view[f"order {firing:g} crossing [rpm]"] = [
-                f"{60 * lo / firing:.0f}-{60 * hi / firing:.0f}"
-                for lo, hi in zip(flat.min(axis=0), flat.max(axis=0), strict=True)
-            ]
-        grid_text = " × ".join(f"{a.values.size} {a.path}" for a in axes)
-        console.print(table(f"{base.name}: {grid_text}", view))
-
-    return Run(outputs, payload, show)
+    notes = tuple(
+        f"{p.name}: "
+        + (p.note or {"spring": "k·d·dᵀ", "inertia": "through T", "affine": "affine"}[p.how])
+        for p in params
+    )
+    return ParameterSweep(
+        base.name,
+        tuple(a.path for a in axes),
+        tuple(a.values for a in axes),
+        freqs,
+        tuple(labels),
+        clutch,
+        track,
+        tuple(result.rebuilt),
+        {p.name: p.how for p in params},
+        notes,
+        firing,
+        log,
+    )
 
 
 def sweep(

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import numpy as np
 import typer
@@ -10,7 +10,6 @@ import typer
 from ..config import LoadedConfig, load
 from ..config.paths import PathError, numeric_fields, parse_value
 from ..errors import ConfigError, ModelError
-from ..report.export import Outputs, csv_bytes, figure_bytes
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -24,10 +23,13 @@ from .common import (
     finish,
     guarded,
     output_folder,
-    rich_console,
     variant_tags,
 )
 from .study import DaskOpt, builder, chunk_mapper, mode_labels
+from .views import results_run
+
+if TYPE_CHECKING:
+    from ..analysis.study_results import ToleranceStudy
 
 MAX_SAMPLES = 10_000_000
 
@@ -90,9 +92,28 @@ def tolerance_run(
     dask: str | None = None,
 ) -> Run:
     """The Monte Carlo study, staged as tolerance.csv/png with its JSON document and table."""
+    result = tolerance_study(
+        loaded, samples, seed, engaged=engaged, dmf=dmf, reduced=reduced, dask=dask
+    )
+    before = [s.text for s in result.spreads]
+    return results_run(result, "tolerance.csv", "tolerance.png", plots, before=before)
+
+
+def tolerance_study(
+    loaded: LoadedConfig,
+    samples: int,
+    seed: int,
+    *,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+    dask: str | None = None,
+) -> ToleranceStudy:
+    """Natural frequencies of ``samples`` variants drawn from the config's tolerances."""
     from ..analysis import solve_modes
     from ..analysis.batched import linearise, solve_variants
     from ..analysis.orders import firing_order
+    from ..analysis.study_results import Spread, ToleranceStudy
     from ..analysis.tolerance import draw, spread
 
     if not 2 <= samples <= MAX_SAMPLES:
@@ -131,74 +152,17 @@ def tolerance_run(
         order = firing_order(engine.cylinders, engine.strokes)
         rpm_range = (engine.idle_rpm, engine.max_rpm)
     stats = spread(freqs, nominal.frequencies_hz[r:], order, rpm_range)
-    payload: dict[str, Any] = {
-        "samples": samples,
-        "seed": seed,
-        "parameters": [
-            {"path": p, "nominal": n, "distribution": d, "width": w} for p, n, d, w in entries
-        ],
-        "firing_order": order,
-        "rpm_range": list(rpm_range) if rpm_range else None,
-        "clutch_mode": clutch,
-        "modes": [
-            {
-                "description": label,
-                "nominal_hz": s.nominal_hz,
-                "mean_hz": s.mean_hz,
-                "std_hz": s.std_hz,
-                "q01_hz": s.q01_hz,
-                "q99_hz": s.q99_hz,
-                "p_firing_in_range": s.p_meets,
-                "histogram": {"edges_hz": s.edges, "counts": s.counts},
-            }
-            for label, s in zip(labels, stats, strict=True)
-        ],
-    }
-    columns: dict[str, Any] = {
-        "mode": list(range(1, len(labels) + 1)),
-        "description": labels,
-        "nominal_hz": [s.nominal_hz for s in stats],
-        "mean_hz": [s.mean_hz for s in stats],
-        "std_hz": [s.std_hz for s in stats],
-        "q01_hz": [s.q01_hz for s in stats],
-        "q99_hz": [s.q99_hz for s in stats],
-        "p_firing_in_range": [float("nan") if s.p_meets is None else s.p_meets for s in stats],
-    }
-    outputs = Outputs()
-    outputs.add("tolerance.csv", csv_bytes(columns))
-    if plots:
-        from ..report.plots.studies import histograms
-
-        fig = histograms(
-            [(s.edges, s.counts) for s in stats],
-            [f"{k + 1}: {label}" for k, label in enumerate(labels)],
-            f"{base.name}: {samples} samples, seed {seed}",
-        )
-        outputs.add("tolerance.png", figure_bytes(fig))
-
-    def show() -> None:
-        from ..report.tables import table
-
-        console = rich_console()
-        for path, p0, kind, width in entries:
-            what = "σ" if kind == "normal" else "±"
-            console.print(
-                f"{path}: {kind}, {what} {width:.4g} around {p0:.6g} ({100 * width / p0:.3g} %)"
-            )
-        view: dict[str, Any] = {
-            "mode": columns["mode"],
-            "description": labels,
-            "nominal [Hz]": columns["nominal_hz"],
-            "mean [Hz]": columns["mean_hz"],
-            "σ [Hz]": columns["std_hz"],
-            "1 % [Hz]": columns["q01_hz"],
-            "99 % [Hz]": columns["q99_hz"],
-        }
-        if order is not None:
-            view[f"P(order {order:g} in range)"] = [f"{100 * s.p_meets:.1f} %" for s in stats]
-        console.print(table(f"{base.name}: Monte Carlo, {samples} samples, seed {seed}", view))
-
-    return Run(outputs, payload, show)
+    return ToleranceStudy(
+        base.name,
+        samples,
+        seed,
+        tuple(Spread(*e) for e in entries),
+        order,
+        rpm_range,
+        clutch,
+        tuple(labels),
+        tuple(stats),
+    )
 
 
 def tolerance(
