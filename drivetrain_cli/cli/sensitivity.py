@@ -28,6 +28,7 @@ from .views import results_run
 
 if TYPE_CHECKING:
     from ..analysis.study_results import Elasticities
+    from ..model import Network, System
 
 ModesOpt = Annotated[
     int | None, typer.Option("--modes", help="lowest elastic modes to show (default: all)")
@@ -61,12 +62,18 @@ def elasticities(
     Full model: every spring and every network inertia (through T). Reduced model: its springs
     and the lumped inertias of its DOFs (the reduction's M is diagonal).
     """
+    network = loaded.network(dmf=dmf, engaged=engaged)
+    return elasticities_of(network, solver(loaded, reduced)(network), reduced, n_modes)
+
+
+def elasticities_of(
+    network: Network, system: System, reduced: bool, n_modes: int | None = None
+) -> Elasticities:
+    """Elasticities of ``system`` (``network`` assembled, or reduced when ``reduced``)."""
     from ..analysis import solve_modes
     from ..analysis.sensitivity import sensitivities
     from ..analysis.study_results import Elasticities
 
-    network = loaded.network(dmf=dmf, engaged=engaged)
-    system = solver(loaded, reduced)(network)
     modal = solve_modes(system)
     if modal.n_rigid == modal.omega.size:
         raise OptionError(f"{system.name} has no elastic mode to take sensitivities of")

@@ -124,10 +124,25 @@ def clutch_sweep_run(
     measured : clutch-mode frequency [Hz] to match (default: transmission.clutch.measured_hz;
     with neither, no matching share).
     """
+    network = loaded.network(dmf=dmf, engaged=engaged)
+    result = clutch_sweep_result(loaded, network, stages, shares, measured, reduced)
+    after = [result.summary] if result.summary else []
+    return results_run(result, "clutch_sweep.csv", "clutch_sweep.png", plots, after=after)
+
+
+def clutch_sweep_result(
+    loaded: LoadedConfig,
+    network: Network,
+    stages: tuple[str, str] | None = None,
+    shares: str = DEFAULT_SHARES,
+    measured: float | None = None,
+    reduced: bool = False,
+) -> ClutchSweep:
+    """The two ``stages`` of the config's clutch combined by ``shares`` in ``network`` (one of
+    the config's variants); a warning when no share matches ``measured`` [Hz]."""
     pair = clutch_stages(loaded, stages)
     measured = measured_frequency(loaded, measured)
     xs, labels = parse_shares(shares, *pair)
-    network = loaded.network(dmf=dmf, engaged=engaged)
     if reduced:  # the sweep reduces each row; say once, in terms of the roles, why it cannot
         reduced_system(loaded, network)
     result = sweep_results(network, pair, xs, labels, measured, reduced)
@@ -139,8 +154,7 @@ def clutch_sweep_run(
             f"mode at {measured:g} Hz",
             stacklevel=1,
         )
-    after = [result.summary] if result.summary else []
-    return results_run(result, "clutch_sweep.csv", "clutch_sweep.png", plots, after=after)
+    return result
 
 
 def clutch_sweep(

@@ -1,0 +1,236 @@
+"""The studies of a :class:`~drivetrain_cli.api.Driveline`: every analysis beyond modes, FRF,
+reduction and DMF, each returning the results object its command prints and writes.
+
+:class:`StudiesMixin` uses only what a Driveline provides: ``loaded`` (the config, or None for
+a model built in code), ``config``, ``system``, ``network``, ``modes()``, ``damping``,
+``settings`` (the variant: ``engaged``, ``dmf``, ``reduced``), ``frequencies()``,
+``variant(...)`` and ``name``. Each study calls the very function its command calls, with the
+config's own engine, grid and damping unless an argument overrides them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+from .errors import DrivetrainError
+
+if TYPE_CHECKING:
+    from .analysis.checks import CheckReport
+    from .analysis.clutch_results import ClutchAmplitude
+    from .analysis.gear_table import GearTable
+    from .analysis.order_rattle import OrderRattle
+    from .analysis.orders import CampbellDiagram
+    from .analysis.pairing import DesignCompare
+    from .analysis.study_results import Elasticities, ParameterSweep, ToleranceStudy
+    from .analysis.sweep import ClutchSweep
+    from .config import LoadedConfig
+
+
+class StudiesMixin:
+    """Studies of a Driveline (see the module docstring for what it must provide)."""
+
+    loaded: LoadedConfig | None
+    settings: Any
+    name: str
+    system: Any
+    network: Any
+    damping: Any
+
+    modes: Any  # the methods modes(), frequencies() and variant(...) of the Driveline
+    frequencies: Any
+    variant: Any
+
+    # --- helpers ----------------------------------------------------------------------------
+
+    def _config_for(self, study: str) -> LoadedConfig:
+        if self.loaded is None:
+            raise DrivetrainError(
+                f"{study} reads the config (its clutch stages, tolerances, gears or checks); "
+                "this Driveline was built from a Network: use Driveline.from_yaml or from_dict"
+            )
+        return self.loaded
+
+    def _engaged(self) -> str | None:
+        engaged = self.settings.engaged
+        return None if engaged is None else str(engaged)
+
+    # --- engine orders ----------------------------------------------------------------------
+
+    def campbell(
+        self,
+        orders: Sequence[float] | None = None,
+        rpm: tuple[float, float] | None = None,
+    ) -> CampbellDiagram:
+        """Critical speeds N = 60·f_n/order [rpm] of the elastic modes (``drivetrain campbell``).
+
+        orders : engine orders [per rev] (default: 1, firing, 2x firing and the harmonics').
+        rpm : (lo, hi) [rpm] (default 0 to the engine's maximum).
+        """
+        from .cli.campbell import campbell_result
+
+        return campbell_result(self.loaded, self.modes(), list(orders) if orders else None, rpm)
+
+    def orders(
+        self,
+        order: float | None = None,
+        rpm: tuple[float, float] | None = None,
+        compare_dmf: bool = False,
+        points: int = 400,
+    ) -> OrderRattle:
+        """Response to one engine order across speed, and rattle ranges (``drivetrain orders``).
+
+        order : engine order [per rev] (default the firing order). rpm : (lo, hi) [rpm]
+        (default idle to maximum speed). compare_dmf : the SMF and the DMF variant side by side.
+        """
+        from .cli.orders import order_result
+        from .cli.views import engine_or_default
+
+        if compare_dmf and self.settings.dmf:
+            raise DrivetrainError(
+                "compare_dmf runs the SMF and the DMF side by side: use dmf=False"
+            )
+        engine, _ = engine_or_default(self.loaded)
+        span = rpm or (engine.idle_rpm, engine.max_rpm)
+        if compare_dmf:
+            drivelines = [self.variant(dmf=False), self.variant(dmf=True)]
+            modals, flags = [d.modes() for d in drivelines], [False, True]
+        else:
+            modals, flags = [self.modes()], [bool(self.settings.dmf)]
+        return order_result(self.loaded, modals, flags, order, span, points, self.damping)
+
+    # --- clutch -----------------------------------------------------------------------------
+
+    def clutch_sweep(
+        self,
+        stages: tuple[str, str] | None = None,
+        shares: str | None = None,
+        measured: float | None = None,
+    ) -> ClutchSweep:
+        """Two clutch stages combined by time shares (``drivetrain clutch-sweep``, paper Table 6).
+
+        stages : two stage labels (default the last two). shares : 'a:b,...' time in the first
+        : second stage (default '30:70,20:80,10:90'). measured : clutch-mode frequency [Hz] to
+        match (default transmission.clutch.measured_hz).
+        """
+        from .cli.sweep import DEFAULT_SHARES, clutch_sweep_result
+
+        loaded = self._config_for("clutch_sweep")
+        return clutch_sweep_result(
+            loaded,
+            self.network,
+            stages,
+            shares or DEFAULT_SHARES,
+            measured,
+            bool(self.settings.reduced),
+        )
+
+    def clutch_amplitude(
+        self,
+        amplitude: tuple[float, float] | tuple[float, float, int],
+        mean_torque: float = 0.0,
+        measured: float | None = None,
+    ) -> ClutchAmplitude:
+        """Clutch stiffness and clutch mode against amplitude (``clutch-sweep --amplitude``).
+
+        amplitude : (lo, hi) or (lo, hi, n) 0-peak clutch angles [rad], a log grid (n = 60).
+        mean_torque : mean clutch torque [N·m]. measured : clutch-mode frequency [Hz].
+        """
+        from .cli.clutch_amplitude import amplitude_result, measured_frequency
+
+        loaded = self._config_for("clutch_amplitude")
+        if self.settings.dmf:
+            raise DrivetrainError("the amplitude sweep is of the SMF clutch: use dmf=False")
+        lo, hi, *n = amplitude
+        grid = (float(lo), float(hi), int(n[0]) if n else 60)
+        return amplitude_result(
+            loaded,
+            grid,
+            float(mean_torque),
+            bool(self.settings.reduced),
+            self._engaged(),
+            measured_frequency(loaded, measured),
+        )
+
+    # --- the config's checks and its gears --------------------------------------------------
+
+    def check(self) -> CheckReport:
+        """Every check of the config's ``checks:`` section (``drivetrain check``)."""
+        from .cli.runner import check_report
+
+        return check_report(self._config_for("check"))
+
+    def gears(self, n_modes: int = 4) -> GearTable:
+        """The modes of every gear, forward, R and N (``drivetrain gears``)."""
+        from .cli.gears import gear_table
+
+        return gear_table(
+            self._config_for("gears"),
+            dmf=bool(self.settings.dmf),
+            reduced=bool(self.settings.reduced),
+            n_modes=n_modes,
+        )
+
+    # --- studies over many variants ---------------------------------------------------------
+
+    def sweep(
+        self,
+        sets: Mapping[str, tuple[float, float, int]] | Sequence[str],
+        log: bool = False,
+        track: bool = True,
+    ) -> ParameterSweep:
+        """Natural frequencies over a 1-D or 2-D grid of config fields (``drivetrain sweep``).
+
+        sets : {path: (lo, hi, n)} in SI, or 'PATH=LO:HI:N' texts (units allowed), one or two.
+        """
+        from .cli.study import parameter_sweep
+
+        texts = (
+            [f"{path}={lo!r}:{hi!r}:{int(n)}" for path, (lo, hi, n) in sets.items()]
+            if isinstance(sets, Mapping)
+            else list(sets)
+        )
+        return parameter_sweep(
+            self._config_for("sweep"),
+            texts,
+            log=log,
+            engaged=self._engaged(),
+            dmf=bool(self.settings.dmf),
+            reduced=bool(self.settings.reduced),
+            track=track,
+        )
+
+    def sensitivity(self, n_modes: int | None = None) -> Elasticities:
+        """Elasticities of the natural frequencies to every spring and inertia."""
+        from .cli.sensitivity import elasticities_of
+
+        return elasticities_of(self.network, self.system, bool(self.settings.reduced), n_modes)
+
+    def tolerance(self, samples: int = 10_000, seed: int = 0) -> ToleranceStudy:
+        """Monte Carlo spread of the natural frequencies under the config's ``tolerances:``."""
+        from .cli.tolerance import tolerance_study
+
+        return tolerance_study(
+            self._config_for("tolerance"),
+            samples,
+            seed,
+            engaged=self._engaged(),
+            dmf=bool(self.settings.dmf),
+            reduced=bool(self.settings.reduced),
+        )
+
+    def compare(self, other: StudiesMixin) -> DesignCompare:
+        """This design (A) against ``other`` (B): modes paired by MAC, shifts, mobilities on
+        this design's frequency grid, critical speeds with this design's firing order."""
+        from .cli.compare import design_compare
+        from .cli.engine import firing
+        from .cli.views import engine_or_default
+
+        engine, _ = engine_or_default(self.loaded)
+        return design_compare(
+            (self.name, other.name),
+            (self.modes(), other.modes()),
+            (self.damping, other.damping),
+            firing(engine),
+            self.frequencies(),
+        )
