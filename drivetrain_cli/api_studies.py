@@ -24,6 +24,7 @@ if TYPE_CHECKING:
     from .analysis.pairing import DesignCompare
     from .analysis.study_results import Elasticities, ParameterSweep, ToleranceStudy
     from .analysis.sweep import ClutchSweep
+    from .analysis.time.simulation import Simulation, SimulationPair
     from .config import LoadedConfig
 
 
@@ -234,3 +235,46 @@ class StudiesMixin:
             firing(engine),
             self.frequencies(),
         )
+
+    # --- time domain ------------------------------------------------------------------------
+
+    def simulate(
+        self,
+        scenario: str | None = None,
+        rpm: float | tuple[float, float, int] | None = None,
+        duration: float | None = None,
+        compare_dmf: bool = False,
+    ) -> Simulation | SimulationPair:
+        """Nonlinear time-domain runs and their rattle metrics (``drivetrain simulate``).
+
+        scenario : one of simulate.scenarios (default the first, or a plain steady run).
+        rpm : one speed, or (lo, hi, n) steady speeds [rpm] (default the scenario's).
+        duration : simulated time [s] (default simulate.duration). compare_dmf : SMF and DMF.
+        """
+        from .analysis.time.simulation import SimulationPair
+        from .cli.simulate import (
+            check_duration,
+            parse_speeds,
+            pick_scenario,
+            simulation_of,
+            time_model,
+        )
+        from .config.simulate import Simulate
+
+        loaded = self._config_for("simulate")
+        spec = loaded.config.simulate or Simulate()
+        name, chosen = pick_scenario(loaded, spec, scenario)
+        if isinstance(rpm, tuple):
+            lo, hi, n = rpm
+            speeds = parse_speeds(f"{lo!r}:{hi!r}", loaded, chosen, int(n))
+        else:
+            speeds = parse_speeds(None if rpm is None else repr(float(rpm)), loaded, chosen, 2)
+        length = spec.duration if duration is None else check_duration(duration, spec.settle)
+        engaged = self._engaged()
+        if compare_dmf and self.settings.dmf:
+            raise DrivetrainError("compare_dmf runs both flywheels: use dmf=False")
+        sides = []
+        for dmf in (False, True) if compare_dmf else (bool(self.settings.dmf),):
+            model, notes = time_model(loaded, chosen, speeds[0], engaged, dmf)
+            sides.append(simulation_of(loaded, model, spec, name, chosen, speeds, length, notes))
+        return SimulationPair(loaded.name, name, *sides) if compare_dmf else sides[0]

@@ -307,3 +307,54 @@ def test_network_built_driveline_refuses_config_studies() -> None:
     with pytest.raises(Exception, match="built from a Network"):
         line.check()
     assert line.campbell().speeds  # the engine defaults when there is no config
+
+
+# --- simulate -------------------------------------------------------------------------------
+
+
+def without_wall_time(document: Any) -> Any:
+    """``document`` without ``real_time_factor``, the one entry that depends on the machine."""
+    if isinstance(document, dict):
+        return {k: without_wall_time(v) for k, v in document.items() if k != "real_time_factor"}
+    if isinstance(document, list):
+        return [without_wall_time(v) for v in document]
+    return document
+
+
+def test_simulate_json_views_and_round_trip(tmp_path: Path) -> None:
+    from matplotlib.figure import Figure
+
+    args = ["simulate", ENGINE, "--rpm", "1800", "--duration", "0.3"]
+    got = cli_json(*args, out=tmp_path / "cli")
+    result = Line(ENGINE).simulate(rpm=1800.0, duration=0.3)
+    assert without_wall_time(got) == without_wall_time(result.to_dict())
+    assert result.to_dict()["kind"] == "simulate" and len(result.runs) == 1
+    columns = result.columns()
+    assert len(result.table().rows) == len(columns["mesh"]) > 0
+    run = result.runs[0]
+    for w, per_cycle in zip(run.wheels, columns["impacts_per_cycle"], strict=True):
+        f = run.firing_order * run.rpm / 60.0  # firing frequency [Hz]
+        assert per_cycle == pytest.approx((w.impacts_per_s + w.coast_impacts_per_s) / f)
+    names = [name for name, figure in result.figures() if isinstance(figure, Figure)]
+    assert names == ["backlash.png", "phase.png", "impacts.png", "spectrum.png"]
+    back = load(result.save(tmp_path / "sim.json"))
+    assert_same(result.runs, back.runs, "runs")
+    assert back.to_dict() == result.to_dict()
+    with pytest.raises(ResultsError, match="not saved"):
+        back.plot()
+
+
+def test_simulate_sweep_and_smf_dmf_pair(tmp_path: Path) -> None:
+    args = ["simulate", ENGINE, "--rpm", "1500:2100", "--points", "2", "--duration", "0.25"]
+    got = cli_json(*args, "--compare-dmf", out=tmp_path / "cli")
+    pair = Line(ENGINE).simulate(rpm=(1500.0, 2100.0, 2), duration=0.25, compare_dmf=True)
+    assert without_wall_time(got) == without_wall_time(pair.to_dict())
+    np.testing.assert_allclose(pair.smf.rpm, [1500.0, 2100.0])
+    rates = pair.columns()
+    assert list(rates) == ["rpm", *(f"impacts_per_cycle {k}" for k in pair.rates())]
+    # the DMF isolates the gearbox (paper Sec 3.3): fewer impacts at every speed
+    assert np.all(pair.dmf.impacts_per_cycle < pair.smf.impacts_per_cycle)
+    assert pair.plot().axes
+    back = load(pair.save(tmp_path / "pair.npz"))
+    assert_same(pair.smf.runs, back.smf.runs, "smf")
+    assert back.to_dict() == pair.to_dict()

@@ -32,9 +32,11 @@ from .common import (
     variant_tags,
 )
 from .engine import MAX_RPM, engine_of, firing, torque_harmonic
+from .views import results_run
 
 if TYPE_CHECKING:
     from ..analysis.time.model import TimeModel
+    from ..analysis.time.simulation import Simulation
     from ..analysis.time.study import RattleRun
 
 CSV_ROWS = 2000  # rows of the decimated time-history CSV
@@ -97,33 +99,20 @@ def compare_run(
     plots: bool = True,
 ) -> Run:
     """SMF and DMF over ``speeds``: impacts per firing cycle of all wheels, CSV, figure, JSON."""
-    payload: dict[str, Any] = {}
-    rates: dict[str, np.ndarray] = {}
-    shows = []
-    for variant in ("smf", "dmf"):
-        model, notes = time_model(loaded, scenario, speeds[0], engaged, variant == "dmf")
-        run = simulate_run(loaded, model, spec, name, scenario, speeds, duration, notes, False)
-        runs = run.payload.get("runs", [run.payload])
-        payload[variant] = run.payload
-        rates[f"{variant.upper()}: {model.system.name}"] = np.array(
-            [sum(w["impacts_per_cycle"] for w in r["wheels"]) for r in runs]
-        )
-        shows.append(run.show)
-    outputs = Outputs()
-    columns = {"rpm": speeds} | {f"impacts_per_cycle {k}": list(v) for k, v in rates.items()}
-    outputs.add("rattle_smf_vs_dmf.csv", csv_bytes(columns))
-    if plots:
-        from ..report.plots.time import contrast_figure
+    from ..analysis.time.simulation import SimulationPair
 
-        title = f"{loaded.name}: rattle in time, scenario {name!r}"
-        figure = contrast_figure(np.array(speeds), rates, title)
-        outputs.add("rattle_smf_vs_dmf.png", figure_bytes(figure))
+    sides = []
+    for dmf in (False, True):
+        model, notes = time_model(loaded, scenario, speeds[0], engaged, dmf)
+        sides.append(simulation_of(loaded, model, spec, name, scenario, speeds, duration, notes))
+    result = SimulationPair(loaded.name, name, *sides)
+    run = results_run(result, "rattle_smf_vs_dmf.csv", "rattle_smf_vs_dmf.png", plots)
 
     def show() -> None:
-        for item in shows:
-            item()
+        for side in sides:
+            _show(side)
 
-    return Run(outputs, payload, show)
+    return Run(run.outputs, run.payload, show)
 
 
 def pick_scenario(loaded: LoadedConfig, spec: Simulate, name: str | None) -> tuple[str, Scenario]:
@@ -260,6 +249,39 @@ def excitation(loaded: LoadedConfig, model: TimeModel, scenario: Scenario, rpm: 
     )
 
 
+def simulation_of(
+    loaded: LoadedConfig,
+    model: TimeModel,
+    spec: Simulate,
+    name: str,
+    scenario: Scenario,
+    speeds: list[float],
+    duration: float,
+    notes: list[str],
+) -> Simulation:
+    """Run ``scenario`` at every speed [rpm] for ``duration`` [s] and take the rattle metrics."""
+    from ..analysis.time.integrate import COMPILED
+    from ..analysis.time.kernel import available
+    from ..analysis.time.simulation import simulation
+    from ..analysis.time.study import rattle_run
+
+    engine, _ = engine_of(loaded)
+    fo = firing(engine)
+    notes = list(notes)
+    method = spec.method
+    if method == "auto":
+        method = COMPILED if available() else "RK45"
+        if method == "RK45":
+            notes.append("numba is not installed: scipy RK45 (slow; pip install numba)")
+    elif method == COMPILED and not available():
+        raise OptionError("simulate.method DP54-numba needs numba: pip install numba")
+    runs = []
+    for rpm in speeds:
+        ex = excitation(loaded, model, scenario, rpm)
+        runs.append(rattle_run(model, ex, name, fo, duration, spec.settle, method, spec.rtol))
+    return simulation(model.system.name, notes, spec.settle, runs)
+
+
 def simulate_run(
     loaded: LoadedConfig,
     model: TimeModel,
@@ -272,88 +294,31 @@ def simulate_run(
     plots: bool = True,
 ) -> Run:
     """Run every speed; stage the histories (one speed), metrics, plots and the JSON."""
-    from ..analysis.time.integrate import COMPILED
-    from ..analysis.time.kernel import available
-    from ..analysis.time.study import rattle_run
-
-    engine, _ = engine_of(loaded)
-    fo = firing(engine)
-    method = spec.method
-    if method == "auto":
-        method = COMPILED if available() else "RK45"
-        if method == "RK45":
-            notes.append("numba is not installed: scipy RK45 (slow; pip install numba)")
-    elif method == COMPILED and not available():
-        raise OptionError("simulate.method DP54-numba needs numba: pip install numba")
-    runs = []
-    for rpm in speeds:
-        ex = excitation(loaded, model, scenario, rpm)
-        runs.append(rattle_run(model, ex, name, fo, duration, spec.settle, method, spec.rtol))
+    result = simulation_of(loaded, model, spec, name, scenario, speeds, duration, notes)
     outputs = Outputs()
-    if len(runs) == 1:
-        run = runs[0]
-        payload: dict[str, Any] = {**run.to_dict(), "model": model.system.name, "notes": notes}
-        outputs.add("rattle.csv", csv_bytes(run.columns()))
+    if len(result.runs) == 1:
+        run = result.histories[0]
+        outputs.add("rattle.csv", csv_bytes(result.columns()))
         outputs.add("simulate.npz", history_npz(run))
         outputs.add("simulate.csv", csv_bytes(decimated(run)))
-        if plots and model.names_b:
-            for file, figure in run_figures(run):
+        if plots and result.backlash:
+            for file, figure in result.figures():
                 outputs.add(file, figure_bytes(figure))
     else:
-        payload = {
-            "scenario": name,
-            "model": model.system.name,
-            "integrator": runs[0].history.integrator,
-            "duration_s": runs[0].history.duration,
-            "settle_s": spec.settle,
-            "rpm": [r.rpm for r in runs],
-            "runs": [r.to_dict() for r in runs],
-            "notes": notes,
-        }
-        columns: dict[str, list[Any]] = {"rpm": []}
-        for r in runs:
-            view = r.columns()
-            columns["rpm"] += [r.rpm] * len(view["mesh"])
-            for key, values in view.items():
-                columns.setdefault(key, []).extend(values)
-        outputs.add("rattle_sweep.csv", csv_bytes(columns))
+        outputs.add("rattle_sweep.csv", csv_bytes(result.columns()))
         if plots:
-            from ..report.plots.time import contrast_figure
+            outputs.add("rattle_sweep.png", figure_bytes(result.plot()))
+    return Run(outputs, result.to_dict(), lambda: _show(result))
 
-            rate = np.array([sum(r.impacts_per_cycle(w) for w in r.wheels) for r in runs])
-            figure = contrast_figure(
-                np.array(speeds), {model.system.name: rate}, f"{model.system.name}: rattle"
-            )
-            outputs.add("rattle_sweep.png", figure_bytes(figure))
 
-    def show() -> None:
-        from ..report.tables import table
-
-        console = rich_console()
-        h = runs[0].history
-        console.print(
-            f"{model.system.name}: scenario {name!r}, {h.integrator}; {h.duration:g} s simulated, "
-            f"first {h.settle:g} s discarded; real-time factor {h.real_time_factor:.3g}"
-        )
-        for note in notes:
-            console.print(f"[dim]{note}[/dim]")
-        for r in runs:
-            c = r.columns()
-            view = {  # the CSV and JSON hold every metric; the table the main ones
-                "mesh": c["mesh"],
-                "wheel": c["dof"],
-                "drive/s": [f"{v:.0f}" for v in c["impacts_per_s"]],
-                "coast/s": [f"{v:.0f}" for v in c["coast_impacts_per_s"]],
-                "/cycle": [f"{v:.1f}" for v in c["impacts_per_cycle"]],
-                "v rms m/s": [f"{v:.3f}" for v in c["impact_velocity_rms_m_s"]],
-                "contact": [f"{v:.2f}" for v in c["contact_fraction"]],
-                "free": [f"{v:.2f}" for v in c["free_fraction"]],
-                "F std N": [f"{v:.0f}" for v in c["mesh_force_std_n"]],
-                "Iθ̈/T_d": [f"{v:.2f}" for v in c["linear_inertia_drag_ratio"]],
-            }
-            console.print(table(f"rattle at {r.rpm:g} rpm (steady part)", view))
-
-    return Run(outputs, payload, show)
+def _show(result: Simulation) -> None:
+    """The summary line, the notes and one table per speed."""
+    console = rich_console()
+    console.print(result.summary)
+    for note in result.notes:
+        console.print(f"[dim]{note}[/dim]")
+    for r in result.runs:
+        console.print(r.table())
 
 
 def history_npz(run: RattleRun) -> bytes:
@@ -385,34 +350,3 @@ def decimated(run: RattleRun) -> dict[str, Any]:
     for k, mesh in enumerate(h.model.names_b):
         columns[f"{mesh}_deflection_m"] = np.interp(grid, h.t, x[k])
     return columns
-
-
-def run_figures(run: RattleRun) -> list[tuple[str, Any]]:
-    """The four figures of one run (steady part)."""
-    from ..analysis.time.metrics import impacts, mesh_states, order_spectrum
-    from ..report.plots.time import (
-        backlash_figure,
-        impact_figure,
-        phase_figure,
-        spectrum_figure,
-    )
-
-    model = run.history.model
-    t, x, v, _, side = mesh_states(run.history)
-    b = model.backlash.half[:, None]
-    ratio = side[:, None] * x / b
-    names = [f"{m} ({w.dof})" for m, w in zip(model.names_b, run.wheels, strict=True)]
-    title = f"{model.system.name}, {run.rpm:g} rpm"
-    cycle = 2.0 * np.pi / (run.firing_order * run.history.excitation.speed)
-    last = t >= t[-1] - 4.0 * cycle
-    hits = []
-    for j in range(len(names)):
-        found = impacts(t, ratio[j] * b[j], side[j] * v[j], float(b[j, 0]))
-        hits.append((360.0 * ((found.times / cycle) % 1.0), found.speeds, found.drive))
-    orders, amps = order_spectrum(run.history, model.D_b)
-    return [
-        ("backlash.png", backlash_figure(t[last], ratio[:, last], names, title)),
-        ("phase.png", phase_figure(ratio[:, last], side[:, None] * v[:, last], names, title)),
-        ("impacts.png", impact_figure(hits, names, title)),
-        ("spectrum.png", spectrum_figure(orders, amps, names, title)),
-    ]

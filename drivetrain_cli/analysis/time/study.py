@@ -12,29 +12,42 @@ from typing import Any
 
 import numpy as np
 
+from ..results import ResultTable, serializable
 from .integrate import Excitation, TimeHistory, simulate
 from .metrics import WheelRattle, wheel_dof, wheel_rattle
 from .model import TimeModel
 
+serializable(WheelRattle)
 
+
+@serializable
 @dataclass(frozen=True)
-class RattleRun:
-    """Metrics of one steady run. ratio : mesh → linear I·|θ̈|/T_d [-] (NaN without drag)."""
+class RunMetrics:
+    """The metrics of one steady run, without its history (what results keep and save).
+
+    duration, settle : simulated and discarded time [s]; rpm : engine speed [rpm];
+    real_time_factor : wall time / simulated time [-]. ratio : mesh → linear I·|θ̈|/T_d [-].
+    """
 
     scenario: str
-    history: TimeHistory
+    integrator: str
+    duration: float
+    settle: float
+    rpm: float
+    real_time_factor: float
     wheels: tuple[WheelRattle, ...]
     ratio: dict[str, float]
     firing_order: float
-
-    @property
-    def rpm(self) -> float:
-        return self.history.excitation.rpm
 
     def impacts_per_cycle(self, wheel: WheelRattle) -> float:
         """Impacts on both flanks per firing cycle [-]."""
         f = self.firing_order * self.rpm / 60.0
         return (wheel.impacts_per_s + wheel.coast_impacts_per_s) / f
+
+    @property
+    def impacts_per_cycle_total(self) -> float:
+        """Impacts per firing cycle of all wheels together [-]."""
+        return sum(self.impacts_per_cycle(w) for w in self.wheels)
 
     def columns(self) -> dict[str, list[Any]]:
         """The tabular view (CSV and table), one row per backlash mesh, units in the names."""
@@ -54,16 +67,32 @@ class RattleRun:
             "linear_inertia_drag_ratio": [self.ratio.get(r.mesh, float("nan")) for r in w],
         }
 
+    def table(self) -> ResultTable:
+        """The main metrics as printed (the CSV and JSON hold them all)."""
+        c = self.columns()
+        view = {
+            "mesh": c["mesh"],
+            "wheel": c["dof"],
+            "drive/s": [f"{v:.0f}" for v in c["impacts_per_s"]],
+            "coast/s": [f"{v:.0f}" for v in c["coast_impacts_per_s"]],
+            "/cycle": [f"{v:.1f}" for v in c["impacts_per_cycle"]],
+            "v rms m/s": [f"{v:.3f}" for v in c["impact_velocity_rms_m_s"]],
+            "contact": [f"{v:.2f}" for v in c["contact_fraction"]],
+            "free": [f"{v:.2f}" for v in c["free_fraction"]],
+            "F std N": [f"{v:.0f}" for v in c["mesh_force_std_n"]],
+            "Iθ̈/T_d": [f"{v:.2f}" for v in c["linear_inertia_drag_ratio"]],
+        }
+        return ResultTable(f"rattle at {self.rpm:g} rpm (steady part)", view)
+
     def to_dict(self) -> dict[str, Any]:
         """The JSON of issue 13: scenario, integrator, durations and the per-wheel metrics."""
-        h = self.history
         return {
             "scenario": self.scenario,
-            "integrator": h.integrator,
-            "duration_s": h.duration,
-            "settle_s": h.settle,
+            "integrator": self.integrator,
+            "duration_s": self.duration,
+            "settle_s": self.settle,
             "rpm": self.rpm,
-            "real_time_factor": h.real_time_factor,
+            "real_time_factor": self.real_time_factor,
             "wheels": [
                 {
                     **r.to_dict(),
@@ -73,6 +102,48 @@ class RattleRun:
                 for r in self.wheels
             ],
         }
+
+
+@dataclass(frozen=True)
+class RattleRun:
+    """One steady run: its history and its metrics."""
+
+    scenario: str
+    history: TimeHistory
+    wheels: tuple[WheelRattle, ...]
+    ratio: dict[str, float]
+    firing_order: float
+
+    @property
+    def rpm(self) -> float:
+        return self.history.excitation.rpm
+
+    @property
+    def metrics(self) -> RunMetrics:
+        h = self.history
+        return RunMetrics(
+            self.scenario,
+            h.integrator,
+            h.duration,
+            h.settle,
+            self.rpm,
+            h.real_time_factor,
+            self.wheels,
+            dict(self.ratio),
+            self.firing_order,
+        )
+
+    def impacts_per_cycle(self, wheel: WheelRattle) -> float:
+        """Impacts on both flanks per firing cycle [-]."""
+        return self.metrics.impacts_per_cycle(wheel)
+
+    def columns(self) -> dict[str, list[Any]]:
+        """The tabular view (CSV and table), one row per backlash mesh, units in the names."""
+        return self.metrics.columns()
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON of issue 13: scenario, integrator, durations and the per-wheel metrics."""
+        return self.metrics.to_dict()
 
 
 def linear_ratio(model: TimeModel, ex: Excitation, firing_order: float) -> dict[str, float]:
