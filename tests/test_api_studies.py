@@ -358,3 +358,18 @@ def test_simulate_sweep_and_smf_dmf_pair(tmp_path: Path) -> None:
     back = load(pair.save(tmp_path / "pair.npz"))
     assert_same(pair.smf.runs, back.smf.runs, "smf")
     assert back.to_dict() == pair.to_dict()
+
+
+def test_rwd_has_no_transmission_for_gears_or_clutch_studies(tmp_path: Path) -> None:
+    """A network config: the API refuses as the CLI does, with the same message."""
+    from drivetrain_cli.errors import ConfigError
+
+    line = Line(RWD)
+    for study, args in ((line.gears, ["gears"]), (line.clutch_sweep, ["clutch-sweep"])):
+        with pytest.raises(ConfigError) as caught:
+            study()
+        cli = CliRunner().invoke(app, [args[0], RWD, "--out", str(tmp_path)])
+        assert cli.exit_code == 2 and caught.value.message in cli.stderr
+    network_only = Line(RWD)
+    network_only.loaded = None
+    assert network_only.sensitivity(2).to_dict() == Line(RWD).sensitivity(2).to_dict()
