@@ -10,8 +10,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from drivetrain_cli.cli import app
 from drivetrain_cli.analysis.clutch_results import shown_rows
+from drivetrain_cli.cli import app
 
 ROOT = Path(__file__).resolve().parents[1]
 
