@@ -1,14 +1,16 @@
 """Complex (state-space) modes of a non-proportionally damped driveline M·θ̈ + C·θ̇ + K·θ = T.
 
 With dampers on couplings, C is not diagonal in the undamped modes and the modes become complex
-(Ewins, Modal Testing, 2000, §2.7; Tisseur & Meerbergen, SIAM Review 43(2), 2001, §3.4). The
-rigid-body modes R carry no damping (C·R = 0: dampers sit on couplings, and modal damping spares
-rigid motion), so they separate exactly: θ = R·q_r + Φ·q with Φ the mass-normalised elastic modes,
+(Ewins, Modal Testing, 2000, §2.7; Tisseur & Meerbergen, SIAM Review 43(2), 2001, §3.4). Where
+the rigid-body modes R carry no damping (C·R = 0: dampers on couplings, and modal damping spares
+rigid motion), they separate exactly: θ = R·q_r + Φ·q with Φ the mass-normalised elastic modes,
 q̈_r = Rᵀ·T and q̈ + C̃·q̇ + Ω²·q = Φᵀ·T, where C̃ = Φᵀ·C·Φ + diag(2ζ·ω) [1/s].
 The elastic part is written first order, ẏ = S·y + [0; Φᵀ·T] with y = [q; q̇] and
 S = [[0, I], [−Ω², −C̃]] (2m × 2m), and S = V·diag(λ)·V⁻¹ is diagonalised once. Then
 λ_r = −ζ_r·ω_r ± i·ω_r·√(1 − ζ_r²): ω_r = |λ_r| [rad/s], ζ_r = −Re λ_r/|λ_r| [-], and the damped
-natural frequency is Im λ_r [rad/s] (Ewins Eq 2.83).
+natural frequency is Im λ_r [rad/s] (Ewins Eq 2.83). A damper to ground (road load, bearing
+drag) resists rigid motion, C·R ≠ 0: the rigid modes then join Φ with ω = 0, and each gives the
+roots 0 and a real negative one (a free body slowing down).
 """
 
 from __future__ import annotations
@@ -62,15 +64,19 @@ class DampedModes:
         }
 
 
-def damping_in_modal_coordinates(modal: ModalResult, damping: Damping | None) -> np.ndarray:
-    """(m, m) C̃ = Φᵀ·C·Φ + diag(2ζ·ω) [1/s] over the elastic modes Φ of ``modal``."""
+def damping_in_modal_coordinates(
+    modal: ModalResult, damping: Damping | None, start: int | None = None
+) -> np.ndarray:
+    """(m, m) C̃ = Φᵀ·C·Φ + diag(2ζ·ω) [1/s] over the modes Φ of ``modal`` from ``start`` on
+    (default: the elastic modes)."""
     system = modal.system
-    phi = modal.shapes[:, modal.n_rigid :]
+    start = modal.n_rigid if start is None else start
+    phi = modal.shapes[:, start:]
     C = system.C
     Ct = phi.T @ (C @ phi) if system.has_dampers else np.zeros((phi.shape[1],) * 2)
     if damping is not None:
-        zeta = damping_ratios(modal, damping)[modal.n_rigid :]
-        Ct = Ct + np.diag(2.0 * zeta * modal.omega[modal.n_rigid :])
+        zeta = damping_ratios(modal, damping)[start:]
+        Ct = Ct + np.diag(2.0 * zeta * modal.omega[start:])
     return 0.5 * (Ct + Ct.T)
 
 
@@ -83,16 +89,17 @@ def state_space_modes(modal: ModalResult, damping: Damping | None = None) -> Sta
     if modal.shapes.shape[1] != system.size:
         raise ModelError("complex modes need every mode of the system; solve without n_modes")
     r = modal.n_rigid
-    rigid, phi = modal.shapes[:, :r], modal.shapes[:, r:]
     if r and system.has_dampers:
+        rigid = modal.shapes[:, :r]
         leak = np.abs(system.C @ rigid).max()
         if leak > 1e-9 * max(np.abs(system.C).max(), np.finfo(float).tiny) * np.abs(rigid).max():
-            raise ModelError("the dampers resist a rigid-body motion; C·R must vanish")
+            r = 0  # a damper to ground resists rigid motion: the rigid modes join the states
+    rigid, phi = modal.shapes[:, :r], modal.shapes[:, r:]
     m = phi.shape[1]
     S = np.zeros((2 * m, 2 * m))
     S[:m, m:] = np.eye(m)
     S[m:, :m] = -np.diag(modal.omega[r:] ** 2)
-    S[m:, m:] = -damping_in_modal_coordinates(modal, damping)
+    S[m:, m:] = -damping_in_modal_coordinates(modal, damping, r)
     lam, V = np.linalg.eig(S)
     return StateSpaceModes(modal, lam, V, phi, rigid)
 

@@ -6,8 +6,9 @@ The spring group holding the largest share is the mode's *dominant group*; the m
 follows from the roles and the group's own words, never from a display string:
 
 * ``rigid``: a rigid-body mode (ω = 0).
-* ``surging``: the lowest elastic mode of a connected driveline with a ``vehicle`` role, the
-  powertrain swinging against the vehicle (in neutral nothing drives the vehicle, so none is).
+* ``surging``: the lowest elastic mode of a connected, free driveline (one rigid-body mode)
+  with a ``vehicle`` role, the powertrain swinging against the vehicle (in neutral nothing
+  drives the vehicle, so none is; a grounded driveline has no rigid-body mode and no surging).
 * ``clutch``: the dominant group is the clutch's: the group of the coupling the ``clutch`` role
   names (without that role, a group whose name holds the word "clutch"). Where the clutch leads
   no mode but the surging one (a stiff axle in a high gear), the modes in which it holds more
@@ -141,7 +142,10 @@ def characterise(
     if springs:
         np.add.at(by_group, [position[s.group] for s in springs], fractions)
     kinds = group_kinds(system)
-    surging = "vehicle" in system.roles and len(system.components()) == 1
+    # a free driveline only: with a spring to ground (a clamped end, a dynamometer) the
+    # lowest mode is not the powertrain swinging against a free vehicle
+    free = system.rigid_modes.shape[1] == 1
+    surging = "vehicle" in system.roles and len(system.components()) == 1 and free
     out = []
     for mode in range(omega.size):
         col = fractions[:, mode]

@@ -1,7 +1,8 @@
 """Eigenpairs of K·x = λ·M·x for :func:`~drivetrain_cli.analysis.modal.solve_modes`.
 
-Small models: the symmetric standard problem A = M^(-1/2)·K·M^(-1/2) (a diagonal M; a Cholesky
-factor M = L·Lᵀ otherwise) solved in full by LAPACK through numpy, so start-up stays free of scipy.
+Small models: the symmetric standard problem A = M^(-1/2)·K·M^(-1/2) (a diagonal M; the
+Cholesky factor M = L·Lᵀ otherwise, as the consistent mass of a distributed shaft gives) solved
+in full by LAPACK through numpy, so start-up stays free of scipy.
 Large models asking for a few modes: Lanczos in shift-invert mode on the sparse K, M
 (scipy.sparse.linalg.eigsh, ARPACK; Ericsson & Ruhe, Math. Comp. 35, 1980), which factorises
 K − σ·M once and finds the eigenvalues nearest σ. With σ < 0 below the semi-definite K's
@@ -25,26 +26,48 @@ def eigenpairs(system: System, n_modes: int | None = None) -> tuple[np.ndarray, 
     """
     n = system.size
     if n_modes is not None and n > SPARSE_ABOVE and n_modes < n // 4:
-        return _lowest(system, n_modes)
+        floor = _mass_floor(system)
+        if floor > 0.0:
+            return _lowest(system, n_modes, floor)
     if system.diagonal_mass:
         s = 1.0 / np.sqrt(np.diagonal(system.M))
         A = system.K * s[:, None] * s[None, :]
         A = 0.5 * (A + A.T)
         lam, Y = np.linalg.eigh(A)
         X = s[:, None] * Y
-    else:
-        Linv = np.linalg.inv(np.linalg.cholesky(system.M))
-        A = Linv @ system.K @ Linv.T
+    else:  # the consistent mass of distributed shafts: M = L·Lᵀ, A = L⁻¹·K·L⁻ᵀ
+        M = system.M.toarray() if hasattr(system.M, "toarray") else system.M
+        K = system.K.toarray() if hasattr(system.K, "toarray") else system.K
+        Linv = np.linalg.inv(np.linalg.cholesky(M))
+        A = Linv @ K @ Linv.T
         A = 0.5 * (A + A.T)
         lam, Y = np.linalg.eigh(A)
         X = Linv.T @ Y
     return lam, X, max(abs(float(lam[-1])), np.finfo(float).tiny)
 
 
-def _lowest(system: System, k: int) -> tuple[np.ndarray, np.ndarray, float]:
+def _mass_floor(system: System) -> float:
+    """Lower bound of λ_min(D^(-1/2)·M·D^(-1/2)) [-], D = diag(M): 1 for a diagonal M, else
+    1 − max_i Σ_(j≠i) |M_ij|/√(m_i·m_j) by Gershgorin's theorem (≤ 0: no bound)."""
+    if system.diagonal_mass:
+        return 1.0
+    import scipy.sparse as sp
+
+    M = sp.coo_matrix(system.M)
+    m = M.diagonal()
+    off = M.row != M.col
+    rows = np.zeros(system.size)
+    np.add.at(rows, M.row[off], np.abs(M.data[off]) / np.sqrt(m[M.row[off]] * m[M.col[off]]))
+    return float(1.0 - rows.max())
+
+
+def _lowest(system: System, k: int, floor: float = 1.0) -> tuple[np.ndarray, np.ndarray, float]:
     """The ``k`` lowest eigenpairs by shift-invert Lanczos; λ_max bounded by Gershgorin.
 
-    Gershgorin's theorem on M^(-1/2)·K·M^(-1/2) (M diagonal): λ_max ≤ max_i Σ_j |K_ij|/√(m_i·m_j).
+    Gershgorin's theorem on D^(-1/2)·K·D^(-1/2) with D = diag(M):
+    λ_max ≤ max_i Σ_j |K_ij|/√(m_i·m_j), divided by ``floor`` ≤ λ_min(D^(-1/2)·M·D^(-1/2))
+    when M is not diagonal (:func:`_mass_floor`; λ(K, M) ≤ λ_max(K̂)/λ_min(M̂) by the
+    Courant-Fischer theorem).
     σ = −10⁻⁸·that bound keeps K − σ·M positive definite and the lowest modes well separated
     after inversion. The start vector is fixed, so a run repeats bit for bit.
     """
@@ -56,7 +79,7 @@ def _lowest(system: System, k: int) -> tuple[np.ndarray, np.ndarray, float]:
     Kabs = abs(K).tocoo()
     rows = np.zeros(system.size)
     np.add.at(rows, Kabs.row, Kabs.data * s[Kabs.row] * s[Kabs.col])
-    bound = max(float(rows.max()), np.finfo(float).tiny)
+    bound = max(float(rows.max()) / floor, np.finfo(float).tiny)
     v0 = np.linspace(1.0, 2.0, system.size)
     lam, X = eigsh(K, k=k, M=M, sigma=-1e-8 * bound, which="LM", v0=v0)
     order = np.argsort(lam)

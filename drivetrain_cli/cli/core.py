@@ -11,8 +11,9 @@ from ..analysis import ModalResult, frequency_response, kinematic_ratios, solve_
 from ..analysis.complex_modes import damped_modes
 from ..analysis.peaks import resonance_peaks
 from ..config import LoadedConfig
+from ..config.network_elements import coupling_row
 from ..model import System
-from ..model.elements import GearMesh, Shaft, Weld
+from ..model.elements import Damper, GearMesh, Shaft, Weld
 from ..report.export import Outputs, csv_bytes, figure_bytes, npz_bytes
 from .common import (
     ConfigArg,
@@ -343,16 +344,24 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
 
         console = rich_console()
         members = {d: [] for d in system.dofs}
+        clamped = []
         for node, row in zip(system.nodes, system.T, strict=True):
-            members[system.dofs[int(np.flatnonzero(row)[0])]].append(node)
+            moving = np.flatnonzero(row)
+            if moving.size:
+                members[system.dofs[int(moving[0])]].append(node)
+            else:
+                clamped.append(node)
         labels = {i.name: i.label for i in network.inertias}
         engine = system.roles.get("engine", system.dofs[0])
         parts = len(system.components())
+        rigid = system.rigid_modes.shape[1]
+        grounded = f", grounded: {rigid} rigid-body mode(s)" if rigid < parts else ""
         count = len(loaded.warnings)
         warned = f", with {count} warning(s) on stderr" if count else ""
         console.print(
             table(
-                f"{loaded.path}: valid{warned}. {system.size} DOFs in {parts} connected part(s)",
+                f"{loaded.path}: valid{warned}. {system.size} DOFs in {parts} connected "
+                f"part(s){grounded}",
                 {
                     "DOF": list(system.dofs),
                     "label": [labels[d] for d in system.dofs],
@@ -366,9 +375,10 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
         )
         kinds, values = [], []
         for c in network.couplings:
-            if isinstance(c, Shaft):
-                kinds.append("shaft")
-                values.append(f"k = {c.stiffness:g} N·m/rad")
+            if isinstance(c, Shaft | Damper):
+                kind, value = coupling_row(c)
+                kinds.append(kind)
+                values.append(value)
             elif isinstance(c, GearMesh):
                 kinds.append("mesh")
                 stiff = "rigid" if c.rigid else f"k = {c.stiffness:g} N/m"
@@ -389,5 +399,8 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
             )
         )
         roles = ", ".join(f"{k} = {v}" for k, v in network.roles.items() if v)
-        for note in (*network.notes, f"roles: {roles}"):
+        held = [f"clamped to ground: {', '.join(clamped)}"] if clamped else []
+        drag = [f"{i.name}: c = {i.damping:g} N·m·s/rad" for i in network.inertias if i.damping]
+        held += [f"absolute damping (to ground): {'; '.join(drag)}"] if drag else []
+        for note in (*network.notes, *held, f"roles: {roles}"):
             console.print(note)

@@ -14,8 +14,9 @@ from dataclasses import replace
 
 from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
-from ..model.elements import Coupling
+from ..model.elements import GROUND, Coupling, Damper
 from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, with_dmf
+from .network_elements import NetVehicle, road_load_coupling, vehicle_model
 from .schema import DMF, DrivetrainConfig, NetworkSpec, Transmission
 
 NEUTRAL = {"N", "n", "neutral"}
@@ -199,8 +200,15 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
     fixed.append(Inertia("t", tm.vehicle.tire_inertia, "tires and rotors"))
     fixed.append(Inertia("od", 0.0, "final drive pinion"))
     couplings += meshes
+    tyres = tm.vehicle.tyres  # flexible tyres: the drive shafts end at the wheels t
+    if tyres is not None and not tm.vehicle.tire_inertia > 0.0:
+        raise ConfigError(
+            "flexible tyres need the wheels' inertia (tires and rotors) > 0 kg·m²",
+            field="transmission.vehicle.tire_inertia",
+        )
+    wheel = "v" if tyres is None else "t"
     couplings += [
-        Weld("tires", "v", "t"),
+        Weld("tires", "v", "t") if tyres is None else tyres.model("t", "v"),
         Weld("pinion", "o", "od"),
         GearMesh(
             "final drive",
@@ -213,8 +221,8 @@ def transmission_network(tm: Transmission, name: str, engaged: str | None = None
         ),
         Shaft("left joint", "d", "jl", left.joint_stiffness, group=SURGING),
         Shaft("right joint", "d", "jr", right.joint_stiffness, group=SURGING),
-        Shaft("left drive shaft", "jl", "v", left.shaft_stiffness, group=SURGING),
-        Shaft("right drive shaft", "jr", "v", right.shaft_stiffness, group=SURGING),
+        Shaft("left drive shaft", "jl", wheel, left.shaft_stiffness, group=SURGING),
+        Shaft("right drive shaft", "jr", wheel, right.shaft_stiffness, group=SURGING),
     ]
     watch = []
     for key in tm.watch:
@@ -251,16 +259,23 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
     names = [i.name for i in spec.inertias]
     seen: set[str] = set()
     for k, item in enumerate(spec.inertias):
-        if item.name in seen:
-            raise ConfigError(
-                f"duplicate DOF name {item.name!r}", field=f"network.inertias.{k}.name"
-            )
+        if item.name in seen or item.name == GROUND:
+            what = "is reserved for the fixed frame" if item.name == GROUND else "is a duplicate"
+            raise ConfigError(f"DOF name {item.name!r} {what}", field=f"network.inertias.{k}.name")
         seen.add(item.name)
+    inertias: list[Inertia] = []
     couplings: list[Coupling] = []
+    for k, item in enumerate(spec.inertias):
+        if isinstance(item, NetVehicle):
+            inertias += vehicle_model(item, spec.vehicle_speed, f"network.inertias.{k}")
+            road = road_load_coupling(item, spec.vehicle_speed)
+            couplings += [road] if road is not None else []
+        else:
+            inertias.append(Inertia(item.name, item.inertia, item.label, item.damping))
     used: set[str] = set()
     for k, c in enumerate(spec.couplings):
         for end, node in enumerate(c.between):
-            if node not in seen:
+            if node not in seen and node != GROUND:
                 raise ConfigError(
                     f"unknown DOF {node!r}; known DOFs: {', '.join(names)}",
                     field=f"network.couplings.{k}.between.{end}",
@@ -277,7 +292,18 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
             )
         used.add(label)
         if c.type == "shaft":
-            couplings.append(Shaft(label, a, b, c.stiffness, c.damping, c.group or label))
+            nodes, shafts = c.model(label, a, b)
+            inertias += nodes
+            couplings += shafts
+        elif c.type == "damper":
+            couplings.append(Damper(label, a, b, c.damping, c.group or label))
+        elif c.type == "tyre":
+            if spec.vehicle_speed is None:
+                raise ConfigError(
+                    "a tyre's slip damping C_x·r²/v needs network.vehicle_speed, e.g. '50 km/h'",
+                    field=f"network.couplings.{k}",
+                )
+            couplings.append(c.model(label, a, b, spec.vehicle_speed))
         elif c.type == "mesh":
             couplings.append(
                 GearMesh(
@@ -318,9 +344,8 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
             raise ConfigError(f"unknown DOF {w!r}", field=f"network.roles.watch.{k}")
     roles["watch"] = ",".join(roles_spec.watch)
     roles.setdefault("engine", names[0])
-    inertias = tuple(Inertia(i.name, i.inertia, i.label) for i in spec.inertias)
     try:
-        network = Network(name, inertias, tuple(couplings), roles)
+        network = Network(name, tuple(inertias), tuple(couplings), roles)
     except ModelError as exc:
         raise ConfigError(str(exc), field="network") from None
     if roles_spec.clutch is None:

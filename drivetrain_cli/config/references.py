@@ -16,6 +16,7 @@ from typing import Any
 
 from ..errors import ConfigError, ConfigWarning, ModelError
 from ..model import Network, assemble
+from ..model.elements import GROUND
 from .build import NEUTRAL, build_network, engaged_gear, general_network, transmission_network
 from .schema import DrivetrainConfig, NetworkSpec
 
@@ -238,7 +239,7 @@ def _network_names(spec: NetworkSpec, found: Findings) -> None:
     connected: set[str] = set()
     for k, c in enumerate(spec.couplings):
         for end, node in enumerate(c.between):
-            if node not in seen:
+            if node not in seen and node != GROUND:
                 found.error(
                     f"network.couplings.{k}.between.{end}",
                     f"unknown DOF {node!r}; known DOFs: {known}",

@@ -19,6 +19,14 @@ from pydantic import (
 
 from .checks import Check
 from .engine import Rattle
+from .network_elements import (
+    NetDamper,
+    NetNode,
+    NetShaft,
+    NetTyre,
+    TemplateTyres,
+    VehicleSpeed,
+)
 from .quantities import (
     Angle,
     Fraction,
@@ -151,6 +159,9 @@ class Axles(Strict):
 class Vehicle(Strict):
     inertia: InertiaQ = Field(description="vehicle inertia at the wheels, I_v")
     tire_inertia: InertiaOrZero = Field(0.0, description="tires and rotors, I_t")
+    tyres: TemplateTyres | None = Field(
+        None, description="flexible tyres between the wheels t and the vehicle (none: welded)"
+    )
 
 
 GearName = Annotated[str, Field(pattern=r"^[1-9][0-9]?$")]
@@ -202,21 +213,6 @@ class Transmission(Strict):
 # --- general network ----------------------------------------------------------------------------
 
 
-class NetInertia(Strict):
-    name: str = Field(pattern=r"^[A-Za-z_][A-Za-z0-9_.-]*$")
-    inertia: InertiaQ
-    label: str = ""
-
-
-class NetShaft(Strict):
-    type: Literal["shaft"]
-    name: str | None = None
-    between: tuple[str, str]
-    stiffness: TorsionalStiffness
-    damping: TorsionalDamping = 0.0
-    group: str | None = Field(None, description="name used to describe modes, e.g. 'clutch'")
-
-
 class NetMesh(Strict):
     type: Literal["mesh"]
     name: str | None = None
@@ -243,7 +239,9 @@ class NetWeld(Strict):
     between: tuple[str, str]
 
 
-NetCoupling = Annotated[NetShaft | NetMesh | NetWeld, Field(discriminator="type")]
+NetCoupling = Annotated[
+    NetShaft | NetMesh | NetWeld | NetDamper | NetTyre, Field(discriminator="type")
+]
 
 
 class Roles(Strict):
@@ -259,9 +257,12 @@ class Roles(Strict):
 
 
 class NetworkSpec(Strict):
-    inertias: list[NetInertia] = Field(min_length=1)
+    inertias: list[NetNode] = Field(min_length=1)
     couplings: list[NetCoupling] = Field(default_factory=list)
     roles: Roles = Roles()
+    vehicle_speed: VehicleSpeed | None = Field(
+        None, description="vehicle speed v for tyre slip damping and road load, e.g. '50 km/h'"
+    )
 
 
 # --- studies ------------------------------------------------------------------------------------

@@ -5,8 +5,10 @@ constraint transformation M = Tᵀ·J·T (Friswell et al., Dynamics of Rotating 
 inertias are reflected through the gear ratio squared. Each spring contributes k·d·dᵀ with d its
 deflection vector in DOF space: e_a − e_b for a shaft, Ra·e_a + Rb·e_b for a mesh (Eqs 13-19).
 
-Every row of T has one non-zero (a node moves with one DOF at its speed ratio), so Tᵀ·J·T is
-diagonal and each d has at most two non-zeros: assembly scatters them by index, O(springs + n).
+Every row of T has one non-zero (a node moves with one DOF at its speed ratio) or none (a node
+welded to ground, clamped), so Tᵀ·J·T is diagonal and each d has at most two non-zeros: assembly
+scatters them by index, O(springs + n). A shaft with its own inertia adds its element mass
+matrix, whose consistent form couples the shaft's end DOFs (M is then not diagonal).
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from itertools import pairwise
 import numpy as np
 
 from ..errors import ModelError
-from .elements import GearMesh, Shaft, is_rigid, ratio_b_over_a
+from .elements import GROUND, Coupling, Damper, GearMesh, Shaft, is_rigid, ratio_b_over_a
 from .network import Network
 
 DENSE_LIMIT = 2000
@@ -148,7 +150,10 @@ class System:
         if dof in self.dofs:
             return self.dofs.index(dof)
         if dof in self.nodes:
-            return int(np.flatnonzero(self._node_row(dof))[0])
+            row = np.flatnonzero(self._node_row(dof))
+            if not row.size:
+                raise ModelError(f"{dof!r} is clamped to ground: it does not move")
+            return int(row[0])
         raise ModelError(f"no DOF named {dof!r}; known DOFs: {', '.join(self.dofs)}")
 
     def selector(self, name: str) -> np.ndarray:
@@ -208,13 +213,15 @@ def rigid_kinematics(
     A rigid-body mode leaves every spring undeflected, d·φ = 0 (Friswell et al. 2010, §2.4).
     For a spring on two DOFs, vi·φi + vj·φj = 0 fixes the speed ratio φj/φi = −vi/vj, so a
     part whose springs all join two DOFs at consistent ratios has one mode in closed form, found
-    by a walk over its springs. A part with a spring on one DOF, on more than two (a condensed
-    model), or with ratios that disagree around a loop, gets the null space of its deflection
-    vectors from an SVD. Modes are scaled to φᵀ·M·φ = 1 [1/√(kg·m²)] with the largest entry
+    by a walk over its springs; a spring on one DOF (to ground) then holds the whole part, which
+    has no rigid-body mode. A part with a spring on more than two DOFs (a condensed model), or
+    with ratios that disagree around a loop, gets the null space of its deflection vectors from
+    an SVD. Modes are scaled to φᵀ·M·φ = 1 [1/√(kg·m²)] with the largest entry
     positive. ``mass`` is M's diagonal (n,) when M is diagonal, else M (n, n).
     """
     neighbours: list[list[tuple[int, float]]] = [[] for _ in range(n)]
     special = np.zeros(n, dtype=bool)  # DOFs of springs the closed form does not cover
+    grounded = np.zeros(n, dtype=bool)  # DOFs held by a spring on one DOF (to ground)
     for s in springs:
         idx = s.index
         if idx.size == 2:
@@ -222,6 +229,8 @@ def rigid_kinematics(
             vi, vj = s.values.tolist()
             neighbours[i].append((j, -vi / vj))
             neighbours[j].append((i, -vj / vi))
+        elif idx.size == 1:
+            grounded[idx] = True
         elif idx.size:
             special[idx] = True
             for i, j in pairwise(idx.tolist()):
@@ -255,6 +264,8 @@ def rigid_kinematics(
     for part, clean in zip(parts, found, strict=True):
         index = np.array(part)
         if clean and not special[index].any():
+            if grounded[index].any():
+                continue  # v·φ_i = 0 at a grounded DOF, and the fixed ratios carry φ = 0 over
             local = values[index][:, None]
         else:
             local = _null_space(springs, index)
@@ -291,21 +302,32 @@ def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndar
     """θ_node = T·θ_dof for the rigid couplings; DOF names are each group's first node.
 
     Returns T (n_nodes, n), the DOF names, and per node its DOF column and speed ratio (the one
-    non-zero of its row of T). Every rigid link is checked at once against the ratios found.
+    non-zero of its row of T). A node tied rigidly to :data:`GROUND` is clamped: column −1,
+    ratio 0, a zero row of T. Every rigid link between free nodes is checked at once against
+    the ratios found.
     """
     names = list(network.names)
-    index = {n: i for i, n in enumerate(names)}
+    ground = len(names)  # the fixed frame, a node of the walk that owns no DOF
+    index = {n: i for i, n in enumerate(names)} | {GROUND: ground}
     links = [(index[c.a], index[c.b], ratio_b_over_a(c)) for c in network.couplings if is_rigid(c)]
-    column = np.full(len(names), -1)
-    value = np.ones(len(names))
+    column = np.full(ground + 1, -1)
+    value = np.ones(ground + 1)
+    clamped = np.zeros(ground + 1, dtype=bool)
     masters: list[int] = []
     if links:
         rigid: dict[int, list[tuple[int, float]]] = {}
         for a, b, r in links:
             rigid.setdefault(a, []).append((b, r))
             rigid.setdefault(b, []).append((a, 1.0 / r))
+        clamped[ground] = True
+        queue = deque([ground])
+        while queue:  # everything rigidly tied to ground is clamped
+            for j, _ in rigid.get(queue.popleft(), ()):
+                if not clamped[j]:
+                    clamped[j] = True
+                    queue.append(j)
         for start in range(len(names)):
-            if column[start] >= 0:
+            if column[start] >= 0 or clamped[start]:
                 continue
             column[start] = len(masters)
             masters.append(start)
@@ -320,7 +342,7 @@ def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndar
         a, b, r = (np.array(v) for v in zip(*links, strict=True))
         forward = np.isclose(value[b], value[a] * r, rtol=RATIO_RTOL)
         backward = np.isclose(value[a], value[b] / r, rtol=RATIO_RTOL)
-        bad = np.flatnonzero(~(forward & backward))
+        bad = np.flatnonzero(~(forward & backward) & ~clamped[a])
         if bad.size:
             k = int(bad[0])
             node = names[int(b[k]) if not forward[k] else int(a[k])]
@@ -328,25 +350,93 @@ def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndar
                 f"rigid links lock {node!r}: two rigid paths give it different speed "
                 "ratios; make one of the meshes flexible or remove a weld"
             )
+        value[clamped] = 0.0
     else:
-        column = np.arange(len(names))
+        column[:ground] = np.arange(len(names))
         masters = list(range(len(names)))
-    T = _matrix(len(names), len(masters), np.arange(len(names)), column, value)
+    column, value = column[:ground], value[:ground]
+    free = np.flatnonzero(column >= 0)
+    T = _matrix(len(names), len(masters), free, column[free], value[free])
     return T, [names[m] for m in masters], column, value
 
 
 def assemble(network: Network) -> System:
     """Build M, K, C of ``network`` (paper Eqs 1-19 for the transmission template).
 
-    M = Tᵀ·J·T is diagonal, M_cc = Σ J·t² over the nodes of DOF c [kg·m²]; K = Σ k·d·dᵀ and
-    C = Σ c·d·dᵀ are scattered from the two entries of each d (C only if a coupling has a damper).
+    M = Tᵀ·J·T + Σ Tᵀ·M_e·T: the disks' M_cc = Σ J·t² over the nodes of DOF c [kg·m²], plus each
+    shaft element's own mass matrix M_e (:meth:`Shaft.mass_matrix`), which is not diagonal for the
+    consistent mass. K = Σ k·d·dᵀ and C = Σ c·d·dᵀ are scattered from the entries of each d (an
+    end at ground or clamped contributes nothing); C also takes the dampers and each disk's
+    absolute damping c·t² (C only if some damping is non-zero).
     """
     T, dofs, column, ratio = _constraint_matrix(network)
     n = len(dofs)
+    if n == 0:
+        raise ModelError("every inertia is clamped to ground; nothing is left to move")
     index = {name: i for i, name in enumerate(network.names)}
+    free = column >= 0
     J = np.array([i.inertia for i in network.inertias])
     diagonal = np.zeros(n)
-    np.add.at(diagonal, column, ratio * (J * ratio))
+    np.add.at(diagonal, column[free], (ratio * (J * ratio))[free])
+
+    def free_ends(c: Coupling, ta: float, tb: float) -> list[tuple[int, float]]:
+        """(DOF column, coefficient·speed ratio) of each end of ``c`` that moves."""
+        out = []
+        for node, t in ((c.a, ta), (c.b, tb)):
+            i = index.get(node, -1)
+            if i >= 0 and column[i] >= 0:
+                out.append((int(column[i]), t * ratio[i]))
+        return out
+
+    def ends(c: Coupling, ta: float, tb: float) -> tuple[np.ndarray, np.ndarray, tuple]:
+        """(index, values) of d in DOF space and (ca, cb, va, vb) for the scatter."""
+        out = free_ends(c, ta, tb)
+        if not out:
+            return _EMPTY_I, _EMPTY_F, (0, 0, 0.0, 0.0)
+        if len(out) == 1 or out[0][0] == out[1][0]:
+            # both ends in one DOF: the terms cancel to round-off when tied rigidly
+            total = sum(t for _, t in out)
+            if len(out) == 2 and abs(total) <= 1e-12 * (abs(out[0][1]) + abs(out[1][1])):
+                total = 0.0
+            c0 = out[0][0]
+            idx, val = (np.array([c0]), np.array([total])) if total else (_EMPTY_I, _EMPTY_F)
+            return idx, val, (c0, c0, total, 0.0)
+        (ca, va), (cb, vb) = out
+        if ca < cb:
+            return np.array([ca, cb]), np.array([va, vb]), (ca, cb, va, vb)
+        return np.array([cb, ca]), np.array([vb, va]), (ca, cb, va, vb)
+
+    springs: list[Spring] = []
+    spring_entries, damper_entries, dampings = [], [], []
+    mass_rows: list[int] = []
+    mass_cols: list[int] = []
+    mass_vals: list[float] = []
+    for c in network.couplings:
+        if is_rigid(c):
+            continue
+        if isinstance(c, Damper):
+            _, _, entry = ends(c, 1.0, -1.0)
+            damper_entries.append(entry)
+            dampings.append(c.damping)
+            continue
+        assert isinstance(c, Shaft | GearMesh) and c.stiffness is not None
+        mesh = isinstance(c, GearMesh)
+        idx, val, entry = ends(c, c.radius_a, c.radius_b) if mesh else ends(c, 1.0, -1.0)
+        spring_entries.append(entry)
+        element = "mesh" if mesh else "shaft"
+        springs.append(
+            Spring(c.name, c.group or c.name, c.stiffness, c.damping, idx, val, n, element)
+        )
+        if isinstance(c, Shaft) and c.inertia > 0.0:
+            on, off = c.mass_matrix()
+            moving = free_ends(c, 1.0, 1.0)
+            for p, (i, ti) in enumerate(moving):
+                for q, (j, tj) in enumerate(moving):
+                    mass_rows.append(i)
+                    mass_cols.append(j)
+                    mass_vals.append((on if p == q else off) * ti * tj)
+    if mass_rows:
+        np.add.at(diagonal, mass_rows, np.where(np.equal(mass_rows, mass_cols), mass_vals, 0.0))
     for name, m in zip(dofs, diagonal, strict=True):
         if not m > 0.0:
             raise ModelError(
@@ -356,39 +446,32 @@ def assemble(network: Network) -> System:
     # cond₂ of a diagonal positive M is the ratio of its extreme entries (Golub & Van Loan §2.7)
     if diagonal.max() > 1e14 * diagonal.min():
         raise ModelError("the mass matrix is numerically singular (condition number > 1e14)")
-    M = _matrix(n, n, np.arange(n), np.arange(n), diagonal)
+    off = [k for k in range(len(mass_rows)) if mass_rows[k] != mass_cols[k] and mass_vals[k]]
+    if off:  # the consistent mass of shaft elements couples their end DOFs
+        rows = np.concatenate([np.arange(n), np.take(mass_rows, off)])
+        cols = np.concatenate([np.arange(n), np.take(mass_cols, off)])
+        M = _matrix(n, n, rows, cols, np.concatenate([diagonal, np.take(mass_vals, off)]))
+    else:
+        M = _matrix(n, n, np.arange(n), np.arange(n), diagonal)
 
-    flexible = [c for c in network.couplings if not is_rigid(c)]
-    springs: list[Spring] = []
-    entries = np.zeros((len(flexible), 4))  # ca, cb, va, vb
-    for k, c in enumerate(flexible):
-        assert isinstance(c, Shaft | GearMesh) and c.stiffness is not None
-        a, b = index[c.a], index[c.b]
-        if isinstance(c, GearMesh):
-            ta, tb = c.radius_a * ratio[a], c.radius_b * ratio[b]
-        else:
-            ta, tb = ratio[a], -ratio[b]
-        ca, cb = int(column[a]), int(column[b])
-        if ca == cb:  # both ends in one DOF: the terms cancel to round-off when tied rigidly
-            total = ta + tb
-            if abs(total) <= 1e-12 * (abs(ta) + abs(tb)):
-                total = 0.0
-            idx, val = (np.array([ca]), np.array([total])) if total else (_EMPTY_I, _EMPTY_F)
-            ta, tb = total, 0.0
-        elif ca < cb:
-            idx, val = np.array([ca, cb]), np.array([ta, tb])
-        else:
-            idx, val = np.array([cb, ca]), np.array([tb, ta])
-        entries[k] = (ca, cb, ta, tb)
-        element = "mesh" if isinstance(c, GearMesh) else "shaft"
-        springs.append(
-            Spring(c.name, c.group or c.name, c.stiffness, c.damping, idx, val, n, element)
-        )
+    entries = np.array(spring_entries, dtype=float).reshape(-1, 4)
     stiffness = np.array([s.stiffness for s in springs])
-    damping = np.array([s.damping for s in springs])
     K = _scatter(n, entries, stiffness)
-    dampers = any(s.damping != 0.0 and s.index.size for s in springs)  # C ≠ 0 exactly then
-    C = _scatter(n, entries, damping) if dampers else _matrix(n, n, _EMPTY_I, _EMPTY_I, _EMPTY_F)
+    absolute = np.array([i.damping for i in network.inertias]) * free
+    dampers = (
+        any(s.damping != 0.0 and s.index.size for s in springs)
+        or any(d and (e[2] or e[3]) for d, e in zip(dampings, damper_entries, strict=True))
+        or bool(np.any(absolute))
+    )  # C ≠ 0 exactly then
+    if dampers:
+        all_entries = np.array(spring_entries + damper_entries, dtype=float).reshape(-1, 4)
+        coefficients = np.concatenate([[s.damping for s in springs], dampings])
+        C = _scatter(n, all_entries, coefficients)
+        if np.any(absolute):
+            where = np.flatnonzero(absolute)
+            C = C + _matrix(n, n, column[where], column[where], absolute[where] * ratio[where] ** 2)
+    else:
+        C = _matrix(n, n, _EMPTY_I, _EMPTY_I, _EMPTY_F)
     return System(
         name=network.name,
         dofs=tuple(dofs),
@@ -400,7 +483,7 @@ def assemble(network: Network) -> System:
         springs=tuple(springs),
         roles=dict(network.roles),
         renamed=dict(network.renamed),
-        known=_Known(diagonal_mass=True, dampers=dampers),
+        known=_Known(diagonal_mass=not off, dampers=dampers),
     )
 
 

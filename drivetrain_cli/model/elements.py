@@ -1,11 +1,19 @@
 """Elements of a torsional network: inertias and the couplings between them.
 
-Units are SI throughout: kg·m², N·m/rad, N/m, m, N·m·s/rad.
+Units are SI throughout: kg·m², N·m/rad, N/m, m, N·m·s/rad. Any coupling may end at
+:data:`GROUND`, the fixed reference frame (θ = 0): a spring or damper to ground, a weld to ground
+(a clamped end).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
+
+GROUND = "ground"
+"""Reserved DOF name of the fixed frame; no inertia may take it."""
+
+MassModel = Literal["consistent", "lumped"]
 
 
 @dataclass(frozen=True)
@@ -14,11 +22,14 @@ class Inertia:
 
     name : DOF name, e.g. ``"f"``. label : long description for tables.
     inertia : polar mass moment of inertia [kg·m²].
+    damping : absolute viscous damping to ground [N·m·s/rad] (bearing drag, windage): the torque
+    −c·θ̇ on the disk, the term c of its own diagonal entry of C.
     """
 
     name: str
     inertia: float
     label: str = ""
+    damping: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -26,6 +37,10 @@ class Shaft:
     """Torsional spring (and optional dashpot) between DOFs ``a`` and ``b``.
 
     stiffness [N·m/rad]; damping [N·m·s/rad]. Potential energy ½·k·(θa - θb)².
+    inertia : the shaft's own polar inertia ρ·J·L [kg·m²] (0: massless). Its kinetic energy is
+    spread over the two ends by the consistent element mass matrix (ρJL/6)·[[2, 1], [1, 2]]
+    (Friswell et al., Dynamics of Rotating Machines, 2010, §5.2, the linear shape functions of
+    a torsional rod) or, with ``mass="lumped"``, by ½·ρJL at each end.
     """
 
     name: str
@@ -34,6 +49,61 @@ class Shaft:
     stiffness: float
     damping: float = 0.0
     group: str = ""
+    inertia: float = 0.0
+    mass: MassModel = "consistent"
+
+    def mass_matrix(self) -> tuple[float, float]:
+        """(diagonal, off-diagonal) entries of the 2×2 element mass matrix [kg·m²]."""
+        if self.mass == "lumped":
+            return 0.5 * self.inertia, 0.0
+        return self.inertia / 3.0, self.inertia / 6.0
+
+
+def tyre_slip_damping(slip_stiffness: float, radius: float, speed: float) -> float:
+    """Torsional damping of a rolling tyre [N·m·s/rad] from its longitudinal slip stiffness.
+
+    The linearised longitudinal force is F_x = C_x·κ with the practical slip
+    κ = (Ω·r − v)/v (Pacejka, Tire and Vehicle Dynamics, 3rd ed., 2012, §1.2 Eq 1.2 and the
+    linear range of §7.2, F_x ≈ C_Fκ·κ). A change of wheel speed δΩ gives δF_x = C_x·r·δΩ/v, so
+    the torque about the wheel centre is δT = −(C_x·r²/v)·δΩ: c = C_x·r²/v, with C_x [N per unit
+    slip], r the rolling radius [m] and v the vehicle speed [m/s].
+    """
+    return slip_stiffness * radius**2 / speed
+
+
+@dataclass(frozen=True)
+class Tyre(Shaft):
+    """A tyre between a wheel and the vehicle: a :class:`Shaft` whose stiffness is the carcass's
+    torsional stiffness [N·m/rad] and whose damping is the slip damping C_x·r²/v [N·m·s/rad]
+    (:func:`tyre_slip_damping`), for ``slip_stiffness`` C_x [N], ``radius`` r [m] and
+    ``speed`` v [m/s]."""
+
+    slip_stiffness: float = 0.0
+    radius: float = 0.0
+    speed: float = 0.0
+
+
+@dataclass(frozen=True)
+class Damper:
+    """A pure viscous damper between ``a`` and ``b`` (or ground): torque c·(θ̇a − θ̇b),
+    damping c [N·m·s/rad]. It adds c·d·dᵀ to C and nothing to K."""
+
+    name: str
+    a: str
+    b: str
+    damping: float
+    group: str = ""
+
+
+def road_load_damping(f1: float, f2: float, speed: float, radius: float) -> float:
+    """Road load linearised at the vehicle speed, referred to the wheels [N·m·s/rad].
+
+    The coast-down road-load law F(v) = F0 + F1·v + F2·v² (SAE J2263, Road Load Measurement
+    Using Onboard Anemometry and Coastdown Techniques, 2008, §3) has the slope
+    dF/dv = F1 + 2·F2·v [N·s/m]; a wheel of radius r turns at Ω = v/r, so the torque −r·δF acts
+    as a damper to ground c = (F1 + 2·F2·v)·r². f1 [N·s/m], f2 [N·s²/m²], speed [m/s], r [m].
+    """
+    return (f1 + 2.0 * f2 * speed) * radius**2
 
 
 @dataclass(frozen=True)
@@ -72,11 +142,11 @@ class Weld:
     group: str = ""
 
 
-Coupling = Shaft | GearMesh | Weld
+Coupling = Shaft | GearMesh | Weld | Damper
 
 
 def is_rigid(coupling: Coupling) -> bool:
-    """True for couplings that are kinematic constraints rather than springs."""
+    """True for couplings that are kinematic constraints rather than springs or dampers."""
     return isinstance(coupling, Weld) or (isinstance(coupling, GearMesh) and coupling.rigid)
 
 

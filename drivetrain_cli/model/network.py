@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from ..errors import ModelError
-from .elements import Coupling, GearMesh, Inertia, Shaft
+from .elements import GROUND, Coupling, Damper, GearMesh, Inertia, Shaft
 
 
 def tagged(name: str, tag: str) -> str:
@@ -19,7 +19,8 @@ def tagged(name: str, tag: str) -> str:
 
 @dataclass(frozen=True)
 class Network:
-    """Named inertias joined by shafts, gear meshes and welds.
+    """Named inertias joined by shafts, gear meshes, welds and dampers; any coupling may end at
+    :data:`~.elements.GROUND`, the fixed frame.
 
     ``roles`` names the DOFs that analyses look for: ``engine`` (excitation and the engine side of
     rattle criteria), ``flywheel`` (the inertia a DMF replaces), ``gearbox`` (input shaft),
@@ -47,16 +48,20 @@ class Network:
             if name in seen:
                 raise ModelError(f"duplicate DOF name {name!r}")
             seen.add(name)
+        if GROUND in seen:
+            raise ModelError(f"{GROUND!r} is reserved for the fixed frame; rename that inertia")
         for inertia in self.inertias:
             if not inertia.inertia >= 0.0 or inertia.inertia == float("inf"):
                 raise ModelError(f"inertia {inertia.name!r} must be finite and >= 0")
+            if not (math.isfinite(inertia.damping) and inertia.damping >= 0.0):
+                raise ModelError(f"inertia {inertia.name!r}: damping must be finite and >= 0")
         coupling_names: set[str] = set()
         for c in self.couplings:
             if c.name in coupling_names:
                 raise ModelError(f"duplicate coupling name {c.name!r}")
             coupling_names.add(c.name)
             for end in (c.a, c.b):
-                if end not in seen:
+                if end not in seen and end != GROUND:
                     raise ModelError(
                         f"coupling {c.name!r} refers to unknown DOF {end!r}; "
                         f"known DOFs: {', '.join(names)}"
@@ -96,6 +101,8 @@ def _check_values(c: Coupling) -> None:
     positive: list[tuple[str, float | None]] = []
     if isinstance(c, Shaft):
         positive.append(("stiffness [N·m/rad]", c.stiffness))
+        if not (math.isfinite(c.inertia) and c.inertia >= 0.0):
+            raise ModelError(f"coupling {c.name!r}: inertia must be finite and >= 0")
     elif isinstance(c, GearMesh):
         positive += [("radius_a [m]", c.radius_a), ("radius_b [m]", c.radius_b)]
         if c.stiffness is not None:
@@ -106,3 +113,5 @@ def _check_values(c: Coupling) -> None:
     damping = getattr(c, "damping", 0.0)
     if not (math.isfinite(damping) and damping >= 0.0):
         raise ModelError(f"coupling {c.name!r}: damping must be finite and >= 0, got {damping}")
+    if isinstance(c, Damper) and not damping > 0.0:
+        raise ModelError(f"damper {c.name!r}: damping must be > 0 N·m·s/rad, got {damping}")

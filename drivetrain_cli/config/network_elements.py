@@ -1,0 +1,258 @@
+"""Config sections of the network elements beyond disks, massless shafts, meshes and welds.
+
+Shafts from geometry and distributed shafts (:mod:`drivetrain_cli.model.shaft`), dampers, tyres
+and the vehicle as an inertia m·r² with its road load (:mod:`drivetrain_cli.model.elements`).
+Any coupling may end at ``ground``, the fixed frame. Each class converts itself to model
+elements; :func:`~drivetrain_cli.config.build.general_network` calls them.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+
+from ..errors import ConfigError
+from ..model.elements import (
+    GROUND,
+    Coupling,
+    Damper,
+    GearMesh,
+    Inertia,
+    Shaft,
+    Tyre,
+    road_load_damping,
+    tyre_slip_damping,
+)
+from ..model.shaft import distributed_shaft, polar_moment, shaft_stiffness
+from .quantities import (
+    InertiaQ,
+    Length,
+    LinearDamping,
+    TorsionalDamping,
+    TorsionalStiffness,
+    _quantity,
+)
+
+DOF_NAME = r"^[A-Za-z_][A-Za-z0-9_.-]*$"
+
+Force = _quantity("force", positive=True)
+Mass = _quantity("mass", positive=True)
+Pressure = _quantity("pressure", positive=True)
+Density = _quantity("density", positive=True)
+VehicleSpeed = _quantity("speed", positive=True)
+QuadraticDamping = _quantity("quadratic_damping", positive=False)
+LengthOrZero = _quantity("length", positive=False)
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+class NetInertia(_Strict):
+    """A rigid disk of the network."""
+
+    name: str = Field(pattern=DOF_NAME)
+    inertia: InertiaQ
+    label: str = ""
+    damping: TorsionalDamping = Field(
+        0.0, description="absolute viscous damping to ground, bearing and windage losses"
+    )
+
+
+class RoadLoad(_Strict):
+    """Coast-down road-load law F(v) = F0 + F1·v + F2·v² (SAE J2263), linearised at the
+    vehicle speed: a damper to ground c = (F1 + 2·F2·v)·r² [N·m·s/rad]; F0 adds no damping."""
+
+    f1: LinearDamping = Field(0.0, description="linear coefficient F1 of the road-load law")
+    f2: QuadraticDamping = Field(0.0, description="quadratic (aerodynamic) coefficient F2")
+
+
+class NetVehicle(_Strict):
+    """The vehicle as an inertia m·r² referred to the driven wheels [kg·m²]."""
+
+    type: Literal["vehicle"]
+    name: str = Field(pattern=DOF_NAME)
+    mass: Mass = Field(description="vehicle mass m")
+    wheel_radius: Length = Field(description="rolling radius r of the driven wheels")
+    label: str = "vehicle"
+    damping: TorsionalDamping = Field(0.0, description="absolute viscous damping to ground")
+    road_load: RoadLoad | None = Field(
+        None, description="linearised road load, a damper to ground (needs vehicle_speed)"
+    )
+
+    @property
+    def inertia(self) -> float:
+        """m·r² [kg·m²]: the vehicle's translational kinetic energy ½·m·(Ω·r)² at the wheels."""
+        return self.mass * self.wheel_radius**2
+
+
+def _node_kind(value: object) -> str:
+    kind = value.get("type") if isinstance(value, dict) else getattr(value, "type", None)
+    return "vehicle" if kind == "vehicle" else "disk"
+
+
+NetNode = Annotated[
+    Annotated[NetInertia, Tag("disk")] | Annotated[NetVehicle, Tag("vehicle")],
+    Discriminator(_node_kind),
+]
+
+
+class NetShaft(_Strict):
+    """A torsional spring: a stiffness, or the geometry of a uniform tube (k = G·J/L); with a
+    density and a number of elements, a distributed shaft whose own inertia ρ·J·L is spread
+    over its internal nodes ``<name>.1 … <name>.(n−1)``."""
+
+    type: Literal["shaft"]
+    name: str | None = None
+    between: tuple[str, str]
+    stiffness: TorsionalStiffness | None = Field(None, description="or give the geometry")
+    length: Length | None = Field(None, description="length L")
+    outer_diameter: Length | None = Field(None, description="outer diameter Do")
+    inner_diameter: LengthOrZero = Field(0.0, description="inner diameter Di (0: solid)")
+    shear_modulus: Pressure | None = Field(None, description="shear modulus G, e.g. '80 GPa'")
+    density: Density | None = Field(None, description="density ρ: makes the shaft distributed")
+    elements: Annotated[int, Field(ge=1, le=10_000)] | None = Field(
+        None, description="number of shaft elements of a distributed shaft"
+    )
+    mass: Literal["consistent", "lumped"] = Field(
+        "consistent", description="element mass matrix: consistent ρJL/6·[[2,1],[1,2]] or lumped"
+    )
+    damping: TorsionalDamping = 0.0
+    group: str | None = Field(None, description="name used to describe modes, e.g. 'clutch'")
+
+    @model_validator(mode="after")
+    def _one_form(self) -> NetShaft:
+        geometry = {"length": self.length, "outer_diameter": self.outer_diameter}
+        geometry["shear_modulus"] = self.shear_modulus
+        given = [k for k, v in geometry.items() if v is not None]
+        if self.stiffness is not None and given:
+            raise ValueError(f"give a stiffness or the geometry, not both (also gave {given[0]})")
+        if self.stiffness is None and len(given) < 3:
+            missing = ", ".join(k for k, v in geometry.items() if v is None)
+            raise ValueError(f"a shaft needs a stiffness, or its geometry: missing {missing}")
+        if self.outer_diameter is not None and not self.inner_diameter < self.outer_diameter:
+            raise ValueError("inner_diameter must be smaller than outer_diameter")
+        if (self.density is None) != (self.elements is None):
+            raise ValueError("a distributed shaft needs both 'density' and 'elements'")
+        if self.density is not None and self.stiffness is not None:
+            raise ValueError("a distributed shaft is given by its geometry, not a stiffness")
+        return self
+
+    def model(self, label: str, a: str, b: str) -> tuple[tuple[Inertia, ...], tuple[Shaft, ...]]:
+        """Internal nodes and shaft elements (one massless shaft without a density)."""
+        group = self.group or label
+        if self.stiffness is not None:
+            return (), (Shaft(label, a, b, self.stiffness, self.damping, group),)
+        assert self.length and self.outer_diameter and self.shear_modulus
+        do, di = self.outer_diameter, self.inner_diameter
+        k = shaft_stiffness(self.length, do, di, self.shear_modulus)
+        if self.density is None or self.elements is None:
+            return (), (Shaft(label, a, b, k, self.damping, group),)
+        own = self.density * polar_moment(self.outer_diameter, self.inner_diameter) * self.length
+        return distributed_shaft(
+            label,
+            a,
+            b,
+            stiffness=k,
+            inertia=own,
+            elements=self.elements,
+            mass=self.mass,
+            damping=self.damping,
+            group=group,
+        )
+
+
+class NetDamper(_Strict):
+    """A pure viscous damper [N·m·s/rad] between two DOFs or a DOF and ground."""
+
+    type: Literal["damper"]
+    name: str | None = None
+    between: tuple[str, str]
+    damping: TorsionalDamping = Field(description="viscous damping c, torque c·(θ̇a − θ̇b)")
+    group: str | None = None
+
+
+class NetTyre(_Strict):
+    """A tyre between a wheel and the vehicle: the carcass's torsional stiffness, and the slip
+    damping C_x·r²/v at the network's ``vehicle_speed`` (Pacejka 2012, §7.2)."""
+
+    type: Literal["tyre"]
+    name: str | None = None
+    between: tuple[str, str]
+    stiffness: TorsionalStiffness = Field(description="torsional stiffness of the tyre carcass")
+    slip_stiffness: Force = Field(description="longitudinal slip stiffness C_x [N per unit slip]")
+    radius: Length = Field(description="rolling radius r")
+    group: str | None = None
+
+    def model(self, label: str, a: str, b: str, speed: float) -> Tyre:
+        c = tyre_slip_damping(self.slip_stiffness, self.radius, speed)
+        return Tyre(
+            label,
+            a,
+            b,
+            self.stiffness,
+            c,
+            self.group or "tyres",
+            slip_stiffness=self.slip_stiffness,
+            radius=self.radius,
+            speed=speed,
+        )
+
+
+class TemplateTyres(_Strict):
+    """Flexible tyres of the template (``transmission.vehicle.tyres``): each driven tyre's
+    carcass stiffness and slip stiffness; both tyres act in parallel between the wheels ``t``
+    (``tire_inertia``) and the vehicle ``v``, replacing the weld of the rigid-tyre template."""
+
+    stiffness: TorsionalStiffness = Field(description="torsional stiffness of one tyre")
+    slip_stiffness: Force = Field(description="longitudinal slip stiffness C_x of one tyre")
+    radius: Length = Field(description="rolling radius r")
+    vehicle_speed: VehicleSpeed = Field(description="vehicle speed v, e.g. '50 km/h'")
+
+    def model(self, a: str, b: str) -> Tyre:
+        """Both driven tyres as one coupling: stiffness 2·k, slip damping 2·C_x·r²/v."""
+        c = tyre_slip_damping(2.0 * self.slip_stiffness, self.radius, self.vehicle_speed)
+        return Tyre(
+            "tyres",
+            a,
+            b,
+            2.0 * self.stiffness,
+            c,
+            "tyres",
+            slip_stiffness=2.0 * self.slip_stiffness,
+            radius=self.radius,
+            speed=self.vehicle_speed,
+        )
+
+
+def vehicle_model(node: NetVehicle, speed: float | None, where: str) -> tuple[Inertia, ...]:
+    """The vehicle's inertia m·r² (its road load is a damper, :func:`road_load_coupling`)."""
+    if node.road_load is not None and speed is None:
+        raise ConfigError("a road load needs network.vehicle_speed", field=f"{where}.road_load")
+    return (Inertia(node.name, node.inertia, node.label, node.damping),)
+
+
+def road_load_coupling(node: NetVehicle, speed: float | None) -> Damper | None:
+    """The linearised road load of ``node`` as a damper to ground, or None."""
+    if node.road_load is None or speed is None:
+        return None
+    c = road_load_damping(node.road_load.f1, node.road_load.f2, speed, node.wheel_radius)
+    return Damper(f"road load {node.name}", node.name, GROUND, c, "road load") if c else None
+
+
+def coupling_row(c: Coupling) -> tuple[str, str]:
+    """(type, value) of a shaft, tyre or damper for the couplings table of ``validate``."""
+    if isinstance(c, Damper):
+        return "damper", f"c = {c.damping:g} N·m·s/rad"
+    if isinstance(c, Tyre):
+        return "tyre", (
+            f"k = {c.stiffness:g} N·m/rad, c = C_x·r²/v = {c.slip_stiffness:g}·"
+            f"{c.radius:g}²/{c.speed:g} = {c.damping:g} N·m·s/rad"
+        )
+    assert isinstance(c, Shaft | GearMesh)
+    if isinstance(c, Shaft) and c.inertia > 0.0:
+        return "shaft element", (
+            f"k = {c.stiffness:g} N·m/rad, own inertia {c.inertia:g} kg·m² ({c.mass} mass)"
+        )
+    return "shaft", f"k = {c.stiffness:g} N·m/rad"
