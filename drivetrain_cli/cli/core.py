@@ -355,7 +355,8 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
         engine = system.roles.get("engine", system.dofs[0])
         parts = len(system.components())
         rigid = system.rigid_modes.shape[1]
-        grounded = f", grounded: {rigid} rigid-body mode(s)" if rigid < parts else ""
+        held = " (held by ground)" if rigid < parts else ""
+        grounded = f", {rigid} rigid-body mode(s){held}"
         count = len(loaded.warnings)
         warned = f", with {count} warning(s) on stderr" if count else ""
         console.print(
@@ -365,7 +366,9 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
                 {
                     "DOF": list(system.dofs),
                     "label": [labels[d] for d in system.dofs],
-                    "inertia [kg·m²]": np.diag(system.M),
+                    "inertia [kg·m²]"
+                    if system.diagonal_mass
+                    else "M_ii [kg·m²] (consistent mass)": np.diag(system.M),
                     f"speed ratio to {engine} [-]": kinematic_ratios(system, engine),
                     "rigidly carries": [
                         ", ".join(m for m in members[d] if m != d) or "-" for d in system.dofs
@@ -399,8 +402,8 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
             )
         )
         roles = ", ".join(f"{k} = {v}" for k, v in network.roles.items() if v)
-        held = [f"clamped to ground: {', '.join(clamped)}"] if clamped else []
+        ground = [f"clamped to ground: {', '.join(clamped)}"] if clamped else []
         drag = [f"{i.name}: c = {i.damping:g} N·m·s/rad" for i in network.inertias if i.damping]
-        held += [f"absolute damping (to ground): {'; '.join(drag)}"] if drag else []
-        for note in (*network.notes, *held, f"roles: {roles}"):
+        ground += [f"absolute damping (to ground): {'; '.join(drag)}"] if drag else []
+        for note in (*network.notes, *ground, f"roles: {roles}"):
             console.print(note)

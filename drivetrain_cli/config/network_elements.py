@@ -26,6 +26,7 @@ from ..model.elements import (
 )
 from ..model.shaft import distributed_shaft, polar_moment, shaft_stiffness
 from .quantities import (
+    InertiaOrZero,
     InertiaQ,
     Length,
     LinearDamping,
@@ -53,7 +54,9 @@ class NetInertia(_Strict):
     """A rigid disk of the network."""
 
     name: str = Field(pattern=DOF_NAME)
-    inertia: InertiaQ
+    inertia: InertiaOrZero = Field(
+        description="polar inertia (0: a node whose inertia comes from shaft elements only)"
+    )
     label: str = ""
     damping: TorsionalDamping = Field(
         0.0, description="absolute viscous damping to ground, bearing and windage losses"
