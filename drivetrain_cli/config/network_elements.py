@@ -27,7 +27,6 @@ from ..model.elements import (
 from ..model.shaft import distributed_shaft, polar_moment, shaft_stiffness
 from .quantities import (
     InertiaOrZero,
-    InertiaQ,
     Length,
     LinearDamping,
     TorsionalDamping,
@@ -55,11 +54,12 @@ class NetInertia(_Strict):
 
     name: str = Field(pattern=DOF_NAME)
     inertia: InertiaOrZero = Field(
-        description="polar inertia (0: a node whose inertia comes from shaft elements only)"
+        description="polar inertia [kg·m²] (0: a node whose inertia comes from shaft elements only)"
     )
     label: str = ""
     damping: TorsionalDamping = Field(
-        0.0, description="absolute viscous damping to ground, bearing and windage losses"
+        0.0,
+        description="absolute viscous damping to ground [N·m·s/rad]: bearing and windage losses",
     )
 
 
@@ -67,8 +67,10 @@ class RoadLoad(_Strict):
     """Coast-down road-load law F(v) = F0 + F1·v + F2·v² (SAE J2263), linearised at the
     vehicle speed: a damper to ground c = (F1 + 2·F2·v)·r² [N·m·s/rad]; F0 adds no damping."""
 
-    f1: LinearDamping = Field(0.0, description="linear coefficient F1 of the road-load law")
-    f2: QuadraticDamping = Field(0.0, description="quadratic (aerodynamic) coefficient F2")
+    f1: LinearDamping = Field(0.0, description="linear coefficient F1 of the road-load law [N·s/m]")
+    f2: QuadraticDamping = Field(
+        0.0, description="quadratic (aerodynamic) coefficient F2 [N·s²/m²]"
+    )
 
 
 class NetVehicle(_Strict):
@@ -76,12 +78,16 @@ class NetVehicle(_Strict):
 
     type: Literal["vehicle"]
     name: str = Field(pattern=DOF_NAME)
-    mass: Mass = Field(description="vehicle mass m")
-    wheel_radius: Length = Field(description="rolling radius r of the driven wheels")
+    mass: Mass = Field(description="vehicle mass m [kg]")
+    wheel_radius: Length = Field(description="rolling radius r of the driven wheels [m]")
     label: str = "vehicle"
-    damping: TorsionalDamping = Field(0.0, description="absolute viscous damping to ground")
+    damping: TorsionalDamping = Field(
+        0.0, description="absolute viscous damping to ground [N·m·s/rad]"
+    )
     road_load: RoadLoad | None = Field(
-        None, description="linearised road load, a damper to ground (needs vehicle_speed)"
+        None,
+        description="linearised road load: a damper to ground c = (F1 + 2·F2·v)·r² "
+        "(needs vehicle_speed)",
     )
 
     @property
@@ -109,19 +115,25 @@ class NetShaft(_Strict):
     type: Literal["shaft"]
     name: str | None = None
     between: tuple[str, str]
-    stiffness: TorsionalStiffness | None = Field(None, description="or give the geometry")
-    length: Length | None = Field(None, description="length L")
-    outer_diameter: Length | None = Field(None, description="outer diameter Do")
-    inner_diameter: LengthOrZero = Field(0.0, description="inner diameter Di (0: solid)")
-    shear_modulus: Pressure | None = Field(None, description="shear modulus G, e.g. '80 GPa'")
-    density: Density | None = Field(None, description="density ρ: makes the shaft distributed")
+    stiffness: TorsionalStiffness | None = Field(
+        None, description="torsional stiffness [N·m/rad], or give the geometry"
+    )
+    length: Length | None = Field(None, description="length L [m]")
+    outer_diameter: Length | None = Field(
+        None, description="outer diameter Do [m]; k = G·π(Do⁴ − Di⁴)/(32·L)"
+    )
+    inner_diameter: LengthOrZero = Field(0.0, description="inner diameter Di [m] (0: solid)")
+    shear_modulus: Pressure | None = Field(None, description="shear modulus G [Pa], e.g. '80 GPa'")
+    density: Density | None = Field(
+        None, description="density ρ [kg/m³]: with elements, a distributed shaft of inertia ρ·J·L"
+    )
     elements: Annotated[int, Field(ge=1, le=10_000)] | None = Field(
-        None, description="number of shaft elements of a distributed shaft"
+        None, description="number of elements n; internal nodes <name>.1 … <name>.(n-1)"
     )
     mass: Literal["consistent", "lumped"] = Field(
         "consistent", description="element mass matrix: consistent ρJL/6·[[2,1],[1,2]] or lumped"
     )
-    damping: TorsionalDamping = 0.0
+    damping: TorsionalDamping = Field(0.0, description="dashpot across the shaft [N·m·s/rad]")
     group: str | None = Field(None, description="name used to describe modes, e.g. 'clutch'")
 
     @model_validator(mode="after")
@@ -172,7 +184,9 @@ class NetDamper(_Strict):
     type: Literal["damper"]
     name: str | None = None
     between: tuple[str, str]
-    damping: TorsionalDamping = Field(description="viscous damping c, torque c·(θ̇a − θ̇b)")
+    damping: TorsionalDamping = Field(
+        description="viscous damping c [N·m·s/rad], torque c·(θ̇a − θ̇b)"
+    )
     group: str | None = None
 
 
@@ -183,9 +197,13 @@ class NetTyre(_Strict):
     type: Literal["tyre"]
     name: str | None = None
     between: tuple[str, str]
-    stiffness: TorsionalStiffness = Field(description="torsional stiffness of the tyre carcass")
-    slip_stiffness: Force = Field(description="longitudinal slip stiffness C_x [N per unit slip]")
-    radius: Length = Field(description="rolling radius r")
+    stiffness: TorsionalStiffness = Field(
+        description="torsional stiffness of the tyre carcass [N·m/rad]"
+    )
+    slip_stiffness: Force = Field(
+        description="longitudinal slip stiffness C_x [N per unit slip]; slip damping C_x·r²/v"
+    )
+    radius: Length = Field(description="rolling radius r [m]")
     group: str | None = None
 
     def model(self, label: str, a: str, b: str, speed: float) -> Tyre:
@@ -208,10 +226,12 @@ class TemplateTyres(_Strict):
     carcass stiffness and slip stiffness; both tyres act in parallel between the wheels ``t``
     (``tire_inertia``) and the vehicle ``v``, replacing the weld of the rigid-tyre template."""
 
-    stiffness: TorsionalStiffness = Field(description="torsional stiffness of one tyre")
-    slip_stiffness: Force = Field(description="longitudinal slip stiffness C_x of one tyre")
-    radius: Length = Field(description="rolling radius r")
-    vehicle_speed: VehicleSpeed = Field(description="vehicle speed v, e.g. '50 km/h'")
+    stiffness: TorsionalStiffness = Field(description="torsional stiffness of one tyre [N·m/rad]")
+    slip_stiffness: Force = Field(
+        description="longitudinal slip stiffness C_x of one tyre [N per unit slip]"
+    )
+    radius: Length = Field(description="rolling radius r [m]")
+    vehicle_speed: VehicleSpeed = Field(description="vehicle speed v [m/s], e.g. '50 km/h'")
 
     def model(self, a: str, b: str) -> Tyre:
         """Both driven tyres as one coupling: stiffness 2·k, slip damping 2·C_x·r²/v."""

@@ -261,7 +261,8 @@ class NetworkSpec(Strict):
     couplings: list[NetCoupling] = Field(default_factory=list)
     roles: Roles = Roles()
     vehicle_speed: VehicleSpeed | None = Field(
-        None, description="vehicle speed v for tyre slip damping and road load, e.g. '50 km/h'"
+        None,
+        description="vehicle speed v [m/s] for tyre slip damping and road load, e.g. '50 km/h'",
     )
 
 
