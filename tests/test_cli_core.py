@@ -261,7 +261,7 @@ BAD = {
     "negative": (
         "network:\n  inertias:\n    - {name: a, inertia: -1}\n    - {name: b, inertia: 1}\n"
         "  couplings:\n    - {type: shaft, between: [a, b], stiffness: 10}\n",
-        "> 0",
+        ">= 0",  # 0 is allowed: a node that shaft elements give their inertia
     ),
     "unknown_dof": (
         "network:\n  inertias:\n    - {name: a, inertia: 1}\n    - {name: b, inertia: 1}\n"

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model import GearMesh, Network, Shaft, Spring, System, assemble
-from ..model.elements import Coupling
+from ..model.elements import GROUND, Coupling, Damper
 from ..model.network import tagged
 
 Method = Literal["lumped", "guyan"]
@@ -72,6 +72,7 @@ def reduce_network(
     """Reduce ``network`` to the DOFs ``keep`` (default :func:`default_keep`) by ``method``."""
     if method not in METHODS:
         raise ModelError(f"unknown reduction method {method!r}; allowed: {', '.join(METHODS)}")
+    _refuse_new_elements(network)
     full = assemble(network)
     kept = _kept_dofs(full, list(keep) if keep else default_keep(network))
     rigid = _rigidize(network, full, kept)
@@ -86,6 +87,26 @@ def reduce_network(
     reduced = _in_kept_coordinates(body, kept, scale_of, tagged(network.name, "reduced"))
     scale = np.array([scale_of[k] for k in kept])
     return Reduction(full, reduced, tuple(kept), scale, method)
+
+
+def _refuse_new_elements(network: Network) -> None:
+    """The reductions rigidize and condense the network's disks, massless shafts and meshes;
+    ground, dampers and shafts with their own inertia are refused, not reduced wrongly."""
+    for c in network.couplings:
+        why = (
+            "ends at ground"
+            if GROUND in (c.a, c.b)
+            else "is a damper"
+            if isinstance(c, Damper)
+            else "carries its own inertia (a distributed shaft)"
+            if isinstance(c, Shaft) and c.inertia > 0.0
+            else None
+        )
+        if why:
+            raise ModelError(
+                f"coupling {c.name!r} {why}: the reductions do not take it yet; analyse the "
+                "full model"
+            )
 
 
 def _kept_dofs(full: System, keep: list[str]) -> list[str]:
