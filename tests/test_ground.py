@@ -195,3 +195,36 @@ def test_config_refuses_an_inertia_named_ground(tmp_path: Path) -> None:
     assert result.exit_code == 2
     assert "bad.yaml:4: network.inertias.1.name" in result.output + result.stderr
     assert "reserved for the fixed frame" in result.output + result.stderr
+
+
+def test_speed_ratios_of_a_grounded_geared_part() -> None:
+    """A dynamometer spring to ground holds the rig, but its gear stage still has ratio −Ra/Rb
+    (the free motion with ground released); before, every ratio printed as 1."""
+    from drivetrain_cli.analysis import kinematic_ratios
+
+    net = Network(
+        "held rig",
+        (Inertia("m", 0.1), Inertia("p", 0.01), Inertia("w", 0.05)),
+        (
+            Shaft("coupling", "m", "p", 1e4),
+            GearMesh("stage", "p", "w", 0.025, 0.075, 4e8),
+            Shaft("dyno", "w", GROUND, 1e5),
+        ),
+    )
+    system = assemble(net)
+    assert system.rigid_modes.shape[1] == 0
+    np.testing.assert_allclose(kinematic_ratios(system, "m"), [1.0, 1.0, -1.0 / 3.0], rtol=1e-14)
+
+
+def test_reduction_refuses_ground() -> None:
+    from drivetrain_cli.analysis.reduction import reduce_network
+
+    with pytest.raises(ModelError, match="ends at ground: the reductions do not take it"):
+        reduce_network(load(CHAIN).network(), ["disc1", "disc2"])
+
+
+def test_reduce_cli_on_a_grounded_chain_exits_2(tmp_path: Path) -> None:
+    args = ["reduce", str(CHAIN), "--keep", "disc1", "--keep", "disc2", "--out", str(tmp_path)]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2
+    assert "Traceback" not in result.output

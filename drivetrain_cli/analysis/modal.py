@@ -162,8 +162,7 @@ def kinematic_ratios(system: System, reference: str) -> np.ndarray:
     """θ_dof/θ_ref of every DOF in rigid-body motion (1 for DOFs not connected to ``reference``)."""
     ref = system.index(reference)
     ratios = np.ones(system.size)
-    rigid = rigid_body_modes(system)
-    for mode in rigid.T:
+    for mode in system.free_motion.T:  # a grounded part's ratios too (ground released)
         if abs(mode[ref]) > 1e-12:
             support = np.abs(mode) > 1e-12
             ratios[support] = mode[support] / mode[ref]

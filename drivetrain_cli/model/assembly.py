@@ -92,7 +92,9 @@ class System:
 
     Derived once, at construction: ``parts``, the connected parts of the DOF graph (DOF indices,
     ascending), and ``rigid_modes``, (n, r) mass-normalised rigid-body modes, one per part that
-    can turn freely (see :func:`rigid_kinematics`).
+    can turn freely (see :func:`rigid_kinematics`). ``free_motion``, (n, p): the speed ratios
+    of each part's rigid motion were its springs to ground released (a grounded geared part
+    still has speed ratios), scaled like the rigid modes where those exist.
     """
 
     name: str
@@ -108,6 +110,7 @@ class System:
     known: InitVar[_Known | None] = None
     parts: tuple[tuple[int, ...], ...] = field(init=False, repr=False, compare=False)
     rigid_modes: np.ndarray = field(init=False, repr=False, compare=False)
+    free_motion: np.ndarray = field(init=False, repr=False, compare=False)
     diagonal_mass: bool = field(init=False, repr=False, compare=False)
     dampers: bool = field(init=False, repr=False, compare=False)
     _padded: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False, compare=False)
@@ -122,9 +125,10 @@ class System:
         object.__setattr__(self, "diagonal_mass", known.diagonal_mass)
         object.__setattr__(self, "dampers", known.dampers)
         mass = _diagonal(self.M) if known.diagonal_mass else self.M
-        parts, modes = rigid_kinematics(self.springs, self.size, mass)
+        parts, modes, free = rigid_kinematics(self.springs, self.size, mass)
         object.__setattr__(self, "parts", parts)
         object.__setattr__(self, "rigid_modes", modes)
+        object.__setattr__(self, "free_motion", free)
         width = max((sp.index.size for sp in self.springs), default=0)
         idx = np.zeros((len(self.springs), width), dtype=int)
         val = np.zeros((len(self.springs), width))
@@ -207,8 +211,9 @@ class System:
 
 def rigid_kinematics(
     springs: Sequence[Spring], n: int, mass: np.ndarray
-) -> tuple[tuple[tuple[int, ...], ...], np.ndarray]:
-    """Connected parts of the DOF graph and their mass-normalised rigid-body modes.
+) -> tuple[tuple[tuple[int, ...], ...], np.ndarray, np.ndarray]:
+    """Connected parts of the DOF graph, their mass-normalised rigid-body modes, and each
+    part's free motion (its rigid motion with the springs to ground released: the speed ratios).
 
     A rigid-body mode leaves every spring undeflected, d·φ = 0 (Friswell et al. 2010, §2.4).
     For a spring on two DOFs, vi·φi + vj·φj = 0 fixes the speed ratio φj/φi = −vi/vj, so a
@@ -242,6 +247,7 @@ def rigid_kinematics(
     parts: list[tuple[int, ...]] = []
     found: list[bool] = []  # whether each part's walk found consistent ratios
     modes: list[np.ndarray] = []
+    free: list[np.ndarray] = []
     for start in range(n):
         if seen[start]:
             continue
@@ -264,7 +270,10 @@ def rigid_kinematics(
     for part, clean in zip(parts, found, strict=True):
         index = np.array(part)
         if clean and not special[index].any():
+            motion = np.zeros(n)
+            motion[index] = values[index]
             if grounded[index].any():
+                free.append(motion)
                 continue  # v·φ_i = 0 at a grounded DOF, and the fixed ratios carry φ = 0 over
             local = values[index][:, None]
         else:
@@ -278,8 +287,9 @@ def rigid_kinematics(
                 norm = float(column @ mass[np.ix_(index, index)] @ column)
             mode /= np.sqrt(norm)
             modes.append(mode * np.sign(mode[np.abs(mode).argmax()]))
+            free.append(modes[-1])
     rigid = np.array(modes).T if modes else np.zeros((n, 0))
-    return tuple(parts), rigid
+    return tuple(parts), rigid, np.array(free).T if free else np.zeros((n, 0))
 
 
 def _null_space(springs: Sequence[Spring], index: np.ndarray) -> np.ndarray:
