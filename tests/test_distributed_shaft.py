@@ -143,3 +143,16 @@ def test_bad_shaft_geometry(tmp_path: Path, extra: str, says: str) -> None:
     assert result.exit_code == 2
     assert "bad.yaml:5: network.couplings.0" in result.stderr + result.output
     assert says in result.stderr + result.output
+
+
+def test_typo_in_a_disk_still_gets_a_suggestion(tmp_path: Path) -> None:
+    """The inertias list holds disks and vehicles; a disk's unknown key is still matched."""
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        "network:\n  inertias:\n    - {name: a, inertia: 1, inertai: 2}\n"
+        "    - {name: b, inertia: 1}\n"
+        "  couplings:\n    - {type: shaft, between: [a, b], stiffness: 10}\n"
+    )
+    result = runner.invoke(app, ["validate", str(bad)])
+    assert result.exit_code == 2
+    assert "did you mean 'inertia'?" in result.stderr + result.output

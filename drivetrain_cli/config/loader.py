@@ -270,6 +270,9 @@ def _pick(tp: object, node: object) -> object:
             field = m.model_fields.get("type")
             if field is not None and node.get("type") in typing.get_args(field.annotation):
                 return m
+        untyped = [m for m in models if "type" not in m.model_fields]
+        if len(untyped) == 1 and "type" not in node:  # a disk among typed nodes (a vehicle)
+            return untyped[0]
     return models[0] if len(models) == 1 else tp
 
 
