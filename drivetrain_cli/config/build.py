@@ -16,8 +16,9 @@ from dataclasses import replace
 from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
 from ..model.absorbers import tuned_absorber, tuned_frequency_hz
-from ..model.elements import Coupling
+from ..model.elements import GROUND, Coupling, Damper
 from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, with_dmf
+from .network_elements import NetVehicle, road_load_coupling, vehicle_model
 from .network_staged import NEUTRAL_GEARS, stage_curve, staged_note
 from .schema import DMF, DrivetrainConfig, NetworkSpec, Transmission
 from .schema_rwd import RwdTransmission
@@ -221,8 +222,15 @@ def transmission_network(
     fixed.append(Inertia("t", tm.vehicle.tire_inertia, "tires and rotors"))
     fixed.append(Inertia("od", 0.0, "final drive pinion"))
     couplings += meshes
+    tyres = tm.vehicle.tyres  # flexible tyres: the drive shafts end at the wheels t
+    if tyres is not None and not tm.vehicle.tire_inertia > 0.0:
+        raise ConfigError(
+            "flexible tyres need the wheels' inertia (tires and rotors) > 0 kg·m²",
+            field="transmission.vehicle.tire_inertia",
+        )
+    wheel = "v" if tyres is None else "t"
     couplings += [
-        Weld("tires", "v", "t"),
+        Weld("tires", "v", "t") if tyres is None else tyres.model("t", "v"),
         Weld("pinion", "o", "od"),
         GearMesh(
             "final drive",
@@ -235,8 +243,8 @@ def transmission_network(
         ),
         Shaft("left joint", "d", "jl", left.joint_stiffness, group=SURGING),
         Shaft("right joint", "d", "jr", right.joint_stiffness, group=SURGING),
-        Shaft("left drive shaft", "jl", "v", left.shaft_stiffness, group=SURGING),
-        Shaft("right drive shaft", "jr", "v", right.shaft_stiffness, group=SURGING),
+        Shaft("left drive shaft", "jl", wheel, left.shaft_stiffness, group=SURGING),
+        Shaft("right drive shaft", "jr", wheel, right.shaft_stiffness, group=SURGING),
     ]
     watch = []
     for key in tm.watch:
@@ -318,17 +326,24 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
     names = [i.name for i in spec.inertias]
     seen: set[str] = set()
     for k, item in enumerate(spec.inertias):
-        if item.name in seen:
-            raise ConfigError(
-                f"duplicate DOF name {item.name!r}", field=f"network.inertias.{k}.name"
-            )
+        if item.name in seen or item.name == GROUND:
+            what = "is reserved for the fixed frame" if item.name == GROUND else "is a duplicate"
+            raise ConfigError(f"DOF name {item.name!r} {what}", field=f"network.inertias.{k}.name")
         seen.add(item.name)
+    inertias: list[Inertia] = []
     couplings: list[Coupling] = []
     notes: list[str] = []
+    for k, item in enumerate(spec.inertias):
+        if isinstance(item, NetVehicle):
+            inertias += vehicle_model(item, spec.vehicle_speed, f"network.inertias.{k}")
+            road = road_load_coupling(item, spec.vehicle_speed)
+            couplings += [road] if road is not None else []
+        else:
+            inertias.append(Inertia(item.name, item.inertia, item.label, item.damping))
     used: set[str] = set()
     for k, c in enumerate(spec.couplings):
         for end, node in enumerate(c.between):
-            if node not in seen:
+            if node not in seen and node != GROUND:
                 raise ConfigError(
                     f"unknown DOF {node!r}; known DOFs: {', '.join(names)}",
                     field=f"network.couplings.{k}.between.{end}",
@@ -345,12 +360,23 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
             )
         used.add(label)
         if c.type == "shaft":
-            couplings.append(Shaft(label, a, b, c.stiffness, c.damping, c.group or label))
+            nodes, shafts = c.model(label, a, b)
+            inertias += nodes
+            couplings += shafts
         elif c.type == "staged":
             curve = c.curve
             k_tan = curve.tangent_at(c.operating_torque)
-            couplings.append(Shaft(label, a, b, k_tan, c.damping, c.group or label, curve))
+            couplings.append(Shaft(label, a, b, k_tan, c.damping, c.group or label, curve=curve))
             notes.append(staged_note(label, curve, c.operating_torque))
+        elif c.type == "damper":
+            couplings.append(Damper(label, a, b, c.damping, c.group or label))
+        elif c.type == "tyre":
+            if spec.vehicle_speed is None:
+                raise ConfigError(
+                    "a tyre's slip damping C_x·r²/v needs network.vehicle_speed, e.g. '50 km/h'",
+                    field=f"network.couplings.{k}",
+                )
+            couplings.append(c.model(label, a, b, spec.vehicle_speed))
         elif c.type == "mesh":
             couplings.append(
                 GearMesh(
@@ -370,7 +396,6 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
     absent, gear_notes = _gear_couplings(spec, [c.name for c in couplings])
     couplings = [c for c in couplings if c.name not in absent]
     notes = gear_notes + notes
-    inertias = [Inertia(i.name, i.inertia, i.label) for i in spec.inertias]
     for k, ab in enumerate(spec.absorbers):
         if ab.host not in seen:
             raise ConfigError(

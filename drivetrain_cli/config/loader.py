@@ -271,6 +271,9 @@ def _pick(tp: object, node: object) -> object:
             field = m.model_fields.get("type")
             if field is not None and node.get("type") in typing.get_args(field.annotation):
                 return m
+        untyped = [m for m in models if "type" not in m.model_fields]
+        if len(untyped) == 1 and "type" not in node:  # a disk among typed nodes (a vehicle)
+            return untyped[0]
         layouts = {m: m.model_fields.get("layout") for m in models}
         for m, field in layouts.items():  # a template layout: the one named, else the default
             if (

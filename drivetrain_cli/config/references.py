@@ -16,6 +16,7 @@ from typing import Any
 
 from ..errors import ConfigError, ConfigWarning, ModelError
 from ..model import Network, assemble
+from ..model.elements import GROUND
 from .build import (
     NEUTRAL,
     build_network,
@@ -260,7 +261,7 @@ def _network_names(spec: NetworkSpec, found: Findings) -> None:
     connected: set[str] = set()
     for k, c in enumerate(spec.couplings):
         for end, node in enumerate(c.between):
-            if node not in seen:
+            if node not in seen and node != GROUND:
                 found.error(
                     f"network.couplings.{k}.between.{end}",
                     f"unknown DOF {node!r}; known DOFs: {known}",

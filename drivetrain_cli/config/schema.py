@@ -22,6 +22,14 @@ from pydantic import (
 from .checks import Check
 from .engine import Rattle
 from .gear_size import GearRatio, Teeth, pair_radii
+from .network_elements import (
+    NetDamper,
+    NetNode,
+    NetShaft,
+    NetTyre,
+    TemplateTyres,
+    VehicleSpeed,
+)
 from .network_staged import Absorber, NetGear, NetStaged, StagedStage, check_stages
 from .quantities import (
     Angle,
@@ -185,6 +193,9 @@ class Axles(Strict):
 class Vehicle(Strict):
     inertia: InertiaQ = Field(description="vehicle inertia at the wheels, I_v")
     tire_inertia: InertiaOrZero = Field(0.0, description="tires and rotors, I_t")
+    tyres: TemplateTyres | None = Field(
+        None, description="flexible tyres between the wheels t and the vehicle (none: welded)"
+    )
 
 
 GearName = Annotated[str, Field(pattern=r"^[1-9][0-9]?$")]
@@ -280,21 +291,6 @@ TransmissionSpec = Annotated[
 # --- general network ----------------------------------------------------------------------------
 
 
-class NetInertia(Strict):
-    name: str = Field(pattern=r"^[A-Za-z_][A-Za-z0-9_.-]*$")
-    inertia: InertiaQ
-    label: str = ""
-
-
-class NetShaft(Strict):
-    type: Literal["shaft"]
-    name: str | None = None
-    between: tuple[str, str]
-    stiffness: TorsionalStiffness
-    damping: TorsionalDamping = 0.0
-    group: str | None = Field(None, description="name used to describe modes, e.g. 'clutch'")
-
-
 class NetMesh(Strict):
     type: Literal["mesh"]
     name: str | None = None
@@ -321,7 +317,9 @@ class NetWeld(Strict):
     between: tuple[str, str]
 
 
-NetCoupling = Annotated[NetShaft | NetMesh | NetWeld | NetStaged, Field(discriminator="type")]
+NetCoupling = Annotated[
+    NetShaft | NetMesh | NetWeld | NetStaged | NetDamper | NetTyre, Field(discriminator="type")
+]
 
 
 class Roles(Strict):
@@ -337,9 +335,13 @@ class Roles(Strict):
 
 
 class NetworkSpec(Strict):
-    inertias: list[NetInertia] = Field(min_length=1)
+    inertias: list[NetNode] = Field(min_length=1)
     couplings: list[NetCoupling] = Field(default_factory=list)
     roles: Roles = Roles()
+    vehicle_speed: VehicleSpeed | None = Field(
+        None,
+        description="vehicle speed v [m/s] for tyre slip damping and road load, e.g. '50 km/h'",
+    )
     gears: dict[str, NetGear] = Field(
         default_factory=dict, description="gears: the couplings present only in each gear"
     )

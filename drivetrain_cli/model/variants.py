@@ -179,7 +179,7 @@ def with_dmf(
             stiffness,
             damping,
             "flywheel (DMF spring)",
-            curve,
+            curve=curve,
         )
     ]
     for c in network.couplings:
