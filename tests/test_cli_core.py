@@ -39,7 +39,7 @@ def test_modes_json_schema(tmp_path: Path) -> None:
     result = run("modes", PAPER, "--json", "--no-plots", "--out", tmp_path / "out")
     assert result.exit_code == 0, result.stderr
     doc = json.loads(result.stdout)  # stdout holds the JSON and nothing else
-    assert set(doc) == {"model", "dofs", "modes"}
+    assert set(doc) == {"kind", "schema_version", "model", "dofs", "modes"}
     assert doc["model"] == "paper"
     assert doc["dofs"] == PAPER_DOFS
     assert len(doc["modes"]) == 14
@@ -142,7 +142,14 @@ def test_frf_json_schema_and_peaks(tmp_path: Path) -> None:
     result = run("frf", PAPER, "--json", "--no-plots", "--points", "4000", "--out", tmp_path)
     assert result.exit_code == 0, result.stderr
     doc = json.loads(result.stdout)
-    assert set(doc) == {"excitation", "frequency_hz", "mobility", "transmissibility"}
+    assert set(doc) == {
+        "kind",
+        "schema_version",
+        "excitation",
+        "frequency_hz",
+        "mobility",
+        "transmissibility",
+    }
     assert doc["excitation"] == "f"
     f = np.array(doc["frequency_hz"])
     assert f.size == 4000 and f[0] == 0.5 and f[-1] == 500.0
@@ -437,9 +444,9 @@ def test_mode_shape_plot_follows_modes(
     drawn = []
     real = plots.mode_shapes_figure
 
-    def record(sets, modes, title=""):
+    def record(sets, modes, title="", axes=None):
         drawn.append(list(modes))
-        return real(sets, modes, title)
+        return real(sets, modes, title, axes)
 
     monkeypatch.setattr(plots, "mode_shapes_figure", record)
     result = run("modes", PAPER, *args, "--out", tmp_path)

@@ -13,7 +13,9 @@ full coordinates is scale_k·scale_j·Y_reduced,kj.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -23,6 +25,12 @@ from .frf import frequency_response
 from .mac import mac_matrix, pair_modes
 from .modal import ModalResult, kinematic_ratios, peak_entries, solve_modes
 from .reduction import Reduction
+from .results import Results, ResultTable, serializable
+
+if TYPE_CHECKING:
+    from ..model import Network
+
+serializable(Reduction)
 
 #: Table 5's mode names and the kind of mode each one is (see analysis.describe).
 TABLE5_MODES: tuple[tuple[str, str], ...] = (
@@ -32,6 +40,7 @@ TABLE5_MODES: tuple[tuple[str, str], ...] = (
 )
 
 
+@serializable
 @dataclass(frozen=True)
 class ModePair:
     """A reduced-model mode and the full-model mode it matches best (largest MAC)."""
@@ -51,14 +60,17 @@ class ModePair:
         return (self.reduced_hz - self.full_hz) / self.full_hz
 
 
-@dataclass(frozen=True)
-class ReductionComparison:
+@dataclass(frozen=True, repr=False)
+class ReductionComparison(Results):
     """Full vs reduced model.
 
     mac : (m_reduced, m_full) MAC on the kept DOFs (Allemang & Brown 1982).
     frequencies_hz : (f,) band [Hz]. full_mobility, reduced_mobility : (k, f) complex mobility
-    [rad/s/(N·m)] at the kept DOFs, the reduced one in full coordinates.
+    [rad/s/(N·m)] at the kept DOFs, the reduced one in full coordinates. responses : the kept
+    DOFs whose mobilities the figure draws (empty: the first three kept).
     """
+
+    kind = "reduce"
 
     reduction: Reduction
     full_modes: ModalResult
@@ -69,6 +81,7 @@ class ReductionComparison:
     frequencies_hz: np.ndarray
     full_mobility: np.ndarray
     reduced_mobility: np.ndarray
+    responses: tuple[str, ...] = ()
 
     @property
     def kept(self) -> tuple[str, ...]:
@@ -109,17 +122,112 @@ class ReductionComparison:
         fit = np.sum(red * phi[rows], axis=0) / np.sum(red * red, axis=0)
         return phi, red * fit
 
+    # --- results views (analysis.results): the rows, CSVs, JSON and figures of `reduce` -----
+
+    @property
+    def title(self) -> str:
+        r = self.reduction
+        return (
+            f"{r.full.name}: {r.full.size} -> {len(self.kept)} DOFs ({r.method}), "
+            f"kept {', '.join(self.kept)}"
+        )
+
+    def columns(self) -> dict[str, Sequence[Any]]:
+        """Each reduced mode against the full mode it pairs with, as `drivetrain reduce` prints."""
+        return {
+            "mode": [p.reduced_index for p in self.pairs],
+            "description": [p.description for p in self.pairs],
+            "reduced [Hz]": [p.reduced_hz for p in self.pairs],
+            "full [Hz]": [p.full_hz for p in self.pairs],
+            "error [%]": [f"{100.0 * p.relative_error:+.3f}" for p in self.pairs],
+            "MAC": [f"{p.mac:.4f}" for p in self.pairs],
+        }
+
+    def table(self) -> ResultTable:
+        band = f"{self.frequencies_hz[0]:g}-{self.frequencies_hz[-1]:g} Hz"
+        difference = ResultTable(
+            f"largest mobility difference, unit torque at {self.excitation}, {band}",
+            {"DOF": list(self.kept), "max |dB difference|": self.max_db_difference},
+            digits=3,
+        )
+        return ResultTable(self.title, self.columns(), more=(difference,))
+
+    def csv_tables(self) -> dict[str, dict[str, Any]]:
+        """``reduce.csv`` (the mode pairs) and ``mac.csv`` (reduced × full MAC matrix)."""
+        full_hz = self.full_modes.frequencies_hz
+        reduced_hz = self.reduced_modes.frequencies_hz
+        return {
+            "reduce.csv": {
+                "reduced_mode": [p.reduced_index for p in self.pairs],
+                "description": [p.description for p in self.pairs],
+                "reduced_hz": [p.reduced_hz for p in self.pairs],
+                "full_mode": [p.full_index for p in self.pairs],
+                "full_hz": [p.full_hz for p in self.pairs],
+                "relative_error [-]": [p.relative_error for p in self.pairs],
+                "mac [-]": [p.mac for p in self.pairs],
+            },
+            "mac.csv": {
+                "reduced_mode": [f"{k} ({f:.3f} Hz)" for k, f in enumerate(reduced_hz)],
+                **{f"full_{c} ({full_hz[c]:.3f} Hz)": self.mac[:, c] for c in range(full_hz.size)},
+            },
+        }
+
+    def payload(self) -> dict[str, Any]:
+        """The `reduce --json` document."""
+        return {
+            "model": self.reduction.full.name,
+            "method": self.reduction.method,
+            "kept": list(self.kept),
+            "scale": self.reduction.scale,
+            "excitation": self.excitation,
+            "band_hz": [float(self.frequencies_hz[0]), float(self.frequencies_hz[-1])],
+            "full_hz": self.full_modes.frequencies_hz,
+            "reduced_hz": self.reduced_modes.frequencies_hz,
+            "modes": [
+                {
+                    "reduced_index": p.reduced_index,
+                    "full_index": p.full_index,
+                    "description": p.description,
+                    "reduced_hz": p.reduced_hz,
+                    "full_hz": p.full_hz,
+                    "relative_error": p.relative_error,
+                    "mac": p.mac,
+                }
+                for p in self.pairs
+            ],
+            "mac": self.mac,
+            "max_db_difference": dict(zip(self.kept, self.max_db_difference.tolist(), strict=True)),
+        }
+
+    def plot(self, ax: Any = None) -> Any:
+        """|Y| of the full and the reduced model at the shown responses (Fig 5); the Figure."""
+        from ..report.plots.paper import reduction_mobility_figure
+
+        shown = list(self.responses or self.kept[:3])
+        return reduction_mobility_figure(self, shown, ax=ax)
+
+    def plot_shapes(self) -> Any:
+        """The first three elastic mode shapes, full vs reduced (Fig 4); the Figure."""
+        from ..report.plots.paper import reduction_shapes_figure
+
+        return reduction_shapes_figure(self)
+
+    def _figure(self, ax: Any = None) -> Any:
+        return self.plot(ax)
+
 
 def compare_reduction(
     reduction: Reduction,
     frequencies_hz: np.ndarray,
     damping: Damping | None = None,
     excitation: str | None = None,
+    responses: Sequence[str] | None = None,
 ) -> ReductionComparison:
     """Compare ``reduction.full`` with ``reduction.reduced`` (paper Table 4, Figs 4-5).
 
     excitation : kept DOF taking the unit torque (default: the engine role, Eq 30).
     damping : applied alike to both models (default 5 % modal, Eq 29).
+    responses : kept DOFs whose mobilities the figure draws (default: the first three kept).
     """
     full, reduced = reduction.full, reduction.reduced
     exc = excitation or full.roles.get("engine") or reduction.kept[0]
@@ -146,8 +254,12 @@ def compare_reduction(
     j = reduction.kept.index(exc)
     y_red = frequency_response(reduced_modes, grid, exc, damping).mobility
     y_red = reduction.scale[:, None] * reduction.scale[j] * y_red
+    shown = tuple(responses or ())
+    for r in shown:
+        if r not in reduction.kept:
+            raise ModelError(f"response {r!r} is not kept; kept: {', '.join(reduction.kept)}")
     return ReductionComparison(
-        reduction, full_modes, reduced_modes, mac, pairs, exc, grid, y_full, y_red
+        reduction, full_modes, reduced_modes, mac, pairs, exc, grid, y_full, y_red, shown
     )
 
 
@@ -163,6 +275,7 @@ def find_mode(modal: ModalResult, kind: str) -> int | None:
     return found[0] if found else None
 
 
+@serializable
 @dataclass(frozen=True)
 class NamedMode:
     """One row of Table 5: a mode name and its index and frequency in each model (None: absent)."""
@@ -174,15 +287,18 @@ class NamedMode:
     dmf_hz: float | None
 
 
-@dataclass(frozen=True)
-class DmfComparison:
+@dataclass(frozen=True, repr=False)
+class DmfComparison(Results):
     """Single- vs dual-mass flywheel (Table 5, Figs 7-8).
 
     transmissibility_smf, transmissibility_dmf : (f,) complex TR of ``response`` relative to
     each model's engine DOF (f, or the DMF primary fa), Eq 32. at_hz : the summary frequency
     [Hz]; exact : (2,) complex TR of the SMF and the DMF there, computed at that frequency (not
-    interpolated from the grid, which need not contain it).
+    interpolated from the grid, which need not contain it). reduced : whether both are reduced
+    models. split : which DOF the DMF replaces and its two masses (:func:`dmf_split`), if known.
     """
+
+    kind = "dmf"
 
     smf: ModalResult
     dmf: ModalResult
@@ -195,12 +311,142 @@ class DmfComparison:
     transmissibility_dmf: np.ndarray
     at_hz: float
     exact: tuple[complex, complex]
+    reduced: bool = False
+    split: Mapping[str, Any] | None = None
 
     def at(self, which: str) -> complex:
         """TR [-] of model ``which`` ('smf' or 'dmf') at :attr:`at_hz`."""
         if which not in ("smf", "dmf"):
             raise ModelError(f"unknown model {which!r}; allowed: smf, dmf")
         return self.exact[0 if which == "smf" else 1]
+
+    # --- results views (analysis.results): the rows, CSVs, JSON and figures of `dmf` --------
+
+    @property
+    def title(self) -> str:
+        model = "reduced" if self.reduced else "full"
+        return f"{self.smf.system.name}: SMF vs DMF ({model} model)"
+
+    def columns(self) -> dict[str, Sequence[Any]]:
+        """The named modes of both models [Hz], as `drivetrain dmf` prints them."""
+
+        def hz(value: float | None) -> str:
+            return "-" if value is None else f"{value:.3f}"
+
+        return {
+            "mode": [n.name for n in self.named],
+            "SMF [Hz]": [hz(n.smf_hz) for n in self.named],
+            "DMF [Hz]": [hz(n.dmf_hz) for n in self.named],
+        }
+
+    def table(self) -> ResultTable:
+        r, notes = self.response, []
+        if self.split:
+            s = self.split
+            notes.append(
+                f"DMF: {s['replaces']} ({s['inertia']:.4g} kg·m²) split into "
+                f"{s['primary']} (primary, {s['primary_inertia']:.4g} kg·m²) -k_f- "
+                f"{s['secondary']} (secondary, {s['secondary_inertia']:.4g} kg·m²); "
+                f"clutch {s['clutch']!r}; engine torque at {s['excitation']}"
+            )
+        smf_at, dmf_at = abs(self.at("smf")), abs(self.at("dmf"))
+        notes.append(
+            f"TR at {self.at_hz:g} Hz (Eq 32): SMF |θ̇_{r}/θ̇_{self.reference_smf}| = "
+            f"{smf_at:.4g}, DMF |θ̇_{r}/θ̇_{self.reference_dmf}| = {dmf_at:.4g}, "
+            f"{20 * np.log10(dmf_at / smf_at):+.1f} dB"
+        )
+        return ResultTable(self.title, self.columns(), notes=tuple(notes))
+
+    def csv_tables(self) -> dict[str, dict[str, Any]]:
+        """``dmf.csv`` (TR of both models) and ``dmf_modes.csv`` (the named modes [Hz])."""
+        r = self.response
+        columns: dict[str, Any] = {"frequency_hz": self.frequencies_hz}
+        for key, ref, tr in (
+            ("smf", self.reference_smf, self.transmissibility_smf),
+            ("dmf", self.reference_dmf, self.transmissibility_dmf),
+        ):
+            columns[f"TR_{r}{ref}_{key}_abs [-]"] = np.abs(tr)
+            columns[f"TR_{r}{ref}_{key}_deg [deg]"] = np.degrees(np.angle(tr))
+        return {
+            "dmf.csv": columns,
+            "dmf_modes.csv": {
+                "mode": [n.name for n in self.named],
+                "smf_hz": [np.nan if n.smf_hz is None else n.smf_hz for n in self.named],
+                "dmf_hz": [np.nan if n.dmf_hz is None else n.dmf_hz for n in self.named],
+            },
+        }
+
+    def payload(self) -> dict[str, Any]:
+        """The `dmf --json` document."""
+
+        def model(modal: ModalResult) -> dict[str, Any]:
+            return {
+                "model": modal.system.name,
+                "dofs": list(modal.dofs),
+                "frequency_hz": modal.frequencies_hz,
+                "descriptions": list(modal.descriptions),
+            }
+
+        return {
+            "reduced": self.reduced,
+            "split": dict(self.split) if self.split is not None else None,
+            "modes": [
+                {
+                    "name": n.name,
+                    "smf_index": n.smf_index,
+                    "smf_hz": n.smf_hz,
+                    "dmf_index": n.dmf_index,
+                    "dmf_hz": n.dmf_hz,
+                }
+                for n in self.named
+            ],
+            "smf": model(self.smf),
+            "dmf": model(self.dmf),
+            "response": self.response,
+            "reference": {"smf": self.reference_smf, "dmf": self.reference_dmf},
+            "at_hz": self.at_hz,
+            "transmissibility_at": {"smf": abs(self.at("smf")), "dmf": abs(self.at("dmf"))},
+            "frequency_hz": self.frequencies_hz,
+            "transmissibility": {
+                key: {"abs": np.abs(tr), "deg": np.degrees(np.angle(tr))}
+                for key, tr in (
+                    ("smf", self.transmissibility_smf),
+                    ("dmf", self.transmissibility_dmf),
+                )
+            },
+        }
+
+    def plot(self, ax: Any = None) -> Any:
+        """|TR| of the SMF and the DMF, the summary frequency marked (Fig 8); the Figure."""
+        from ..report.plots.paper import dmf_transmissibility_figure
+
+        return dmf_transmissibility_figure(self, ax=ax)
+
+    def plot_shapes(self) -> Any:
+        """The named modes' shapes, SMF vs DMF (Fig 7); the Figure."""
+        from ..report.plots.paper import dmf_shapes_figure
+
+        return dmf_shapes_figure(self)
+
+    def _figure(self, ax: Any = None) -> Any:
+        return self.plot(ax)
+
+
+def dmf_split(smf: Network, dmf: Network) -> dict[str, Any]:
+    """Which DOF the DMF replaces, its two masses [kg·m²], the clutch and the excited DOF,
+    from the DMF network's roles (no names assumed)."""
+    primary, secondary = dmf.roles["primary"], dmf.roles["secondary"]
+    replaced = next(old for old, new in dmf.renamed.items() if new == primary)
+    return {
+        "replaces": replaced,
+        "inertia": smf.inertia(replaced).inertia,
+        "primary": primary,
+        "primary_inertia": dmf.inertia(primary).inertia,
+        "secondary": secondary,
+        "secondary_inertia": dmf.inertia(secondary).inertia,
+        "clutch": dmf.roles["clutch"],
+        "excitation": dmf.roles["engine"],
+    }
 
 
 def compare_dmf(
@@ -210,6 +456,9 @@ def compare_dmf(
     at_hz: float,
     response: str | None = None,
     damping: Damping | None = None,
+    *,
+    reduced: bool = False,
+    split: Mapping[str, Any] | None = None,
 ) -> DmfComparison:
     """SMF vs DMF: Table 5's named modes and TR_if of both (paper Sec. 3.3).
 
@@ -251,4 +500,6 @@ def compare_dmf(
         curves[1],
         at_hz,
         (complex(exact[0][0]), complex(exact[1][0])),
+        reduced,
+        split,
     )

@@ -11,7 +11,9 @@ as the reference.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -20,22 +22,28 @@ from ..model.assembly import System
 from .complex_modes import modal_sum_response, state_space_modes
 from .damping import Damping, ModalDamping, damping_ratios, modal_damping_matrix
 from .modal import ModalResult
+from .results import Results
 
 
-@dataclass(frozen=True)
-class FrequencyResponse:
+@dataclass(frozen=True, repr=False)
+class FrequencyResponse(Results):
     """Receptance of every DOF of ``system`` to a unit torque at ``excitation``.
 
     excitation : the DOF or node (folded into a DOF by a rigid link) that takes the torque.
     frequencies_hz : (f,) [Hz]. receptance : (n, f) complex [rad/(N·m)], one row per DOF.
     A node's response is ``system.selector(node) @ quantity`` (:meth:`response`).
+    method : how it was computed. responses : the DOFs or nodes asked for, which the table,
+    CSV, JSON and figure show (empty: every DOF).
     """
+
+    kind = "frf"
 
     system: System
     excitation: str
     frequencies_hz: np.ndarray
     receptance: np.ndarray
     method: str
+    responses: tuple[str, ...] = ()
 
     @property
     def dofs(self) -> tuple[str, ...]:
@@ -88,6 +96,86 @@ class FrequencyResponse:
         """``quantity`` (one of the (n, f) arrays) at ``dof``, interpolated to ``frequency_hz``."""
         return interpolate(self.frequencies_hz, self.response(quantity, dof), frequency_hz)
 
+    # --- results views (analysis.results): the rows, CSV, JSON and figure of `frf` -----------
+
+    @property
+    def shown(self) -> tuple[str, ...]:
+        """The responses shown: those asked for, else every DOF."""
+        return self.responses or self.dofs
+
+    @property
+    def curves(self) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+        """(mobility Y, transmissibility TR) of each shown response, (f,) complex each."""
+        mobility, transmissibility = self.mobility, self.transmissibility()
+        return (
+            {r: self.response(mobility, r) for r in self.shown},
+            {r: self.response(transmissibility, r) for r in self.shown},
+        )
+
+    @property
+    def title(self) -> str:
+        return (
+            f"{self.system.name}: mobility peaks, unit torque at {self.excitation} ({self.method})"
+        )
+
+    def columns(self) -> dict[str, Sequence[Any]]:
+        """Each response's mobility peaks [Hz] and largest |Y|, as `drivetrain frf` prints."""
+        from .peaks import resonance_peaks
+
+        Y, _ = self.curves
+        peaks = [resonance_peaks(self.frequencies_hz, np.abs(y)) for y in Y.values()]
+        return {
+            "response": [f"Y_{r}{self.excitation}" for r in Y],
+            "peaks [Hz]": [", ".join(f"{f:.1f}" for f in p) or "-" for p in peaks],
+            "max |Y| [rad/s/(N·m)]": [float(np.abs(y).max()) for y in Y.values()],
+        }
+
+    def csv_tables(self) -> dict[str, dict[str, Any]]:
+        """``frf.csv``: magnitude and phase of Y and TR of every shown response."""
+        Y, TR = self.curves
+        exc = self.excitation
+        columns: dict[str, Any] = {"frequency_hz": self.frequencies_hz}
+        for r, y in Y.items():
+            columns[f"Y_{r}{exc}_abs [rad/s/(N*m)]"] = np.abs(y)
+            columns[f"Y_{r}{exc}_deg [deg]"] = np.degrees(np.angle(y))
+        for r, tr in TR.items():
+            columns[f"TR_{r}{exc}_abs [-]"] = np.abs(tr)
+            columns[f"TR_{r}{exc}_deg [deg]"] = np.degrees(np.angle(tr))
+        return {"frf.csv": columns}
+
+    def payload(self) -> dict[str, Any]:
+        """The `frf --json` document: |·| and phase [deg] of Y and TR per response."""
+        Y, TR = self.curves
+
+        def polar(curves: dict[str, np.ndarray]) -> dict[str, Any]:
+            return {
+                r: {"abs": np.abs(c), "deg": np.degrees(np.angle(c))} for r, c in curves.items()
+            }
+
+        return {
+            "excitation": self.excitation,
+            "frequency_hz": self.frequencies_hz,
+            "mobility": polar(Y),
+            "transmissibility": polar(TR),
+        }
+
+    def plot(self, ax: Any = None, scale: str = "log") -> Any:
+        """Mobility, its phase and the transmissibility against frequency on a ``scale``
+        ('log' or 'linear') axis. ``ax``: one Axes (the mobility only) or three. Returns the
+        Figure."""
+        from ..report.plots.frf import frf_figure
+
+        if scale not in ("log", "linear"):
+            raise ModelError(f"scale {scale!r} is not known; allowed: log, linear")
+        Y, TR = self.curves
+        title = f"{self.system.name}: frequency response to a unit torque at {self.excitation}"
+        return frf_figure(
+            self.frequencies_hz, self.excitation, Y, TR, scale=scale, title=title, axes=ax
+        )
+
+    def _figure(self, ax: Any = None) -> Any:
+        return self.plot(ax)
+
 
 def interpolate(frequencies_hz: np.ndarray, values: np.ndarray, frequency_hz: float) -> complex:
     """Complex ``values`` (f,) on an ascending grid [Hz], linearly interpolated to one frequency.
@@ -127,10 +215,13 @@ def frequency_response(
     frequencies_hz: np.ndarray,
     excitation: str,
     damping: Damping | None = None,
+    *,
+    responses: Sequence[str] | None = None,
 ) -> FrequencyResponse:
     """Receptance of all DOFs to a unit torque at ``excitation`` over ``frequencies_hz`` (f,) [Hz].
 
     ``modal`` must hold all modes of its system; ``damping`` defaults to 5 % modal (Eq 29).
+    ``responses`` names the DOFs or nodes the results' views show (default: every DOF).
     Frequencies must be finite and >= 0. Where the receptance is unbounded (0 Hz on a free
     driveline, whose rigid-body modes are undamped, or an undamped natural frequency) a
     ModelError names the frequency instead of returning inf or round-off noise.
@@ -173,7 +264,10 @@ def frequency_response(
     else:
         H = modal_sum_response(state_space_modes(modal, damping), force, w)
         method = "complex modal superposition"
-    return FrequencyResponse(system, excitation, f, H, method)
+    shown = tuple(responses or ())
+    for name in shown:
+        system.index(name)
+    return FrequencyResponse(system, excitation, f, H, method, shown)
 
 
 def direct_response(

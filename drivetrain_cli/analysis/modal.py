@@ -9,8 +9,10 @@ the kinematics of each connected part (the null space of the spring deflections)
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -25,19 +27,26 @@ from .describe import (
     strain_energy_fractions,
 )
 from .eigensolve import eigenpairs
+from .results import Results, ResultTable
 
 
 class PrecisionWarning(UserWarning):
     """The eigen-solution lost digits: the model is badly scaled or nearly locked."""
 
 
-@dataclass(frozen=True)
-class ModalResult:
+#: elastic modes the mode-shape figure draws when not told which
+SHAPE_PANELS = 4
+
+
+@dataclass(frozen=True, repr=False)
+class ModalResult(Results):
     """Modes of a :class:`System`.
 
     omega : (m,) natural circular frequencies [rad/s], ascending, rigid-body modes exactly 0.
     shapes : (n, m) mass-normalised shapes, φᵀ·M·φ = I [rad/√(kg·m²)].
     n_rigid : number of rigid-body modes (one per connected part).
+    refer_to : the DOF whose shaft the shapes of the table, CSV and JSON are referred to
+    (None: as they are); the figure refers them to the engine's shaft unless this is set.
 
     Rule for results objects: what takes no argument is an attribute or a property (computed
     once on first use where it costs work: :attr:`characters`, :attr:`descriptions`,
@@ -45,10 +54,13 @@ class ModalResult:
     :meth:`select`).
     """
 
+    kind = "modes"
+
     system: System
     omega: np.ndarray
     shapes: np.ndarray
     n_rigid: int
+    refer_to: str | None = None
 
     @property
     def frequencies_hz(self) -> np.ndarray:
@@ -143,6 +155,98 @@ class ModalResult:
         )
         what = "of kind" if wanted in KINDS else "led by a spring or group named"
         raise ModelError(f"no mode is {what} {selector!r}{hint}; the modes are {known}")
+
+    # --- results views (analysis.results): the rows, CSVs, JSON and figure of `modes` -------
+
+    @property
+    def title(self) -> str:
+        return f"{self.system.name}: {self.system.size} DOFs, {self.n_rigid} rigid-body mode(s)"
+
+    def columns(self) -> dict[str, Sequence[Any]]:
+        """The modes as `drivetrain modes` prints them."""
+        return {
+            "mode": list(range(len(self.omega))),
+            "frequency [Hz]": self.frequencies_hz,
+            "description": list(self.descriptions),
+        }
+
+    @cached_property
+    def damped(self) -> dict[str, Any]:
+        """Columns of the damped (complex) modes when dampers sit on couplings, else empty."""
+        from .complex_modes import damped_modes
+
+        full = self.system.has_dampers and len(self.omega) == self.system.size
+        return damped_modes(self).columns() if full else {}
+
+    def table(self) -> ResultTable:
+        more = ()
+        if self.damped:
+            title = f"{self.system.name}: damped modes (dampers on couplings)"
+            more = (ResultTable(title, self.damped),)
+        return ResultTable(self.title, self.columns(), more=more)
+
+    def payload(self) -> dict[str, Any]:
+        """The `modes --json` document (shapes scaled to max |φ| = 1, referred if asked)."""
+        shapes = self.scaled_shapes(self.refer_to)
+        document: dict[str, Any] = {
+            "model": self.system.name,
+            "dofs": list(self.dofs),
+            "modes": [
+                {
+                    "index": k,
+                    "frequency_hz": float(self.frequencies_hz[k]),
+                    "description": self.descriptions[k],
+                    "character": self.characters[k].to_dict(),
+                    "shape": shapes[:, k].tolist(),
+                }
+                for k in range(len(self.omega))
+            ],
+        }
+        if self.damped:
+            rows = zip(*self.damped.values(), strict=True)
+            document["damped_modes"] = [dict(zip(self.damped, row, strict=True)) for row in rows]
+        return document
+
+    def csv_tables(self) -> dict[str, dict[str, Any]]:
+        """``modes.csv`` (frequencies) and ``mode_shapes.csv`` (one column per mode)."""
+        shapes = self.scaled_shapes(self.refer_to)
+        f = self.frequencies_hz
+        return {
+            "modes.csv": {
+                "mode": list(range(len(self.omega))),
+                "frequency_hz": f,
+                "omega_rad_s": self.omega,
+                "description": list(self.descriptions),
+            },
+            "mode_shapes.csv": {
+                "dof": list(self.dofs),
+                **{f"mode_{k} ({f[k]:.3f} Hz)": shapes[:, k] for k in range(len(self.omega))},
+            },
+        }
+
+    def plot(self, ax: Any = None, modes: Sequence[int] | None = None) -> Any:
+        """Mode shapes, one panel per mode (default: the first :data:`SHAPE_PANELS` elastic
+        ones), referred to ``refer_to`` or the engine's shaft, so a geared shape reads like a
+        chain. ``ax``: one Axes (every mode overlaid) or one per mode. Returns the Figure."""
+        from ..report.plots.modes import ShapeSet, mode_shapes_figure
+
+        if modes is None:
+            elastic = list(range(self.n_rigid, len(self.omega))) or list(range(len(self.omega)))
+            modes = elastic[:SHAPE_PANELS]
+        ref = self.refer_to or self.system.roles.get("engine")
+        shape_set = ShapeSet(
+            self.system.name,
+            self.dofs,
+            self.frequencies_hz,
+            self.scaled_shapes(ref),
+            self.descriptions,
+        )
+        said = f", referred to {ref} (each DOF over its speed ratio)" if ref else ""
+        title = f"{self.system.name}: mode shapes{said}"
+        return mode_shapes_figure([shape_set], list(modes), title, axes=ax)
+
+    def _figure(self, ax: Any = None) -> Any:
+        return self.plot(ax)
 
 
 def peak_entries(shapes: np.ndarray) -> np.ndarray:

@@ -46,10 +46,17 @@ class ResultsError(DrivetrainError):
 
 @dataclass(frozen=True)
 class ResultTable:
-    """A titled table of named columns (units in the names), as the CLI prints it."""
+    """A titled table of named columns (units in the names), as the CLI prints it.
+
+    digits : significant digits of the floats shown. notes : lines printed under the table.
+    more : further tables printed after this one (a second view of the same results).
+    """
 
     title: str
     columns: Mapping[str, Sequence[Any]]
+    digits: int = 4
+    notes: tuple[str, ...] = ()
+    more: tuple[ResultTable, ...] = ()
 
     @property
     def rows(self) -> list[tuple[Any, ...]]:
@@ -58,9 +65,14 @@ class ResultTable:
         return [tuple(self.columns[n][r] for n in names) for r in range(count)]
 
     def __rich__(self) -> Any:
+        from rich.console import Group
+        from rich.markup import escape
+
         from ..report.tables import table
 
-        return table(self.title, self.columns)
+        parts = [table(self.title, self.columns, digits=self.digits)]
+        parts += [escape(n) for n in self.notes]
+        return Group(*parts, *self.more) if len(parts) > 1 or self.more else parts[0]
 
     def _repr_html_(self, max_rows: int = 50) -> str:
         head = "".join(f"<th>{html.escape(str(n))}</th>" for n in self.columns)
@@ -70,9 +82,11 @@ class ResultTable:
         )
         more = len(self.rows) - max_rows
         tail = f"<p>… {more} more rows</p>" if more > 0 else ""
+        notes = "".join(f"<p>{html.escape(n)}</p>" for n in self.notes)
         return (
             f"<p><b>{html.escape(self.title)}</b></p><table><thead><tr>{head}</tr></thead>"
-            f"<tbody>{body}</tbody></table>{tail}"
+            f"<tbody>{body}</tbody></table>{tail}{notes}"
+            + "".join(t._repr_html_(max_rows) for t in self.more)
         )
 
 
@@ -109,6 +123,10 @@ class Results:
 
     def _figure(self, ax: Any = None) -> Any:
         raise ResultsError(f"{self.kind} results have no figure")
+
+    def csv_tables(self) -> dict[str, Mapping[str, Sequence[Any]]]:
+        """The CSV files the CLI writes, by file name: named columns, units in the names."""
+        return {f"{self.kind}.csv": self.columns()}
 
     # --- views derived from those ---------------------------------------------------------------
 

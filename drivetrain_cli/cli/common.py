@@ -6,7 +6,7 @@ import math
 import re
 import sys
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,16 +15,17 @@ from typing import TYPE_CHECKING, Annotated, Any
 import numpy as np
 import typer
 
-from ..config import LoadedConfig, load
-from ..config.loader import locate_model_error
-from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
-from ..model import Network, System, assemble
+from ..api import Driveline, config_damping, solve_network
+from ..config import LoadedConfig
+from ..errors import ConfigError, ConfigErrors, DrivetrainError
+from ..model import Network, System
 from ..report.export import Outputs, json_text
 
 if TYPE_CHECKING:
     from rich.console import Console
 
-    from ..analysis import ModalDamping, RayleighDamping
+    from ..analysis import Damping
+    from ..analysis.results import Results
 
 ConfigArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
 OutOpt = Annotated[
@@ -77,6 +78,13 @@ def check_points(value: int, option: str = "--points") -> int:
     return value
 
 
+def driveline(
+    config: Path, *, engaged: str | None = None, dmf: bool = False, reduced: bool = False
+) -> Driveline:
+    """Load ``config`` as the :class:`~drivetrain_cli.api.Driveline` variant the options ask for."""
+    return Driveline.from_yaml(config).variant(engaged=engaged, dmf=dmf, reduced=reduced)
+
+
 def prepare(
     config: Path,
     *,
@@ -85,30 +93,21 @@ def prepare(
     reduced: bool = False,
 ) -> tuple[LoadedConfig, System]:
     """Load ``config`` and assemble the system the options ask for (full or reduced)."""
-    loaded = load(config)
-    return loaded, variant_system(loaded, engaged=engaged, dmf=dmf, reduced=reduced)
+    d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced)
+    return d.loaded, d.system  # type: ignore[return-value]
 
 
 def variant_system(
     loaded: LoadedConfig, *, engaged: str | None = None, dmf: bool = False, reduced: bool = False
 ) -> System:
     """The assembled system of one model variant; model errors point at the config file."""
-    return solver(loaded, reduced)(loaded.network(dmf=dmf, engaged=engaged))
+    return Driveline(loaded).variant(engaged=engaged, dmf=dmf, reduced=reduced).system
 
 
 def solver(loaded: LoadedConfig, reduced: bool) -> Callable[[Network], System]:
     """Network → System: assembly, or the default reduction (paper Eqs 20-28) for ``--reduced``;
-    a model error becomes a ConfigError at the config's field."""
-
-    def solve(network: Network) -> System:
-        if reduced:
-            return reduced_system(loaded, network)
-        try:
-            return assemble(network)
-        except ModelError as exc:
-            raise locate_model_error(loaded, exc) from None
-
-    return solve
+    a model error becomes a ConfigError at the config's field (:func:`~..api.solve_network`)."""
+    return lambda network: solve_network(loaded, network, reduced)
 
 
 def reduced_system(loaded: LoadedConfig, network: Network) -> System:
@@ -117,30 +116,12 @@ def reduced_system(loaded: LoadedConfig, network: Network) -> System:
     ``--reduced`` keeps the DOFs that the roles name (no ``--keep``/``--method`` of its own), so
     a failure is explained in terms of the roles, at ``network.roles``.
     """
-    from ..analysis.reduction import KEEP_ROLES, default_keep, reduce_network
-
-    try:
-        assemble(network)
-    except ModelError as exc:
-        raise locate_model_error(loaded, exc) from None
-    keep = default_keep(network)
-    try:
-        return reduce_network(network).reduced
-    except ModelError as exc:
-        named = ", ".join(keep) or "none"
-        why = "at least two are needed" if len(keep) < 2 else f"reducing to them fails ({exc})"
-        message = (
-            f"--reduced keeps the DOFs named by the roles ({', '.join(KEEP_ROLES)}); this model's "
-            f"roles name {named}, and {why}. --reduced has no --keep or --method: name the DOFs "
-            "to keep in the roles, or use `drivetrain reduce --keep A --keep B --method guyan`"
-        )
-        field = "network.roles" if loaded.config.network is not None else None
-        raise loaded.locate(ConfigError(message, field=field)) from None
+    return solve_network(loaded, network, True)
 
 
-def damping_model(loaded: LoadedConfig, zeta: float | None) -> ModalDamping | RayleighDamping:
+def damping_model(loaded: LoadedConfig, zeta: float | None) -> Damping:
     """The damping of the config, or one modal ratio from the command line."""
-    from ..analysis import ModalDamping, RayleighDamping
+    from ..analysis import ModalDamping
 
     if zeta is not None:
         if not 0.0 <= zeta < 1.0:
@@ -148,12 +129,7 @@ def damping_model(loaded: LoadedConfig, zeta: float | None) -> ModalDamping | Ra
                 f"--damping must be a damping ratio in [0, 1), got {zeta:g}", option="--damping"
             )
         return ModalDamping((zeta,))
-    spec = loaded.config.damping
-    if spec.rayleigh is not None:
-        return RayleighDamping(spec.rayleigh.alpha, spec.rayleigh.beta)
-    if isinstance(spec.modal, list):
-        return ModalDamping(tuple(spec.modal))
-    return ModalDamping((spec.modal if spec.modal is not None else 0.0,))
+    return config_damping(loaded)
 
 
 def frf_grid(
@@ -313,6 +289,34 @@ class Run:
     outputs: Outputs
     payload: dict[str, Any]
     show: Callable[[], Any]
+
+
+def results_run(
+    result: Results,
+    figures: Mapping[str, Callable[[], Any]] | None = None,
+    notes: Sequence[str] = (),
+    tables: str = "csv",
+) -> Run:
+    """The :class:`Run` of one results object: its CSV tables (``tables="npz"``: as .npz), the
+    figures drawn by ``figures`` (file name → draw), its JSON, and its table then ``notes``."""
+    from ..report.export import csv_bytes, figure_bytes, npz_bytes
+
+    outputs = Outputs()
+    for name, columns in result.csv_tables().items():
+        if tables == "npz":
+            outputs.add(name.removesuffix(".csv") + ".npz", npz_bytes(columns))  # type: ignore[arg-type]
+        else:
+            outputs.add(name, csv_bytes(columns))
+    for name, draw in (figures or {}).items():
+        outputs.add(name, figure_bytes(draw()))
+
+    def show() -> None:
+        console = rich_console()
+        console.print(result.table())
+        for note in notes:
+            console.print(note)
+
+    return Run(outputs, result.to_dict(), show)
 
 
 def commit(outputs: Outputs, folder: Path) -> list[Path]:

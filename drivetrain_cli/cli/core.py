@@ -7,13 +7,12 @@ from typing import TYPE_CHECKING, Annotated
 import numpy as np
 import typer
 
-from ..analysis import ModalResult, frequency_response, kinematic_ratios, solve_modes
-from ..analysis.complex_modes import damped_modes
-from ..analysis.peaks import resonance_peaks
+from ..analysis import ModalResult, kinematic_ratios, solve_modes
+from ..analysis.modal import SHAPE_PANELS
+from ..api import Driveline, system_frf
 from ..config import LoadedConfig
 from ..model import System
 from ..model.elements import GearMesh, Shaft, Weld
-from ..report.export import Outputs, csv_bytes, figure_bytes, npz_bytes
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -25,11 +24,13 @@ from .common import (
     ReducedOpt,
     Run,
     damping_model,
+    driveline,
     finish,
     frf_grid,
     guarded,
     output_folder,
     prepare,
+    results_run,
     rich_console,
     variant_tags,
 )
@@ -38,26 +39,9 @@ if TYPE_CHECKING:
     from ..report.plots.frf import Scale
 
 
-def modes_payload(modal: ModalResult, shown: int, refer_to: str | None) -> dict:
-    shapes = modal.scaled_shapes(refer_to)
-    return {
-        "model": modal.system.name,
-        "dofs": list(modal.dofs),
-        "modes": [
-            {
-                "index": k,
-                "frequency_hz": float(modal.frequencies_hz[k]),
-                "description": modal.descriptions[k],
-                "character": modal.characters[k].to_dict(),
-                "shape": shapes[:, k].tolist(),
-            }
-            for k in range(shown)
-        ],
-    }
-
-
-#: panels of the mode-shape plot without --modes, and at most (one panel per mode)
-SHAPE_PANELS, MAX_SHAPE_PANELS = 4, 8
+#: panels of the mode-shape plot with --modes, at most (one panel per mode); without it
+#: the first SHAPE_PANELS elastic modes
+MAX_SHAPE_PANELS = 8
 
 
 def shape_plot_modes(modal: ModalResult, shown: int | None = None) -> list[int]:
@@ -84,107 +68,36 @@ def modes(
 ) -> None:
     """Natural frequencies and mode shapes (paper Eqs 1-19, Table 4, Fig 4)."""
     with guarded():
-        loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
-        run = modes_run(system, n_modes=n_modes, refer_to=refer_to, plots=not no_plots)
-        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
+        d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced)
+        run = modes_run(d, n_modes=n_modes, refer_to=refer_to, plots=not no_plots)
+        folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
 def modes_run(
-    system: System,
+    d: Driveline,
     *,
     n_modes: int | None = None,
     refer_to: str | None = None,
     plots: bool = True,
 ) -> Run:
-    """Solve the modes of ``system`` and stage ``modes.csv``, ``mode_shapes.csv`` and the plot."""
-    modal = solve_modes(system, n_modes)  # a large model solves only the modes listed
-    if refer_to is not None:
-        system.index(refer_to)
-    shown = min(n_modes or system.size, system.size)
+    """Solve the modes of ``d`` and stage ``modes.csv``, ``mode_shapes.csv`` and the plot."""
+    modal = d.modes(n_modes, refer_to)  # a large model solves only the modes listed
+    system = modal.system
     plotted = shape_plot_modes(modal, n_modes)
-    capped = n_modes is not None and len(plotted) < len(range(modal.n_rigid, shown))
-    shapes = modal.scaled_shapes(refer_to)
-    outputs = Outputs()
-    outputs.add(
-        "modes.csv",
-        csv_bytes(
-            {
-                "mode": list(range(len(modal.omega))),
-                "frequency_hz": modal.frequencies_hz,
-                "omega_rad_s": modal.omega,
-                "description": list(modal.descriptions),
-            }
-        ),
-    )
-    outputs.add(
-        "mode_shapes.csv",
-        csv_bytes(
-            {
-                "dof": list(system.dofs),
-                **{
-                    f"mode_{k} ({modal.frequencies_hz[k]:.3f} Hz)": shapes[:, k]
-                    for k in range(len(modal.omega))
-                },
-            }
-        ),
-    )
-    if plots:
-        from ..report.plots.modes import ShapeSet, mode_shapes_figure
-
-        # referred to a shaft, a geared mode shape reads like a chain (rigid motion is flat)
-        plot_ref = refer_to or system.roles.get("engine")
-        shape_set = ShapeSet(
-            system.name,
-            system.dofs,
-            modal.frequencies_hz,
-            modal.scaled_shapes(plot_ref),
-            modal.descriptions,
+    capped = n_modes is not None and len(plotted) < len(range(modal.n_rigid, len(modal.omega)))
+    notes = []
+    if n_modes is not None and n_modes > system.size:
+        notes.append(
+            f"note: --modes {n_modes}: {system.name} has {system.size} modes; all are listed"
         )
-        ref = f", referred to {plot_ref} (each DOF over its speed ratio)" if plot_ref else ""
-        figure = mode_shapes_figure([shape_set], plotted, f"{system.name}: mode shapes{ref}")
-        outputs.add("mode_shapes.png", figure_bytes(figure))
-
-    def show() -> None:
-        from ..report.tables import table
-
-        rich_console().print(
-            table(
-                f"{system.name}: {system.size} DOFs, {modal.n_rigid} rigid-body mode(s)",
-                {
-                    "mode": list(range(shown)),
-                    "frequency [Hz]": modal.frequencies_hz[:shown],
-                    "description": list(modal.descriptions[:shown]),
-                },
-            )
+    if plots and capped:
+        notes.append(
+            f"note: mode_shapes.png draws modes {plotted[0]}-{plotted[-1]}, at most "
+            f"{MAX_SHAPE_PANELS} panels; mode_shapes.csv holds every mode"
         )
-        if n_modes is not None and n_modes > system.size:
-            rich_console().print(
-                f"note: --modes {n_modes}: {system.name} has {system.size} modes; all are listed"
-            )
-        if plots and capped:
-            rich_console().print(
-                f"note: mode_shapes.png draws modes {plotted[0]}-{plotted[-1]}, at most "
-                f"{MAX_SHAPE_PANELS} panels; mode_shapes.csv holds every mode"
-            )
-
-    payload = modes_payload(modal, shown, refer_to)
-    full = system.has_dampers and len(modal.omega) == system.size
-    damped = damped_modes(modal).columns() if full else {}
-    if damped:
-        rows = zip(*damped.values(), strict=True)
-        payload["damped_modes"] = [dict(zip(damped, row, strict=True)) for row in rows]
-
-    def show_all() -> None:
-        show()
-        if damped:
-            from ..report.tables import table
-
-            rich_console().print(
-                table(f"{system.name}: damped modes (dampers on couplings)", damped)
-            )
-
-    return Run(outputs, payload, show_all)
+    figures = {"mode_shapes.png": lambda: modal.plot(modes=plotted)} if plots else {}
+    return results_run(modal, figures, notes)
 
 
 def frf(
@@ -223,7 +136,8 @@ def frf(
 ) -> None:
     """Mobility and transmissibility for a unit harmonic torque (paper Eqs 29-32, Fig 5)."""
     with guarded():
-        loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
+        d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced)
+        loaded, system = d.loaded, d.system
         run = frf_run(
             loaded,
             system,
@@ -270,68 +184,18 @@ def frf_run(
     """
     if table_format not in ("csv", "npz"):
         raise OptionError(f"--format {table_format!r} is not known; allowed: csv, npz")
-    spec = loaded.config.frf
-    default = spec.excite or system.roles.get("engine") or system.dofs[0]
-    # the config's names were written for the base driveline: they follow a variant (the
-    # flywheel f is fa with a DMF); names given on the command line are taken as they are
-    exc = system.resolve(default) if excite is None else excite
-    responses = response or [system.resolve(r) for r in spec.responses or system.dofs]
-    for r in [exc, *responses]:
-        system.index(r)
-    grid = frf_grid(loaded, fmin, fmax, points, log)
-    model = damping_model(loaded, damping)
-    modal = solve_modes(system)
-    if resonances:
-        f_n = modal.frequencies_hz[modal.n_rigid :]
-        grid = np.union1d(grid, f_n[(f_n > grid[0]) & (f_n < grid[-1])])
-    result = frequency_response(modal, grid, exc, model)
-    # responses may be nodes folded into a DOF: FrequencyResponse.response reads them exactly
-    mobility, transmissibility = result.mobility, result.transmissibility()
-    Y = {r: result.response(mobility, r) for r in responses}
-    TR = {r: result.response(transmissibility, r) for r in responses}
-    columns: dict[str, object] = {"frequency_hz": grid}
-    for r, y in Y.items():
-        columns[f"Y_{r}{exc}_abs [rad/s/(N*m)]"] = np.abs(y)
-        columns[f"Y_{r}{exc}_deg [deg]"] = np.degrees(np.angle(y))
-    for r, tr in TR.items():
-        columns[f"TR_{r}{exc}_abs [-]"] = np.abs(tr)
-        columns[f"TR_{r}{exc}_deg [deg]"] = np.degrees(np.angle(tr))
-    outputs = Outputs()
-    if table_format == "npz":
-        outputs.add("frf.npz", npz_bytes(columns))  # type: ignore[arg-type]
-    else:
-        outputs.add("frf.csv", csv_bytes(columns))  # type: ignore[arg-type]
-    if plots:
-        from ..report.plots.frf import frf_figure
-
-        title = f"{system.name}: frequency response to a unit torque at {exc}"
-        figure = frf_figure(grid, exc, Y, TR, scale=axis, title=title)
-        outputs.add("frf.png", figure_bytes(figure))
-    payload = {
-        "excitation": exc,
-        "frequency_hz": grid,
-        "mobility": {r: {"abs": np.abs(y), "deg": np.degrees(np.angle(y))} for r, y in Y.items()},
-        "transmissibility": {
-            r: {"abs": np.abs(tr), "deg": np.degrees(np.angle(tr))} for r, tr in TR.items()
-        },
-    }
-
-    def show() -> None:
-        from ..report.tables import table
-
-        peaks = {r: resonance_peaks(grid, np.abs(y)) for r, y in Y.items()}
-        rich_console().print(
-            table(
-                f"{system.name}: mobility peaks, unit torque at {exc} ({result.method})",
-                {
-                    "response": [f"Y_{r}{exc}" for r in Y],
-                    "peaks [Hz]": [", ".join(f"{f:.1f}" for f in p) or "-" for p in peaks.values()],
-                    "max |Y| [rad/s/(N·m)]": [float(np.abs(y).max()) for y in Y.values()],
-                },
-            )
-        )
-
-    return Run(outputs, payload, show)
+    result = system_frf(
+        system,
+        solve_modes(system),
+        loaded.config.frf,
+        damping_model(loaded, damping),
+        frf_grid(loaded, fmin, fmax, points, log),
+        excite,
+        response,
+        resonances,
+    )
+    figures = {"frf.png": lambda: result.plot(scale=axis)} if plots else {}
+    return results_run(result, figures, tables=table_format)
 
 
 def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False) -> None:

@@ -1,7 +1,8 @@
 """Runs what a config asks for: the analyses named in ``analyses:`` and the ``checks:``.
 
-The analyses are a registry keyed by name. Each entry takes a :class:`Models` (the loaded config
-and its solved model variants) and whether to draw plots, and returns a :class:`Run`, built by
+The analyses are a registry keyed by name. Each entry takes a :class:`Models` (a
+:class:`~drivetrain_cli.api.Driveline`: the loaded config and its solved model variants) and
+whether to draw plots, and returns a :class:`Run`, built by
 the very functions the commands of the same name use. Adding an analysis is one entry.
 """
 
@@ -14,82 +15,37 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..api import Driveline
 from ..config import LoadedConfig, load
 from ..config.loader import locate_model_error
 from ..config.references import analysis_lacks
 from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
-from ..model import System
 from ..report.export import Outputs, json_text
-from .common import Run, damping_model, frf_grid, variant_system
+from .common import Run
 
 DEFAULT_ANALYSES = ("modes", "frf")
 
-Variant = tuple[str | None, bool, bool]  # engaged, dmf, reduced
-
-
-class Models:
-    """A loaded config and its model variants, assembled and solved once each."""
-
-    def __init__(self, loaded: LoadedConfig) -> None:
-        self.loaded = loaded
-        self._systems: dict[Variant, System] = {}
-        self._modal: dict[Variant, Any] = {}
-        self._reductions: dict[tuple, Any] = {}
-
-    def system(
-        self, engaged: str | None = None, dmf: bool = False, reduced: bool = False
-    ) -> System:
-        key = (engaged, dmf, reduced)
-        if key not in self._systems:
-            if reduced:
-                self._systems[key] = self.reduction(engaged, dmf).reduced
-            else:
-                self._systems[key] = variant_system(self.loaded, engaged=engaged, dmf=dmf)
-        return self._systems[key]
-
-    def modal(self, engaged: str | None = None, dmf: bool = False, reduced: bool = False) -> Any:
-        from ..analysis import solve_modes
-
-        key = (engaged, dmf, reduced)
-        if key not in self._modal:
-            self._modal[key] = solve_modes(self.system(engaged, dmf, reduced))
-        return self._modal[key]
-
-    def reduction(
-        self,
-        engaged: str | None = None,
-        dmf: bool = False,
-        keep: tuple[str, ...] | None = None,
-        method: str = "lumped",
-    ) -> Any:
-        """:func:`~drivetrain_cli.analysis.reduction.reduce_network` of a variant (Eqs 20-28)."""
-        key = (engaged, dmf, keep, method)
-        if key not in self._reductions:
-            from ..analysis.reduction import reduce_network
-
-            network = self.loaded.network(engaged=engaged, dmf=dmf)
-            self._reductions[key] = reduce_network(network, keep, method)
-        return self._reductions[key]
+#: the loaded config and its variants, each assembled and solved once (the Python API's facade)
+Models = Driveline
 
 
 def _modes(models: Models, plots: bool) -> Run:
     from .core import modes_run
 
-    return modes_run(models.system(), plots=plots)
+    return modes_run(models, plots=plots)
 
 
 def _frf(models: Models, plots: bool) -> Run:
     from .core import frf_run
 
-    return frf_run(models.loaded, models.system(), plots=plots)
+    return frf_run(models.loaded, models.system, plots=plots)  # type: ignore[arg-type]
 
 
 def _reduce(models: Models, plots: bool) -> Run:
     """``drivetrain reduce``: the full model against its default reduction (Eqs 20-28, Table 4)."""
     from .reduce import reduce_run
 
-    loaded = models.loaded
-    return reduce_run(loaded, loaded.network(), None, "lumped", frf_grid(loaded), plots=plots)
+    return reduce_run(models, None, "lumped", models.frequencies(), plots=plots)
 
 
 def _dmf(models: Models, plots: bool) -> Run:
@@ -98,7 +54,8 @@ def _dmf(models: Models, plots: bool) -> Run:
     from .engine import firing_hz
 
     loaded = models.loaded
-    return dmf_run(loaded, None, True, firing_hz(loaded), frf_grid(loaded), plots=plots)
+    reduced = models.variant(reduced=True)
+    return dmf_run(reduced, firing_hz(loaded), models.frequencies(), plots=plots)  # type: ignore[arg-type]
 
 
 def _clutch_sweep(models: Models, plots: bool) -> Run:
@@ -111,7 +68,7 @@ def _clutch_sweep(models: Models, plots: bool) -> Run:
 def _campbell(models: Models, plots: bool) -> Run:
     from .campbell import campbell_run
 
-    return campbell_run(models.loaded, models.system(), plots=plots)
+    return campbell_run(models.loaded, models.system, plots=plots)
 
 
 def _orders(models: Models, plots: bool) -> Run:
@@ -121,7 +78,7 @@ def _orders(models: Models, plots: bool) -> Run:
 
     engine, _ = engine_of(models.loaded)
     span = (engine.idle_rpm, engine.max_rpm)
-    return orders_run(models.loaded, [models.system()], [False], None, span, plots=plots)
+    return orders_run(models.loaded, [models.system], [False], None, span, plots=plots)
 
 
 ANALYSES: dict[str, Callable[[Models, bool], Run]] = {
@@ -245,7 +202,7 @@ def evaluate_check(models: Models, check: Any) -> Any:
     engaged, dmf = check.engaged, check.dmf
     if check.type == "reduction":
         keep = tuple(check.keep) if check.keep else None
-        reduction = models.reduction(engaged, dmf, keep, check.method)
+        reduction = models.variant(engaged=engaged, dmf=dmf).reduction(keep, check.method)
         return rules.reduction_agreement(
             solve_modes(reduction.full),
             solve_modes(reduction.reduced),
@@ -253,7 +210,7 @@ def evaluate_check(models: Models, check: Any) -> Any:
             check.within_percent / 100.0,
             check.modes,
         )
-    modal = models.modal(engaged, dmf, check.reduced)
+    modal = models.variant(engaged=engaged, dmf=dmf, reduced=check.reduced).modes()
     if check.type == "order-clearance":
         return rules.order_clearance(
             modal, check.order, check.rpm[0], check.rpm[1], check.margin_percent / 100.0
@@ -261,12 +218,12 @@ def evaluate_check(models: Models, check: Any) -> Any:
     if check.type == "mode-frequency":
         return rules.mode_frequency(modal, check.mode, below=check.below, above=check.above)
     system = modal.system
-    excite = check.excite or models.loaded.config.frf.excite or system.roles.get("engine")
+    excite = check.excite or models.config.frf.excite or system.roles.get("engine")
     if dmf and check.excite is None:
         excite = system.roles["engine"]
     return rules.transmissibility_limit(
         modal,
-        damping_model(models.loaded, None),
+        models.damping,
         excite or system.dofs[0],
         check.response,
         check.below,

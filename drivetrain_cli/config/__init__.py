@@ -18,7 +18,14 @@ from .plausible import plausibility
 from .references import Sections, check_references
 from .schema import DrivetrainConfig
 
-__all__ = ["ConfigError", "ConfigWarning", "DrivetrainConfig", "LoadedConfig", "load"]
+__all__ = [
+    "ConfigError",
+    "ConfigWarning",
+    "DrivetrainConfig",
+    "LoadedConfig",
+    "load",
+    "loaded_from_data",
+]
 
 
 @dataclass(frozen=True)
@@ -88,6 +95,20 @@ def load(path: str | Path) -> LoadedConfig:
     file = str(path)
     text = read_text(path)
     data, lines = parse_yaml(text, file)
+    return _loaded(data, lines, file, path.stem)
+
+
+def loaded_from_data(data: object, name: str) -> LoadedConfig:
+    """Validate plain data (a dict as YAML would give) exactly as :func:`load` validates a file.
+
+    ``name`` stands for the file in every error and warning, and names the model when the data
+    has no ``name:``. Errors carry field paths; there are no line numbers to give.
+    """
+    return _loaded(data, {}, name, name)
+
+
+def _loaded(data: object, lines: dict, file: str, stem: str) -> LoadedConfig:
+    """The checks of :func:`load` on parsed ``data`` whose key paths sit at ``lines``."""
     problems: list[ConfigError] = []
     config: DrivetrainConfig | None = None
     try:
@@ -96,7 +117,7 @@ def load(path: str | Path) -> LoadedConfig:
     except ConfigError as exc:
         problems = exc.problems
         sections = _valid_sections(data, problems)
-    name = (config.name if config is not None else None) or path.stem
+    name = (config.name if config is not None else None) or stem
     found = check_references(sections, name, data)
     problems += [_locate(e, file, lines) for e in found.errors]
     if problems:

@@ -55,14 +55,16 @@ def magnitude_figure(
     mark_labels: tuple[str, ...] = (),
     *,
     scale: Scale,
+    ax: Any = None,
 ) -> Any:
     """Log-magnitude against frequency [Hz] on a ``scale`` axis, with optional vertical marks.
 
     A mark with a label in ``mark_labels`` is named in the legend; one without is annotated
-    with its frequency at the foot of the axes, away from the peaks.
+    with its frequency at the foot of the axes, away from the peaks. ``ax``: draw into this
+    Axes instead of a new figure.
     """
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    into = ax is not None
+    fig, ax = (ax.figure, ax) if into else pyplot().subplots(figsize=(7.0, 4.2))
     for k, c in enumerate(curves):
         if c.style:
             ax.plot(c.frequencies_hz, c.magnitude, c.style, lw=1.2, label=c.label)
@@ -93,7 +95,8 @@ def magnitude_figure(
     ax.legend(fontsize=8, loc="best")
     if title:
         ax.set_title(wrapped(title, fig))
-    fig.tight_layout()
+    if not into:
+        fig.tight_layout()
     return fig
 
 
@@ -105,23 +108,33 @@ def frf_figure(
     *,
     scale: Scale,
     title: str = "",
+    axes: Any = None,
 ) -> Any:
     """Mobility magnitude (top), its phase (middle) and the motion transmissibility (bottom)
     of every response to a unit torque at ``excitation``, against frequency [Hz].
 
     mobility, transmissibility : response DOF → (p,) complex Y = θ̇/T [rad/s/(N·m)] and
     TR = θ̇_r/θ̇_excitation [-] (paper Eqs 31-32). A response keeps its colour and line style
-    in every panel; the excitation's own transmissibility (1) is left out.
+    in every panel; the excitation's own transmissibility (1) is left out. ``axes``: draw into
+    these instead of a new figure: three Axes, or one for the mobility magnitude alone.
     """
-    plt = pyplot()
-    fig, (top, mid, bottom) = plt.subplots(
-        3,
-        1,
-        figsize=(8.0, 7.6),
-        sharex=True,
-        gridspec_kw={"height_ratios": [2.0, 1.0, 1.4]},
-    )
     f = np.asarray(frequencies_hz, dtype=float)
+    if axes is not None:
+        given = list(np.ravel(np.asarray(axes, dtype=object)))
+        if len(given) == 1:
+            return _mobility_only(given[0], f, excitation, mobility, scale, title)
+        if len(given) != 3:
+            raise ValueError(f"the FRF figure needs 1 or 3 axes, got {len(given)}")
+        top, mid, bottom = given
+        fig = top.figure
+    else:
+        fig, (top, mid, bottom) = pyplot().subplots(
+            3,
+            1,
+            figsize=(8.0, 7.6),
+            sharex=True,
+            gridspec_kw={"height_ratios": [2.0, 1.0, 1.4]},
+        )
     for k, (r, y) in enumerate(mobility.items()):
         style = _style(k)
         tr = r in transmissibility and r != excitation
@@ -147,7 +160,31 @@ def frf_figure(
     legend_outside(
         top, fontsize=7, title=f"response r (unit torque at {excitation})", title_fontsize=7
     )
+    if axes is not None:
+        return fig  # the caller's figure: no figure-wide title or layout
     if title:
         fig.suptitle(wrapped(title, fig))
     fig.tight_layout()
     return fig
+
+
+def _mobility_only(
+    ax: Any,
+    f: np.ndarray,
+    excitation: str,
+    mobility: Mapping[str, np.ndarray],
+    scale: Scale,
+    title: str,
+) -> Any:
+    """|Y| of every response on the one Axes ``ax``; returns its Figure."""
+    for k, (r, y) in enumerate(mobility.items()):
+        ax.plot(f, np.abs(y), lw=1.2, label=f"|Y_{r}{excitation}|", **_style(k))
+    ax.set_yscale("log")
+    plain_log_ticks(ax.yaxis)
+    frequency_axis(ax, f, scale)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("mobility |θ̇/T| [rad/s/(N·m)], 0-peak")
+    ax.legend(fontsize=7, loc="best")
+    if title:
+        ax.set_title(title, fontsize=9)
+    return ax.figure

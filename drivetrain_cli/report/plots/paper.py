@@ -202,10 +202,10 @@ def reduction_shapes_figure(cmp: ReductionComparison, figure: str = "") -> Any:
 
 
 def reduction_mobility_figure(
-    cmp: ReductionComparison, responses: list[str], figure: str = ""
+    cmp: ReductionComparison, responses: list[str], figure: str = "", ax: Any = None
 ) -> Any:
     """|Y_r,exc| of the full (solid) and the reduced (dashed) model on a log frequency axis
-    (as the paper's Fig 5)."""
+    (as the paper's Fig 5); into ``ax`` if given."""
     from .frf import Curve, magnitude_figure
 
     f, exc = cmp.frequencies_hz, cmp.excitation
@@ -225,6 +225,7 @@ def reduction_mobility_figure(
         f"{cmp.reduction.full.name}: mobility for a unit torque at {exc}{_numbered(figure)}\n"
         f"{n_full}-DOF (solid) vs {n_red}-DOF (dashed)",
         scale="log",
+        ax=ax,
     )
 
 
@@ -268,10 +269,10 @@ def dmf_shapes_figure(cmp: DmfComparison, figure: str = "") -> Any:
     )
 
 
-def dmf_transmissibility_figure(cmp: DmfComparison, figure: str = "") -> Any:
+def dmf_transmissibility_figure(cmp: DmfComparison, figure: str = "", ax: Any = None) -> Any:
     """|TR| of the response against the engine, SMF (solid) and DMF (dashed), on a log
     frequency axis, the summary frequency marked with both models' |TR| there (as the paper's
-    Fig 8)."""
+    Fig 8); into ``ax`` if given."""
     from .frf import Curve, magnitude_figure
 
     f, r = cmp.frequencies_hz, cmp.response
@@ -288,6 +289,7 @@ def dmf_transmissibility_figure(cmp: DmfComparison, figure: str = "") -> Any:
         marks_hz=(cmp.at_hz,),
         mark_labels=(at,),
         scale="log",
+        ax=ax,
     )
 
 
