@@ -147,8 +147,7 @@ class Results:
             import pandas as pd
         except ImportError:
             raise ResultsError(
-                "to_dataframe() needs pandas, an optional dependency: pip install pandas "
-                "(or pip install 'drivetrain-cli[pandas]')"
+                "to_dataframe() needs pandas, an optional dependency: pip install pandas"
             ) from None
         return pd.DataFrame({k: list(v) for k, v in self.columns().items()})
 
@@ -255,6 +254,8 @@ def encode(value: Any) -> Any:
         return {"__dict__": [[encode(k), encode(v)] for k, v in value.items()]}
     if isinstance(value, float) and not np.isfinite(value):
         return {"__float__": repr(value)}
+    if isinstance(value, complex):
+        return {"__complex__": [encode(value.real), encode(value.imag)]}
     return value
 
 
@@ -284,6 +285,9 @@ def decode(value: Any, classes: dict[str, type] | None = None) -> Any:
         return {decode(k, classes): decode(v, classes) for k, v in value["__dict__"]}
     if "__float__" in value:
         return float(value["__float__"])
+    if "__complex__" in value:
+        re, im = (decode(v, classes) for v in value["__complex__"])
+        return complex(re, im)
     raise ResultsError(f"cannot decode {sorted(value)}")
 
 
