@@ -183,3 +183,18 @@ def test_modes_table_has_the_damped_modes_when_dampers_exist() -> None:
     assert len(damped) == len(rwd.table().more[0].rows) > 0
     paper = dt.load(PAPER).modes()  # modal damping only
     assert not paper.table().more and "damped_modes" not in paper.to_dict()
+
+
+@pytest.mark.parametrize("kind", ["reduce", "dmf"])
+def test_a_fresh_process_reads_every_kind_back(kind: str, tmp_path: Path) -> None:
+    """Regression: `load` knew only the classes its process had imported (reduce, dmf)."""
+    import subprocess
+
+    d = dt.load(PAPER)
+    made = d.reduce() if kind == "reduce" else d.variant(reduced=True).dmf()
+    path = made.save(tmp_path / f"{kind}.json")
+    code = "import sys, drivetrain_cli as dt; print(type(dt.load_results(sys.argv[1])).__name__)"
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(path)], capture_output=True, text=True, check=True
+    )
+    assert out.stdout.strip() == type(made).__name__

@@ -36,6 +36,13 @@ import numpy as np
 from ..errors import DrivetrainError
 
 SCHEMA_VERSION = 1
+#: modules that define results classes: :func:`load` imports them, so a file written by one
+#: process reads back in another that has not yet imported its class
+RESULTS_MODULES = (
+    "drivetrain_cli.analysis.modal",
+    "drivetrain_cli.analysis.frf",
+    "drivetrain_cli.analysis.compare",
+)
 _REGISTRY: dict[str, type] = {}
 _EXTRA: list[type] = []
 
@@ -73,6 +80,15 @@ class ResultTable:
         parts = [table(self.title, self.columns, digits=self.digits)]
         parts += [escape(n) for n in self.notes]
         return Group(*parts, *self.more) if len(parts) > 1 or self.more else parts[0]
+
+    def __str__(self) -> str:
+        """The table as plain text, as the CLI prints it (for ``print`` in a script)."""
+        from rich.console import Console
+
+        console = Console(width=120, color_system=None, force_terminal=False)
+        with console.capture() as captured:
+            console.print(self)
+        return captured.get().rstrip()
 
     def _repr_html_(self, max_rows: int = 50) -> str:
         head = "".join(f"<th>{html.escape(str(n))}</th>" for n in self.columns)
@@ -155,6 +171,19 @@ class Results:
         """The CLI's figure of these results; returns the matplotlib Figure, never shows it."""
         return self._figure(ax)
 
+    def to_csv(self, path: str | Path, table: str | None = None) -> Path:
+        """Write one of :meth:`csv_tables` (by file name; default the first) to ``path``, as
+        the CLI writes it (floats that read back exactly)."""
+        from ..report.export import csv_bytes
+
+        tables = self.csv_tables()
+        name = table or next(iter(tables))
+        if name not in tables:
+            raise ResultsError(f"no table {name!r}; {self.kind} has {', '.join(tables)}")
+        path = Path(path)
+        path.write_bytes(csv_bytes(tables[name]))
+        return path
+
     def save(self, path: str | Path) -> Path:
         """Write the whole object to ``path`` (``.json`` or ``.npz``); :func:`load` reads it."""
         path = Path(path)
@@ -196,6 +225,10 @@ def load(path: str | Path) -> Results:
             raise ResultsError(f"cannot load {path.name!r}: use a .json or .npz file")
     except (OSError, ValueError, KeyError) as exc:
         raise ResultsError(f"cannot read {path}: {exc}") from None
+    import importlib
+
+    for module in RESULTS_MODULES:
+        importlib.import_module(module)
     kind = state.get("kind")
     if kind not in _REGISTRY:
         raise ResultsError(f"{path}: unknown results kind {kind!r}; known: {sorted(_REGISTRY)}")
