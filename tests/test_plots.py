@@ -67,7 +67,7 @@ def test_frf_axis_follows_the_options(options, scale, tmp_path: Path, monkeypatc
     """`frf` plots a log frequency axis unless --linear-axis; --log only sets the grid."""
     from typer.testing import CliRunner
 
-    import drivetrain_cli.report.export as export
+    import drivetrain_cli.cli.common as common
     from drivetrain_cli.cli import app
 
     seen = []
@@ -77,7 +77,7 @@ def test_frf_axis_follows_the_options(options, scale, tmp_path: Path, monkeypatc
         pyplot().close(figure)
         return b""
 
-    monkeypatch.setattr(export, "figure_bytes", record)
+    monkeypatch.setattr(common, "figure_bytes", record)
     args = ["frf", PAPER, *options, "--points", "200", "--out", str(tmp_path)]
     result = CliRunner().invoke(app, args)
     assert result.exit_code == 0, result.output

@@ -19,7 +19,7 @@ from ..api import Driveline, config_damping, solve_network
 from ..config import LoadedConfig
 from ..errors import ConfigError, ConfigErrors, DrivetrainError
 from ..model import Network, System
-from ..report.export import Outputs, json_text
+from ..report.export import Outputs, csv_bytes, figure_bytes, json_text, npz_bytes
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -299,8 +299,6 @@ def results_run(
 ) -> Run:
     """The :class:`Run` of one results object: its CSV tables (``tables="npz"``: as .npz), the
     figures drawn by ``figures`` (file name → draw), its JSON, and its table then ``notes``."""
-    from ..report.export import csv_bytes, figure_bytes, npz_bytes
-
     outputs = Outputs()
     for name, columns in result.csv_tables().items():
         if tables == "npz":
