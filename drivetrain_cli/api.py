@@ -195,7 +195,7 @@ class Driveline(StudiesMixin):
         _cache: _Cache | None = None,
     ) -> None:
         if (loaded is None) == (network is None):
-            raise ModelError("a Driveline needs a loaded config or a network, not both")
+            raise ModelError("a Driveline needs exactly one of a loaded config and a network")
         self._loaded = loaded
         self._base_network = network
         self._damping = None if loaded is not None else modal_damping(damping)
@@ -260,6 +260,7 @@ class Driveline(StudiesMixin):
 
     @property
     def settings(self) -> Variant:
+        """Which variant this is: engaged gear, DMF, reduced."""
         return self._settings
 
     @property

@@ -259,8 +259,10 @@ def test_from_network_modes_and_frf() -> None:
 
 
 def test_driveline_needs_one_source() -> None:
-    with pytest.raises(ModelError, match="not both"):
+    with pytest.raises(ModelError, match="exactly one"):
         dt.Driveline()
+    with pytest.raises(ModelError, match="exactly one"):
+        dt.Driveline(dt.load(PAPER).loaded, network=chain())
 
 
 def test_models_is_the_driveline() -> None:
