@@ -36,6 +36,13 @@ import numpy as np
 from ..errors import DrivetrainError
 
 SCHEMA_VERSION = 1
+#: modules that define results classes: :func:`load` imports them, so a file written by one
+#: process reads back in another that has not yet imported its class
+RESULTS_MODULES = (
+    "drivetrain_cli.analysis.modal",
+    "drivetrain_cli.analysis.frf",
+    "drivetrain_cli.analysis.compare",
+)
 _REGISTRY: dict[str, type] = {}
 _EXTRA: list[type] = []
 
@@ -46,10 +53,17 @@ class ResultsError(DrivetrainError):
 
 @dataclass(frozen=True)
 class ResultTable:
-    """A titled table of named columns (units in the names), as the CLI prints it."""
+    """A titled table of named columns (units in the names), as the CLI prints it.
+
+    digits : significant digits of the floats shown. notes : lines printed under the table.
+    more : further tables printed after this one (a second view of the same results).
+    """
 
     title: str
     columns: Mapping[str, Sequence[Any]]
+    digits: int = 4
+    notes: tuple[str, ...] = ()
+    more: tuple[ResultTable, ...] = ()
 
     @property
     def rows(self) -> list[tuple[Any, ...]]:
@@ -58,9 +72,23 @@ class ResultTable:
         return [tuple(self.columns[n][r] for n in names) for r in range(count)]
 
     def __rich__(self) -> Any:
+        from rich.console import Group
+        from rich.markup import escape
+
         from ..report.tables import table
 
-        return table(self.title, self.columns)
+        parts = [table(self.title, self.columns, digits=self.digits)]
+        parts += [escape(n) for n in self.notes]
+        return Group(*parts, *self.more) if len(parts) > 1 or self.more else parts[0]
+
+    def __str__(self) -> str:
+        """The table as plain text, as the CLI prints it (for ``print`` in a script)."""
+        from rich.console import Console
+
+        console = Console(width=120, color_system=None, force_terminal=False)
+        with console.capture() as captured:
+            console.print(self)
+        return captured.get().rstrip()
 
     def _repr_html_(self, max_rows: int = 50) -> str:
         head = "".join(f"<th>{html.escape(str(n))}</th>" for n in self.columns)
@@ -70,9 +98,11 @@ class ResultTable:
         )
         more = len(self.rows) - max_rows
         tail = f"<p>… {more} more rows</p>" if more > 0 else ""
+        notes = "".join(f"<p>{html.escape(n)}</p>" for n in self.notes)
         return (
             f"<p><b>{html.escape(self.title)}</b></p><table><thead><tr>{head}</tr></thead>"
-            f"<tbody>{body}</tbody></table>{tail}"
+            f"<tbody>{body}</tbody></table>{tail}{notes}"
+            + "".join(t._repr_html_(max_rows) for t in self.more)
         )
 
 
@@ -110,6 +140,10 @@ class Results:
     def _figure(self, ax: Any = None) -> Any:
         raise ResultsError(f"{self.kind} results have no figure")
 
+    def csv_tables(self) -> dict[str, Mapping[str, Sequence[Any]]]:
+        """The CSV files the CLI writes, by file name: named columns, units in the names."""
+        return {f"{self.kind}.csv": self.columns()}
+
     # --- views derived from those ---------------------------------------------------------------
 
     def table(self) -> ResultTable:
@@ -137,6 +171,19 @@ class Results:
     def plot(self, ax: Any = None) -> Any:
         """The CLI's figure of these results; returns the matplotlib Figure, never shows it."""
         return self._figure(ax)
+
+    def to_csv(self, path: str | Path, table: str | None = None) -> Path:
+        """Write one of :meth:`csv_tables` (by file name; default the first) to ``path``, as
+        the CLI writes it (floats that read back exactly)."""
+        from ..report.export import csv_bytes
+
+        tables = self.csv_tables()
+        name = table or next(iter(tables))
+        if name not in tables:
+            raise ResultsError(f"no table {name!r}; {self.kind} has {', '.join(tables)}")
+        path = Path(path)
+        path.write_bytes(csv_bytes(tables[name]))
+        return path
 
     def save(self, path: str | Path) -> Path:
         """Write the whole object to ``path`` (``.json`` or ``.npz``); :func:`load` reads it."""
@@ -179,6 +226,10 @@ def load(path: str | Path) -> Results:
             raise ResultsError(f"cannot load {path.name!r}: use a .json or .npz file")
     except (OSError, ValueError, KeyError) as exc:
         raise ResultsError(f"cannot read {path}: {exc}") from None
+    import importlib
+
+    for module in RESULTS_MODULES:
+        importlib.import_module(module)
     kind = state.get("kind")
     if kind not in _REGISTRY:
         raise ResultsError(f"{path}: unknown results kind {kind!r}; known: {sorted(_REGISTRY)}")
@@ -237,6 +288,8 @@ def encode(value: Any) -> Any:
         return {"__dict__": [[encode(k), encode(v)] for k, v in value.items()]}
     if isinstance(value, float) and not np.isfinite(value):
         return {"__float__": repr(value)}
+    if isinstance(value, complex):
+        return {"__complex__": [encode(value.real), encode(value.imag)]}
     return value
 
 
@@ -266,6 +319,9 @@ def decode(value: Any, classes: dict[str, type] | None = None) -> Any:
         return {decode(k, classes): decode(v, classes) for k, v in value["__dict__"]}
     if "__float__" in value:
         return float(value["__float__"])
+    if "__complex__" in value:
+        re, im = (decode(v, classes) for v in value["__complex__"])
+        return complex(re, im)
     raise ResultsError(f"cannot decode {sorted(value)}")
 
 
