@@ -1,8 +1,13 @@
 """Excitation, operating point, linear steady start and the integration of a :class:`TimeModel`.
 
-The engine torque at the engine DOF is T(t) = T_m + Σ_n A_n·cos(n·Ω·t) [N·m], orders n [per
-rev] at crank speed Ω = 2π·rpm/60 [rad/s], every harmonic in cosine phase at t = 0 (the config
-gives no phases). A road load at the vehicle DOF balances the mean power of the engine torque and
+The engine torque at the engine DOF is T(t) = T_m + s(t)·ΔT + Σ_n A_n(Ω(t))·cos(n·φ(t)) [N·m],
+orders n [per rev], every harmonic in cosine phase at t = 0 (the config gives no phases). The
+crank speed Ω(t) = Ω₀ + α·t [rad/s] is constant (α = 0) or ramped (a run-up or run-down), and
+the phase of order n is n times the crank angle φ(t) = ∫Ω dt = Ω₀·t + ½·α·t² [rad] (the
+instantaneous frequency of a chirp is the derivative of its phase: Brandt, Noise and Vibration
+Analysis, 2011, §12.2); the amplitudes A_n [N·m, 0-peak] follow the engine's torque table at the
+instantaneous speed. s(t) is a tip-in/tip-out: 0 before ``t_on``, a linear rise to 1 over
+``rise`` s, held, then a linear fall to 0 over ``fall`` s from ``t_off`` (:class:`TorqueStep`). A road load at the vehicle DOF balances the mean power of the engine torque and
 the drag (speed held: the mean rotation does not accelerate). The run starts from the linear
 steady state θ = θ_s + Re Σ_n A_n·H_n·e^{inΩt}, H_n = (K_t − ω_n²M + iω_nC)⁻¹·e the receptance of
 the tangent model (backlash meshes in contact, paper Eqs 29-30), so transients are short, and
@@ -13,7 +18,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -24,11 +29,45 @@ COMPILED = "DP54-numba"  # the optional compiled integrator (analysis/time/kerne
 
 
 @dataclass(frozen=True)
+class TorqueStep:
+    """A tip-in (``delta`` > 0) or tip-out (< 0) of the engine's mean torque, and its return.
+
+    delta [N·m] is added over a linear ramp from ``t_on`` [s] lasting ``rise`` [s]; from
+    ``t_off`` [s] (inf: never) it is taken back over ``fall`` [s].
+    """
+
+    delta: float
+    t_on: float
+    rise: float
+    t_off: float = np.inf
+    fall: float = 0.0
+
+    def factor(self, t: np.ndarray | float) -> np.ndarray:
+        """s(t) in [0, 1] [-]."""
+        return step_factor(np.asarray(t, dtype=float), self.times())
+
+    def times(self) -> np.ndarray:
+        """(4,) t_on, rise, t_off, fall [s] as the compiled kernel takes them."""
+        return np.array([self.t_on, self.rise, self.t_off, self.fall], dtype=float)
+
+
+def step_factor(t: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """The tip-in/tip-out ramp s(t) of ``times`` = (t_on, rise, t_off, fall) [s]."""
+    t_on, rise, t_off, fall = times
+    up = np.clip((t - t_on) / rise, 0.0, 1.0) if rise > 0.0 else (t >= t_on) * 1.0
+    down = np.clip((t - t_off) / fall, 0.0, 1.0) if fall > 0.0 else (t >= t_off) * 1.0
+    return up * (1.0 - down)
+
+
+@dataclass(frozen=True)
 class Excitation:
     """Engine torque at DOF ``at``: mean ``mean_torque`` [N·m] and harmonics at ``rpm``.
 
     orders : (h,) [per rev]; amplitudes : (h,) 0-peak [N·m] at this speed. ``load_at`` is the
     DOF that takes the road load (the vehicle role); None if no mean power needs balancing.
+    ramp : dΩ/dt as rpm per second (0: steady; a run-up > 0, a run-down < 0), ``rpm`` the start.
+    table_rpm (g,) [rpm], table (h, g) [N·m 0-peak] : the amplitudes against speed that a ramp
+    follows (None: ``amplitudes`` throughout). step : a tip-in/tip-out of the mean torque.
     """
 
     at: str
@@ -37,11 +76,47 @@ class Excitation:
     orders: np.ndarray
     amplitudes: np.ndarray
     load_at: str | None = None
+    ramp: float = 0.0
+    table_rpm: np.ndarray | None = None
+    table: np.ndarray | None = None
+    step: TorqueStep | None = None
 
     @property
     def speed(self) -> float:
-        """Mean crank speed Ω [rad/s]."""
+        """Crank speed at the start Ω₀ [rad/s]."""
         return 2.0 * np.pi * self.rpm / 60.0
+
+    @property
+    def acceleration(self) -> float:
+        """Crank acceleration α [rad/s²]."""
+        return 2.0 * np.pi * self.ramp / 60.0
+
+    def rpm_at(self, t: np.ndarray | float) -> np.ndarray:
+        """Crank speed [rpm] at time t [s]."""
+        return self.rpm + self.ramp * np.asarray(t, dtype=float)
+
+    def angle(self, t: np.ndarray | float) -> np.ndarray:
+        """Crank angle φ(t) = Ω₀·t + ½·α·t² [rad] about the start."""
+        t = np.asarray(t, dtype=float)
+        return self.speed * t + 0.5 * self.acceleration * t**2
+
+    def amplitude_table(self) -> tuple[np.ndarray, np.ndarray]:
+        """(g,) [rpm] and (h, g) [N·m]: the table, or ``amplitudes`` as a one-column table."""
+        if self.table is None or self.table_rpm is None:
+            return np.array([self.rpm]), np.asarray(self.amplitudes, dtype=float)[:, None]
+        return np.asarray(self.table_rpm, dtype=float), np.asarray(self.table, dtype=float)
+
+    def torque(self, t: np.ndarray) -> np.ndarray:
+        """T(t) − T_m [N·m] at the engine DOF: the step and the harmonics (module docstring)."""
+        t = np.asarray(t, dtype=float)
+        grid, table = self.amplitude_table()
+        rpm, phase = self.rpm_at(t), self.angle(t)
+        out = np.zeros_like(t)
+        for order, row in zip(self.orders, table, strict=True):
+            out = out + np.interp(rpm, grid, row) * np.cos(order * phase)
+        if self.step is not None:
+            out = out + self.step.delta * self.step.factor(t)
+        return out
 
 
 def mean_forces(model: TimeModel, ex: Excitation) -> np.ndarray:
@@ -54,13 +129,28 @@ def mean_forces(model: TimeModel, ex: Excitation) -> np.ndarray:
     F = system.selector(ex.at) * ex.mean_torque
     if model.S_w.shape[0]:
         F = F + model.S_w.T @ model.drag.torque(ex.speed * model.ratio_w)
+    return balanced(model, ex, F)
+
+
+def step_force(model: TimeModel, ex: Excitation) -> np.ndarray:
+    """(n,) the tip-in/tip-out's full torque step at the engine, balanced by the road load as
+    :func:`mean_forces` is (the vehicle takes the step: its speed is held) [N·m]."""
+    if ex.step is None:
+        return np.zeros(model.n)
+    return balanced(model, ex, model.system.selector(ex.at) * ex.step.delta)
+
+
+def balanced(model: TimeModel, ex: Excitation, F: np.ndarray) -> np.ndarray:
+    """F plus the road load at ``ex.load_at`` that makes φᵀ·F = 0 for the rigid-body mode φ
+    that moves the engine [N·m]."""
+    system = model.system
     phi = rigid_modes(model)
     engine = system.selector(ex.at)
     moving = phi[:, np.abs(engine @ phi) > 0.0]
     if moving.shape[1] == 0:
         return F
     power = float(moving[:, 0] @ F)
-    if abs(power) <= 1e-12 * max(1.0, abs(ex.mean_torque)):
+    if abs(power) <= 1e-12 * max(1.0, float(np.abs(F).max())):
         return F
     if ex.load_at is None:
         raise ModelError(
@@ -71,6 +161,15 @@ def mean_forces(model: TimeModel, ex: Excitation) -> np.ndarray:
     if abs(s @ moving[:, 0]) == 0.0:
         raise ModelError(f"the road load at {ex.load_at!r} cannot balance the engine torque")
     return F - s * power / float(s @ moving[:, 0])
+
+
+def applied_drag(model: TimeModel, ex: Excitation) -> np.ndarray:
+    """(n,) the drag torques at the start speed without vibration, Sᵀ·T_d(Ω₀·r_w) [N·m]: part
+    of the mean force of :func:`mean_forces`, and applied by the drag law of the right-hand
+    side, which must therefore not find it in its constant force too."""
+    if not model.S_w.shape[0]:
+        return np.zeros(model.n)
+    return model.S_w.T @ model.drag.torque(ex.speed * model.ratio_w)
 
 
 def _solve_balanced(model: TimeModel, K: np.ndarray, F: np.ndarray) -> np.ndarray:
@@ -135,31 +234,34 @@ def linear_steady(
 
 def make_rhs(model: TimeModel, ex: Excitation, F_mean: np.ndarray) -> Callable:
     """ẏ(t, y) for y = [θ, θ̇] (2n,): one matrix product for the linear part, the nonlinear
-    laws on arrays of all their elements, their generalised forces through Dᵀ."""
+    laws on arrays of all their elements, their generalised forces through Dᵀ. ``F_mean`` is
+    the constant force without the drag (:func:`applied_drag`), which the drag law adds."""
     system = model.system
     n = model.n
     Minv = np.linalg.inv(system.M)
     A = -np.hstack([Minv @ model.K, Minv @ model.C])
     f_mean = Minv @ F_mean
     f_exc = Minv @ system.selector(ex.at)
-    w = np.asarray(ex.orders, dtype=float) * ex.speed
-    amps = np.asarray(ex.amplitudes, dtype=float)
+    f_step = Minv @ step_force(model, ex)
+    harmonics = replace(ex, step=None)
     Db, Ds, Sw = model.D_b, model.D_s, model.S_w
     Bb, Bs, Bw = Minv @ Db.T, Minv @ Ds.T, Minv @ Sw.T
     backlash, staged, drag = model.backlash, model.staged, model.drag
-    base_w = ex.speed * model.ratio_w
+    ratio_w, speed0, alpha = model.ratio_w, ex.speed, ex.acceleration
     has_b, has_s, has_w = Db.shape[0] > 0, Ds.shape[0] > 0, Sw.shape[0] > 0
     out = np.empty(2 * n)
 
     def rhs(t: float, y: np.ndarray) -> np.ndarray:
         th, om = y[:n], y[n:]
-        acc = A @ y + f_mean + f_exc * (amps @ np.cos(w * t))
+        acc = A @ y + f_mean + f_exc * float(harmonics.torque(np.array(t)))
+        if ex.step is not None:
+            acc += f_step * float(ex.step.factor(t))
         if has_b:
             acc -= Bb @ backlash.force(Db @ th, Db @ om)
         if has_s:
             acc -= Bs @ staged.force(Ds @ th, Ds @ om)
         if has_w:
-            acc += Bw @ drag.torque(base_w + Sw @ om)
+            acc += Bw @ drag.torque((speed0 + alpha * t) * ratio_w + Sw @ om)
         out[:n] = om
         out[n:] = acc
         return out.copy()
@@ -230,6 +332,7 @@ def simulate(
         th, om = linear_steady(model, ex)
         start = (theta_s + th, om)
     y0 = np.concatenate(start)
+    F = F - applied_drag(model, ex)  # the right-hand sides apply the whole drag law themselves
     n = model.n
     atol = np.concatenate([np.full(n, 1e-3 * rtol), np.full(n, rtol)])
     tolerances = f"rtol {rtol:g}, atol {1e-3 * rtol:g} rad / {rtol:g} rad/s"

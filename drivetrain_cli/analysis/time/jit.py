@@ -9,15 +9,46 @@ import numpy as np
 
 
 @numba.njit(cache=True)
+def _interp(x, grid, values):
+    """Linear interpolation of values (g,) on the ascending grid (g,), held beyond its ends."""
+    g = grid.size
+    if g == 1 or x <= grid[0]:
+        return values[0]
+    if x >= grid[g - 1]:
+        return values[g - 1]
+    k = np.searchsorted(grid, x) - 1
+    u = (x - grid[k]) / (grid[k + 1] - grid[k])
+    return values[k] + u * (values[k + 1] - values[k])
+
+
+@numba.njit(cache=True)
+def _step(t, times):
+    """The tip-in/tip-out factor s(t) of :func:`..integrate.step_factor`."""
+    t_on, rise, t_off, fall = times[0], times[1], times[2], times[3]
+    if t < t_on:
+        return 0.0
+    up = 1.0 if rise <= 0.0 else min((t - t_on) / rise, 1.0)
+    if t < t_off:
+        return up
+    down = 1.0 if fall <= 0.0 else min((t - t_off) / fall, 1.0)
+    return up * (1.0 - down)
+
+
+@numba.njit(cache=True)
 def rhs(t, y, p, out):
-    (A, f_mean, f_exc, w, amps, Db, Bb, half, kb, cb, Ds, Bs, trans, stiff, edge,
-     preload, fric, slip, pre_angle, Sw, Bw, base, t0, cv) = p  # fmt: skip
+    (A, f_mean, f_exc, orders, grid, table, Db, Bb, half, kb, cb, Ds, Bs, trans, stiff, edge,
+     preload, fric, slip, pre_angle, speed0, alpha, Sw, Bw, ratio_w, t0, cv, f_step,
+     tstep) = p  # fmt: skip
     n = f_mean.size
+    speed = speed0 + alpha * t
+    phase = speed0 * t + 0.5 * alpha * t * t
+    rpm = speed * (30.0 / np.pi)
     exc = 0.0
-    for h in range(w.size):
-        exc += amps[h] * np.cos(w[h] * t)
+    for h in range(orders.size):
+        exc += _interp(rpm, grid, table[h]) * np.cos(orders[h] * phase)
+    s_step = _step(t, tstep)
     for i in range(n):  # explicit loops: no temporary arrays per call
-        acc = f_mean[i] + f_exc[i] * exc
+        acc = f_mean[i] + f_exc[i] * exc + f_step[i] * s_step
         for q in range(2 * n):
             acc += A[i, q] * y[q]
         out[n + i] = acc
@@ -57,10 +88,10 @@ def rhs(t, y, p, out):
         for i in range(n):
             out[n + i] -= Bs[i, j] * torque
     for j in range(Sw.shape[0]):
-        speed = base[j]
+        rel = ratio_w[j] * speed
         for q in range(n):
-            speed += Sw[j, q] * y[n + q]
-        drag = -t0[j] * min(max(speed / slip, -1.0), 1.0) - cv[j] * speed
+            rel += Sw[j, q] * y[n + q]
+        drag = -t0[j] * min(max(rel / slip, -1.0), 1.0) - cv[j] * rel
         for i in range(n):
             out[n + i] += Bw[i, j] * drag
 

@@ -46,6 +46,8 @@ def available() -> bool:
 
 def pack(model, ex, F_mean: np.ndarray) -> tuple:
     """The model's arrays as one tuple for the compiled right-hand side (see :func:`make_rhs`)."""
+    from .integrate import step_force
+
     system = model.system
     Minv = np.linalg.inv(system.M)
     A = -np.hstack([Minv @ model.K, Minv @ model.C])
@@ -62,20 +64,24 @@ def pack(model, ex, F_mean: np.ndarray) -> tuple:
         stiff[j, c.size :] = c.stiffness[-1]
         edge[j, : c.size] = c._edge_torques()
         fric[j, : c.size] = model.staged.friction[j]
+    grid, table = ex.amplitude_table()
+    step = ex.step
     arrays = [
-        A, Minv @ F_mean, Minv @ system.selector(ex.at), ex.orders * ex.speed, ex.amplitudes,
+        A, Minv @ F_mean, Minv @ system.selector(ex.at), ex.orders, grid, table,
         model.D_b, Minv @ model.D_b.T, model.backlash.half, model.backlash.stiffness,
         model.backlash.damping, model.D_s, Minv @ model.D_s.T, trans, stiff, edge,
         model.staged.preload, fric,
     ]  # fmt: skip
-    tail = [model.S_w, Minv @ model.S_w.T, ex.speed * model.ratio_w, model.drag.constant]
-    tail.append(model.drag.viscous)
+    tail = [model.S_w, Minv @ model.S_w.T, model.ratio_w, model.drag.constant]
+    tail += [model.drag.viscous, Minv @ step_force(model, ex)]
+    tail.append(step.times() if step else np.array([np.inf, 0.0, np.inf, 0.0]))
     slip = float(model.drag.slip_speed if model.S_w.shape[0] else model.staged.slip_speed)
 
     def f(a: np.ndarray) -> np.ndarray:
         return np.ascontiguousarray(np.asarray(a, dtype=float))
 
-    return (*map(f, arrays), slip, float(model.staged.preload_angle), *map(f, tail))
+    scalars = (slip, float(model.staged.preload_angle), ex.speed, ex.acceleration)
+    return (*map(f, arrays), *scalars, *map(f, tail))
 
 
 def integrate(

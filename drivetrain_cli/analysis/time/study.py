@@ -7,11 +7,15 @@ the linear steady state of the same tangent model (every mesh in contact): > 1 p
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
+from ...errors import ModelError
+from ...model.assembly import System
+from ..damping import Damping
+from ..orders import TorqueHarmonic
 from .integrate import Excitation, TimeHistory, simulate
 from .metrics import WheelRattle, wheel_dof, wheel_rattle
 from .model import TimeModel
@@ -111,3 +115,181 @@ def rattle_run(
         scenario, history, wheel_rattle(history), linear_ratio(model, ex, firing_order),
         firing_order,
     )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class OrderMap:
+    """Order spectra per speed bin (computed order tracking): rpm (b,) bin centres [rpm],
+    orders (m,) [per rev], amplitude (k, b, m) [rad/s², 0-peak] of the DOFs ``dofs``."""
+
+    rpm: np.ndarray
+    orders: np.ndarray
+    amplitude: np.ndarray
+    dofs: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class RunUpBin:
+    """The rattle metrics of one speed bin of a run-up: rpm the centre, [lo, hi] its edges."""
+
+    rpm: float
+    lo: float
+    hi: float
+    wheels: tuple[WheelRattle, ...]
+
+
+@dataclass(frozen=True)
+class RunUp:
+    """One continuous run through a speed ramp, binned by speed (issue 13: a run-up gives the
+    same fields per rpm bin), with its order-tracking map."""
+
+    scenario: str
+    history: TimeHistory
+    bins: tuple[RunUpBin, ...]
+    order_map: OrderMap
+    firing_order: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON of issue 13 with ``rpm`` the bin centres and ``bins`` the per-bin metrics."""
+        h = self.history
+        fo = self.firing_order
+        return {
+            "scenario": self.scenario,
+            "integrator": h.integrator,
+            "duration_s": h.duration,
+            "settle_s": h.settle,
+            "ramp_rpm_per_s": h.excitation.ramp,
+            "real_time_factor": h.real_time_factor,
+            "rpm": [b.rpm for b in self.bins],
+            "bins": [
+                {
+                    "rpm": b.rpm,
+                    "rpm_range": [b.lo, b.hi],
+                    "wheels": [
+                        {
+                            **w.to_dict(),
+                            "impacts_per_cycle": (w.impacts_per_s + w.coast_impacts_per_s)
+                            / (fo * b.rpm / 60.0),
+                        }
+                        for w in b.wheels
+                    ],
+                }
+                for b in self.bins
+            ],
+        }
+
+    def columns(self) -> dict[str, list[Any]]:
+        """One row per bin and mesh, units in the names."""
+        out: dict[str, list[Any]] = {}
+        for b in self.bins:
+            for w in b.wheels:
+                row = {"rpm": b.rpm, **w.to_dict()}
+                row["impacts_per_cycle"] = (w.impacts_per_s + w.coast_impacts_per_s) / (
+                    self.firing_order * b.rpm / 60.0
+                )
+                for key, value in row.items():
+                    out.setdefault(key, []).append(value)
+        return out
+
+
+def _window(history: TimeHistory, t0: float, t1: float) -> TimeHistory:
+    """The part of ``history`` between t0 and t1 [s], all of it 'steady' for the metrics."""
+    keep = (history.t >= t0) & (history.t <= t1)
+    return replace(
+        history, t=history.t[keep], theta=history.theta[:, keep], omega=history.omega[:, keep],
+        settle=float(history.t[keep][0]),
+    )  # fmt: skip
+
+
+def crank_time(ex: Excitation, angle: np.ndarray) -> np.ndarray:
+    """Times t [s] at which the crank angle φ(t) = Ω₀·t + ½·α·t² reaches ``angle`` [rad]."""
+    a, w0 = ex.acceleration, ex.speed
+    if a == 0.0:
+        return angle / w0
+    return (np.sqrt(w0**2 + 2.0 * a * angle) - w0) / a
+
+
+def order_map(
+    history: TimeHistory, dofs: tuple[str, ...], edges: np.ndarray, points_per_rev: int = 64
+) -> OrderMap:
+    """Computed order tracking of the DOFs' angular accelerations θ̈ [rad/s²] in speed bins.
+
+    The acceleration (the derivative of the integrator's θ̇ on its own steps) is resampled at
+    uniform crank-angle increments (angular resampling, Fyfe & Munck, Mech. Syst. Signal
+    Process. 11(2), 1997), so that each order is periodic in the angle even while the speed
+    ramps; each bin's whole revolutions are transformed by FFT with a rectangular window (exact
+    for integer orders over whole revolutions), 0-peak amplitudes, order resolution 1/revs.
+    """
+    ex = history.excitation
+    system = history.model.system
+    rows = np.array([system.selector(d) for d in dofs]).reshape(-1, system.size)
+    acc = rows @ np.gradient(history.omega, history.t, axis=1)
+    spectra, centres, resolution = [], [], None
+    times = (edges - ex.rpm) / ex.ramp
+    for t0, t1 in zip(times[:-1], times[1:], strict=True):
+        a0, a1 = ex.angle(t0), ex.angle(t1)
+        revs = int(np.floor((a1 - a0) / (2.0 * np.pi)))
+        if revs < 1:
+            raise ModelError("a speed bin of the run-up holds less than one revolution")
+        resolution = revs if resolution is None else min(resolution, revs)
+        m = revs * points_per_rev
+        grid = crank_time(ex, a0 + np.arange(m) * (2.0 * np.pi / points_per_rev))
+        u = np.array([np.interp(grid, history.t, r) for r in acc])
+        spectra.append(np.fft.rfft(u - u.mean(axis=1, keepdims=True), axis=1) * (2.0 / m))
+        centres.append(float(ex.rpm_at(0.5 * (t0 + t1))))
+    # one order axis for every bin: the coarsest resolution, each spectrum taken at its orders
+    orders = np.arange(points_per_rev // 2 * resolution + 1) / resolution
+    amp = np.empty((rows.shape[0], len(spectra), orders.size))
+    for b, spec in enumerate(spectra):
+        own = np.arange(spec.shape[1]) / ((spec.shape[1] - 1) * 2 / points_per_rev)
+        for k in range(rows.shape[0]):
+            amp[k, b] = np.interp(orders, own, np.abs(spec[k]))
+    return OrderMap(np.array(centres), orders, amp, tuple(dofs))
+
+
+def run_up(
+    model: TimeModel,
+    ex: Excitation,
+    scenario: str,
+    firing_order: float,
+    rpm_range: tuple[float, float],
+    settle: float,
+    bins: int = 12,
+    method: str = "RK45",
+    rtol: float = 1e-6,
+) -> RunUp:
+    """One run through ``rpm_range`` (a run-up, or a run-down if it falls) at ``ex.ramp`` rpm/s.
+
+    ``ex.rpm`` is the speed at t = 0, ``settle`` [s] before the range begins; the range is cut
+    into ``bins`` equal speed bins, each with the rattle metrics of its part of the run and an
+    order spectrum of the loose wheels' accelerations (:func:`order_map`).
+    """
+    lo, hi = rpm_range
+    if ex.ramp == 0.0 or np.sign(hi - lo) != np.sign(ex.ramp):
+        raise ModelError("a run-up needs a ramp whose sign takes the speed from the first to the second end")
+    duration = settle + (hi - lo) / ex.ramp
+    history = simulate(model, ex, duration, settle, method=method, rtol=rtol)
+    edges = np.linspace(lo, hi, bins + 1)
+    times = settle + (edges - lo) / ex.ramp
+    found = []
+    for k in range(bins):
+        part = _window(history, times[k], times[k + 1])
+        a, b = sorted((float(edges[k]), float(edges[k + 1])))
+        found.append(RunUpBin(0.5 * (a + b), a, b, wheel_rattle(part)))
+    dofs = model.names_w or tuple(
+        dict.fromkeys(wheel_dof(e, model.names_w) for e in model.ends_b)
+    )
+    return RunUp(scenario, history, tuple(found), order_map(history, dofs, edges), firing_order)
+
+
+def linear_order_acceleration(
+    system: System, damping: Damping, at: str, harmonic: TorqueHarmonic, dofs: tuple[str, ...],
+    rpm: np.ndarray,
+) -> np.ndarray:
+    """(k, r) |θ̈| [rad/s², 0-peak] of ``dofs`` at the harmonic's order against ``rpm``: the
+    linear ``orders`` result (every mesh in contact, :func:`..orders.order_response`)."""
+    from ..modal import solve_modes
+    from ..orders import OrderProblem, order_response
+
+    response = order_response(OrderProblem(solve_modes(system), harmonic, at, damping), rpm)
+    return np.array([response.magnitude(d) for d in dofs])
