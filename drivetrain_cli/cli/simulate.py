@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import io
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
@@ -21,6 +23,7 @@ from .common import (
     NoPlotsOpt,
     OptionError,
     OutOpt,
+    ReducedOpt,
     Run,
     check_points,
     damping_model,
@@ -32,10 +35,11 @@ from .common import (
     variant_tags,
 )
 from .engine import MAX_RPM, engine_of, firing, torque_harmonic
+from .study import DaskOpt, chunk_mapper
 
 if TYPE_CHECKING:
     from ..analysis.time.model import TimeModel
-    from ..analysis.time.study import RattleRun
+    from ..analysis.time.study import RattleRun, RunUp
 
 CSV_ROWS = 2000  # rows of the decimated time-history CSV
 SimRpmOpt = Annotated[
@@ -56,6 +60,15 @@ def simulate(
     points: Annotated[int, typer.Option("--points", help="speeds of an --rpm LO:HI sweep")] = 6,
     engaged: EngagedOpt = None,
     dmf: DmfOpt = False,
+    reduced: ReducedOpt = False,
+    ramp: Annotated[
+        bool,
+        typer.Option("--ramp", help="--rpm LO:HI as one run-up (or run-down) instead of a sweep"),
+    ] = False,
+    jobs: Annotated[
+        int | None, typer.Option("--jobs", help="processes for the steady runs of a sweep")
+    ] = None,
+    dask: DaskOpt = None,
     compare_dmf: Annotated[
         bool, typer.Option("--compare-dmf", help="SMF and DMF at every speed (JSON: smf, dmf)")
     ] = False,
@@ -68,21 +81,34 @@ def simulate(
         loaded = load(config)
         spec = loaded.config.simulate or Simulate()
         name, chosen = pick_scenario(loaded, spec, scenario)
+        if ramp or chosen.kind == "runup":
+            if compare_dmf:
+                raise OptionError("--compare-dmf sweeps steady runs; drop --ramp")
+            span = ramp_span(rpm, chosen)
+            model, notes = time_model(loaded, chosen, span[0], engaged, dmf, reduced)
+            run = runup_run(loaded, model, spec, name, chosen, span, duration, notes, not no_plots)
+            tags = variant_tags(engaged, dmf, reduced)
+            folder = output_folder(out, loaded.name, *tags, "simulate-runup")
+            finish(run.outputs, folder, run.payload, as_json, run.show)
+            return
         speeds = parse_speeds(rpm, loaded, chosen, points)
         length = spec.duration if duration is None else check_duration(duration, spec.settle)
-        if compare_dmf:
-            if dmf:
-                raise OptionError("--compare-dmf runs both flywheels; drop --dmf")
-            run = compare_run(loaded, spec, name, chosen, speeds, length, engaged, not no_plots)
-            folder = output_folder(
-                out, loaded.name, *variant_tags(engaged, False), "simulate-smf-vs-dmf"
-            )
-        else:
-            model, notes = time_model(loaded, chosen, speeds[0], engaged, dmf)
-            run = simulate_run(
-                loaded, model, spec, name, chosen, speeds, length, notes, not no_plots
-            )
-            folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf), "simulate")
+        if compare_dmf and dmf:
+            raise OptionError("--compare-dmf runs both flywheels; drop --dmf")
+        with speed_mapper(jobs, dask, len(speeds)) as mapper:
+            if compare_dmf:
+                run = compare_run(
+                    loaded, spec, name, chosen, speeds, length, engaged, not no_plots, mapper,
+                    reduced,
+                )  # fmt: skip
+                tags = (*variant_tags(engaged, False, reduced), "simulate-smf-vs-dmf")
+            else:
+                model, notes = time_model(loaded, chosen, speeds[0], engaged, dmf, reduced)
+                run = simulate_run(
+                    loaded, model, spec, name, chosen, speeds, length, notes, not no_plots, mapper
+                )
+                tags = (*variant_tags(engaged, dmf, reduced), "simulate")
+        folder = output_folder(out, loaded.name, *tags)
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
@@ -95,14 +121,18 @@ def compare_run(
     duration: float,
     engaged: str | None,
     plots: bool = True,
+    mapper: Any = None,
+    reduced: bool = False,
 ) -> Run:
     """SMF and DMF over ``speeds``: impacts per firing cycle of all wheels, CSV, figure, JSON."""
     payload: dict[str, Any] = {}
     rates: dict[str, np.ndarray] = {}
     shows = []
     for variant in ("smf", "dmf"):
-        model, notes = time_model(loaded, scenario, speeds[0], engaged, variant == "dmf")
-        run = simulate_run(loaded, model, spec, name, scenario, speeds, duration, notes, False)
+        model, notes = time_model(loaded, scenario, speeds[0], engaged, variant == "dmf", reduced)
+        run = simulate_run(
+            loaded, model, spec, name, scenario, speeds, duration, notes, False, mapper
+        )
         runs = run.payload.get("runs", [run.payload])
         payload[variant] = run.payload
         rates[f"{variant.upper()}: {model.system.name}"] = np.array(
@@ -124,6 +154,28 @@ def compare_run(
             item()
 
     return Run(outputs, payload, show)
+
+
+@contextmanager
+def speed_mapper(jobs: int | None, dask: str | None, runs: int) -> Iterator[Any]:
+    """How the steady runs of a sweep are mapped: Dask at ``dask``, else the process pool that
+    ``batch`` uses (forked workers, results in order; ``--jobs`` as batch's), else here."""
+    if jobs is not None and jobs < 1:
+        raise OptionError(f"--jobs must be >= 1, got {jobs}")
+    if dask:
+        with chunk_mapper(dask) as mapper:
+            yield mapper
+        return
+    from .batch import default_jobs
+
+    workers = min(default_jobs(runs, jobs), runs)
+    if workers <= 1:
+        yield None
+        return
+    import multiprocessing
+
+    with multiprocessing.get_context("fork").Pool(workers) as pool:
+        yield lambda task, items: pool.map(task, items, chunksize=1)
 
 
 def pick_scenario(loaded: LoadedConfig, spec: Simulate, name: str | None) -> tuple[str, Scenario]:
@@ -182,15 +234,24 @@ def check_duration(value: float, settle: float) -> float:
 
 
 def time_model(
-    loaded: LoadedConfig, scenario: Scenario, rpm: float, engaged: str | None, dmf: bool
+    loaded: LoadedConfig,
+    scenario: Scenario,
+    rpm: float,
+    engaged: str | None,
+    dmf: bool,
+    reduced: bool = False,
 ) -> tuple[TimeModel, list[str]]:
     """The time-domain model of the config variant, and notes on what it holds."""
     from ..analysis.time.model import LINEAR_NOTE, build_time_model
     from ..model.clutch import ClutchCurve
+    from .common import reduced_system
 
     spec = loaded.config.simulate or Simulate()
     network = loaded.network(dmf=dmf, engaged=engaged)
     notes = [LINEAR_NOTE + " (here the backlash is simulated)"]
+    system = reduced_system(loaded, network) if reduced else None
+    if system is not None:
+        notes.append(f"reduced model: {system.size} DOFs ({', '.join(system.dofs)})")
     curve = None
     tm = loaded.config.transmission
     if tm is not None and tm.clutch.stages is not None and not dmf:
@@ -214,7 +275,7 @@ def time_model(
                 )
             )
         friction = np.array(spec.clutch_friction)
-    nodes = set(network.names)
+    nodes = set(network.names) if system is None else set(system.dofs)
     drags = loaded.config.rattle.drag_torques if loaded.config.rattle else {}
     drag = {
         g: (t * scenario.drag_factor, spec.drag_viscous.get(g, 0.0))
@@ -236,19 +297,31 @@ def time_model(
         contact_damping=spec.contact_damping,
         mean_clutch_angle=mean_angle,
         slip_speed=spec.slip_speed,
+        system=system,
     )
     if not model.names_b:
         notes.append("no gear mesh has a backlash: no rattle metrics (give gears' backlash)")
     return model, notes
 
 
-def excitation(loaded: LoadedConfig, model: TimeModel, scenario: Scenario, rpm: float):
-    """The engine torque of ``scenario`` at ``rpm``: mean plus every order harmonic given."""
-    from ..analysis.time.integrate import Excitation
+def excitation(
+    loaded: LoadedConfig, model: TimeModel, scenario: Scenario, rpm: float, ramp: float = 0.0
+):
+    """The engine torque of ``scenario`` at ``rpm``: mean plus every order harmonic given, the
+    torque table against speed for a ramp, and a tip scenario's step."""
+    from ..analysis.time.integrate import Excitation, TorqueStep
 
     engine, _ = engine_of(loaded)
     orders = [h.order for h in engine.harmonics]
-    amps = [float(torque_harmonic(engine, o).at(rpm)) * scenario.harmonic_scale for o in orders]
+    tables = [torque_harmonic(engine, o) for o in orders]
+    grid = np.unique(np.concatenate([t.rpm for t in tables])) if tables else np.array([rpm])
+    table = np.array([t.at(grid) for t in tables]).reshape(len(orders), grid.size)
+    table = table * scenario.harmonic_scale
+    amps = [float(np.interp(rpm, grid, row)) for row in table]
+    step = None
+    if scenario.kind == "tip":
+        t_off = np.inf if scenario.t_off is None else scenario.t_off
+        step = TorqueStep(scenario.step_torque, scenario.t_on, scenario.rise, t_off, scenario.fall)
     system = model.system
     return Excitation(
         system.roles.get("engine", system.dofs[0]),
@@ -257,6 +330,10 @@ def excitation(loaded: LoadedConfig, model: TimeModel, scenario: Scenario, rpm: 
         np.array(orders, dtype=float),
         np.array(amps, dtype=float),
         system.roles.get("vehicle"),
+        ramp,
+        grid,
+        table,
+        step,
     )
 
 
@@ -270,25 +347,17 @@ def simulate_run(
     duration: float,
     notes: list[str],
     plots: bool = True,
+    mapper: Any = None,
 ) -> Run:
-    """Run every speed; stage the histories (one speed), metrics, plots and the JSON."""
-    from ..analysis.time.integrate import COMPILED
-    from ..analysis.time.kernel import available
-    from ..analysis.time.study import rattle_run
+    """Run every speed (through ``mapper``: a process pool or Dask, see :func:`speed_mapper`);
+    stage the histories (one speed), metrics, plots and the JSON."""
+    from ..analysis.time.study import rattle_runs
 
     engine, _ = engine_of(loaded)
     fo = firing(engine)
-    method = spec.method
-    if method == "auto":
-        method = COMPILED if available() else "RK45"
-        if method == "RK45":
-            notes.append("numba is not installed: scipy RK45 (slow; pip install numba)")
-    elif method == COMPILED and not available():
-        raise OptionError("simulate.method DP54-numba needs numba: pip install numba")
-    runs = []
-    for rpm in speeds:
-        ex = excitation(loaded, model, scenario, rpm)
-        runs.append(rattle_run(model, ex, name, fo, duration, spec.settle, method, spec.rtol))
+    method = resolve_method(spec, notes)
+    exs = [excitation(loaded, model, scenario, rpm) for rpm in speeds]
+    runs = rattle_runs(model, exs, name, fo, duration, spec.settle, method, spec.rtol, mapper)
     outputs = Outputs()
     if len(runs) == 1:
         run = runs[0]
@@ -356,7 +425,7 @@ def simulate_run(
     return Run(outputs, payload, show)
 
 
-def history_npz(run: RattleRun) -> bytes:
+def history_npz(run: RattleRun | RunUp) -> bytes:
     """The whole history: t [s], theta [rad], omega [rad/s], DOF names, mesh deflections [m]."""
     h = run.history
     buffer = io.BytesIO()
@@ -416,3 +485,119 @@ def run_figures(run: RattleRun) -> list[tuple[str, Any]]:
         ("impacts.png", impact_figure(hits, names, title)),
         ("spectrum.png", spectrum_figure(orders, amps, names, title)),
     ]
+
+
+def ramp_span(text: str | None, scenario: Scenario) -> tuple[float, float]:
+    """The run-up's [from, to] speeds [rpm]: --rpm LO:HI, else the scenario's ``rpm_range``."""
+    if text is not None:
+        if ":" not in text:
+            raise OptionError(f"--ramp needs --rpm LO:HI, got {text!r}")
+        lo, hi, _ = parse_span(text, "--rpm")
+        if lo <= 0.0 or hi > MAX_RPM:
+            raise OptionError(f"--rpm {text!r}: need 0 < LO < HI <= {MAX_RPM:g} rpm")
+        return lo, hi
+    if scenario.rpm_range is None:
+        raise OptionError("a run-up needs --rpm LO:HI or the scenario's rpm_range")
+    return float(scenario.rpm_range[0]), float(scenario.rpm_range[1])
+
+
+def runup_run(
+    loaded: LoadedConfig,
+    model: TimeModel,
+    spec: Simulate,
+    name: str,
+    scenario: Scenario,
+    span: tuple[float, float],
+    duration: float | None,
+    notes: list[str],
+    plots: bool = True,
+) -> Run:
+    """One run through ``span``: metrics per speed bin, the order map beside the linear orders."""
+    from ..analysis.time.study import linear_order_acceleration, run_up
+
+    engine, _ = engine_of(loaded)
+    fo = firing(engine)
+    lo, hi = span
+    rate = scenario.ramp
+    if duration is not None:
+        rate = abs(hi - lo) / (check_duration(duration, spec.settle) - spec.settle)
+    rate = math.copysign(rate, hi - lo)
+    start = lo - rate * spec.settle
+    if not start > 0.0:
+        raise OptionError(
+            f"the ramp of {rate:g} rpm/s reaches {lo:g} rpm only from {start:g} rpm after the "
+            f"settling time {spec.settle:g} s: a slower ramp or a higher start speed"
+        )
+    ex = excitation(loaded, model, scenario, start, rate)
+    result = run_up(
+        model, ex, name, fo, span, spec.settle, scenario.bins, resolve_method(spec, notes),
+        spec.rtol,
+    )  # fmt: skip
+    omap = result.order_map
+    linear = linear_order_acceleration(
+        model.system, damping_model(loaded, None), ex.at, torque_harmonic(engine, fo),
+        omap.dofs, np.sort(omap.rpm),
+    )  # fmt: skip
+    payload: dict[str, Any] = {**result.to_dict(), "model": model.system.name, "notes": notes}
+    payload["order_map"] = {
+        "dofs": list(omap.dofs),
+        "rpm": omap.rpm,
+        "firing_order": fo,
+        "simulated_firing_order_acceleration": omap.amplitude[
+            :, :, np.argmin(abs(omap.orders - fo))
+        ],
+        "linear_firing_order_acceleration": linear,
+    }
+    outputs = Outputs()
+    outputs.add("runup.csv", csv_bytes(result.columns()))
+    outputs.add("simulate.npz", history_npz(result))
+    if plots:
+        from ..report.plots.time import order_map_figure
+
+        title = f"{model.system.name}: run-up {lo:g}-{hi:g} rpm at {abs(rate):g} rpm/s"
+        figure = order_map_figure(omap, np.sort(omap.rpm), linear, fo, title)
+        outputs.add("order_map.png", figure_bytes(figure))
+
+    def show() -> None:
+        from ..report.tables import table
+
+        console = rich_console()
+        h = result.history
+        console.print(
+            f"{model.system.name}: scenario {name!r}, run-up {lo:g} to {hi:g} rpm, "
+            f"{h.integrator}; {h.duration:g} s simulated, first {h.settle:g} s discarded; "
+            f"real-time factor {h.real_time_factor:.3g}"
+        )
+        for note in notes:
+            console.print(f"[dim]{note}[/dim]")
+        per_cycle = result.columns()["impacts_per_cycle"]
+        meshes = len(model.names_b)
+        view = {
+            "rpm": [f"{b.rpm:.0f}" for b in result.bins],
+            "impacts/cycle, all wheels": [
+                f"{sum(per_cycle[k * meshes : (k + 1) * meshes]):.1f}"
+                for k in range(len(result.bins))
+            ],
+            "free, mean": [
+                f"{np.mean([w.free_fraction for w in b.wheels]):.2f}" for b in result.bins
+            ],
+            "F std N, max": [f"{max(w.mesh_force_std for w in b.wheels):.0f}" for b in result.bins],
+        }
+        console.print(table("rattle per speed bin", view))
+
+    return Run(outputs, payload, show)
+
+
+def resolve_method(spec: Simulate, notes: list[str]) -> str:
+    """``simulate.method`` with ``auto`` resolved (the compiled kernel if numba is installed)."""
+    from ..analysis.time.integrate import COMPILED
+    from ..analysis.time.kernel import available
+
+    method = spec.method
+    if method == "auto":
+        method = COMPILED if available() else "RK45"
+        if method == "RK45":
+            notes.append("numba is not installed: scipy RK45 (slow; pip install numba)")
+    elif method == COMPILED and not available():
+        raise OptionError("simulate.method DP54-numba needs numba: pip install numba")
+    return method

@@ -24,12 +24,16 @@ class Scenario(BaseModel):
 
     steady: constant speed ``rpm`` (default: the first operating speed), mean torque plus the
     engine's order harmonics. idle: the engine's idle speed, a low mean torque and the drag
-    torques multiplied by ``drag_factor`` (a cold gearbox).
+    torques multiplied by ``drag_factor`` (a cold gearbox). runup: one run through
+    ``rpm_range`` [from, to] (a run-down if it falls) at ``ramp`` rpm/s, the harmonics following
+    the engine's torque table, metrics per speed bin. tip: steady at ``rpm``, the mean torque
+    stepped by ``step_torque`` at ``t_on`` over ``rise`` s (tip-in; negative: tip-out) and
+    back at ``t_off`` over ``fall`` s.
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    kind: Literal["steady", "idle"] = "steady"
+    kind: Literal["steady", "idle", "runup", "tip"] = "steady"
     rpm: Speed | None = Field(None, description="crank speed (steady; default operating_rpm[0])")
     mean_torque: Torque = Field(0.0, description="mean engine torque at the engine DOF")
     drag_factor: Annotated[float, Field(gt=0.0, le=100.0)] = Field(
@@ -39,10 +43,37 @@ class Scenario(BaseModel):
         1.0, description="multiplies every engine-order harmonic (part load, idle)"
     )
 
+    rpm_range: tuple[Speed, Speed] | None = Field(
+        None, description="runup: [from, to] speeds; a run-down if to < from"
+    )
+    ramp: Annotated[float, Field(gt=0.0, le=1.0e4)] = Field(
+        500.0, description="runup: speed change per second [rpm/s]"
+    )
+    bins: Annotated[int, Field(ge=2, le=200)] = Field(12, description="runup: speed bins")
+    step_torque: Torque = Field(0.0, description="tip: the step of the mean engine torque")
+    t_on: Annotated[float, Field(ge=0.0, le=3600.0)] = Field(0.25, description="tip: start [s]")
+    rise: Annotated[float, Field(ge=0.0, le=60.0)] = Field(0.02, description="tip: ramp [s]")
+    t_off: Annotated[float, Field(gt=0.0, le=3600.0)] | None = Field(
+        None, description="tip: when the step is taken back [s] (never if absent)"
+    )
+    fall: Annotated[float, Field(ge=0.0, le=60.0)] = Field(0.02, description="tip: ramp [s]")
+
     @model_validator(mode="after")
     def _idle_speed(self) -> Scenario:
         if self.kind == "idle" and self.rpm is not None:
             raise ValueError("an idle scenario runs at engine.idle_rpm; leave 'rpm' out")
+        if self.kind == "runup":
+            if self.rpm is not None:
+                raise ValueError("a runup scenario gives 'rpm_range', not 'rpm'")
+            if self.rpm_range is not None and self.rpm_range[0] == self.rpm_range[1]:
+                raise ValueError("rpm_range needs two different speeds")
+        elif self.rpm_range is not None:
+            raise ValueError("'rpm_range' belongs to a runup scenario")
+        if self.kind == "tip":
+            if self.step_torque == 0.0:
+                raise ValueError("a tip scenario needs a step_torque other than 0")
+            if self.t_off is not None and self.t_off < self.t_on + self.rise:
+                raise ValueError("t_off must come after t_on + rise")
         return self
 
 

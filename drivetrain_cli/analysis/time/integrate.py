@@ -7,10 +7,13 @@ the phase of order n is n times the crank angle φ(t) = ∫Ω dt = Ω₀·t + ½
 instantaneous frequency of a chirp is the derivative of its phase: Brandt, Noise and Vibration
 Analysis, 2011, §12.2); the amplitudes A_n [N·m, 0-peak] follow the engine's torque table at the
 instantaneous speed. s(t) is a tip-in/tip-out: 0 before ``t_on``, a linear rise to 1 over
-``rise`` s, held, then a linear fall to 0 over ``fall`` s from ``t_off`` (:class:`TorqueStep`). A road load at the vehicle DOF balances the mean power of the engine torque and
-the drag (speed held: the mean rotation does not accelerate). The run starts from the linear
-steady state θ = θ_s + Re Σ_n A_n·H_n·e^{inΩt}, H_n = (K_t − ω_n²M + iω_nC)⁻¹·e the receptance of
-the tangent model (backlash meshes in contact, paper Eqs 29-30), so transients are short, and
+``rise`` s, held, then a linear fall to 0 over ``fall`` s from ``t_off`` (:class:`TorqueStep`).
+A road load at the vehicle DOF balances the mean power of the engine torque, the drag and the
+step (the mean rotation follows Ω(t) and takes no power of its own; under a ramp its d'Alembert
+force −M·r·α is left out, being mass-orthogonal to every elastic mode: it would only move the
+rigid-body mode, which no mesh deflection sees). The run starts from the linear steady state
+θ = θ_s + Re Σ_n A_n·H_n·e^{inΩt}, H_n = (K_t − ω_n²M + iω_nC)⁻¹·e the receptance of the
+tangent model (backlash meshes in contact, paper Eqs 29-30), so transients are short, and
 the first ``settle`` seconds are discarded by the metrics.
 """
 

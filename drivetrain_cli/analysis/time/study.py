@@ -7,7 +7,10 @@ the linear steady state of the same tangent model (every mesh in contact): > 1 p
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, replace
+from functools import partial
+from itertools import pairwise
 from typing import Any
 
 import numpy as np
@@ -117,6 +120,41 @@ def rattle_run(
     )  # fmt: skip
 
 
+def _steady(
+    ex: Excitation,
+    model: TimeModel,
+    scenario: str,
+    firing_order: float,
+    duration: float,
+    settle: float,
+    method: str,
+    rtol: float,
+) -> RattleRun:
+    return rattle_run(model, ex, scenario, firing_order, duration, settle, method, rtol)
+
+
+def rattle_runs(
+    model: TimeModel,
+    excitations: Sequence[Excitation],
+    scenario: str,
+    firing_order: float,
+    duration: float,
+    settle: float,
+    method: str = "RK45",
+    rtol: float = 1e-6,
+    mapper: Callable[[Callable, list], Iterable[RattleRun]] | None = None,
+) -> list[RattleRun]:
+    """:func:`rattle_run` at every excitation (an rpm sweep of steady runs), each run a task on
+    its own: ``mapper(task, items)`` maps them (a process pool, a Dask cluster; the builtin
+    ``map`` by default), chosen by the caller. The runs are deterministic, so every mapper
+    gives the same numbers."""
+    task = partial(
+        _steady, model=model, scenario=scenario, firing_order=firing_order, duration=duration,
+        settle=settle, method=method, rtol=rtol,
+    )  # fmt: skip
+    return list((mapper or map)(task, list(excitations)))
+
+
 @dataclass(frozen=True)
 class OrderMap:
     """Order spectra per speed bin (computed order tracking): rpm (b,) bin centres [rpm],
@@ -224,24 +262,25 @@ def order_map(
     system = history.model.system
     rows = np.array([system.selector(d) for d in dofs]).reshape(-1, system.size)
     acc = rows @ np.gradient(history.omega, history.t, axis=1)
-    spectra, centres, resolution = [], [], None
+    spectra, centres, turns = [], [], []
     times = (edges - ex.rpm) / ex.ramp
-    for t0, t1 in zip(times[:-1], times[1:], strict=True):
+    for t0, t1 in pairwise(times):
         a0, a1 = ex.angle(t0), ex.angle(t1)
         revs = int(np.floor((a1 - a0) / (2.0 * np.pi)))
         if revs < 1:
             raise ModelError("a speed bin of the run-up holds less than one revolution")
-        resolution = revs if resolution is None else min(resolution, revs)
+        turns.append(revs)
         m = revs * points_per_rev
         grid = crank_time(ex, a0 + np.arange(m) * (2.0 * np.pi / points_per_rev))
         u = np.array([np.interp(grid, history.t, r) for r in acc])
         spectra.append(np.fft.rfft(u - u.mean(axis=1, keepdims=True), axis=1) * (2.0 / m))
         centres.append(float(ex.rpm_at(0.5 * (t0 + t1))))
     # one order axis for every bin: the coarsest resolution, each spectrum taken at its orders
-    orders = np.arange(points_per_rev // 2 * resolution + 1) / resolution
+    coarsest = min(turns)
+    orders = np.arange(points_per_rev // 2 * coarsest + 1) / coarsest
     amp = np.empty((rows.shape[0], len(spectra), orders.size))
-    for b, spec in enumerate(spectra):
-        own = np.arange(spec.shape[1]) / ((spec.shape[1] - 1) * 2 / points_per_rev)
+    for b, (spec, revs) in enumerate(zip(spectra, turns, strict=True)):
+        own = np.arange(spec.shape[1]) / revs
         for k in range(rows.shape[0]):
             amp[k, b] = np.interp(orders, own, np.abs(spec[k]))
     return OrderMap(np.array(centres), orders, amp, tuple(dofs))
@@ -266,7 +305,9 @@ def run_up(
     """
     lo, hi = rpm_range
     if ex.ramp == 0.0 or np.sign(hi - lo) != np.sign(ex.ramp):
-        raise ModelError("a run-up needs a ramp whose sign takes the speed from the first to the second end")
+        raise ModelError(
+            "a run-up needs a ramp whose sign takes the speed from the first to the second end"
+        )
     duration = settle + (hi - lo) / ex.ramp
     history = simulate(model, ex, duration, settle, method=method, rtol=rtol)
     edges = np.linspace(lo, hi, bins + 1)
@@ -276,14 +317,16 @@ def run_up(
         part = _window(history, times[k], times[k + 1])
         a, b = sorted((float(edges[k]), float(edges[k + 1])))
         found.append(RunUpBin(0.5 * (a + b), a, b, wheel_rattle(part)))
-    dofs = model.names_w or tuple(
-        dict.fromkeys(wheel_dof(e, model.names_w) for e in model.ends_b)
-    )
+    dofs = model.names_w or tuple(dict.fromkeys(wheel_dof(e, model.names_w) for e in model.ends_b))
     return RunUp(scenario, history, tuple(found), order_map(history, dofs, edges), firing_order)
 
 
 def linear_order_acceleration(
-    system: System, damping: Damping, at: str, harmonic: TorqueHarmonic, dofs: tuple[str, ...],
+    system: System,
+    damping: Damping,
+    at: str,
+    harmonic: TorqueHarmonic,
+    dofs: tuple[str, ...],
     rpm: np.ndarray,
 ) -> np.ndarray:
     """(k, r) |θ̈| [rad/s², 0-peak] of ``dofs`` at the harmonic's order against ``rpm``: the

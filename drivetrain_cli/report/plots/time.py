@@ -102,3 +102,41 @@ def contrast_figure(rpm: np.ndarray, rates: dict[str, np.ndarray], title: str = 
     ax.set_title(title)
     fig.tight_layout()
     return fig
+
+
+def order_map_figure(
+    omap: Any, rpm: np.ndarray, linear: np.ndarray, firing_order: float, title: str = ""
+) -> Any:
+    """Per wheel: the run-up's order map (order across, speed up, |θ̈| in dB re 1 rad/s²) and,
+    beside it, the firing order's |θ̈| [rad/s², 0-peak] against speed: simulated (the map's
+    slice) and linear (``orders``, every mesh in contact)."""
+    plt = pyplot()
+    k = len(omap.dofs)
+    fig, axes = plt.subplots(k, 2, figsize=(9.0, 2.4 * k + 0.6), squeeze=False)
+    order_max = min(float(omap.orders[-1]), 8.0 * firing_order)
+    cols = omap.orders <= order_max
+    row = int(np.argmin(np.abs(omap.orders - firing_order)))
+    sort = np.argsort(omap.rpm)
+    for j, dof in enumerate(omap.dofs):
+        ax_map, ax_line = axes[j]
+        level = 20.0 * np.log10(np.maximum(omap.amplitude[j][sort][:, cols], 1e-6))
+        mesh = ax_map.pcolormesh(
+            omap.orders[cols], omap.rpm[sort], level, shading="nearest", cmap="viridis"
+        )
+        fig.colorbar(mesh, ax=ax_map, label="dB re 1 rad/s²")
+        ax_map.set_xlabel("engine order [per rev]")
+        ax_map.set_ylabel("engine speed [rpm]")
+        ax_map.set_title(f"{dof}: order map (angular resampling)")
+        ax_line.plot(
+            omap.rpm[sort], omap.amplitude[j][sort][:, row], marker="o", ls=LINESTYLES[0],
+            label="simulated (nonlinear)",
+        )  # fmt: skip
+        ax_line.plot(rpm, linear[j], ls=LINESTYLES[1], label="linear (orders)")
+        ax_line.set_yscale("log")
+        ax_line.set_xlabel("engine speed [rpm]")
+        ax_line.set_ylabel(f"order {firing_order:g} |θ̈| [rad/s², 0-peak]")
+        ax_line.set_title(f"{dof}: order {firing_order:g}")
+        ax_line.legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
