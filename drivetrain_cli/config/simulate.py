@@ -8,9 +8,24 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
 
+from ..units import UnitError, parse_quantity
 from .quantities import Length, Speed, Torque, TorsionalDamping
+
+
+def _signed_torque(value: object) -> float:
+    try:
+        return parse_quantity(value, "torque")
+    except UnitError as exc:
+        raise ValueError(str(exc)) from None
+
+
+SignedTorque = Annotated[
+    float,
+    BeforeValidator(_signed_torque),
+    WithJsonSchema({"description": "torque in N*m (either sign), or a string with a unit"}),
+]
 
 Backlash = Annotated[
     Length | None,
@@ -50,7 +65,7 @@ class Scenario(BaseModel):
         500.0, description="runup: speed change per second [rpm/s]"
     )
     bins: Annotated[int, Field(ge=2, le=200)] = Field(12, description="runup: speed bins")
-    step_torque: Torque = Field(0.0, description="tip: the step of the mean engine torque")
+    step_torque: SignedTorque = Field(0.0, description="tip: the step of the mean engine torque")
     t_on: Annotated[float, Field(ge=0.0, le=3600.0)] = Field(0.25, description="tip: start [s]")
     rise: Annotated[float, Field(ge=0.0, le=60.0)] = Field(0.02, description="tip: ramp [s]")
     t_off: Annotated[float, Field(gt=0.0, le=3600.0)] | None = Field(
