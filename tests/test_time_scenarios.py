@@ -202,3 +202,72 @@ def test_rpm_sweep_on_a_pool_and_on_dask_gives_the_local_numbers(tmp_path: Path)
             *common, "--dask", cluster.scheduler_address, "--no-plots", "--out", str(tmp_path / "c")
         )
     assert _without_clock(remote) == _without_clock(local)
+
+
+def test_restitution_impacts_lose_e_squared_of_the_relative_kinetic_energy():
+    """A free wheel flying in its clearance: each impact reverses the relative speed with e, so
+    the relative kinetic energy ½·m_e·v² falls by e² per impact and the total energy drops by
+    exactly ½·m_e·(1 − e²)·v⁻² (Newton's law; Brogliato 1999, §4.2); no loss in flight."""
+    from drivetrain_cli.analysis.time.impact import ImpactLaw, simulate_impacts
+
+    e = 0.7
+    model = build_time_model(
+        geared(backlash=4e-4), damping=ModalDamping((0.0,)), contact_damping=0.0
+    )
+    model = replace(model, K=np.zeros_like(model.K))  # free wheel: no shaft to the hub
+    d = model.D_b[0]
+    omega = np.linalg.solve(model.system.M, d)  # an impulse along the mesh row
+    omega *= 0.5 / (d @ omega)  # relative speed 0.5 m/s
+    ex = Excitation("h", 600.0, 0.0, np.zeros(0), np.zeros(0))
+    history, events = simulate_impacts(
+        model, ex, 0.02, 0.0, ImpactLaw(e, 1e-3), start=(np.zeros(model.n), omega)
+    )
+    assert events.times.size >= 5 and not events.captured.any()
+    np.testing.assert_allclose(events.speed[1:] / events.speed[:-1], e, rtol=1e-9)
+    m_e = 1.0 / (d @ np.linalg.solve(model.system.M, d))
+    energy = model.energy(history.theta, history.omega)
+    for t, v in zip(events.times, events.speed, strict=True):
+        at = np.flatnonzero(history.t == t)
+        drop = energy[at[0]] - energy[at[-1]]
+        assert drop == pytest.approx(0.5 * m_e * (1 - e**2) * v**2, rel=1e-9)
+    assert np.all(np.abs(model.D_b @ history.theta) <= model.backlash.half[0] * (1 + 1e-9))
+
+
+def test_slow_impacts_are_captured_and_the_wheel_sticks():
+    """Below the capture speed an impact does not bounce: the flanks stay in contact through
+    the mesh stiffness (undamped here: no energy is lost) until the contact force is zero."""
+    from drivetrain_cli.analysis.time.impact import ImpactLaw, simulate_impacts
+
+    model = build_time_model(
+        geared(backlash=4e-4), damping=ModalDamping((0.0,)), contact_damping=0.0
+    )
+    model = replace(model, K=np.zeros_like(model.K))
+    d = model.D_b[0]
+    omega = np.linalg.solve(model.system.M, d)
+    omega *= 0.02 / (d @ omega)
+    ex = Excitation("h", 600.0, 0.0, np.zeros(0), np.zeros(0))
+    history, events = simulate_impacts(
+        model, ex, 0.1, 0.0, ImpactLaw(0.5, 0.05), start=(np.zeros(model.n), omega)
+    )
+    assert events.times.size >= 3 and events.captured.all()
+    np.testing.assert_allclose(events.speed, 0.02, rtol=1e-6)
+    x = model.D_b[0] @ history.theta
+    assert x.max() > model.backlash.half[0] and x.min() < -model.backlash.half[0]
+    energy = model.energy(history.theta, history.omega)
+    assert (
+        np.max(np.abs(energy / energy[0] - 1.0)) <= 1e-5
+    )  # rtol 1e-8 per contact; a bounce loses 75 %
+
+
+def test_simulate_with_the_restitution_law(tmp_path: Path) -> None:
+    path = rwd_with_backlash(tmp_path)
+    path.write_text(
+        path.read_text().replace(
+            "  duration: 0.4\n", "  duration: 0.3\n  contact_law: restitution\n  restitution: 0.5\n"
+        )
+    )
+    data = run_json("simulate", str(path), "--scenario", "tipout", "--no-plots",
+                    "--out", str(tmp_path / "e"))  # fmt: skip
+    assert data["integrator"].startswith("event-driven impacts (restitution 0.5")
+    (wheel,) = data["wheels"]
+    assert wheel["back_flank_fraction"] > 0.2  # the tip-out still reaches the coast flank

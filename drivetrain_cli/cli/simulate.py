@@ -357,7 +357,9 @@ def simulate_run(
     fo = firing(engine)
     method = resolve_method(spec, notes)
     exs = [excitation(loaded, model, scenario, rpm) for rpm in speeds]
-    runs = rattle_runs(model, exs, name, fo, duration, spec.settle, method, spec.rtol, mapper)
+    runs = rattle_runs(
+        model, exs, name, fo, duration, spec.settle, method, spec.rtol, mapper, impact_law(spec)
+    )
     outputs = Outputs()
     if len(runs) == 1:
         run = runs[0]
@@ -531,7 +533,7 @@ def runup_run(
     ex = excitation(loaded, model, scenario, start, rate)
     result = run_up(
         model, ex, name, fo, span, spec.settle, scenario.bins, resolve_method(spec, notes),
-        spec.rtol,
+        spec.rtol, impact_law(spec),
     )  # fmt: skip
     omap = result.order_map
     linear = linear_order_acceleration(
@@ -601,3 +603,12 @@ def resolve_method(spec: Simulate, notes: list[str]) -> str:
     elif method == COMPILED and not available():
         raise OptionError("simulate.method DP54-numba needs numba: pip install numba")
     return method
+
+
+def impact_law(spec: Simulate) -> Any:
+    """The event-driven restitution law if ``simulate.contact_law`` asks for it, else None."""
+    if spec.contact_law != "restitution":
+        return None
+    from ..analysis.time.impact import ImpactLaw
+
+    return ImpactLaw(spec.restitution, spec.capture_speed)

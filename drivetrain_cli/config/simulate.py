@@ -121,6 +121,17 @@ class Simulate(BaseModel):
         None, description="half hysteresis height per clutch stage [N*m] (dry friction)"
     )
     clutch_preload: Torque = Field(0.0, description="clutch spring preload [N*m]")
+    contact_law: Literal["penalty", "restitution"] = Field(
+        "penalty",
+        description="backlash impacts: penalty (mesh stiffness and damper, compiled) or "
+        "restitution (event-driven, coefficient of restitution and capture speed)",
+    )
+    restitution: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
+        0.6, description="restitution law: coefficient of restitution e [-]"
+    )
+    capture_speed: Annotated[float, Field(gt=0.0, le=10.0)] = Field(
+        0.01, description="restitution law: below this approach speed the wheel sticks [m/s]"
+    )
 
     @model_validator(mode="after")
     def _settle_inside(self) -> Simulate:

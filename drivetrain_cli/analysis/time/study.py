@@ -19,6 +19,7 @@ from ...errors import ModelError
 from ...model.assembly import System
 from ..damping import Damping
 from ..orders import TorqueHarmonic
+from .impact import ImpactLaw, simulate_impacts
 from .integrate import Excitation, TimeHistory, simulate
 from .metrics import WheelRattle, wheel_dof, wheel_rattle
 from .model import TimeModel
@@ -111,13 +112,29 @@ def rattle_run(
     settle: float,
     method: str = "RK45",
     rtol: float = 1e-6,
+    impact: ImpactLaw | None = None,
 ) -> RattleRun:
-    """Integrate one steady scenario and take its rattle metrics."""
-    history = simulate(model, ex, duration, settle, method=method, rtol=rtol)
+    """Integrate one steady scenario and take its rattle metrics; ``impact`` chooses the
+    event-driven restitution law (:mod:`.impact`) instead of the penalty law."""
+    history = _integrate(model, ex, duration, settle, method, rtol, impact)
     return RattleRun(
         scenario, history, wheel_rattle(history), linear_ratio(model, ex, firing_order),
         firing_order,
     )  # fmt: skip
+
+
+def _integrate(
+    model: TimeModel,
+    ex: Excitation,
+    duration: float,
+    settle: float,
+    method: str,
+    rtol: float,
+    impact: ImpactLaw | None,
+) -> TimeHistory:
+    if impact is None:
+        return simulate(model, ex, duration, settle, method=method, rtol=rtol)
+    return simulate_impacts(model, ex, duration, settle, impact, rtol=rtol)[0]
 
 
 def _steady(
@@ -129,8 +146,9 @@ def _steady(
     settle: float,
     method: str,
     rtol: float,
+    impact: ImpactLaw | None = None,
 ) -> RattleRun:
-    return rattle_run(model, ex, scenario, firing_order, duration, settle, method, rtol)
+    return rattle_run(model, ex, scenario, firing_order, duration, settle, method, rtol, impact)
 
 
 def rattle_runs(
@@ -143,6 +161,7 @@ def rattle_runs(
     method: str = "RK45",
     rtol: float = 1e-6,
     mapper: Callable[[Callable, list], Iterable[RattleRun]] | None = None,
+    impact: ImpactLaw | None = None,
 ) -> list[RattleRun]:
     """:func:`rattle_run` at every excitation (an rpm sweep of steady runs), each run a task on
     its own: ``mapper(task, items)`` maps them (a process pool, a Dask cluster; the builtin
@@ -150,7 +169,7 @@ def rattle_runs(
     gives the same numbers."""
     task = partial(
         _steady, model=model, scenario=scenario, firing_order=firing_order, duration=duration,
-        settle=settle, method=method, rtol=rtol,
+        settle=settle, method=method, rtol=rtol, impact=impact,
     )  # fmt: skip
     return list((mapper or map)(task, list(excitations)))
 
@@ -296,6 +315,7 @@ def run_up(
     bins: int = 12,
     method: str = "RK45",
     rtol: float = 1e-6,
+    impact: ImpactLaw | None = None,
 ) -> RunUp:
     """One run through ``rpm_range`` (a run-up, or a run-down if it falls) at ``ex.ramp`` rpm/s.
 
@@ -309,7 +329,7 @@ def run_up(
             "a run-up needs a ramp whose sign takes the speed from the first to the second end"
         )
     duration = settle + (hi - lo) / ex.ramp
-    history = simulate(model, ex, duration, settle, method=method, rtol=rtol)
+    history = _integrate(model, ex, duration, settle, method, rtol, impact)
     edges = np.linspace(lo, hi, bins + 1)
     times = settle + (edges - lo) / ex.ramp
     found = []
