@@ -197,7 +197,7 @@ def test_rpm_sweep_on_a_pool_and_on_dask_gives_the_local_numbers(tmp_path: Path)
     pytest.importorskip("distributed")
     from distributed import LocalCluster
 
-    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
+    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=":0") as cluster:
         remote = run_json(
             *common, "--dask", cluster.scheduler_address, "--no-plots", "--out", str(tmp_path / "c")
         )

@@ -34,11 +34,29 @@ def _step(t, times):
     return up * (1.0 - down)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
+def _dot(rows, j, y, offset):
+    """Row j of a row-compressed matrix (:func:`.kernel.sparse_rows`) times y[offset:]."""
+    idx, val, count = rows
+    acc = 0.0
+    for q in range(count[j]):
+        acc += val[j, q] * y[offset + idx[j, q]]
+    return acc
+
+
+@numba.njit(cache=True, inline="always")
+def _add(rows, j, scale, out, offset):
+    """out[offset:] += scale · row j of a row-compressed matrix."""
+    idx, val, count = rows
+    for q in range(count[j]):
+        out[offset + idx[j, q]] += scale * val[j, q]
+
+
+@numba.njit(cache=True, _nrt=False)
 def rhs(t, y, p, out):
-    (A, f_mean, f_exc, orders, grid, table, Db, Bb, half, kb, cb, Ds, Bs, trans, stiff, edge,
-     preload, fric, slip, pre_angle, speed0, alpha, Sw, Bw, ratio_w, t0, cv, f_step,
-     tstep) = p  # fmt: skip
+    (f_mean, f_exc, orders, grid, table, half, kb, cb, trans, stiff, edge, preload, fric,
+     ratio_w, t0, cv, f_step, tstep, slip, pre_angle, speed0, alpha, A, Db, Bb, Ds, Bs, Sw,
+     Bw) = p  # fmt: skip
     n = f_mean.size
     speed = speed0 + alpha * t
     phase = speed0 * t + 0.5 * alpha * t * t
@@ -48,17 +66,11 @@ def rhs(t, y, p, out):
         exc += _interp(rpm, grid, table[h]) * np.cos(orders[h] * phase)
     s_step = _step(t, tstep)
     for i in range(n):  # explicit loops: no temporary arrays per call
-        acc = f_mean[i] + f_exc[i] * exc + f_step[i] * s_step
-        for q in range(2 * n):
-            acc += A[i, q] * y[q]
-        out[n + i] = acc
+        out[n + i] = f_mean[i] + f_exc[i] * exc + f_step[i] * s_step + _dot(A, i, y, 0)
         out[i] = y[n + i]
-    for j in range(Db.shape[0]):
-        x = 0.0
-        v = 0.0
-        for q in range(n):
-            x += Db[j, q] * y[q]
-            v += Db[j, q] * y[n + q]
+    for j in range(half.size):
+        x = _dot(Db, j, y, 0)
+        v = _dot(Db, j, y, n)
         b = half[j]
         f = 0.0
         if b == 0.0:
@@ -68,14 +80,10 @@ def rhs(t, y, p, out):
         elif x < -b:
             f = min(kb[j] * (x + b) + cb[j] * v, 0.0)
         if f != 0.0:
-            for i in range(n):
-                out[n + i] -= Bb[i, j] * f
-    for j in range(Ds.shape[0]):
-        d = 0.0
-        v = 0.0
-        for q in range(n):
-            d += Ds[j, q] * y[q]
-            v += Ds[j, q] * y[n + q]
+            _add(Bb, j, -f, out, n)
+    for j in range(preload.size):
+        d = _dot(Ds, j, y, 0)
+        v = _dot(Ds, j, y, n)
         a = abs(d)
         s = 0
         while s < trans.shape[1] and a >= trans[j, s]:
@@ -85,15 +93,11 @@ def rhs(t, y, p, out):
         torque = torque if d >= 0.0 else -torque
         torque += preload[j] * min(max(d / pre_angle, -1.0), 1.0)
         torque += fric[j, s] * min(max(v / slip, -1.0), 1.0)
-        for i in range(n):
-            out[n + i] -= Bs[i, j] * torque
-    for j in range(Sw.shape[0]):
-        rel = ratio_w[j] * speed
-        for q in range(n):
-            rel += Sw[j, q] * y[n + q]
+        _add(Bs, j, -torque, out, n)
+    for j in range(t0.size):
+        rel = ratio_w[j] * speed + _dot(Sw, j, y, n)
         drag = -t0[j] * min(max(rel / slip, -1.0), 1.0) - cv[j] * rel
-        for i in range(n):
-            out[n + i] += Bw[i, j] * drag
+        _add(Bw, j, drag, out, n)
 
 
 @numba.njit(cache=True)

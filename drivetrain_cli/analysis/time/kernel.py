@@ -66,22 +66,35 @@ def pack(model, ex, F_mean: np.ndarray) -> tuple:
         fric[j, : c.size] = model.staged.friction[j]
     grid, table = ex.amplitude_table()
     step = ex.step
-    arrays = [
-        A, Minv @ F_mean, Minv @ system.selector(ex.at), ex.orders, grid, table,
-        model.D_b, Minv @ model.D_b.T, model.backlash.half, model.backlash.stiffness,
-        model.backlash.damping, model.D_s, Minv @ model.D_s.T, trans, stiff, edge,
-        model.staged.preload, fric,
+    dense = [
+        Minv @ F_mean, Minv @ system.selector(ex.at), ex.orders, grid, table,
+        model.backlash.half, model.backlash.stiffness, model.backlash.damping, trans, stiff,
+        edge, model.staged.preload, fric, model.ratio_w, model.drag.constant, model.drag.viscous,
+        Minv @ step_force(model, ex), step.times() if step else np.array([np.inf, 0, np.inf, 0]),
     ]  # fmt: skip
-    tail = [model.S_w, Minv @ model.S_w.T, model.ratio_w, model.drag.constant]
-    tail += [model.drag.viscous, Minv @ step_force(model, ex)]
-    tail.append(step.times() if step else np.array([np.inf, 0.0, np.inf, 0.0]))
+    rows = [A, model.D_b, (Minv @ model.D_b.T).T, model.D_s, (Minv @ model.D_s.T).T]
+    rows += [model.S_w, (Minv @ model.S_w.T).T]
     slip = float(model.drag.slip_speed if model.S_w.shape[0] else model.staged.slip_speed)
-
-    def f(a: np.ndarray) -> np.ndarray:
-        return np.ascontiguousarray(np.asarray(a, dtype=float))
-
     scalars = (slip, float(model.staged.preload_angle), ex.speed, ex.acceleration)
-    return (*map(f, arrays), *scalars, *map(f, tail))
+    packed = tuple(np.ascontiguousarray(np.asarray(a, dtype=float)) for a in dense)
+    return packed + scalars + tuple(sparse_rows(r) for r in rows)
+
+
+def sparse_rows(X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Row-compressed (r, c) ``X``: column indices (r, w), values (r, w), counts (r,), w the
+    most nonzeros of a row. A mesh row has two nonzeros, a drag selector one, and with a
+    diagonal M so do their generalised forces: the kernel's work scales with the nonzeros."""
+    X = np.atleast_2d(np.asarray(X, dtype=float))
+    nz = X != 0.0
+    count = nz.sum(axis=1).astype(np.int64)
+    width = max(int(count.max(initial=0)), 1)
+    idx = np.zeros((X.shape[0], width), dtype=np.int64)
+    val = np.zeros((X.shape[0], width))
+    for j in range(X.shape[0]):
+        cols = np.flatnonzero(nz[j])
+        idx[j, : cols.size] = cols
+        val[j, : cols.size] = X[j, cols]
+    return idx, val, count
 
 
 def integrate(
