@@ -282,28 +282,51 @@ def _message(exc: DrivetrainError) -> str:
 def evaluate_checks(models: Models) -> list[CheckOutcome]:
     """Every check of the config; one that cannot be evaluated is an 'error' at its line."""
     outcomes = []
-    for k, check in enumerate(models.loaded.config.checks):
+    for k, entry in enumerate(models.loaded.config.checks):
         line = models.loaded.lines.get(("checks", str(k)))
-        label = check_label(check)
         try:
-            r = evaluate_check(models, check)
-        except DrivetrainError as exc:
-            # an error that already names its file and line keeps them; others get the check's
-            located = (
-                exc
-                if isinstance(exc, ConfigError) and exc.file and exc.line
-                else models.loaded.locate(ConfigError(_message(exc), field=f"checks.{k}"))
-            )
+            variants = check_variants(models.loaded, entry)
+        except ConfigError as exc:
             nan = float("nan")
+            located = models.loaded.locate(ConfigError(exc.message, field=f"checks.{k}.engaged"))
+            label = check_label(entry)
             outcomes.append(
-                CheckOutcome(label, check.type, "error", nan, nan, nan, "", str(located), line)
+                CheckOutcome(label, entry.type, "error", nan, nan, nan, "", str(located), line)
             )
             continue
-        status = "passed" if r.passed else "failed"
-        outcomes.append(
-            CheckOutcome(label, r.kind, status, r.value, r.limit, r.margin, r.unit, r.message, line)
-        )
+        for check in variants:
+            outcomes.append(_outcome(models, k, check, line))
     return outcomes
+
+
+def check_variants(loaded: LoadedConfig, check: Any) -> list[Any]:
+    """The check itself, or with ``engaged: all`` one copy per gear (forward, R, N), each
+    reported on its own under its gear's name."""
+    if check.engaged != "all":
+        return [check]
+    from .gears import gear_names
+
+    return [check.model_copy(update={"engaged": g}) for g in gear_names(loaded)]
+
+
+def _outcome(models: Models, k: int, check: Any, line: int | None) -> CheckOutcome:
+    """The outcome of one check on one model variant."""
+    label = check_label(check)
+    try:
+        r = evaluate_check(models, check)
+    except DrivetrainError as exc:
+        # an error that already names its file and line keeps them; others get the check's
+        located = (
+            exc
+            if isinstance(exc, ConfigError) and exc.file and exc.line
+            else models.loaded.locate(ConfigError(_message(exc), field=f"checks.{k}"))
+        )
+        nan = float("nan")
+        return CheckOutcome(label, check.type, "error", nan, nan, nan, "", str(located), line)
+    status = "passed" if r.passed else "failed"
+    return CheckOutcome(
+        label, r.kind, status, r.value, r.limit, r.margin, r.unit, r.message, line
+    )
 
 
 @dataclass(frozen=True)

@@ -18,7 +18,8 @@ Each check is one mapping with a ``type``::
         within_percent: 1
 
 ``engaged``, ``dmf`` and (except for ``reduction``) ``reduced`` pick the model variant a check
-runs on, as the command-line options of the same names do.
+runs on, as the command-line options of the same names do. ``engaged: all`` runs the check in
+every gear (forward, R, N), and each gear reports as a check of its own, named with the gear.
 """
 
 from __future__ import annotations
@@ -46,7 +47,11 @@ class _Check(BaseModel):
         WithJsonSchema(
             {"anyOf": [{"type": "string"}, {"type": "integer", "minimum": 1}, {"type": "null"}]}
         ),
-    ] = Field(None, description="run on this engaged gear instead of the config's")
+    ] = Field(
+        None,
+        description="run on this engaged gear instead of the config's; 'all': in every gear, "
+        "each reported on its own",
+    )
     dmf: bool = Field(False, description="run on the dual-mass-flywheel variant")
 
 

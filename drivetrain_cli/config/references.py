@@ -356,6 +356,8 @@ def _check(sections: Sections, k: int, check: Any, variants: _Variants, found: F
         if tm is None:
             found.error(f"{where}.engaged", "'engaged' needs a 'transmission:' config")
             return
+    if check.engaged is not None and check.engaged != "all":  # all: each gear when evaluated
+        tm = sections.transmission
         try:
             gear = engaged_gear(tm, check.engaged)
         except ConfigError as exc:
