@@ -110,3 +110,32 @@ def test_both_distributions_refused(tmp_path: Path) -> None:
 def test_draw_refuses_non_positive_samples() -> None:
     with pytest.raises(ModelError, match="smaller spread"):
         draw([1.0], ["normal"], [0.5], 1000, 0)
+
+
+def test_failure_rate_of_each_check_over_the_samples(tmp_path: Path) -> None:
+    """k ~ N(k₀, σ²) and f = f₀·√(k/k₀): a limit L fails where k > k₀·(L/f₀)², so the failure
+    rate is exactly 1 − Φ((k₀(L/f₀)² − k₀)/σ); 40,000 samples estimate it to ±0.2 % (1 SE)."""
+    from scipy.stats import norm
+
+    f0 = float(np.sqrt(2000.0 * (1 / 0.1 + 1 / 0.3)) / (2 * np.pi))
+    below, clear_from = 1.004 * f0, 1.008 * f0  # [Hz]; the band's low edge is clear_from
+    checks = (
+        "checks:\n"
+        f"  - {{type: mode-frequency, mode: 1, below: {below!r} Hz}}\n"
+        f"  - {{type: order-clearance, order: 1, rpm: [{60 * clear_from / 0.99!r}, {600 * f0!r}],"
+        " margin_percent: 1}\n"
+        "  - {type: transmissibility, response: b, excite: a, at: 5 Hz, below: 2}\n"
+    )
+    config = write(tmp_path, ONE_SPRING.replace("SPREAD", "1 %") + checks)
+    code, out, err = run(
+        "tolerance", config, "--samples", "40000", "--seed", "3", "--json", "--no-plots",
+        "--out", str(tmp_path / "o"),
+    )  # fmt: skip
+    assert code == 0, err
+    rates = json.loads(out)["checks"]
+    for rate, limit in zip(rates[:2], (below, clear_from), strict=True):
+        expected = 1.0 - norm.cdf((2000.0 * (limit / f0) ** 2 - 2000.0) / 20.0)
+        se = np.sqrt(expected * (1 - expected) / 40000)
+        assert rate["evaluated"] and abs(rate["failure_rate"] - expected) < 4 * se
+        assert rate["failures"] == round(rate["failure_rate"] * 40000)
+    assert not rates[2]["evaluated"] and "not evaluated per sample" in rates[2]["note"]

@@ -100,3 +100,46 @@ def spread(
             )
         )
     return tuple(out)
+
+
+def mode_frequency_failures(
+    freqs: np.ndarray, k: int, below: float | None = None, above: float | None = None
+) -> np.ndarray:
+    """(N,) True where mode ``k`` of the samples ``freqs`` (N, n) [Hz] fails a mode-frequency
+    check: above ``below`` or below ``above`` (a frequency exactly at a limit passes, as in
+    :func:`..checks.mode_frequency`). Column k follows the nominal mode k (MAC-paired)."""
+    f = freqs[:, k]
+    fail = np.zeros(f.shape, dtype=bool)
+    if below is not None:
+        fail |= f > below
+    if above is not None:
+        fail |= f < above
+    return fail
+
+
+def order_clearance_failures(freqs: np.ndarray, n_rigid: int, lo: float, hi: float) -> np.ndarray:
+    """(N,) True where any elastic frequency of a sample lies strictly inside the order band
+    [lo, hi] [Hz] (:func:`..checks.order_clearance` passes a mode exactly on an edge)."""
+    f = freqs[:, n_rigid:]
+    return np.any((f > lo) & (f < hi), axis=1)
+
+
+@dataclass(frozen=True)
+class CheckRate:
+    """Share of the samples that fail one check [-], or why it is not evaluated per sample."""
+
+    name: str
+    kind: str
+    failure_rate: float | None
+    failures: int
+    note: str = ""
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "name": self.name,
+            "type": self.kind,
+            "evaluated": self.failure_rate is not None,
+            "failure_rate": self.failure_rate,
+            "failures": self.failures,
+            "note": self.note,
+        }

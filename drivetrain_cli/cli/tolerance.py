@@ -131,6 +131,7 @@ def tolerance_run(
         order = firing_order(engine.cylinders, engine.strokes)
         rpm_range = (engine.idle_rpm, engine.max_rpm)
     stats = spread(freqs, nominal.frequencies_hz[r:], order, rpm_range)
+    rates = check_rates(loaded, nominal, result.frequencies_hz, (engaged, dmf, reduced))
     payload: dict[str, Any] = {
         "samples": samples,
         "seed": seed,
@@ -153,6 +154,7 @@ def tolerance_run(
             }
             for label, s in zip(labels, stats, strict=True)
         ],
+        "checks": [c.to_dict() for c in rates],
     }
     columns: dict[str, Any] = {
         "mode": list(range(1, len(labels) + 1)),
@@ -197,8 +199,55 @@ def tolerance_run(
         if order is not None:
             view[f"P(order {order:g} in range)"] = [f"{100 * s.p_meets:.1f} %" for s in stats]
         console.print(table(f"{base.name}: Monte Carlo, {samples} samples, seed {seed}", view))
+        if rates:
+            shown = {
+                "check": [c.name for c in rates],
+                "failure rate": [
+                    f"{100 * c.failure_rate:.2f} % ({c.failures})"
+                    if c.failure_rate is not None
+                    else c.note
+                    for c in rates
+                ],
+            }
+            console.print(table("checks over the samples", shown))
 
     return Run(outputs, payload, show)
+
+
+def check_rates(loaded: LoadedConfig, nominal: Any, freqs: np.ndarray, variant: tuple) -> list[Any]:
+    """The failure rate over the samples ``freqs`` (N, n) [Hz] of each ``checks:`` entry that
+    reads natural frequencies of this run's model variant (engaged, dmf, reduced); the others
+    say why they are not evaluated per sample."""
+    from ..analysis.checks import order_band_hz
+    from ..analysis.tolerance import CheckRate, mode_frequency_failures, order_clearance_failures
+    from .runner import check_label
+
+    out = []
+    for check in loaded.config.checks:
+        label = check_label(check)
+        own = (check.engaged, check.dmf, getattr(check, "reduced", False))
+        if check.type not in ("mode-frequency", "order-clearance"):
+            note = f"not evaluated per sample: a {check.type} check needs more than frequencies"
+            out.append(CheckRate(label, check.type, None, 0, note))
+            continue
+        if own != variant:
+            note = (
+                "not evaluated per sample: it runs on another model variant (engaged/dmf/reduced)"
+            )
+            out.append(CheckRate(label, check.type, None, 0, note))
+            continue
+        if check.type == "mode-frequency":
+            try:
+                k = nominal.select(check.mode)
+            except ModelError as exc:
+                out.append(CheckRate(label, check.type, None, 0, f"not evaluated: {exc}"))
+                continue
+            fail = mode_frequency_failures(freqs, k, check.below, check.above)
+        else:
+            lo, hi = order_band_hz(check.order, *check.rpm, check.margin_percent / 100.0)
+            fail = order_clearance_failures(freqs, nominal.n_rigid, lo, hi)
+        out.append(CheckRate(label, check.type, float(fail.mean()), int(fail.sum())))
+    return out
 
 
 def tolerance(
