@@ -70,6 +70,15 @@ def batch(
     junit: JunitOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
+    dask: Annotated[
+        str | None,
+        typer.Option(
+            "--dask",
+            envvar="DRIVETRAIN_DASK",
+            help="dask.distributed scheduler address to run the configs on (the workers read "
+            "the same paths: a shared file system); needs pip install 'drivetrain[dask]'",
+        ),
+    ] = None,
 ) -> None:
     """Run every config's analyses and checks; exit 0 all passed, 1 a check failed, 2 invalid."""
     from .runner import ConfigReport
@@ -84,7 +93,8 @@ def batch(
     reports: list[ConfigReport] = []
     folders: dict[str, str] = {}
     unwritten: list[str] = []
-    for report in _progress(_reports(configs, jobs, not no_plots), len(configs), as_json):
+    reports_of = _reports(configs, jobs, not no_plots, dask)
+    for report in _progress(reports_of, len(configs), as_json):
         reports.append(report)
         for line in report.errors:
             sys.stderr.write(f"error: {line}\n")
@@ -172,8 +182,12 @@ def default_jobs(configs: int, jobs: int | None) -> int:
     return n if configs > n else 1
 
 
-def _reports(configs: list[str], jobs: int | None, plots: bool) -> Iterator:
+def _reports(
+    configs: list[str], jobs: int | None, plots: bool, dask: str | None = None
+) -> Iterator:
     """Each config's :class:`ConfigReport`, in the order of ``configs``.
+
+    With ``dask``, one task per config on that scheduler, the reports coming back in order.
 
     In parallel: one pool for the whole batch, forked where the platform allows it (the
     workers inherit the imported modules instead of importing them again), each worker taking
@@ -181,6 +195,12 @@ def _reports(configs: list[str], jobs: int | None, plots: bool) -> Iterator:
     """
     from .runner import run_config
 
+    if dask:
+        from .study import chunk_mapper
+
+        with guarded(), chunk_mapper(dask) as mapper:
+            yield from mapper(partial(run_config, plots=plots), configs)
+        return
     workers = min(default_jobs(len(configs), jobs), len(configs))
     if workers < 2:
         for path in configs:
