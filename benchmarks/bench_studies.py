@@ -89,6 +89,14 @@ def bare_eigvalsh(base, param, values: np.ndarray) -> Callable[[], object]:
     return lambda: np.linalg.eigvalsh(A)
 
 
+def eigh_every_variant(base, param, values: np.ndarray) -> Callable[[], object]:
+    """eigh (values and shapes) on the same stacked matrices as :func:`bare_eigvalsh`."""
+    Linv = np.linalg.inv(np.linalg.cholesky(base.M))
+    A0, dA = Linv @ base.K @ Linv.T, Linv @ param.dK @ Linv.T
+    A = A0 + (values[:, 0] - param.base)[:, None, None] * dA
+    return lambda: np.linalg.eigh(A)
+
+
 def chunked_bare(base, param, values: np.ndarray, chunk: int) -> Callable[[], object]:
     def run() -> None:
         for start in range(0, values.shape[0], chunk):
@@ -106,6 +114,9 @@ def main(quick: bool) -> None:
     print(f"1. 1,000 variants, 6-DOF: bare eigvalsh {1e3 * ref:.2f} ms")
     print(f"   batched, frequencies only: {freq / ref:.2f}x   (target <= 1.5x)")
     print(f"   batched, MAC tracking:     {tracked / ref:.2f}x   (target <= 2.5x)")
+    shapes = best(eigh_every_variant(base, param, values), 7)
+    print(f"   (eigh of every variant, the floor of a MAC at every step: {shapes / ref:.2f}x; the "
+          "tracking takes shapes only where two modes can swap)")  # fmt: skip
     if not quick:
         loop = best(lambda: loop_variants(build, [PATH], values), 1)
         print(f"   per-variant loop (rebuild + solve_modes): {loop / ref:.0f}x")

@@ -144,3 +144,46 @@ def test_prefix_composition_matches_loop(c: int, m: int, seed: int) -> None:
         idx = assign[k][idx]
         expected.append(idx)
     np.testing.assert_array_equal(_compose(first, assign), np.array(expected))
+
+
+def full_mac_tracking(base, param, values: np.ndarray) -> np.ndarray:
+    """The reference: eigh of every variant and a MAC with its predecessor at every step."""
+    from drivetrain_cli.analysis.mac import pair_modes
+
+    Linv = np.linalg.inv(np.linalg.cholesky(base.M))
+    r = len(base.components())
+    out, prev, order = [], None, None
+    for v in values[:, 0]:
+        A = Linv @ (base.K + (v - param.base) * param.dK) @ Linv.T
+        lam, Y = np.linalg.eigh(0.5 * (A + A.T))
+        Y = Y[:, r:]
+        if prev is None:
+            order = np.arange(Y.shape[1])
+        else:
+            mac = (prev.T @ Y) ** 2
+            step = np.array([c for _, c in pair_modes(mac)])
+            order = step[order]
+        prev = Y
+        f = np.sqrt(np.clip(lam[r:][order], 0.0, None)) / (2 * np.pi)
+        out.append(np.concatenate([np.zeros(r), f]))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("case", ["crossing", "paper reduced", "coarse crossing"])
+def test_mac_only_where_modes_can_swap_equals_mac_at_every_step(case: str) -> None:
+    """The batched tracking takes shapes only across steps where two branches can meet (Weyl's
+    bound); it must pair every mode as a MAC at every step does, crossings included."""
+    if case == "paper reduced":
+        _, build, base = builder(PAPER, reduced=True)
+        param = linearise(build, base, "transmission.clutch.stiffness", 1838.0, (500.0, 2e3))
+        values = np.linspace(500.0, 2000.0, 300)[:, None]
+    else:
+
+        def build(values):
+            return assemble(crossing_network(values.get("k_a", 4e3)))
+
+        base = build({})
+        param = linearise(build, base, "k_a", 4e3, (2e3, 3e4))
+        values = np.linspace(4e3, 2.5e4, 200 if case == "crossing" else 9)[:, None]
+    tracked = solve_variants(base, [param], values, track=True).frequencies_hz
+    np.testing.assert_allclose(tracked, full_mac_tracking(base, param, values), rtol=1e-10)

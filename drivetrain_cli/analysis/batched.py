@@ -205,14 +205,6 @@ def _standard_form(
     return 0.5 * (A + A.transpose(0, 2, 1)), Linv.transpose(0, 2, 1)
 
 
-def _mac_steps(prev: np.ndarray, shapes: np.ndarray) -> np.ndarray:
-    """(c, m) assign: column of variant k that continues column j of variant k − 1.
-
-    ``prev`` (n, m) unit shapes of the variant before, ``shapes`` (c, n, m) unit columns.
-    """
-    return _mac_pairs(np.concatenate([prev[None], shapes[:-1]]), shapes, unit=True)
-
-
 def _mac_pairs(before: np.ndarray, shapes: np.ndarray, unit: bool = False) -> np.ndarray:
     """(c, m): for each k, the column of ``shapes[k]`` paired by MAC with column j of
     ``before[k]`` (both (c, n, m)); one-to-one. ``unit``: columns already have unit norm."""
@@ -272,15 +264,42 @@ def solve_chunk(
     r = n_rigid
     if not track:
         return ChunkSolution(np.linalg.eigvalsh(A), None, None)
-    lam, Y = np.linalg.eigh(A)
     if reference is not None:
+        lam, Y = np.linalg.eigh(A)
         shapes = (LinvT @ Y)[:, :, r:]
         idx = _mac_pairs(np.broadcast_to(reference, shapes.shape), shapes)
-    else:  # Y = Lᵀ·φ: orthonormal columns, Yaᵀ·Yb = φaᵀ·M·φb (mass-weighted MAC, unit norms)
-        shapes = Y[:, :, r:]
-        idx = _compose(np.arange(shapes.shape[2]), _mac_steps(shapes[0], shapes))
+        lam = np.concatenate([lam[:, :r], np.take_along_axis(lam[:, r:], idx, axis=1)], axis=1)
+        return ChunkSolution(lam, shapes[0], shapes[-1][:, idx[-1]])
+    lam = np.linalg.eigvalsh(A)
+    steps = _possible_swaps(A, lam[:, r:])
+    need = np.union1d(np.union1d(steps, steps - 1), [0, A.shape[0] - 1])
+    _, Y = np.linalg.eigh(A[need])  # Y = Lᵀ·φ: orthonormal, Yaᵀ·Yb = φaᵀ·M·φb (MAC, unit)
+    shapes = dict(zip(need.tolist(), Y[:, :, r:], strict=True))
+    m = A.shape[1] - r
+    assign = np.broadcast_to(np.arange(m), (A.shape[0], m)).copy()
+    if steps.size:
+        before = np.stack([shapes[k - 1] for k in steps.tolist()])
+        after = np.stack([shapes[k] for k in steps.tolist()])
+        assign[steps] = _mac_pairs(before, after, unit=True)
+    idx = _compose(np.arange(m), assign)
     lam = np.concatenate([lam[:, :r], np.take_along_axis(lam[:, r:], idx, axis=1)], axis=1)
-    return ChunkSolution(lam, shapes[0], shapes[-1][:, idx[-1]])
+    return ChunkSolution(lam, shapes[0], shapes[A.shape[0] - 1][:, idx[-1]])
+
+
+def _possible_swaps(A: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """Steps k (variant k − 1 to k) across which two elastic modes may exchange their order.
+
+    Along the segment A(t) = A_{k−1} + t·ΔA each eigenvalue branch moves by at most ‖ΔA‖₂
+    (Weyl's inequality; the branches of a symmetric one-parameter family are analytic, Rellich
+    1937, Kato, Perturbation Theory, 1966, §II.6), so branches that start more than 2·‖ΔA‖ apart
+    cannot meet, and the shapes turn by at most ~‖ΔA‖/gap < ½ rad (first-order perturbation):
+    the MAC pairs every mode with itself. Only the other steps need shapes and a MAC;
+    ‖ΔA‖_F ≥ ‖ΔA‖₂ keeps the test on the safe side. ``lam`` (c, m) ascending, elastic only."""
+    if A.shape[0] < 2 or lam.shape[1] < 2:
+        return np.zeros(0, dtype=int)
+    jump = np.sqrt(((A[1:] - A[:-1]) ** 2).sum(axis=(1, 2)))
+    gap = np.diff(lam[:-1], axis=1).min(axis=1)
+    return np.flatnonzero(gap <= 2.0 * jump) + 1
 
 
 Mapper = Callable[
