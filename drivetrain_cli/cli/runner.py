@@ -324,9 +324,7 @@ def _outcome(models: Models, k: int, check: Any, line: int | None) -> CheckOutco
         nan = float("nan")
         return CheckOutcome(label, check.type, "error", nan, nan, nan, "", str(located), line)
     status = "passed" if r.passed else "failed"
-    return CheckOutcome(
-        label, r.kind, status, r.value, r.limit, r.margin, r.unit, r.message, line
-    )
+    return CheckOutcome(label, r.kind, status, r.value, r.limit, r.margin, r.unit, r.message, line)
 
 
 @dataclass(frozen=True)
