@@ -12,9 +12,10 @@ import numpy as np
 
 from .own_figure import new_figure_only
 from .results import Results, ResultTable, serializable
-from .tolerance import ModeSpread
+from .tolerance import CheckRate, ModeSpread
 
 serializable(ModeSpread)
+serializable(CheckRate)
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -240,6 +241,7 @@ class ToleranceStudy(Results):
     samples, seed : the draw. spreads : the toleranced fields. labels : the elastic modes;
     clutch : the clutch mode among them, or None. stats : each mode's spread, with the chance
     that the firing order (``firing`` [per rev]) meets it inside ``rpm_range`` [rpm].
+    checks : the failure rate of each ``checks:`` entry over the samples (or why not).
     """
 
     kind = "tolerance"
@@ -253,6 +255,7 @@ class ToleranceStudy(Results):
     clutch: int | None
     labels: tuple[str, ...]
     stats: tuple[ModeSpread, ...]
+    checks: tuple[CheckRate, ...] = ()
 
     @property
     def title(self) -> str:
@@ -286,7 +289,19 @@ class ToleranceStudy(Results):
             view[f"P(order {self.firing:g} in range)"] = [
                 f"{100 * s.p_meets:.1f} %" for s in self.stats
             ]
-        return ResultTable(self.title, view)
+        more = ()
+        if self.checks:
+            rates = {
+                "check": [c.name for c in self.checks],
+                "failure rate": [
+                    f"{100 * c.failure_rate:.2f} % ({c.failures})"
+                    if c.failure_rate is not None
+                    else c.note
+                    for c in self.checks
+                ],
+            }
+            more = (ResultTable("checks over the samples", rates),)
+        return ResultTable(self.title, view, more=more)
 
     def payload(self) -> dict[str, Any]:
         return {
@@ -317,6 +332,7 @@ class ToleranceStudy(Results):
                 }
                 for label, s in zip(self.labels, self.stats, strict=True)
             ],
+            "checks": [c.to_dict() for c in self.checks],
         }
 
     def _figure(self, ax: Any = None) -> Any:

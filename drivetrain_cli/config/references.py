@@ -381,6 +381,8 @@ def _check(sections: Sections, k: int, check: Any, variants: _Variants, found: F
                 f"{where}.engaged", "'engaged' needs a 'transmission:' config or network gears"
             )
             return
+    if check.engaged is not None and check.engaged != "all":  # all: each gear when evaluated
+        tm = sections.transmission
         try:
             if tm is not None:
                 gear, own = engaged_gear(tm, check.engaged), engaged_gear(tm)
