@@ -1,0 +1,399 @@
+"""The report of any driveline (`drivetrain report`): a document built from computed results.
+
+:func:`model_report` turns the model's facts and the ``--json`` payloads of the analyses (the very
+documents `modes`, `frf`, `campbell`, `orders`, `dmf`, `clutch-sweep` and `check` print) into a
+:class:`Document` of sections, tables and figures; :func:`document_markdown` renders it as
+Markdown and :func:`drivetrain_cli.report.html.document_html` as a self-contained page. Pure:
+data in, text out; no numbers are computed here beyond reading peaks off the computed FRFs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from .markdown import figure as md_figure
+from .markdown import table as md_table
+
+#: elastic modes whose shapes the shape table lists (the mode-shape figure draws as many)
+SHAPE_COLUMNS = 4
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table of text cells; ``headers`` carry the units."""
+
+    headers: tuple[str, ...]
+    rows: tuple[tuple[str, ...], ...]
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A figure file (PNG beside report.md, embedded in report.html) and its caption."""
+
+    caption: str
+    file: str
+
+
+@dataclass(frozen=True)
+class Text:
+    """A paragraph; ``code`` spans are written between backticks."""
+
+    text: str
+
+
+@dataclass(frozen=True)
+class Items:
+    """A bullet list."""
+
+    items: tuple[str, ...]
+
+
+Block = Table | Figure | Text | Items
+
+
+@dataclass(frozen=True)
+class Section:
+    title: str
+    blocks: tuple[Block, ...]
+
+
+@dataclass(frozen=True)
+class Document:
+    title: str
+    intro: tuple[Block, ...]
+    sections: tuple[Section, ...]
+
+    def figures(self) -> list[str]:
+        """The figure files the document shows, in order."""
+        return [b.file for s in self.sections for b in s.blocks if isinstance(b, Figure)]
+
+
+@dataclass(frozen=True)
+class ModelFacts:
+    """What `drivetrain validate` prints about a model variant, as data.
+
+    dofs : rows (name, label, inertia [kg·m²], speed ratio to ``reference`` [-]).
+    couplings : rows (name, type, end a, end b, value with units, group).
+    notes : the network's notes (power path, loose gears); warnings : those of the config load.
+    """
+
+    name: str
+    description: str
+    config: str
+    engaged: str | None
+    reference: str
+    parts: int
+    dofs: tuple[tuple[str, str, float, float], ...]
+    couplings: tuple[tuple[str, str, str, str, str, str], ...]
+    notes: tuple[str, ...]
+    roles: Mapping[str, str]
+    warnings: tuple[str, ...] = ()
+    engine: Mapping[str, float] = field(default_factory=dict)
+
+
+def _hz(value: float | None, digits: int = 3) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def _command(facts: ModelFacts, name: str, extra: str = "") -> str:
+    gear = f" --engaged {facts.engaged}" if facts.engaged else ""
+    return f"`drivetrain {name} {facts.config}{gear}{extra}`"
+
+
+def model_section(facts: ModelFacts, schematic: str | None) -> Section:
+    """DOFs, couplings, power path, loose gears, roles, warnings and the schematic."""
+    blocks: list[Block] = [
+        Text(
+            f"{len(facts.dofs)} DOFs in {facts.parts} connected part(s), as "
+            f"{_command(facts, 'validate')} prints them."
+        ),
+        Table(
+            ("DOF", "label", "inertia [kg·m²]", f"speed ratio to {facts.reference} [-]"),
+            tuple((n, label or "-", f"{j:.4g}", f"{r:.4g}") for n, label, j, r in facts.dofs),
+        ),
+    ]
+    if schematic:
+        blocks.append(
+            Figure(
+                "schematic: boxes are inertias (width grows with log inertia), zig-zags shafts, "
+                "circle pairs gear meshes (radii in the ratio of the gears), bars welds",
+                schematic,
+            )
+        )
+    blocks.append(
+        Table(
+            ("coupling", "type", "between", "stiffness", "group"),
+            tuple(
+                (name, kind, f"{a} – {b}", value, group or "-")
+                for name, kind, a, b, value, group in facts.couplings
+            ),
+        )
+    )
+    roles = ", ".join(f"{k} = {v}" for k, v in facts.roles.items() if v)
+    blocks.append(Items((*facts.notes, f"roles: {roles or 'none'}")))
+    if facts.warnings:
+        blocks.append(Text("Warnings of the config load:"))
+        blocks.append(Items(facts.warnings))
+    return Section("Model", tuple(blocks))
+
+
+def modes_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str | None) -> Section:
+    """Natural frequencies with descriptions, and the first elastic mode shapes."""
+    modes = payload["modes"]
+    rigid = [m for m in modes if m["frequency_hz"] < 1e-6 or m["character"].get("kind") == "rigid"]
+    elastic = [m for m in modes if m not in rigid][:SHAPE_COLUMNS]
+    blocks: list[Block] = [
+        Text(f"As {_command(facts, 'modes')}; {len(rigid)} rigid-body mode(s) at 0 Hz."),
+        Table(
+            ("mode", "frequency [Hz]", "description"),
+            tuple((str(m["index"]), _hz(m["frequency_hz"]), m["description"]) for m in modes),
+        ),
+    ]
+    if elastic:
+        blocks += [
+            Text("Mode shapes, each scaled to max |φ| = 1 (mass-normalised before scaling):"),
+            Table(
+                ("DOF", *(f"mode {m['index']} ({m['frequency_hz']:.2f} Hz)" for m in elastic)),
+                tuple(
+                    (dof, *(f"{m['shape'][j]:+.3f}" for m in elastic))
+                    for j, dof in enumerate(payload["dofs"])
+                ),
+            ),
+        ]
+    if figure:
+        blocks.append(Figure("mode shapes of the first elastic modes", figure))
+    return Section("Modes and mode shapes", tuple(blocks))
+
+
+def frf_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str | None) -> Section:
+    """Mobility peaks per response, and the FRF figure."""
+    import numpy as np
+
+    from ..analysis.peaks import resonance_peaks
+
+    exc = payload["excitation"]
+    grid = np.asarray(payload["frequency_hz"], dtype=float)
+    rows = []
+    for r, y in payload["mobility"].items():
+        magnitude = np.asarray(y["abs"], dtype=float)
+        peaks = resonance_peaks(grid, magnitude)
+        rows.append(
+            (f"Y_{r}{exc}", ", ".join(f"{f:.1f}" for f in peaks) or "-", f"{magnitude.max():.4g}")
+        )
+    blocks: list[Block] = [
+        Text(
+            f"As {_command(facts, 'frf')}: unit harmonic torque at {exc}, "
+            f"{grid[0]:g}-{grid[-1]:g} Hz, the config's damping; mobility θ̇/T (Eq 31) and "
+            "transmissibility θ̇/θ̇_excited (Eq 32)."
+        ),
+        Table(("response", "peaks [Hz]", "max |Y| [rad/s/(N·m)]"), tuple(rows)),
+    ]
+    if figure:
+        blocks.append(Figure(f"frequency response to a unit torque at {exc}", figure))
+    return Section("Frequency response", tuple(blocks))
+
+
+def campbell_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str | None) -> Section:
+    idle, top = facts.engine.get("idle_rpm"), facts.engine.get("max_rpm")
+    lo, hi = payload["rpm_range"]
+
+    def region(rpm: float) -> str:
+        if idle is None or top is None:
+            return "-"
+        return "below idle" if rpm < idle else "above max" if rpm > top else "operating range"
+
+    rows = tuple(
+        (
+            str(c["mode"]),
+            c["description"],
+            _hz(c["frequency_hz"], 2),
+            f"{c['order']:g}",
+            f"{c['rpm']:.0f}",
+            region(c["rpm"]),
+        )
+        for c in payload["critical_speeds"]
+    )
+    blocks: list[Block] = [
+        Text(
+            f"As {_command(facts, 'campbell')}: critical speeds N = 60·f_n / order of the "
+            f"elastic modes, orders {', '.join(f'{o:g}' for o in payload['orders'])}, "
+            f"{lo:g}-{hi:g} rpm."
+        ),
+        Table(("mode", "description", "frequency [Hz]", "order", "speed [rpm]", "region"), rows),
+    ]
+    if figure:
+        blocks.append(Figure("Campbell diagram: modes against engine orders", figure))
+    return Section("Campbell diagram and critical speeds", tuple(blocks))
+
+
+def orders_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str | None) -> Section:
+    ranges = ", ".join(f"{lo:.0f}-{hi:.0f} rpm" for lo, hi in payload["rattle_ranges"]) or "none"
+    gearbox, engine = facts.roles.get("gearbox", "?"), facts.roles.get("engine", "?")
+    blocks: list[Block] = [
+        Text(
+            f"As {_command(facts, 'orders')}: forced response to engine order "
+            f"{payload['order']:g} from {payload['rpm'][0]:g} to {payload['rpm'][-1]:g} rpm. "
+            f"Rattle risk where |θ̈_{gearbox}| > |θ̈_{engine}| (paper Sec 3.1): **{ranges}**."
+        )
+    ]
+    if payload.get("notes"):
+        blocks.append(Items(tuple(payload["notes"])))
+    if figure:
+        blocks.append(Figure(f"order {payload['order']:g} response and rattle ranges", figure))
+    return Section("Engine orders and rattle ranges", tuple(blocks))
+
+
+def dmf_section(
+    facts: ModelFacts, payload: Mapping[str, Any], figures: tuple[str | None, str | None]
+) -> Section:
+    import math
+
+    split = payload["split"]
+    smf_at, dmf_at = payload["transmissibility_at"]["smf"], payload["transmissibility_at"]["dmf"]
+    change = 20.0 * math.log10(dmf_at / smf_at) if smf_at > 0 and dmf_at > 0 else float("nan")
+    r, ref = payload["response"], payload["reference"]
+    blocks: list[Block] = [
+        Text(
+            f"As {_command(facts, 'dmf')}: {split['replaces']} ({split['inertia']:.4g} kg·m²) "
+            f"split into {split['primary']} ({split['primary_inertia']:.4g} kg·m²) and "
+            f"{split['secondary']} ({split['secondary_inertia']:.4g} kg·m²)."
+        ),
+        Table(
+            ("mode", "SMF [Hz]", "DMF [Hz]"),
+            tuple((m["name"], _hz(m["smf_hz"]), _hz(m["dmf_hz"])) for m in payload["modes"]),
+        ),
+        Text(
+            f"Motion transmissibility at the firing frequency {payload['at_hz']:g} Hz (Eq 32): "
+            f"SMF |θ̇_{r}/θ̇_{ref['smf']}| = {smf_at:.4g}, DMF |θ̇_{r}/θ̇_{ref['dmf']}| = "
+            f"{dmf_at:.4g}, a change of {change:+.1f} dB."
+        ),
+    ]
+    shapes, tr = figures
+    if tr:
+        blocks.append(Figure(f"transmissibility TR_{r}, SMF against DMF", tr))
+    if shapes:
+        blocks.append(Figure("mode shapes, SMF against DMF", shapes))
+    return Section("Dual-mass flywheel", tuple(blocks))
+
+
+def clutch_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str | None) -> Section:
+    rows = tuple(
+        (r["label"], f"{100.0 * r['share']:g}", f"{r['stiffness']:.2f}", _hz(r["clutch_hz"]))
+        for r in payload["rows"]
+    )
+    blocks: list[Block] = [
+        Text(
+            f"As {_command(facts, 'clutch-sweep')}: the clutch stages alone and by time share "
+            "(k_eff the time-weighted stiffness), and the clutch mode of each."
+        ),
+        Table(
+            ("column", "share in the softer stage [%]", "k_eff [N·m/rad]", "clutch mode [Hz]"), rows
+        ),
+    ]
+    if payload.get("measured_hz") is not None and payload.get("matching_share") is not None:
+        blocks.append(
+            Text(
+                f"Measured clutch mode {payload['measured_hz']:g} Hz: matched by a share of "
+                f"{100.0 * payload['matching_share']:.2f} % in the softer stage."
+            )
+        )
+    if figure:
+        blocks.append(Figure("clutch mode against the time share", figure))
+    return Section("Clutch stages", tuple(blocks))
+
+
+def checks_section(facts: ModelFacts, checks: Sequence[Mapping[str, Any]]) -> Section:
+    """Each check of the config with value, limit, margin and its status."""
+
+    def number(value: float | None) -> str:
+        return "-" if value is None else f"{value:.4g}"
+
+    failed = [c for c in checks if c["status"] != "passed"]
+    verdict = (
+        f"**{len(failed)} of {len(checks)} checks did not pass.**"
+        if failed
+        else f"**All {len(checks)} checks passed.**"
+    )
+    return Section(
+        "Checks",
+        (
+            Text(f"As {_command(facts, 'check')}. {verdict}"),
+            Table(
+                ("check", "status", "value", "limit", "margin", "unit", "line"),
+                tuple(
+                    (
+                        c["name"],
+                        c["status"],
+                        number(c["value"]),
+                        number(c["limit"]),
+                        number(c["margin"]),
+                        c["unit"] or "-",
+                        "-" if c["line"] is None else str(c["line"]),
+                    )
+                    for c in checks
+                ),
+            ),
+            Items(tuple(f"{c['name']}: {c['message']}" for c in checks)),
+        ),
+    )
+
+
+def model_report(
+    facts: ModelFacts,
+    payloads: Mapping[str, Mapping[str, Any]],
+    figures: Mapping[str, str],
+    checks: Sequence[Mapping[str, Any]] = (),
+    skipped: Mapping[str, str] | None = None,
+) -> Document:
+    """The report's document.
+
+    payloads : analysis name → its ``--json`` document (``modes`` and ``frf`` always; the others
+    where the config has what they need). figures : figure key → file name (``schematic``,
+    ``mode_shapes``, ``frf``, ``campbell``, ``orders``, ``dmf``, ``dmf_shapes``,
+    ``clutch_sweep``). skipped : analysis name → why it was not run.
+    """
+    get = figures.get
+    sections = [model_section(facts, get("schematic"))]
+    sections.append(modes_section(facts, payloads["modes"], get("mode_shapes")))
+    sections.append(frf_section(facts, payloads["frf"], get("frf")))
+    if "campbell" in payloads:
+        sections.append(campbell_section(facts, payloads["campbell"], get("campbell")))
+    if "orders" in payloads:
+        sections.append(orders_section(facts, payloads["orders"], get("orders")))
+    if "dmf" in payloads:
+        sections.append(dmf_section(facts, payloads["dmf"], (get("dmf_shapes"), get("dmf"))))
+    if "clutch-sweep" in payloads:
+        sections.append(clutch_section(facts, payloads["clutch-sweep"], get("clutch_sweep")))
+    if checks:
+        sections.append(checks_section(facts, checks))
+    gear = f", gear {facts.engaged} engaged" if facts.engaged else ""
+    intro: list[Block] = [
+        Text(
+            f"{facts.description or facts.name}. Computed from `{facts.config}`{gear}; every "
+            "number is the one the named `drivetrain` command prints."
+        )
+    ]
+    if skipped:
+        intro.append(Items(tuple(f"{name} not shown: {why}" for name, why in skipped.items())))
+    return Document(f"{facts.name}: driveline report", tuple(intro), tuple(sections))
+
+
+def _block_markdown(block: Block) -> str:
+    if isinstance(block, Table):
+        return md_table(block.headers, block.rows)
+    if isinstance(block, Figure):
+        return md_figure(block.caption, block.file)
+    if isinstance(block, Items):
+        return "\n".join(f"- {item}" for item in block.items) + "\n"
+    return block.text + "\n"
+
+
+def document_markdown(doc: Document) -> str:
+    """report.md: the document as GitHub-flavoured Markdown, figures linked beside it."""
+    parts = [f"# {doc.title}\n", *(_block_markdown(b) for b in doc.intro)]
+    for section in doc.sections:
+        parts.append(f"## {section.title}\n")
+        parts += [_block_markdown(b) for b in section.blocks]
+    return "\n".join(p.rstrip("\n") + "\n" for p in parts)
