@@ -74,7 +74,8 @@ class Document:
 class ModelFacts:
     """What `drivetrain validate` prints about a model variant, as data.
 
-    dofs : rows (name, label, inertia [kg·m²], speed ratio to ``reference`` [-]).
+    dofs : rows (name, label, inertia [kg·m²], speed ratio to ``reference`` [-], the nodes the
+    DOF rigidly carries).
     couplings : rows (name, type, end a, end b, value with units, group).
     notes : the network's notes (power path, loose gears); warnings : those of the config load.
     """
@@ -85,7 +86,7 @@ class ModelFacts:
     engaged: str | None
     reference: str
     parts: int
-    dofs: tuple[tuple[str, str, float, float], ...]
+    dofs: tuple[tuple[str, str, float, float, str], ...]
     couplings: tuple[tuple[str, str, str, str, str, str], ...]
     notes: tuple[str, ...]
     roles: Mapping[str, str]
@@ -95,6 +96,11 @@ class ModelFacts:
 
 def _hz(value: float | None, digits: int = 3) -> str:
     return "-" if value is None else f"{value:.{digits}f}"
+
+
+def _signed(value: float) -> str:
+    """A shape coefficient to 3 decimals, with its sign; never '-0.000'."""
+    return f"{round(value, 3) + 0.0:+.3f}"
 
 
 def _command(facts: ModelFacts, name: str, extra: str = "") -> str:
@@ -110,8 +116,17 @@ def model_section(facts: ModelFacts, schematic: str | None) -> Section:
             f"{_command(facts, 'validate')} prints them."
         ),
         Table(
-            ("DOF", "label", "inertia [kg·m²]", f"speed ratio to {facts.reference} [-]"),
-            tuple((n, label or "-", f"{j:.4g}", f"{r:.4g}") for n, label, j, r in facts.dofs),
+            (
+                "DOF",
+                "label",
+                "inertia [kg·m²]",
+                f"speed ratio to {facts.reference} [-]",
+                "rigidly carries",
+            ),
+            tuple(
+                (n, label or "-", f"{j:.4g}", f"{r:.4g}", carries or "-")
+                for n, label, j, r, carries in facts.dofs
+            ),
         ),
     ]
     if schematic:
@@ -142,7 +157,7 @@ def model_section(facts: ModelFacts, schematic: str | None) -> Section:
 def modes_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str | None) -> Section:
     """Natural frequencies with descriptions, and the first elastic mode shapes."""
     modes = payload["modes"]
-    rigid = [m for m in modes if m["frequency_hz"] < 1e-6 or m["character"].get("kind") == "rigid"]
+    rigid = [m for m in modes if m["character"]["kind"] == "rigid"]
     elastic = [m for m in modes if m not in rigid][:SHAPE_COLUMNS]
     blocks: list[Block] = [
         Text(f"As {_command(facts, 'modes')}; {len(rigid)} rigid-body mode(s) at 0 Hz."),
@@ -157,7 +172,7 @@ def modes_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str | N
             Table(
                 ("DOF", *(f"mode {m['index']} ({m['frequency_hz']:.2f} Hz)" for m in elastic)),
                 tuple(
-                    (dof, *(f"{m['shape'][j]:+.3f}" for m in elastic))
+                    (dof, *(_signed(m["shape"][j]) for m in elastic))
                     for j, dof in enumerate(payload["dofs"])
                 ),
             ),

@@ -25,7 +25,7 @@ STEP = 1.0
 #: box height and the range of box widths [layout units]
 BOX_H, BOX_W_MIN, BOX_W_MAX = 0.34, 0.16, 0.5
 #: size of the DOF names [pt]
-FONT_PT = 8.0
+FONT_PT = 9.0
 
 
 @dataclass(frozen=True)
@@ -188,7 +188,7 @@ def schematic_figure(network: Network, title: str | None = None) -> Any:
     ys = [p[1] for p in pos.values()]
     x0, x1 = min(xs) - 0.7, max(xs) + 0.7
     y0, y1 = min(ys) - 0.6, max(ys) + 0.75
-    scale = min(1.1, 15.0 / (x1 - x0))  # inches per layout unit: at most 15 in wide
+    scale = min(1.1, 10.0 / (x1 - x0))  # inches per layout unit: at most 10 in wide
     top, bottom = 0.45, 0.6  # title and legend strips [in]
     width = max(6.0, (x1 - x0) * scale)
     height = (y1 - y0) * scale + top + bottom
@@ -263,7 +263,7 @@ def schematic_figure(network: Network, title: str | None = None) -> Any:
                 bbox={"fc": "white", "ec": "none", "pad": 0.4, "alpha": 0.9},
             )
     handles = [
-        Patch(facecolor="#c6dbef", edgecolor="0.1", label="inertia on the power path (width ∝ log I)"),
+        Patch(facecolor="#c6dbef", edgecolor="0.1", label="power path (box width ∝ log I)"),
         Patch(facecolor="#fdd0a2", edgecolor="0.1", label="inertia off the power path"),
         _SpringKey(),
         Patch(facecolor="white", edgecolor="0.15", label="gear mesh (elastic), radii ∝ R"),
@@ -278,7 +278,7 @@ def schematic_figure(network: Network, title: str | None = None) -> Any:
         labels=labels,
         loc="lower center",
         ncol=min(len(handles), 4),
-        fontsize=7,
+        fontsize=8,
         handler_map={_SpringKey: _SpringHandler()},
     )
     fig.suptitle(title or f"{network.name}: schematic", y=1.0 - 0.12 / height, va="top")
