@@ -295,7 +295,13 @@ def dmf_section(
 
 def clutch_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str | None) -> Section:
     rows = tuple(
-        (r["label"], f"{100.0 * r['share']:g}", f"{r['stiffness']:.2f}", _hz(r["clutch_hz"]))
+        (
+            r["label"],
+            f"{100.0 * r['share']:g}",
+            f"{r['stiffness']:.2f}",
+            _hz(r["frequency_hz"][r["clutch_mode"]]),
+            "yes" if r["veering"] else "no",
+        )
         for r in payload["rows"]
     )
     blocks: list[Block] = [
@@ -304,7 +310,14 @@ def clutch_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str | 
             "(k_eff the time-weighted stiffness), and the clutch mode of each."
         ),
         Table(
-            ("column", "share in the softer stage [%]", "k_eff [N·m/rad]", "clutch mode [Hz]"), rows
+            (
+                "column",
+                "share in the softer stage [%]",
+                "k_eff [N·m/rad]",
+                "clutch mode [Hz]",
+                "veers",
+            ),
+            rows,
         ),
     ]
     if payload.get("measured_hz") is not None and payload.get("matching_share") is not None:

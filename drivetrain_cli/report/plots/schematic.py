@@ -176,7 +176,7 @@ def _box_widths(network: Network, char: float) -> dict[str, float]:
 
 def schematic_figure(network: Network, title: str | None = None) -> Any:
     """The schematic of ``network`` as a matplotlib Figure (see the module docstring)."""
-    from matplotlib.patches import Circle, Patch, Rectangle
+    from matplotlib.patches import Circle, Rectangle
 
     from . import pyplot
 
@@ -189,8 +189,10 @@ def schematic_figure(network: Network, title: str | None = None) -> Any:
     x0, x1 = min(xs) - 0.7, max(xs) + 0.7
     y0, y1 = min(ys) - 0.6, max(ys) + 0.75
     scale = min(1.1, 10.0 / (x1 - x0))  # inches per layout unit: at most 10 in wide
-    top, bottom = 0.45, 0.6  # title and legend strips [in]
     width = max(6.0, (x1 - x0) * scale)
+    ncol = 4 if width >= 9.5 else 3 if width >= 7.5 else 2  # legend columns that fit [in]
+    entries = len(_legend_handles(network, layout))
+    top, bottom = 0.45, 0.2 + 0.2 * -(-entries // ncol)  # title and legend strips [in]
     height = (y1 - y0) * scale + top + bottom
     fig = plt.figure(figsize=(width, height))
     ax = fig.add_axes((0.0, bottom / height, 1.0, 1.0 - (top + bottom) / height))
@@ -262,27 +264,48 @@ def schematic_figure(network: Network, title: str | None = None) -> Any:
                 zorder=5,
                 bbox={"fc": "white", "ec": "none", "pad": 0.4, "alpha": 0.9},
             )
-    handles = [
-        Patch(facecolor="#c6dbef", edgecolor="0.1", label="power path (box width ∝ log I)"),
-        Patch(facecolor="#fdd0a2", edgecolor="0.1", label="inertia off the power path"),
-        _SpringKey(),
-        Patch(facecolor="white", edgecolor="0.15", label="gear mesh (elastic), radii ∝ R"),
-        Patch(facecolor="0.35", edgecolor="0.15", label="gear mesh (rigid)"),
-        Patch(facecolor="0.15", label="weld (rigid)"),
-    ]
-    if layout.grounds:
-        handles.append(Patch(fill=False, hatch="////", label="ground"))
+    handles = _legend_handles(network, layout)
     labels = [getattr(h, "get_label", lambda: "shaft (spring)")() for h in handles]
     fig.legend(
         handles=handles,
         labels=labels,
         loc="lower center",
-        ncol=min(len(handles), 4),
+        ncol=ncol,
         fontsize=8,
         handler_map={_SpringKey: _SpringHandler()},
     )
     fig.suptitle(title or f"{network.name}: schematic", y=1.0 - 0.12 / height, va="top")
     return fig
+
+
+def _legend_handles(network: Network, layout: Layout) -> list[Any]:
+    """One legend entry per kind of element the schematic draws."""
+    from matplotlib.patches import Patch
+
+    kinds = {
+        "shaft" if isinstance(c, Shaft) else "weld" if isinstance(c, Weld) else "other"
+        for c in network.couplings
+    }
+    kinds |= {f"mesh {c.rigid}" for c in network.couplings if isinstance(c, GearMesh)}
+    entries = [
+        (True, Patch(facecolor="#c6dbef", edgecolor="0.1", label="power path (box width ∝ log I)")),
+        (
+            len(layout.path) < len(network.names),
+            Patch(facecolor="#fdd0a2", edgecolor="0.1", label="inertia off the power path"),
+        ),
+        ("shaft" in kinds, _SpringKey()),
+        (
+            "mesh False" in kinds,
+            Patch(facecolor="white", edgecolor="0.15", label="gear mesh (elastic), radii ∝ R"),
+        ),
+        (
+            "mesh True" in kinds,
+            Patch(facecolor="0.35", edgecolor="0.15", label="gear mesh (rigid)"),
+        ),
+        ("weld" in kinds, Patch(facecolor="0.15", label="weld (rigid)")),
+        (bool(layout.grounds), Patch(fill=False, hatch="////", label="ground")),
+    ]
+    return [handle for shown, handle in entries if shown]
 
 
 class _SpringKey:
