@@ -157,6 +157,19 @@ def test_a_failing_check_exits_1_and_shows_failed(tmp_path: Path) -> None:
     assert '<td class="failed">failed</td>' in (out / "report.html").read_text()
 
 
+def test_warnings_of_the_config_load_are_in_the_report(tmp_path: Path) -> None:
+    config = tmp_path / "slip.yaml"
+    text = RWD.read_text().replace("radii: [30 mm, 45 mm]", "radii: [30, 45]")  # 30 m gears
+    assert text != RWD.read_text()
+    config.write_text(text)
+    out = tmp_path / "r"
+    result = run("report", config, "--out", out, "--no-browser-check")
+    assert result.exit_code == 0, result.stdout + result.stderr
+    markdown = (out / "report.md").read_text()
+    assert "Warnings of the config load:" in markdown
+    assert f"- {config}:" in markdown and "mm" in markdown.split("Warnings of the config load:")[1]
+
+
 def test_bad_config_and_bad_gear_write_nothing(tmp_path: Path) -> None:
     out = tmp_path / "r"
     result = run("report", tmp_path / "missing.yaml", "--out", out)

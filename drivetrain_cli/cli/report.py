@@ -170,7 +170,9 @@ def analysis_runs(
     if stages and len(stages) >= 2:
         optional.append(("clutch-sweep", lambda: clutch_sweep_run(loaded, engaged=engaged)))
     else:
-        skipped["clutch stages"] = "the config has no two transmission.clutch.stages"
+        skipped["clutch stages"] = (
+            "the config has no clutch stages (two or more in transmission.clutch.stages)"
+        )
     for name, run in optional:
         try:
             runs[name] = run()
