@@ -109,7 +109,8 @@ def test_one_symbol_per_element_and_mesh_circles_in_the_ratio_of_the_radii() -> 
     )
     assert v_box.get_height() == pytest.approx(BOX_H)
     texts = {t.get_text() for t in fig.legends[0].get_texts()}
-    assert "gear mesh (rigid)" in texts and "weld (rigid)" in texts and "ground" not in texts
+    assert "gear mesh (rigid)" in texts and "weld (rigid)" in texts
+    assert "ground" not in texts and "other coupling" not in texts  # none drawn
 
 
 def test_a_network_built_in_code_with_a_massless_node_and_no_engine_role() -> None:
@@ -156,4 +157,28 @@ def test_grounded_couplings_each_get_a_hatched_end() -> None:
     hatched = [p for p in fig.axes[0].patches if p.get_hatch()]
     assert len(hatched) == 2
     assert "ground" in {t.get_text() for t in fig.legends[0].get_texts()}
+    assert figure_problems(fig) == []
+
+
+def test_a_coupling_type_without_a_symbol_is_a_dashed_link_named_in_the_legend() -> None:
+    from dataclasses import dataclass
+
+    @dataclass(frozen=True)
+    class Clutch:  # a coupling kind the schematic does not know
+        name: str
+        a: str
+        b: str
+
+    net = SimpleNamespace(
+        name="new",
+        names=("a", "b"),
+        inertias=(Inertia("a", 0.1), Inertia("b", 0.2)),
+        couplings=(Clutch("c", "a", "b"),),
+        roles={},
+    )
+    fig = schematic_figure(net)
+    dashed = [line for line in fig.axes[0].lines if line.get_linestyle() == "--"]
+    assert len(dashed) == 1
+    texts = {t.get_text() for t in fig.legends[0].get_texts()}
+    assert "other coupling" in texts and "shaft (spring)" not in texts
     assert figure_problems(fig) == []

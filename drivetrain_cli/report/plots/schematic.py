@@ -225,6 +225,8 @@ def schematic_figure(network: Network, title: str | None = None) -> Any:
             face = "0.35" if c.rigid else "white"
             for centre, radius in ((ca, ra), (cb, rb)):
                 ax.add_patch(Circle(centre, radius, facecolor=face, edgecolor="0.15", zorder=3))
+        else:  # a coupling type this schematic has no symbol for: a dashed link
+            ax.plot(*zip(a, b, strict=True), color="0.15", lw=1.0, ls="--", zorder=2)
     for name in layout.grounds:
         gx, gy = pos[name]
         ax.add_patch(
@@ -278,15 +280,19 @@ def schematic_figure(network: Network, title: str | None = None) -> Any:
     return fig
 
 
+def _kind(c: Any) -> str:
+    """The symbol a coupling is drawn with: shaft, weld, mesh True (rigid), mesh False, other."""
+    if isinstance(c, GearMesh):
+        return f"mesh {c.rigid}"
+    return "shaft" if isinstance(c, Shaft) else "weld" if isinstance(c, Weld) else "other"
+
+
 def _legend_handles(network: Network, layout: Layout) -> list[Any]:
     """One legend entry per kind of element the schematic draws."""
+    from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    kinds = {
-        "shaft" if isinstance(c, Shaft) else "weld" if isinstance(c, Weld) else "other"
-        for c in network.couplings
-    }
-    kinds |= {f"mesh {c.rigid}" for c in network.couplings if isinstance(c, GearMesh)}
+    kinds = {_kind(c) for c in network.couplings}
     entries = [
         (True, Patch(facecolor="#c6dbef", edgecolor="0.1", label="power path (box width ∝ log I)")),
         (
@@ -304,6 +310,7 @@ def _legend_handles(network: Network, layout: Layout) -> list[Any]:
         ),
         ("weld" in kinds, Patch(facecolor="0.15", label="weld (rigid)")),
         (bool(layout.grounds), Patch(fill=False, hatch="////", label="ground")),
+        ("other" in kinds, Line2D([], [], color="0.15", lw=1.0, ls="--", label="other coupling")),
     ]
     return [handle for shown, handle in entries if shown]
 
