@@ -139,6 +139,7 @@ def analysis_runs(
 ) -> tuple[dict[str, Run], dict[str, str]]:
     """The runs of every analysis the config supports (the commands' own `*_run` functions), and
     why each other one was not run."""
+    from ..api import Driveline
     from ..config.references import analysis_lacks
     from .campbell import campbell_run
     from .core import frf_run, modes_run
@@ -148,7 +149,8 @@ def analysis_runs(
     from .sweep import clutch_sweep_run
 
     config = loaded.config
-    runs = {"modes": modes_run(system), "frf": frf_run(loaded, system)}
+    d = Driveline(loaded).variant(engaged=engaged)
+    runs = {"modes": modes_run(d), "frf": frf_run(loaded, system)}
     skipped: dict[str, str] = {}
     optional = []
     if config.engine is None:
@@ -165,7 +167,7 @@ def analysis_runs(
         skipped["dual-mass flywheel"] = f"the analysis {lacking}"
     else:
         grid = frf_grid(loaded)
-        optional.append(("dmf", lambda: dmf_run(loaded, engaged, False, firing_hz(loaded), grid)))
+        optional.append(("dmf", lambda: dmf_run(d, firing_hz(loaded), grid)))
     stages = config.transmission.clutch.stages if config.transmission is not None else None
     if stages and len(stages) >= 2:
         optional.append(("clutch-sweep", lambda: clutch_sweep_run(loaded, engaged=engaged)))
