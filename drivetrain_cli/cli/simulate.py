@@ -441,37 +441,6 @@ def decimated(run: RattleRun) -> dict[str, Any]:
     return columns
 
 
-def run_figures(run: RattleRun) -> list[tuple[str, Any]]:
-    """The four figures of one run (steady part)."""
-    from ..analysis.time.metrics import impacts, mesh_states, order_spectrum
-    from ..report.plots.time import (
-        backlash_figure,
-        impact_figure,
-        phase_figure,
-        spectrum_figure,
-    )
-
-    model = run.history.model
-    t, x, v, _, side = mesh_states(run.history)
-    b = model.backlash.half[:, None]
-    ratio = side[:, None] * x / b
-    names = [f"{m} ({w.dof})" for m, w in zip(model.names_b, run.wheels, strict=True)]
-    title = f"{model.system.name}, {run.rpm:g} rpm"
-    cycle = 2.0 * np.pi / (run.firing_order * run.history.excitation.speed)
-    last = t >= t[-1] - 4.0 * cycle
-    hits = []
-    for j in range(len(names)):
-        found = impacts(t, ratio[j] * b[j], side[j] * v[j], float(b[j, 0]))
-        hits.append((360.0 * ((found.times / cycle) % 1.0), found.speeds, found.drive))
-    orders, amps = order_spectrum(run.history, model.D_b)
-    return [
-        ("backlash.png", backlash_figure(t[last], ratio[:, last], names, title)),
-        ("phase.png", phase_figure(ratio[:, last], side[:, None] * v[:, last], names, title)),
-        ("impacts.png", impact_figure(hits, names, title)),
-        ("spectrum.png", spectrum_figure(orders, amps, names, title)),
-    ]
-
-
 def ramp_span(text: str | None, scenario: Scenario) -> tuple[float, float]:
     """The run-up's [from, to] speeds [rpm]: --rpm LO:HI, else the scenario's ``rpm_range``."""
     if text is not None:
