@@ -245,3 +245,24 @@ def test_clutch_sweep_figure_marks_the_veering() -> None:
     assert any(label.startswith("veering") for label in labels)
     marks = [line for line in fig.axes[0].lines if line.get_label().startswith("veering")]
     assert marks[0].get_xdata().tolist() == pytest.approx([85.0])
+
+
+def test_the_json_of_a_long_chain_names_the_largest_shares_and_sums_the_rest() -> None:
+    """A 60-element chain: each mode's JSON lists 20 springs, largest first, and the omitted
+    ones' total, so that the listed and omitted shares add up to the whole strain energy."""
+    from drivetrain_cli.analysis import solve_modes
+    from drivetrain_cli.analysis.describe import JSON_SPRINGS
+    from drivetrain_cli.model import Inertia, Network, Shaft, assemble
+
+    n = 61
+    inertias = tuple(Inertia(f"n{k}", 0.01 + 0.001 * k) for k in range(n))
+    couplings = tuple(
+        Shaft(f"s{k}", f"n{k}", f"n{k + 1}", 1e4 * (1 + 0.01 * k)) for k in range(n - 1)
+    )
+    modal = solve_modes(assemble(Network("chain", inertias, couplings)))
+    for k in range(modal.n_rigid, modal.n_rigid + 3):
+        doc = modal.characters[k].to_dict()
+        shares = [s["fraction"] for s in doc["springs"]]
+        assert len(shares) == JSON_SPRINGS and shares == sorted(shares, reverse=True)
+        assert doc["springs_omitted"] == n - 1 - JSON_SPRINGS
+        assert sum(shares) + doc["omitted_fraction"] == pytest.approx(1.0, rel=1e-12)

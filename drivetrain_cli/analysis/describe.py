@@ -39,6 +39,8 @@ KINDS: tuple[str, ...] = ("rigid", "surging", *GROUP_KINDS, "mesh", "shaft")
 
 #: share of strain energy [-] above which a second group is named in the description
 SECOND_GROUP_SHARE = 0.3
+#: springs whose shares a mode's JSON lists by name, largest first (the rest are summed)
+JSON_SPRINGS = 20
 
 
 @dataclass(frozen=True)
@@ -83,14 +85,18 @@ class ModeCharacter:
         return f"driveline surging ({text})" if self.kind == "surging" else text
 
     def to_dict(self) -> dict:
-        """The JSON view: kind, dominant group, and the shares of groups and springs."""
+        """The JSON view: kind, dominant group, the shares of the groups, and those of the
+        :data:`JSON_SPRINGS` springs holding most energy (the rest summed, so that a model of
+        thousands of shaft elements does not write every element's share for every mode)."""
+        shown = self.springs[:JSON_SPRINGS]
+        rest = self.springs[JSON_SPRINGS:]
         return {
             "kind": self.kind,
             "dominant_group": self.dominant_group,
             "groups": [{"group": g, "fraction": f} for g, f in self.groups],
-            "springs": [
-                {"name": s.name, "group": s.group, "fraction": s.fraction} for s in self.springs
-            ],
+            "springs": [{"name": s.name, "group": s.group, "fraction": s.fraction} for s in shown],
+            "springs_omitted": len(rest),
+            "omitted_fraction": float(sum(s.fraction for s in rest)),
         }
 
 
