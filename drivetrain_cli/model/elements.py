@@ -20,7 +20,7 @@ MassModel = Literal["consistent", "lumped"]
 class Inertia:
     """A rigid disk.
 
-    name : DOF name, e.g. ``"f"``. label : long description for tables.
+    name : DOF name, e.g. ``"crank"``. label : long description for tables.
     inertia : polar mass moment of inertia [kg·m²].
     damping : absolute viscous damping to ground [N·m·s/rad] (bearing drag, windage): the torque
     −c·θ̇ on the disk, the term c of its own diagonal entry of C.
