@@ -12,6 +12,7 @@ import os
 import re
 import types
 import typing
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -37,6 +38,7 @@ MERGE_TAG = "tag:yaml.org,2002:merge"
 GEAR_KEY = r"^[1-9][0-9]?$"
 
 Path_ = tuple[str, ...]
+_NO_KEY = object()
 
 try:  # libyaml is much faster where present
     _Loader: type = yaml.CSafeLoader
@@ -44,88 +46,247 @@ except AttributeError:  # pragma: no cover - pure-python PyYAML build
     _Loader = yaml.SafeLoader
 
 
-class _Converter:
-    """Walks a composed YAML node tree into plain data, recording the line of every path."""
+_STR = "tag:yaml.org,2002:str"
+_MAP = "tag:yaml.org,2002:map"
+_SEQ = "tag:yaml.org,2002:seq"
+_FAST_TAGS = {_STR, "tag:yaml.org,2002:float", "tag:yaml.org,2002:int"}
+
+
+@dataclass
+class _Open:
+    """A mapping or sequence being filled while the events stream by."""
+
+    value: dict | list
+    path: Path_
+    anchor: str | None
+    nodes: int  # the document's node count when it opened
+    key: object = _NO_KEY  # a mapping's pending key
+    depth: int = 0  # levels of collections below it
+
+
+@dataclass(frozen=True)
+class _Anchored:
+    value: object
+    nodes: int
+    depth: int
+
+
+class _Builder:
+    """Plain data and the line of every key path, from the parser's event stream in one pass.
+
+    Only YAML's plain values are built (PyYAML's safe resolver and constructor decide what a
+    plain scalar is), keys must be names, and nesting, node count and aliases are bounded
+    before they cost memory or a stack.
+    """
 
     def __init__(self, file: str) -> None:
         self.file = file
         self.lines: dict[Path_, int] = {}
         self.nodes = 0
+        self.stack: list[_Open] = []
+        self.anchors: dict[str, _Anchored] = {}
         self.constructor = yaml.SafeLoader("")
+        self.resolvers = yaml.SafeLoader.yaml_implicit_resolvers
 
-    def error(self, node: yaml.Node, field: Path_, message: str) -> ConfigError:
+    def error(self, event: yaml.Event, path: Path_, message: str) -> ConfigError:
         return ConfigError(
-            message, file=self.file, line=node.start_mark.line + 1, field=".".join(field) or None
+            message, file=self.file, line=event.start_mark.line + 1, field=".".join(path) or None
         )
 
-    def convert(self, node: yaml.Node, path: Path_ = ()) -> object:
-        self.nodes += 1
-        if self.nodes > MAX_NODES:
-            raise self.error(
-                node,
-                path,
-                f"the document expands to more than {MAX_NODES} values "
-                "(aliases that repeat themselves?); write the values out",
-            )
-        if len(path) > MAX_DEPTH:
-            raise self.error(node, path, f"nesting is deeper than {MAX_DEPTH} levels")
-        self.lines.setdefault(path, node.start_mark.line + 1)
-        self.check_tag(node, path)
-        if isinstance(node, yaml.MappingNode):
-            out: dict[object, object] = {}
-            for key_node, value_node in node.value:
-                if not isinstance(key_node, yaml.ScalarNode):
-                    raise self.error(key_node, path, "keys must be plain names")
-                if key_node.tag == MERGE_TAG or key_node.value == "<<":
-                    raise self.error(
-                        key_node, path, "YAML merge keys ('<<') are not supported; write it out"
-                    )
-                self.check_tag(key_node, path)
-                key = self.constructor.construct_object(key_node)
-                if isinstance(key, bool) or not isinstance(key, str | int):
-                    raise self.error(key_node, path, f"key {key_node.value!r} is not a name")
-                if key in out:
-                    raise self.error(key_node, (*path, str(key)), "duplicate key")
-                sub = (*path, str(key))
-                self.lines[sub] = key_node.start_mark.line + 1
-                out[key] = self.convert(value_node, sub)
-            return out
-        if isinstance(node, yaml.SequenceNode):
-            return [self.convert(v, (*path, str(i))) for i, v in enumerate(node.value)]
-        value = self.constructor.construct_object(node)
-        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > MAX_INT:
-            raise self.error(node, path, f"the number {node.value[:20]}... is too large")
-        return value
+    def build(self, text: str) -> tuple[object, bool]:
+        """The document's data, and whether the stream held a document at all."""
+        parser = _Loader(text)
+        try:
+            return self._build(parser.get_event)
+        finally:
+            parser.dispose()
 
-    def check_tag(self, node: yaml.Node, path: Path_) -> None:
-        """Refuse tags beyond plain YAML values (e.g. ``!!python/object``); they build objects."""
-        if node.tag not in PLAIN_TAGS:
-            shown = node.tag.replace("tag:yaml.org,2002:", "!!")
+    def _build(self, next_event: typing.Callable[[], yaml.Event]) -> tuple[object, bool]:
+        root: list[object] = []
+        documents = 0
+        stack, lines, resolvers = self.stack, self.lines, self.resolvers
+        scalar_event, str_tag, no_key = yaml.ScalarEvent, _STR, _NO_KEY
+        while True:
+            event = next_event()
+            kind = type(event)
+            if kind is scalar_event:
+                # the common case inline: a plain or quoted value of a mapping or sequence
+                tag, value = event.tag, event.value
+                if tag is None or tag == "!":
+                    tag = str_tag
+                    if event.implicit[0]:
+                        for candidate, regexp in resolvers.get(value[:1], ()):
+                            if regexp.match(value):
+                                tag = candidate
+                                break
+                top = stack[-1] if stack else None
+                if top is None or event.anchor is not None or tag not in _FAST_TAGS:
+                    self.scalar(event, tag, root)
+                    continue
+                container = top.value
+                if type(container) is list:
+                    path = (*top.path, str(len(container)))
+                elif top.key is not no_key:
+                    path = (*top.path, str(top.key))
+                elif tag == str_tag and value != "<<" and value not in container:
+                    top.key = value  # a plain name as a key
+                    lines[(*top.path, value)] = event.start_mark.line + 1
+                    continue
+                else:
+                    self.scalar(event, tag, root)
+                    continue
+                self.nodes += 1
+                if self.nodes > MAX_NODES:
+                    raise self.too_many(event, path)
+                lines.setdefault(path, event.start_mark.line + 1)
+                built = value if tag == str_tag else self.construct(tag, value)
+                if type(built) is int and abs(built) > MAX_INT:
+                    raise self.error(event, path, f"the number {value[:20]}... is too large")
+                if type(container) is list:
+                    container.append(built)
+                else:
+                    container[top.key] = built
+                    top.key = no_key
+            elif kind is yaml.MappingStartEvent or kind is yaml.SequenceStartEvent:
+                self.start(event, kind is yaml.MappingStartEvent)
+            elif kind is yaml.MappingEndEvent or kind is yaml.SequenceEndEvent:
+                done = stack.pop()
+                if done.anchor is not None:
+                    self.anchors[done.anchor] = _Anchored(
+                        done.value, self.nodes - done.nodes + 1, done.depth + 1
+                    )
+                self.place(done.value, root, done.depth + 1)
+            elif kind is yaml.AliasEvent:
+                self.alias(event, root)
+            elif kind is yaml.DocumentStartEvent:
+                documents += 1
+                if documents > 1:
+                    raise self.error(
+                        event, (), "YAML syntax error: expected a single document in the stream"
+                    )
+            elif kind is yaml.StreamEndEvent:
+                return (root[0] if root else None), documents > 0
+
+    def path(self) -> Path_:
+        """The path of the value the next event gives."""
+        if not self.stack:
+            return ()
+        top = self.stack[-1]
+        if isinstance(top.value, list):
+            return (*top.path, str(len(top.value)))
+        return (*top.path, str(top.key))
+
+    def expecting_key(self) -> bool:
+        top = self.stack[-1] if self.stack else None
+        return top is not None and isinstance(top.value, dict) and top.key is _NO_KEY
+
+    def count(self, event: yaml.Event, path: Path_, n: int = 1) -> None:
+        self.nodes += n
+        if self.nodes > MAX_NODES:
+            raise self.too_many(event, path)
+
+    def too_many(self, event: yaml.Event, path: Path_) -> ConfigError:
+        return self.error(
+            event,
+            path,
+            f"the document expands to more than {MAX_NODES} values "
+            "(aliases that repeat themselves?); write the values out",
+        )
+
+    def start(self, event: yaml.CollectionStartEvent, mapping: bool) -> None:
+        if self.expecting_key():
+            raise self.error(event, self.stack[-1].path, "keys must be plain names")
+        path = self.path()
+        if len(self.stack) >= MAX_DEPTH:
+            raise self.error(event, (), f"nesting is deeper than {MAX_DEPTH} levels")
+        tag = event.tag
+        self.check_tag(event, path, (_MAP if mapping else _SEQ) if tag in (None, "!") else tag)
+        self.count(event, path)
+        self.lines.setdefault(path, event.start_mark.line + 1)
+        self.stack.append(_Open({} if mapping else [], path, event.anchor, self.nodes))
+
+    def scalar(self, event: yaml.ScalarEvent, tag: str, root: list) -> None:
+        """A scalar, of resolved ``tag``, as a key or a value."""
+        value = event.value
+        if self.expecting_key():
+            path = self.stack[-1].path
+            if tag == MERGE_TAG or value == "<<":
+                raise self.error(
+                    event, path, "YAML merge keys ('<<') are not supported; write it out"
+                )
+            self.check_tag(event, path, tag)
+            key = value if tag == _STR else self.construct(tag, value)
+            self.key(event, key, value)
+            if event.anchor is not None:
+                self.anchors[event.anchor] = _Anchored(key, 0, 0)
+            return
+        path = self.path()
+        self.check_tag(event, path, tag)
+        self.count(event, path)
+        self.lines.setdefault(path, event.start_mark.line + 1)
+        built = value if tag == _STR else self.construct(tag, value)
+        if isinstance(built, int) and not isinstance(built, bool) and abs(built) > MAX_INT:
+            raise self.error(event, path, f"the number {value[:20]}... is too large")
+        if event.anchor is not None:
+            self.anchors[event.anchor] = _Anchored(built, 1, 0)
+        self.place(built, root)
+
+    def construct(self, tag: str, value: str) -> object:
+        """A plain scalar as PyYAML's safe constructor builds it."""
+        node = yaml.ScalarNode(tag, value)
+        return self.constructor.yaml_constructors[tag](self.constructor, node)
+
+    def key(self, event: yaml.Event, key: object, shown: object) -> None:
+        top = self.stack[-1]
+        if isinstance(key, bool) or not isinstance(key, str | int):
+            raise self.error(event, top.path, f"key {shown!r} is not a name")
+        if key in top.value:
+            raise self.error(event, (*top.path, str(key)), "duplicate key")
+        top.key = key
+        self.lines[(*top.path, str(key))] = event.start_mark.line + 1
+
+    def alias(self, event: yaml.AliasEvent, root: list) -> None:
+        anchored = self.anchors.get(event.anchor)
+        if anchored is None:
             raise self.error(
-                node,
+                event, self.path(), f"YAML syntax error: found undefined alias {event.anchor!r}"
+            )
+        if self.expecting_key():
+            if anchored.nodes > 1 or isinstance(anchored.value, dict | list):
+                raise self.error(event, self.stack[-1].path, "keys must be plain names")
+            self.key(event, anchored.value, anchored.value)
+            return
+        path = self.path()
+        if len(path) + anchored.depth > MAX_DEPTH:
+            raise self.error(event, path, f"nesting is deeper than {MAX_DEPTH} levels")
+        self.count(event, path, max(anchored.nodes, 1))
+        self.lines.setdefault(path, event.start_mark.line + 1)
+        self.place(anchored.value, root, anchored.depth)
+
+    def place(self, value: object, root: list, depth: int = 0) -> None:
+        """Put a finished value, ``depth`` levels of collections deep, into its parent (or make
+        it the document)."""
+        if not self.stack:
+            root.append(value)
+            return
+        top = self.stack[-1]
+        top.depth = max(top.depth, depth)
+        if isinstance(top.value, list):
+            top.value.append(value)
+        else:
+            top.value[top.key] = value
+            top.key = _NO_KEY
+
+    def check_tag(self, event: yaml.Event, path: Path_, tag: str) -> None:
+        """Refuse tags beyond plain YAML values (e.g. ``!!python/object``); they build objects."""
+        if tag not in PLAIN_TAGS:
+            shown = tag.replace("tag:yaml.org,2002:", "!!")
+            raise self.error(
+                event,
                 path,
                 f"YAML tag {shown!r} is not allowed: a config holds plain values "
                 "(numbers, text, lists and mappings)",
             )
-
-
-def _check_events(text: str, file: str) -> None:
-    """Refuse deep nesting before composing (the composer recurses per level)."""
-    depth = 0
-    try:
-        for event in yaml.parse(text, Loader=_Loader):
-            if isinstance(event, yaml.CollectionStartEvent):
-                depth += 1
-                if depth > MAX_DEPTH:
-                    raise ConfigError(
-                        f"nesting is deeper than {MAX_DEPTH} levels",
-                        file=file,
-                        line=event.start_mark.line + 1,
-                    )
-            elif isinstance(event, yaml.CollectionEndEvent):
-                depth -= 1
-    except yaml.YAMLError as exc:
-        raise _yaml_error(exc, file, text) from None
 
 
 def _yaml_error(exc: yaml.YAMLError, file: str, text: str = "") -> ConfigError:
@@ -182,25 +343,20 @@ def read_text(path: Path) -> str:
 
 def parse_yaml(text: str, file: str) -> tuple[object, dict[Path_, int]]:
     """Plain data and the line of every key path."""
-    _check_events(text, file)
+    builder = _Builder(file)
     try:
-        node = yaml.compose(text, Loader=_Loader)
+        data, any_document = builder.build(text)
     except yaml.YAMLError as exc:
         raise _yaml_error(exc, file, text) from None
-    if node is None:
+    if not any_document:
         raise ConfigError("the file is empty; a config is a YAML mapping", file=file, line=1)
-    converter = _Converter(file)
-    try:
-        data = converter.convert(node)
-    except yaml.YAMLError as exc:
-        raise _yaml_error(exc, file, text) from None
     if not isinstance(data, dict):
         raise ConfigError(
             f"the top level is a {type(data).__name__}; a config is a mapping of sections",
             file=file,
-            line=node.start_mark.line + 1,
+            line=builder.lines.get((), 1),
         )
-    return data, converter.lines
+    return data, builder.lines
 
 
 def _line(lines: dict[Path_, int], loc: Path_) -> int | None:
