@@ -7,6 +7,7 @@ It replaces pint for one reason: pint costs ~0.3 s of import on every CLI start.
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 
@@ -81,8 +82,10 @@ class _UnknownUnit(UnitError):
         self.name = name
 
 
+@functools.lru_cache(maxsize=4096)
 def _parse_unit(text: str) -> tuple[float, Dim]:
-    """Scale factor to SI and dimension of a unit expression such as ``N*m/rad``.
+    """Scale factor to SI and dimension of a unit expression such as ``N*m/rad`` (cached: a
+    config writes the same few units many times).
 
     Factors join with ``*``, a space or ``·``; powers are ``^2``, ``2`` or ``²``. Every factor
     after a ``/`` is in the denominator (``N*m/rad*s`` is N·m/(rad·s), not N·m·s/rad), and the

@@ -242,3 +242,29 @@ def test_engine_speed_in_one_over_minute(tmp_path: Path) -> None:
     text = NET + "engine: {idle_rpm: 800 1/min, max_rpm: '6000 rpm', operating_rpm: [2000]}\n"
     engine = load(write(tmp_path, text)).config.engine
     assert engine is not None and (engine.idle_rpm, engine.max_rpm) == (800.0, 6000.0)
+
+
+def test_a_bad_dmf_name_is_said_once_and_hides_no_other_name(tmp_path: Path) -> None:
+    text = (ROOT / "configs" / "rwd_propshaft.yaml").read_text()
+    text = text.replace("  replaces: f ", "  replaces: zz ").replace("excite: e ", "excite: qq ")
+    with pytest.raises(ConfigErrors) as info:
+        load(write(tmp_path, text))
+    fields = [e.field for e in info.value.errors]
+    assert fields == ["dmf.replaces", "frf.excite"], fields
+    assert "'zz'" in info.value.errors[0].message and "'qq'" in info.value.errors[1].message
+
+
+def test_other_gears_are_built_only_when_a_name_needs_them() -> None:
+    from drivetrain_cli.config.references import Sections, _Variants
+
+    loaded = load(ROOT / "configs" / "six_speed.yaml")
+    found = Findings()
+    base = loaded.network()
+    variants = _Variants(Sections.of(loaded.config), loaded.name, base, found)
+    assert "by_label" not in vars(variants)  # nothing built for names of the own gear
+    assert variants.where(base.names[0]) == [
+        label for label, net in variants.by_label.items() if base.names[0] in net.names
+    ]
+    tm = loaded.config.transmission
+    others = [f"gear {g}" for g in tm.gears if g != tm.engaged]
+    assert list(variants.by_label) == [*others, *(["reverse"] if tm.reverse else []), "neutral"]

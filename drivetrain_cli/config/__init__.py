@@ -132,8 +132,6 @@ def _loaded(data: object, lines: dict, file: str, stem: str) -> LoadedConfig:
         unique = list({str(e): e for e in ordered}.values())
         raise unique[0] if len(unique) == 1 else ConfigErrors(unique)
     assert config is not None
-    loaded = LoadedConfig(file, name, config, lines)
-    loaded.network()
     found_warnings = [*found.warnings, *plausibility(config, data, found.network)]
     located = tuple(_locate(w, file, lines) for w in found_warnings)
     for w in located:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from typing import Protocol
 
 from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
@@ -20,7 +21,7 @@ from ..model.elements import GROUND, Coupling, Damper
 from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, with_dmf
 from .network_elements import NetVehicle, road_load_coupling, vehicle_model
 from .network_staged import NEUTRAL_GEARS, stage_curve, staged_note
-from .schema import DMF, DrivetrainConfig, NetworkSpec, Transmission
+from .schema import DMF, NetworkSpec, Transmission
 from .schema_rwd import RwdTransmission
 from .template_rwd import crank_part, rwd_network
 
@@ -29,7 +30,18 @@ REVERSE = {"R", "r", "reverse"}
 SURGING = "axles / vehicle"
 
 
-def build_network(config: DrivetrainConfig, name: str, *, dmf: bool = False) -> Network:
+class Driveline(Protocol):
+    """The sections of a config that describe its driveline (a config, or its valid sections)."""
+
+    @property
+    def transmission(self) -> Transmission | RwdTransmission | None: ...
+    @property
+    def network(self) -> NetworkSpec | None: ...
+    @property
+    def dmf(self) -> DMF | None: ...
+
+
+def build_network(config: Driveline, name: str, *, dmf: bool = False) -> Network:
     """The network a config describes; ``dmf`` swaps in the dual-mass flywheel of ``dmf:``.
 
     Raises ConfigError with the field path (no file or line; the loader adds them).

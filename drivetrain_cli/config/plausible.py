@@ -6,10 +6,10 @@ of its schema is allowed, only suspicious (a gear radius of 15.3 m, a mesh ratio
 
 from __future__ import annotations
 
+import functools
 import types
 import typing
 from collections.abc import Iterator
-from typing import Any
 
 from pydantic import BaseModel
 
@@ -34,37 +34,67 @@ def _quantity(metadata: typing.Iterable[object]) -> Quantity | None:
     return next((m for m in metadata if isinstance(m, Quantity)), None)
 
 
-def _walk(tp: object, value: object, path: tuple[str, ...]) -> Iterator[tuple[tuple, Quantity]]:
-    """(path, quantity marker) of every quantity-typed leaf in the validated ``value``."""
-    if isinstance(value, BaseModel):
-        for name, info in type(value).model_fields.items():
-            sub = getattr(value, name)
-            q = _quantity(info.metadata)
-            if q is not None and isinstance(sub, float):
-                yield (*path, name), q
-            else:
-                yield from _walk(info.annotation, sub, (*path, name))
-        return
+@functools.cache
+def _fields(model: type[BaseModel]) -> tuple[tuple[str, Quantity | None, object], ...]:
+    """(name, quantity marker, annotation) of a schema class's fields, read once per class."""
+    return tuple(
+        (name, _quantity(info.metadata), info.annotation)
+        for name, info in model.model_fields.items()
+    )
+
+
+@functools.cache
+def _shape(tp: object) -> tuple:
+    """The annotation ``tp`` reduced to what the walk needs: ``("quantity", q, inner)``,
+    ``("union", members)``, ``("list", item)``, ``("tuple", items)``, ``("dict", value)`` or
+    ``("other",)``."""
     if typing.get_origin(tp) is typing.Annotated:
-        q = _quantity(typing.get_args(tp)[1:])
-        if q is not None and isinstance(value, float):
-            yield path, q
-            return
-        tp = typing.get_args(tp)[0]
+        args = typing.get_args(tp)
+        q = _quantity(args[1:])
+        return ("quantity", q, _shape(args[0])) if q is not None else _shape(args[0])
     origin, args = typing.get_origin(tp), typing.get_args(tp)
     if origin in (typing.Union, types.UnionType):
-        for arg in args:  # each alternative walks only the values of its own shape
-            if arg is not type(None):
-                yield from _walk(arg, value, path)
-    elif origin is list and isinstance(value, list):
+        return ("union", tuple(_shape(a) for a in args if a is not type(None)))
+    if origin is list:
+        return ("list", _shape(args[0]))
+    if origin is tuple:
+        return ("tuple", tuple(_shape(a) for a in args))
+    if origin is dict:
+        return ("dict", _shape(args[1]))
+    return ("other",)
+
+
+def _walk(
+    shape: tuple, value: object, path: tuple[str, ...]
+) -> Iterator[tuple[tuple, Quantity, float]]:
+    """(path, quantity marker, value) of every quantity-typed leaf in the validated ``value``."""
+    if isinstance(value, BaseModel):
+        for name, q, annotation in _fields(type(value)):
+            sub = getattr(value, name)
+            if q is not None and isinstance(sub, float):
+                yield (*path, name), q, sub
+            elif sub is not None:
+                yield from _walk(_shape(annotation), sub, (*path, name))
+        return
+    kind = shape[0]
+    if kind == "quantity":
+        if isinstance(value, float):
+            yield path, shape[1], value
+            return
+        shape = shape[2]
+        kind = shape[0]
+    if kind == "union":
+        for member in shape[1]:  # each alternative walks only the values of its own shape
+            yield from _walk(member, value, path)
+    elif kind == "list" and isinstance(value, list):
         for k, v in enumerate(value):
-            yield from _walk(args[0], v, (*path, str(k)))
-    elif origin is tuple and isinstance(value, tuple):
-        for k, (a, v) in enumerate(zip(args, value, strict=False)):
+            yield from _walk(shape[1], v, (*path, str(k)))
+    elif kind == "tuple" and isinstance(value, tuple):
+        for k, (a, v) in enumerate(zip(shape[1], value, strict=False)):
             yield from _walk(a, v, (*path, str(k)))
-    elif origin is dict and isinstance(value, dict):
+    elif kind == "dict" and isinstance(value, dict):
         for k, v in value.items():
-            yield from _walk(args[1], v, (*path, str(k)))
+            yield from _walk(shape[1], v, (*path, str(k)))
 
 
 def _raw(data: object, path: tuple[str, ...]) -> object:
@@ -78,26 +108,20 @@ def _raw(data: object, path: tuple[str, ...]) -> object:
     return data
 
 
-def _get(config: object, path: tuple[str, ...]) -> Any:
-    for part in path:
-        if isinstance(config, BaseModel):
-            config = getattr(config, part)
-        elif isinstance(config, dict):
-            config = config[part]
-        else:
-            config = config[int(part)]  # type: ignore[index]
-    return config
-
-
 def plausibility(
     config: DrivetrainConfig, data: object, network: Network | None
 ) -> list[ConfigWarning]:
     """Warnings, each with its field (the loader adds file and line)."""
     out: list[ConfigWarning] = []
     vehicle = _vehicle_fields(config)
-    for path, q in dict(_walk(DrivetrainConfig, config, ())).items():
+    leaves = {path: (q, value) for path, q, value in _walk(("other",), config, ())}
+    for path, (q, value) in leaves.items():
+        if q.dimension not in BARE:
+            continue
         field = ".".join(path)
-        value = _get(config, path)
+        lo, hi, units = BARE[q.dimension]
+        if lo <= value <= hi:
+            continue  # in range however it was written
         raw = _raw(data, path)
         bare = isinstance(raw, int | float) and not isinstance(raw, bool)
         if q.dimension == "inertia" and value > 0.0:
@@ -105,10 +129,7 @@ def plausibility(
             if not INERTIA_RANGE[0] <= value <= top:
                 out.append(ConfigWarning(_inertia_text(value, raw, bare, top), field=field))
             continue
-        if not bare or q.dimension not in BARE or value == 0.0:
-            continue
-        lo, hi, units = BARE[q.dimension]
-        if lo <= value <= hi:
+        if not bare or value == 0.0:
             continue
         meant = [f"{raw:g} {u}" for u, scale in units if lo <= value * scale <= hi]
         guess = f"; probably {meant[0]}?" if meant else ""

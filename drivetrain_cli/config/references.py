@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 from ..errors import ConfigError, ConfigWarning, ModelError
@@ -79,29 +80,39 @@ class _Variants:
 
     def __init__(self, sections: Sections, name: str, base: Network, found: Findings) -> None:
         self.base = base
-        self.by_label: dict[str, Network] = {}
-        tm = sections.transmission
+        self.sections = sections
+        self.name = name
+        self.dmf: Network | None = None
+        if sections.dmf is not None:  # built now: its errors are the dmf section's
+            try:
+                self.dmf = build_network(sections, name, dmf=True)
+            except ConfigError as exc:
+                found.errors.append(exc)
+        self._dofs: dict[str, frozenset[str]] = {}
+
+    @cached_property
+    def by_label(self) -> dict[str, Network]:
+        """The other gears' networks, built only when a name is not in the config's own."""
+        out: dict[str, Network] = {}
+        tm, net, name = self.sections.transmission, self.sections.network, self.name
         if tm is not None:
             own = engaged_gear(tm)
             for gear in [*tm.gears, *(["R"] if tm.reverse else []), "N"]:
                 if gear != own:
-                    self.by_label[_gear_label(gear)] = transmission_network(tm, name, gear)
-        net = sections.network
+                    out[_gear_label(gear)] = transmission_network(tm, name, gear)
         if net is not None and net.gears:  # a network's gears, as the template's
             own = network_gear(net)
             for gear in [*net.gears, "N"]:
                 if gear != own:
                     other = net.model_copy(update={"engaged": gear})
-                    self.by_label[_gear_label(gear)] = general_network(other, name)
-        if sections.dmf is not None:
-            config = DrivetrainConfig.model_construct(
-                transmission=tm, network=sections.network, dmf=sections.dmf
-            )
-            try:
-                self.by_label[DMF] = build_network(config, name, dmf=True)
-            except ConfigError as exc:
-                found.errors.append(exc)
-        self._dofs: dict[str, frozenset[str]] = {}
+                    out[_gear_label(gear)] = general_network(other, name)
+        if self.dmf is not None:
+            out[DMF] = self.dmf
+        return out
+
+    def network(self, label: str) -> Network | None:
+        """The variant labelled ``label`` (None if it did not build)."""
+        return self.dmf if label == DMF else self.by_label.get(label)
 
     def names(self, network: Network) -> set[str]:
         """Names valid in ``network``: its nodes, and base names a variant renamed."""
@@ -350,7 +361,8 @@ def _dmf(sections: Sections, base: Network, found: Findings) -> None:
     if spec is None:
         return
     replaces = getattr(spec, "replaces", None)
-    if replaces is not None and replaces not in base.names:
+    said = {e.field for e in found.errors}  # by the DMF variant's build, in its own words
+    if replaces is not None and replaces not in base.names and "dmf.replaces" not in said:
         found.error(
             "dmf.replaces", f"unknown DOF {replaces!r}; known DOFs: {', '.join(base.names)}"
         )
@@ -362,7 +374,7 @@ def _dmf(sections: Sections, base: Network, found: Findings) -> None:
             for g in dict.fromkeys(getattr(c, "group", None) for c in base.couplings)
             if g and g not in names
         ]
-        if clutch not in names and clutch not in groups:
+        if clutch not in names and clutch not in groups and "dmf.clutch" not in said:
             found.error(
                 "dmf.clutch",
                 f"no coupling or group named {clutch!r}; couplings: {', '.join(names)}; "
@@ -401,9 +413,9 @@ def _check(sections: Sections, k: int, check: Any, variants: _Variants, found: F
         if label is not None:
             return  # a DMF variant of another gear: its names are those of the base names
         label = DMF
-    if label is not None and label not in variants.by_label:
+    network = variants.base if label is None else variants.network(label)
+    if network is None:
         return  # the variant did not build; its error is reported at its own field
-    network = variants.base if label is None else variants.by_label[label]
     names = variants.names(network)
     shown = label or "the config's own model"
     for key, values in _check_names(check):
