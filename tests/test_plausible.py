@@ -133,7 +133,7 @@ def test_the_walk_finds_every_quantity_written_with_a_unit(name: str) -> None:
 
     import yaml
 
-    from drivetrain_cli.config.plausible import _walk
+    from drivetrain_cli.config.plausible import quantity_leaves
 
     data = yaml.safe_load((ROOT / "configs" / f"{name}.yaml").read_text())
 
@@ -146,6 +146,6 @@ def test_the_walk_finds_every_quantity_written_with_a_unit(name: str) -> None:
         return [path] if number_unit and path[0] not in ("name", "description") else []
 
     config = load(ROOT / "configs" / f"{name}.yaml").config
-    found = {path for path, _, _ in _walk(("other",), config, ())}
+    found = set(quantity_leaves(config))
     written = strings(data, ())
     assert written and set(written) <= found, set(written) - found

@@ -49,7 +49,8 @@ except AttributeError:  # pragma: no cover - pure-python PyYAML build
 _STR = "tag:yaml.org,2002:str"
 _MAP = "tag:yaml.org,2002:map"
 _SEQ = "tag:yaml.org,2002:seq"
-_FAST_TAGS = {_STR, "tag:yaml.org,2002:float", "tag:yaml.org,2002:int"}
+_FLOAT = "tag:yaml.org,2002:float"
+_FAST_TAGS = {_STR, _FLOAT, "tag:yaml.org,2002:int"}
 
 
 @dataclass
@@ -106,6 +107,7 @@ class _Builder:
         documents = 0
         stack, lines, resolvers = self.stack, self.lines, self.resolvers
         scalar_event, str_tag, no_key = yaml.ScalarEvent, _STR, _NO_KEY
+        mapping_start, sequence_start = yaml.MappingStartEvent, yaml.SequenceStartEvent
         while True:
             event = next_event()
             kind = type(event)
@@ -147,8 +149,29 @@ class _Builder:
                 else:
                     container[top.key] = built
                     top.key = no_key
-            elif kind is yaml.MappingStartEvent or kind is yaml.SequenceStartEvent:
-                self.start(event, kind is yaml.MappingStartEvent)
+            elif kind is mapping_start or kind is sequence_start:
+                top = stack[-1] if stack else None
+                if (
+                    top is None
+                    or event.tag is not None
+                    or event.anchor is not None
+                    or len(stack) >= MAX_DEPTH
+                ):
+                    self.start(event, kind is mapping_start)
+                    continue
+                container = top.value
+                if type(container) is list:
+                    path = (*top.path, str(len(container)))
+                elif top.key is not no_key:
+                    path = (*top.path, str(top.key))
+                else:
+                    self.start(event, kind is mapping_start)  # a collection as a key: refused
+                    continue
+                self.nodes += 1
+                if self.nodes > MAX_NODES:
+                    raise self.too_many(event, path)
+                lines.setdefault(path, event.start_mark.line + 1)
+                stack.append(_Open({} if kind is mapping_start else [], path, None, self.nodes))
             elif kind is yaml.MappingEndEvent or kind is yaml.SequenceEndEvent:
                 done = stack.pop()
                 if done.anchor is not None:
@@ -233,6 +256,11 @@ class _Builder:
 
     def construct(self, tag: str, value: str) -> object:
         """A plain scalar as PyYAML's safe constructor builds it."""
+        if tag == _FLOAT and "_" not in value and ":" not in value:
+            try:  # a plain decimal, as the constructor reads it
+                return float(value)
+            except ValueError:
+                pass  # .inf, .nan: the constructor's spellings
         node = yaml.ScalarNode(tag, value)
         return self.constructor.yaml_constructors[tag](self.constructor, node)
 

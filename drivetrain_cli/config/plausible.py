@@ -9,7 +9,6 @@ from __future__ import annotations
 import functools
 import types
 import typing
-from collections.abc import Iterator
 
 from pydantic import BaseModel
 
@@ -35,10 +34,11 @@ def _quantity(metadata: typing.Iterable[object]) -> Quantity | None:
 
 
 @functools.cache
-def _fields(model: type[BaseModel]) -> tuple[tuple[str, Quantity | None, object], ...]:
-    """(name, quantity marker, annotation) of a schema class's fields, read once per class."""
+def _fields(model: type[BaseModel]) -> tuple[tuple[str, Quantity | None, tuple], ...]:
+    """(name, quantity marker, shape of the annotation) of a schema class's fields, read once
+    per class."""
     return tuple(
-        (name, _quantity(info.metadata), info.annotation)
+        (name, _quantity(info.metadata), _shape(info.annotation))
         for name, info in model.model_fields.items()
     )
 
@@ -64,37 +64,41 @@ def _shape(tp: object) -> tuple:
     return ("other",)
 
 
-def _walk(
-    shape: tuple, value: object, path: tuple[str, ...]
-) -> Iterator[tuple[tuple, Quantity, float]]:
-    """(path, quantity marker, value) of every quantity-typed leaf in the validated ``value``."""
+def quantity_leaves(config: BaseModel) -> dict[tuple[str, ...], tuple[Quantity, float]]:
+    """Path -> (quantity marker, value) of every quantity-typed leaf of a validated config."""
+    out: dict[tuple[str, ...], tuple[Quantity, float]] = {}
+    _walk(("other",), config, (), out)
+    return out
+
+
+def _walk(shape: tuple, value: object, path: tuple[str, ...], out: dict) -> None:
     if isinstance(value, BaseModel):
-        for name, q, annotation in _fields(type(value)):
+        for name, q, sub_shape in _fields(type(value)):
             sub = getattr(value, name)
-            if q is not None and isinstance(sub, float):
-                yield (*path, name), q, sub
+            if q is not None and type(sub) is float:
+                out[(*path, name)] = (q, sub)
             elif sub is not None:
-                yield from _walk(_shape(annotation), sub, (*path, name))
+                _walk(sub_shape, sub, (*path, name), out)
         return
     kind = shape[0]
     if kind == "quantity":
         if isinstance(value, float):
-            yield path, shape[1], value
+            out[path] = (shape[1], value)
             return
         shape = shape[2]
         kind = shape[0]
     if kind == "union":
         for member in shape[1]:  # each alternative walks only the values of its own shape
-            yield from _walk(member, value, path)
+            _walk(member, value, path, out)
     elif kind == "list" and isinstance(value, list):
         for k, v in enumerate(value):
-            yield from _walk(shape[1], v, (*path, str(k)))
+            _walk(shape[1], v, (*path, str(k)), out)
     elif kind == "tuple" and isinstance(value, tuple):
         for k, (a, v) in enumerate(zip(shape[1], value, strict=False)):
-            yield from _walk(a, v, (*path, str(k)))
+            _walk(a, v, (*path, str(k)), out)
     elif kind == "dict" and isinstance(value, dict):
         for k, v in value.items():
-            yield from _walk(shape[1], v, (*path, str(k)))
+            _walk(shape[1], v, (*path, str(k)), out)
 
 
 def _raw(data: object, path: tuple[str, ...]) -> object:
@@ -114,22 +118,21 @@ def plausibility(
     """Warnings, each with its field (the loader adds file and line)."""
     out: list[ConfigWarning] = []
     vehicle = _vehicle_fields(config)
-    leaves = {path: (q, value) for path, q, value in _walk(("other",), config, ())}
-    for path, (q, value) in leaves.items():
+    for path, (q, value) in quantity_leaves(config).items():
         if q.dimension not in BARE:
             continue
         field = ".".join(path)
         lo, hi, units = BARE[q.dimension]
-        if lo <= value <= hi:
-            continue  # in range however it was written
+        if lo <= value <= hi or value == 0.0:
+            continue  # in range (or absent) however it was written
         raw = _raw(data, path)
         bare = isinstance(raw, int | float) and not isinstance(raw, bool)
-        if q.dimension == "inertia" and value > 0.0:
+        if q.dimension == "inertia":
             top = VEHICLE_INERTIA_MAX if field in vehicle else INERTIA_RANGE[1]
             if not INERTIA_RANGE[0] <= value <= top:
                 out.append(ConfigWarning(_inertia_text(value, raw, bare, top), field=field))
             continue
-        if not bare or value == 0.0:
+        if not bare:
             continue
         meant = [f"{raw:g} {u}" for u, scale in units if lo <= value * scale <= hi]
         guess = f"; probably {meant[0]}?" if meant else ""
