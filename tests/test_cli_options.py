@@ -40,7 +40,8 @@ ACCUMULATE = {
 
 
 def commands() -> dict:
-    return typer.main.get_command(app).commands  # type: ignore[attr-defined]
+    group = typer.main.get_command(app)
+    return {n: group.get_command(None, n) for n in group.list_commands(None)}  # type: ignore[attr-defined]
 
 
 def value_options() -> list[tuple[str, TyperOption]]:

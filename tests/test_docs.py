@@ -32,7 +32,7 @@ def test_ci_runs_the_readme_test_command() -> None:
 
 
 def test_every_command_is_in_the_readme() -> None:
-    names = sorted(typer.main.get_command(app).commands)  # type: ignore[attr-defined]
+    names = sorted(typer.main.get_command(app).list_commands(None))  # type: ignore[attr-defined]
     assert len(names) >= 12
     missing = [n for n in names if f"`drivetrain {n}" not in README]
     assert not missing, f"commands missing from README: {missing}"

@@ -2,64 +2,79 @@
 
 from __future__ import annotations
 
+import difflib
+import importlib
 from typing import Annotated
 
 import typer
+import typer.core
 
 from .. import __version__
-from . import (
-    batch,
-    campbell,
-    compare,
-    core,
-    dmf,
-    export,
-    gears,
-    orders,
-    reduce,
-    report,
-    reproduce,
-    sensitivity,
-    simulate,
-    study,
-    sweep,
-    tolerance,
-)
 from .options import StrictCommand
+
+# (command, module of drivetrain_cli.cli, function), in the order `drivetrain --help` lists
+# them. A command's module is imported only when that command runs (or help lists them all), so
+# that `drivetrain modes` does not pay for the imports of simulate, batch or report.
+COMMANDS = (
+    ("modes", "core", "modes"),
+    ("frf", "core", "frf"),
+    ("validate", "core", "validate"),
+    ("reduce", "reduce", "reduce"),
+    ("dmf", "dmf", "dmf"),
+    ("clutch-sweep", "sweep", "clutch_sweep"),
+    ("reproduce", "reproduce", "reproduce"),
+    ("report", "report", "report"),
+    ("batch", "batch", "batch"),
+    ("check", "batch", "check"),
+    ("schema", "batch", "schema"),
+    ("campbell", "campbell", "campbell"),
+    ("orders", "orders", "orders"),
+    ("sweep", "study", "sweep"),
+    ("gears", "gears", "gears"),
+    ("sensitivity", "sensitivity", "sensitivity"),
+    ("tolerance", "tolerance", "tolerance"),
+    ("compare", "compare", "compare"),
+    ("simulate", "simulate", "simulate"),
+    ("export", "export", "export"),
+)
+_WHERE = {name: (module, function) for name, module, function in COMMANDS}
+
+
+class LazyGroup(typer.core.TyperGroup):
+    """The root group: each command is built from its module on first use."""
+
+    def list_commands(self, ctx: typer.Context) -> list[str]:
+        return [name for name, _, _ in COMMANDS]
+
+    def get_command(self, ctx: typer.Context, cmd_name: str) -> typer.core.TyperCommand | None:
+        if cmd_name not in self.commands and cmd_name in _WHERE:
+            module, function = _WHERE[cmd_name]
+            callback = getattr(importlib.import_module(f"{__name__}.{module}"), function)
+            single = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
+            # every command refuses a repeated single-valued option (cli.options)
+            single.command(cmd_name, cls=StrictCommand)(callback)
+            self.commands[cmd_name] = typer.main.get_command(single)
+        return self.commands.get(cmd_name)
+
+    def resolve_command(self, ctx: typer.Context, args: list[str]) -> tuple:
+        try:
+            return super().resolve_command(ctx, args)
+        except typer.core._click.exceptions.UsageError as exc:
+            close = difflib.get_close_matches(args[0], self.list_commands(ctx)) if args else []
+            if close and "Did you mean" not in exc.message:
+                names = ", ".join(f"{m!r}" for m in close)
+                exc.message = f"{exc.message.rstrip('.')}. Did you mean {names}?"
+            raise
+
 
 app = typer.Typer(
     name="drivetrain",
+    cls=LazyGroup,
     help="Torsional vibration of vehicle drivelines: modes, FRFs, reduction, DMF, clutch.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-# registered in the order `drivetrain --help` lists them; every command refuses a repeated
-# single-valued option (cli.options)
-COMMANDS = (
-    ("modes", core.modes),
-    ("frf", core.frf),
-    ("validate", core.validate),
-    ("reduce", reduce.reduce),
-    ("dmf", dmf.dmf),
-    ("clutch-sweep", sweep.clutch_sweep),
-    ("reproduce", reproduce.reproduce),
-    ("report", report.report),
-    ("batch", batch.batch),
-    ("check", batch.check),
-    ("schema", batch.schema),
-    ("campbell", campbell.campbell),
-    ("orders", orders.orders),
-    ("sweep", study.sweep),
-    ("gears", gears.gears),
-    ("sensitivity", sensitivity.sensitivity),
-    ("tolerance", tolerance.tolerance),
-    ("compare", compare.compare),
-    ("simulate", simulate.simulate),
-    ("export", export.export),
-)
-for _name, _command in COMMANDS:
-    app.command(_name, cls=StrictCommand)(_command)
 
 
 def _print_version(value: bool) -> None:
