@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -62,3 +63,24 @@ def test_cli_starts_without_scipy_or_matplotlib() -> None:
 
 def test_package_import_is_light() -> None:
     assert imported("import drivetrain_cli", LIBRARY_FORBIDDEN + CLI_FORBIDDEN) == []
+
+
+def test_a_command_imports_only_its_own_module(tmp_path: Path) -> None:
+    """`drivetrain modes` builds its command alone: the other commands' modules stay unloaded."""
+    paper = Path(__file__).parents[1] / "configs" / "paper.yaml"
+    code = (
+        "import sys, json\n"
+        "from drivetrain_cli.cli import app\n"
+        "from typer.testing import CliRunner\n"
+        f"r = CliRunner().invoke(app, ['modes', {str(paper)!r}, '--json', '--no-plots', "
+        f"'--out', {str(tmp_path)!r}])\n"
+        "assert r.exit_code == 0, r.output\n"
+        "print(json.dumps(sorted(m for m in sys.modules if m.startswith('drivetrain_cli.cli.'))))"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
+    )
+    loaded = set(json.loads(proc.stdout.strip().splitlines()[-1]))
+    assert "drivetrain_cli.cli.core" in loaded
+    others = {f"drivetrain_cli.cli.{m}" for m in ("simulate", "batch", "report", "study", "sweep")}
+    assert not loaded & others, loaded & others
