@@ -51,6 +51,12 @@ def build_network(config: Driveline, name: str, *, dmf: bool = False) -> Network
     else:
         assert config.network is not None
         network = general_network(config.network, name)
+    return finish_network(config, network, dmf=dmf)
+
+
+def finish_network(config: Driveline, network: Network, *, dmf: bool = False) -> Network:
+    """``network``, as compiled from the config's driveline section, with the DMF of ``dmf:``
+    swapped in if ``dmf`` and the notes of its backlash."""
     spec = config.dmf
     if spec is not None:  # resolved on every build, so that load() checks the section
         plan = _dmf_plan(network, spec)

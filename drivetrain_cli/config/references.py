@@ -20,8 +20,8 @@ from ..model import Network, assemble
 from ..model.elements import GROUND
 from .build import (
     NEUTRAL,
-    build_network,
     engaged_gear,
+    finish_network,
     general_network,
     network_gear,
     transmission_network,
@@ -85,7 +85,7 @@ class _Variants:
         self.dmf: Network | None = None
         if sections.dmf is not None:  # built now: its errors are the dmf section's
             try:
-                self.dmf = build_network(sections, name, dmf=True)
+                self.dmf = finish_network(sections, base, dmf=True)
             except ConfigError as exc:
                 found.errors.append(exc)
         self._dofs: dict[str, frozenset[str]] = {}
