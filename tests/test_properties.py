@@ -17,6 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from drivetrain_cli.analysis import frequency_response, solve_modes
+from drivetrain_cli.errors import ModelError
 from drivetrain_cli.model import GearMesh, Inertia, Network, Shaft, Weld, assemble
 from drivetrain_cli.model.elements import Coupling
 
@@ -168,3 +169,31 @@ def test_a_locked_gear_loop_has_no_rigid_mode() -> None:
     assert len(s.components()) == 1
     assert modal.n_rigid == 0
     assert generalized_eigenvalues(s).min() > 1.0
+
+
+@SETTINGS
+@given(networks(), st.data())
+def test_connected_parts_without_assembly_equal_the_assembled_parts(case: Case, data) -> None:
+    """The load-time check's parts (no M, K, C built) are the assembled system's, with dampers
+    across parts, shafts to ground and clamped nodes added."""
+    from drivetrain_cli.model.assembly import connected_parts
+    from drivetrain_cli.model.elements import GROUND, Damper
+
+    names = [i.name for i in case.network.inertias]
+    extra: list[Coupling] = []
+    for k in range(data.draw(st.integers(0, 3))):
+        a, b = data.draw(st.permutations(names))[:2]
+        kind = data.draw(st.sampled_from(["damper", "to ground", "clamp"]))
+        if kind == "damper":
+            extra.append(Damper(f"d{k}", a, b, 1.0))
+        elif kind == "to ground":
+            extra.append(Shaft(f"g{k}", a, GROUND, 1e3))
+        elif not any(isinstance(c, Weld) and GROUND in (c.a, c.b) for c in extra):
+            extra.append(Weld(f"c{k}", a, GROUND))
+    network = Network("random", case.network.inertias, (*case.network.couplings, *extra))
+    try:
+        system = assemble(network)
+    except ModelError:  # a clamp that locks a geared loop: nothing to compare
+        return
+    expected = [tuple(system.dofs[i] for i in part) for part in system.components()]
+    assert connected_parts(network) == expected

@@ -17,6 +17,7 @@ from typing import Any
 
 from ..errors import ConfigError, ConfigWarning, ModelError
 from ..model import Network, assemble
+from ..model.assembly import connected_parts
 from ..model.elements import GROUND
 from .build import (
     NEUTRAL,
@@ -455,13 +456,12 @@ def _parts(sections: Sections, base: Network, found: Findings) -> None:
     if sections.network is not None and sections.network.engaged in NEUTRAL:
         return
     try:
-        system = assemble(base)
+        parts = connected_parts(base)
     except ModelError:
         return  # reported where the model is built
-    parts = system.components()
     if len(parts) < 2:
         return
-    shown = "; ".join("{" + ", ".join(system.dofs[i] for i in part) + "}" for part in parts)
+    shown = "; ".join("{" + ", ".join(part) + "}" for part in parts)
     found.warn(
         "transmission.engaged" if tm is not None else "network.couplings",
         f"the model falls into {len(parts)} separate parts: {shown}. FRFs from one part to "

@@ -370,6 +370,36 @@ def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndar
     return T, [names[m] for m in masters], column, value
 
 
+def connected_parts(network: Network) -> list[tuple[str, ...]]:
+    """DOF names of each connected part of the network's DOF graph, ordered as
+    ``assemble(network).components()`` gives them, without building M, K and C.
+
+    Two DOFs are connected by a flexible coupling whose ends move in each (a damper does not
+    connect: it does not hold a rigid-body motion); rigid couplings make one DOF of their nodes.
+    """
+    _, dofs, column, _ = _constraint_matrix(network)
+    index = {name: i for i, name in enumerate(network.names)}
+    parent = list(range(len(dofs)))
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for c in network.couplings:
+        if is_rigid(c) or isinstance(c, Damper):
+            continue
+        ends = {int(column[index[x]]) for x in (c.a, c.b) if x in index and column[index[x]] >= 0}
+        if len(ends) == 2:
+            a, b = (root(e) for e in ends)
+            parent[max(a, b)] = min(a, b)
+    parts: dict[int, list[str]] = {}
+    for i, name in enumerate(dofs):
+        parts.setdefault(root(i), []).append(name)
+    return [tuple(p) for p in parts.values()]
+
+
 def assemble(network: Network) -> System:
     """Build M, K, C of ``network`` (paper Eqs 1-19 for the transmission template).
 
