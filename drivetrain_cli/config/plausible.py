@@ -43,25 +43,31 @@ def _fields(model: type[BaseModel]) -> tuple[tuple[str, Quantity | None, tuple],
     )
 
 
+_NOTHING = ("nothing",)  # an annotation that can hold no quantity: not walked
+
+
 @functools.cache
 def _shape(tp: object) -> tuple:
     """The annotation ``tp`` reduced to what the walk needs: ``("quantity", q, inner)``,
-    ``("union", members)``, ``("list", item)``, ``("tuple", items)``, ``("dict", value)`` or
-    ``("other",)``."""
+    ``("union", members)``, ``("list", item)``, ``("tuple", items)``, ``("dict", value)``,
+    ``("other",)`` (a model, or any value that may be one) or :data:`_NOTHING`."""
     if typing.get_origin(tp) is typing.Annotated:
         args = typing.get_args(tp)
         q = _quantity(args[1:])
         return ("quantity", q, _shape(args[0])) if q is not None else _shape(args[0])
     origin, args = typing.get_origin(tp), typing.get_args(tp)
     if origin in (typing.Union, types.UnionType):
-        return ("union", tuple(_shape(a) for a in args if a is not type(None)))
-    if origin is list:
-        return ("list", _shape(args[0]))
+        members = tuple(m for a in args if a is not type(None) if (m := _shape(a)) != _NOTHING)
+        return ("union", members) if members else _NOTHING
+    if origin in (list, dict):
+        item = _shape(args[0] if origin is list else args[1])
+        return _NOTHING if item == _NOTHING else ("list" if origin is list else "dict", item)
     if origin is tuple:
-        return ("tuple", tuple(_shape(a) for a in args))
-    if origin is dict:
-        return ("dict", _shape(args[1]))
-    return ("other",)
+        items = tuple(_shape(a) for a in args)
+        return ("tuple", items) if any(i != _NOTHING for i in items) else _NOTHING
+    if origin is typing.Literal or tp in (str, int, float, bool, type(None)):
+        return _NOTHING
+    return ("other",)  # a model, or a value that may be one: walked by its own fields
 
 
 def quantity_leaves(config: BaseModel) -> dict[tuple[str, ...], tuple[Quantity, float]]:
@@ -77,7 +83,7 @@ def _walk(shape: tuple, value: object, path: tuple[str, ...], out: dict) -> None
             sub = getattr(value, name)
             if q is not None and type(sub) is float:
                 out[(*path, name)] = (q, sub)
-            elif sub is not None:
+            elif sub is not None and sub_shape is not _NOTHING:
                 _walk(sub_shape, sub, (*path, name), out)
         return
     kind = shape[0]
