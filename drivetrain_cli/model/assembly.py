@@ -312,9 +312,23 @@ def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndar
     """θ_node = T·θ_dof for the rigid couplings; DOF names are each group's first node.
 
     Returns T (n_nodes, n), the DOF names, and per node its DOF column and speed ratio (the one
-    non-zero of its row of T). A node tied rigidly to :data:`GROUND` is clamped: column −1,
-    ratio 0, a zero row of T. Every rigid link between free nodes is checked at once against
-    the ratios found.
+    non-zero of its row of T), as :func:`_dof_columns` finds them.
+    """
+    dofs, column, value = _dof_columns(network)
+    free = np.flatnonzero(column >= 0)
+    T = _matrix(len(column), len(dofs), free, column[free], value[free])
+    return T, dofs, column, value
+
+
+def _close(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``np.isclose(x, y, rtol=RATIO_RTOL)`` for finite arrays, without its per-call overhead."""
+    return np.abs(x - y) <= 1e-8 + RATIO_RTOL * np.abs(y)
+
+
+def _dof_columns(network: Network) -> tuple[list[str], np.ndarray, np.ndarray]:
+    """The DOF names (each rigid group's first node), and per node its DOF column and speed
+    ratio. A node tied rigidly to :data:`GROUND` is clamped: column −1, ratio 0. Every rigid
+    link between free nodes is checked at once against the ratios found.
     """
     names = list(network.names)
     ground = len(names)  # the fixed frame, a node of the walk that owns no DOF
@@ -350,8 +364,8 @@ def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndar
                         value[j] = value[i] * r
                         queue.append(j)
         a, b, r = (np.array(v) for v in zip(*links, strict=True))
-        forward = np.isclose(value[b], value[a] * r, rtol=RATIO_RTOL)
-        backward = np.isclose(value[a], value[b] / r, rtol=RATIO_RTOL)
+        forward = _close(value[b], value[a] * r)
+        backward = _close(value[a], value[b] / r)
         bad = np.flatnonzero(~(forward & backward) & ~clamped[a])
         if bad.size:
             k = int(bad[0])
@@ -364,10 +378,7 @@ def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndar
     else:
         column[:ground] = np.arange(len(names))
         masters = list(range(len(names)))
-    column, value = column[:ground], value[:ground]
-    free = np.flatnonzero(column >= 0)
-    T = _matrix(len(names), len(masters), free, column[free], value[free])
-    return T, [names[m] for m in masters], column, value
+    return [names[m] for m in masters], column[:ground], value[:ground]
 
 
 def connected_parts(network: Network) -> list[tuple[str, ...]]:
@@ -377,7 +388,7 @@ def connected_parts(network: Network) -> list[tuple[str, ...]]:
     Two DOFs are connected by a flexible coupling whose ends move in each (a damper does not
     connect: it does not hold a rigid-body motion); rigid couplings make one DOF of their nodes.
     """
-    _, dofs, column, _ = _constraint_matrix(network)
+    dofs, column, _ = _dof_columns(network)
     index = {name: i for i, name in enumerate(network.names)}
     parent = list(range(len(dofs)))
 
