@@ -184,7 +184,9 @@ def with_dmf(
     ]
     for c in network.couplings:
         side = plan.primary if c.name in plan.primary_couplings else plan.secondary
-        moved = replace(c, a=side if c.a == r else c.a, b=side if c.b == r else c.b)
+        moved = c
+        if r in (c.a, c.b):  # a coupling of the flywheel moves to its side of the DMF
+            moved = replace(c, a=side if c.a == r else c.a, b=side if c.b == r else c.b)
         if c.name == plan.clutch:
             moved = replace(moved, stiffness=clutch_stiffness)
         couplings.append(moved)
