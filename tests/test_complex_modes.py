@@ -103,3 +103,35 @@ def test_damped_paper_variant_equals_the_direct_solve() -> None:
     assert H.method == "complex modal superposition"
     expected = direct_response(modal, f, modal.system.dofs[0])
     np.testing.assert_allclose(H.receptance, expected, rtol=1e-9, atol=1e-13)
+
+
+def test_each_damped_mode_names_the_undamped_mode_it_is_made_of() -> None:
+    """Proportional damping leaves the modes real: damped mode k is undamped mode r + k, wholly
+    (share 1); the rigid mode is not a damped mode (it carries no damping)."""
+    undamped = with_dampers(load("configs/rwd_propshaft.yaml").network(), [0.0])
+    modal = solve_modes(assemble(undamped))
+    modes = damped_modes(modal, ModalDamping((0.05,)))
+    r = modal.n_rigid
+    np.testing.assert_array_equal(modes.undamped, np.arange(r, modal.system.size))
+    np.testing.assert_allclose(modes.shares, 1.0, atol=1e-12)
+
+
+def test_the_pairing_follows_the_shape_not_the_order() -> None:
+    """A heavily damped low mode whose |λ| passes a lightly damped higher one: sorted by |λ|,
+    each damped mode still names the undamped mode whose shape it has."""
+    # a-b stiff with a heavy damper, c-d soft and undamped, joined by a soft link: the a-b mode
+    # is overdamped, and its two real roots straddle the undamped modes below and above it
+    J, k1, k2 = 0.01, 4.0e4, 1.0e4
+    c1 = 1.9 * 2.0 * np.sqrt(k1 * J / 2.0)  # overdamped: two real roots, one below ω2
+    net = Network(
+        "split",
+        tuple(Inertia(n, J) for n in "abcd"),
+        (Shaft("k1", "a", "b", k1, c1), Shaft("link", "b", "c", 1.0), Shaft("k2", "c", "d", k2)),
+    )
+    modal = solve_modes(assemble(net))
+    modes = damped_modes(modal)
+    stiff = int(np.argmax(np.abs(modal.shapes[0, :] - modal.shapes[1, :])))  # a-b mode
+    real = modes.damped_hz == 0.0
+    assert real.sum() == 2  # the overdamped a-b mode's two roots
+    np.testing.assert_array_equal(modes.undamped[real], stiff)
+    assert modes.natural_hz[real].min() < modal.frequencies_hz[stiff] < modes.natural_hz[real].max()

@@ -46,13 +46,18 @@ class DampedModes:
 
     natural_hz : (p,) ω_r/2π = |λ|/2π [Hz]. damped_hz : (p,) Im λ/2π [Hz] (0 for a real root).
     ratios : (p,) ζ = −Re λ/|λ| [-] (1 for a real root: the motion does not oscillate; an
-    overdamped mode gives two real roots). eigenvalues : (p,) λ [rad/s].
+    overdamped mode gives two real roots). eigenvalues : (p,) λ [rad/s]. undamped : (p,) the
+    undamped mode (index in the ModalResult) each is mostly made of, and shares : (p,) that
+    mode's share of its mass-weighted displacement Σ|z_j|² [-] (1 for light damping; the damped
+    modes are numbered by |λ| on their own, so read this to pair them with the undamped table).
     """
 
     eigenvalues: np.ndarray
     natural_hz: np.ndarray
     damped_hz: np.ndarray
     ratios: np.ndarray
+    undamped: np.ndarray
+    shares: np.ndarray
 
     def columns(self) -> dict[str, object]:
         """The tabular view: one row per damped mode, units in the names."""
@@ -61,6 +66,8 @@ class DampedModes:
             "natural frequency [Hz]": self.natural_hz,
             "damped frequency [Hz]": self.damped_hz,
             "damping ratio [-]": self.ratios,
+            "undamped mode": self.undamped.tolist(),
+            "share of it [-]": self.shares,
         }
 
 
@@ -110,17 +117,32 @@ def damped_modes(modal: ModalResult, damping: Damping | None = None) -> DampedMo
     ω_r = |λ_r|, ζ_r = −Re λ_r/ω_r, ω_d = Im λ_r (Ewins 2000, Eq 2.83), one per conjugate pair.
     Without dampers and ``damping``, ζ = 0 and ω_d = ω_r. Sorted by ω_r.
     """
-    lam = state_space_modes(modal, damping).eigenvalues
+    space = state_space_modes(modal, damping)
+    lam = space.eigenvalues
     scale = max(np.abs(lam).max(initial=0.0), np.finfo(float).tiny)
     real = np.abs(lam.imag) <= 1e-12 * scale
-    keep = lam[(lam.imag > 0.0) & ~real]
-    roots = np.concatenate([keep, lam[real].real + 0j])
-    roots = roots[np.argsort(np.abs(roots), kind="stable")]
+    index = np.concatenate([np.flatnonzero((lam.imag > 0.0) & ~real), np.flatnonzero(real)])
+    roots = np.where(real[index], lam[index].real + 0j, lam[index])
+    order = np.argsort(np.abs(roots), kind="stable")
+    roots, index = roots[order], index[order]
     natural = np.abs(roots)
     ratios = np.where(natural > 0.0, -roots.real / np.where(natural > 0.0, natural, 1.0), 0.0)
     ratios = np.where(np.abs(roots.imag) <= 1e-12 * scale, 1.0, ratios)
     ratios[np.abs(roots.real) <= 1e-12 * scale] = 0.0  # a mode no damper reaches, to round-off
-    return DampedModes(roots, natural / (2.0 * np.pi), np.abs(roots.imag) / (2.0 * np.pi), ratios)
+    # the undamped mode each damped mode is mostly made of: its largest share of the
+    # mass-weighted displacement Σ|z_j|² in the mass-normalised undamped modes
+    m = space.elastic.shape[1]
+    weight = np.abs(space.vectors[:m, index]) ** 2
+    share = weight / np.maximum(weight.sum(axis=0), np.finfo(float).tiny)
+    nearest = np.argmax(share, axis=0)
+    return DampedModes(
+        roots,
+        natural / (2.0 * np.pi),
+        np.abs(roots.imag) / (2.0 * np.pi),
+        ratios,
+        nearest + space.rigid.shape[1],
+        share[nearest, np.arange(nearest.size)],
+    )
 
 
 def modal_sum_response(modes: StateSpaceModes, force: np.ndarray, omega: np.ndarray) -> np.ndarray:
