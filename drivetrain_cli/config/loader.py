@@ -64,6 +64,12 @@ class _Open:
     key: object = _NO_KEY  # a mapping's pending key
     depth: int = 0  # levels of collections below it
 
+    def child(self) -> Path_ | None:
+        """The path of the value that comes next (None: a mapping's key comes next)."""
+        if type(self.value) is list:
+            return (*self.path, str(len(self.value)))
+        return None if self.key is _NO_KEY else (*self.path, str(self.key))
+
 
 @dataclass(frozen=True)
 class _Anchored:
@@ -126,21 +132,15 @@ class _Builder:
                     self.scalar(event, tag, root)
                     continue
                 container = top.value
-                if type(container) is list:
-                    path = (*top.path, str(len(container)))
-                elif top.key is not no_key:
-                    path = (*top.path, str(top.key))
-                elif tag == str_tag and value != "<<" and value not in container:
-                    top.key = value  # a plain name as a key
-                    lines[(*top.path, value)] = event.start_mark.line + 1
+                path = top.child()
+                if path is None:  # a key
+                    if tag == str_tag and value != "<<" and value not in container:
+                        top.key = value  # a plain name
+                        lines[(*top.path, value)] = event.start_mark.line + 1
+                    else:
+                        self.scalar(event, tag, root)
                     continue
-                else:
-                    self.scalar(event, tag, root)
-                    continue
-                self.nodes += 1
-                if self.nodes > MAX_NODES:
-                    raise self.too_many(event, path)
-                lines.setdefault(path, event.start_mark.line + 1)
+                self.enter(event, path)
                 built = value if tag == str_tag else self.construct(tag, value)
                 if type(built) is int and abs(built) > MAX_INT:
                     raise self.error(event, path, f"the number {value[:20]}... is too large")
@@ -159,18 +159,11 @@ class _Builder:
                 ):
                     self.start(event, kind is mapping_start)
                     continue
-                container = top.value
-                if type(container) is list:
-                    path = (*top.path, str(len(container)))
-                elif top.key is not no_key:
-                    path = (*top.path, str(top.key))
-                else:
+                path = top.child()
+                if path is None:
                     self.start(event, kind is mapping_start)  # a collection as a key: refused
                     continue
-                self.nodes += 1
-                if self.nodes > MAX_NODES:
-                    raise self.too_many(event, path)
-                lines.setdefault(path, event.start_mark.line + 1)
+                self.enter(event, path)
                 stack.append(_Open({} if kind is mapping_start else [], path, None, self.nodes))
             elif kind is yaml.MappingEndEvent or kind is yaml.SequenceEndEvent:
                 done = stack.pop()
@@ -191,22 +184,22 @@ class _Builder:
                 return (root[0] if root else None), documents > 0
 
     def path(self) -> Path_:
-        """The path of the value the next event gives."""
+        """The path of the value the next event gives (at a key: the mapping's)."""
         if not self.stack:
             return ()
         top = self.stack[-1]
-        if isinstance(top.value, list):
-            return (*top.path, str(len(top.value)))
-        return (*top.path, str(top.key))
+        return top.child() or top.path
 
     def expecting_key(self) -> bool:
         top = self.stack[-1] if self.stack else None
         return top is not None and isinstance(top.value, dict) and top.key is _NO_KEY
 
-    def count(self, event: yaml.Event, path: Path_, n: int = 1) -> None:
+    def enter(self, event: yaml.Event, path: Path_, n: int = 1) -> None:
+        """Count ``n`` values at ``path`` (bounded) and note the line of its first."""
         self.nodes += n
         if self.nodes > MAX_NODES:
             raise self.too_many(event, path)
+        self.lines.setdefault(path, event.start_mark.line + 1)
 
     def too_many(self, event: yaml.Event, path: Path_) -> ConfigError:
         return self.error(
@@ -224,8 +217,7 @@ class _Builder:
             raise self.error(event, (), f"nesting is deeper than {MAX_DEPTH} levels")
         tag = event.tag
         self.check_tag(event, path, (_MAP if mapping else _SEQ) if tag in (None, "!") else tag)
-        self.count(event, path)
-        self.lines.setdefault(path, event.start_mark.line + 1)
+        self.enter(event, path)
         self.stack.append(_Open({} if mapping else [], path, event.anchor, self.nodes))
 
     def scalar(self, event: yaml.ScalarEvent, tag: str, root: list) -> None:
@@ -245,8 +237,7 @@ class _Builder:
             return
         path = self.path()
         self.check_tag(event, path, tag)
-        self.count(event, path)
-        self.lines.setdefault(path, event.start_mark.line + 1)
+        self.enter(event, path)
         built = value if tag == _STR else self.construct(tag, value)
         if isinstance(built, int) and not isinstance(built, bool) and abs(built) > MAX_INT:
             raise self.error(event, path, f"the number {value[:20]}... is too large")
@@ -287,8 +278,7 @@ class _Builder:
         path = self.path()
         if len(path) + anchored.depth > MAX_DEPTH:
             raise self.error(event, path, f"nesting is deeper than {MAX_DEPTH} levels")
-        self.count(event, path, max(anchored.nodes, 1))
-        self.lines.setdefault(path, event.start_mark.line + 1)
+        self.enter(event, path, max(anchored.nodes, 1))
         self.place(anchored.value, root, anchored.depth)
 
     def place(self, value: object, root: list, depth: int = 0) -> None:
