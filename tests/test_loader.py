@@ -166,3 +166,28 @@ def test_a_misspelt_required_key_is_one_error_with_its_suggestion(tmp_path: Path
     assert len(lines) == 1  # not also "stiffness: missing required value"
     assert "typo.yaml:6: network.couplings.0.stifness: unknown key 'stifness'" in lines[0]
     assert "did you mean 'stiffness'?" in lines[0]
+
+
+@pytest.mark.parametrize("name", ["paper", "rwd_propshaft", "six_speed", "two_gear_network"])
+def test_the_network_kept_from_the_load_is_the_one_a_fresh_build_gives(name: str) -> None:
+    import dataclasses
+
+    loaded = load(ROOT / "configs" / f"{name}.yaml")
+    assert loaded.compiled is not None
+    fresh = dataclasses.replace(loaded, compiled=None)
+    for dmf in (False, True) if loaded.config.dmf is not None else (False,):
+        assert loaded.network(dmf=dmf) == fresh.network(dmf=dmf)
+
+
+def test_a_changed_config_is_compiled_anew() -> None:
+    """A study replaces the config of a LoadedConfig: the network kept from the load is not
+    reused for it (it would silently hold the old values)."""
+    import dataclasses
+
+    from drivetrain_cli.config.paths import with_values
+
+    loaded = load(ROOT / "configs" / "rwd_propshaft.yaml")
+    field = "network.couplings.crankshaft.stiffness"
+    changed = dataclasses.replace(loaded, config=with_values(loaded.config, {field: 6.0e5}))
+    stiffness = {c.name: getattr(c, "stiffness", None) for c in changed.network().couplings}
+    assert stiffness["crankshaft"] == 6.0e5

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from pydantic import TypeAdapter, ValidationError
@@ -11,7 +11,7 @@ from pydantic import TypeAdapter, ValidationError
 from ..errors import ConfigError, ConfigErrors, ConfigWarning
 from ..model import Network
 from ..model.network import tagged
-from .build import build_network
+from .build import build_network, finish_network
 from .checks import Check
 from .loader import parse_yaml, read_text, validate
 from .plausible import plausibility
@@ -40,6 +40,11 @@ class LoadedConfig:
     config: DrivetrainConfig
     lines: dict[tuple[str, ...], int]
     warnings: tuple[ConfigWarning, ...] = ()
+    # the network the load compiled from ``config`` (its driveline section as written), kept
+    # so that network() need not compile it again; used only while ``config`` is that config
+    compiled: tuple[DrivetrainConfig, Network] | None = field(
+        default=None, repr=False, compare=False
+    )
 
     def network(self, *, dmf: bool = False, engaged: str | int | None = None) -> Network:
         """The driveline as a network; ``engaged`` overrides the config's gear (``2``, ``'2'``,
@@ -64,7 +69,10 @@ class LoadedConfig:
                     file=self.path,
                 )
         name = self.name if engaged is None else tagged(self.name, f"gear {engaged}")
+        compiled = self.compiled
         try:
+            if engaged is None and compiled is not None and compiled[0] is config:
+                return finish_network(config, compiled[1], dmf=dmf)
             return build_network(config, name, dmf=dmf)
         except ConfigError as exc:
             if engaged is not None and exc.field in ("transmission.engaged", "network.engaged"):
@@ -136,7 +144,8 @@ def _loaded(data: object, lines: dict, file: str, stem: str) -> LoadedConfig:
     located = tuple(_locate(w, file, lines) for w in found_warnings)
     for w in located:
         warnings.warn(w, stacklevel=2)
-    return LoadedConfig(file, name, config, lines, located)  # type: ignore[arg-type]
+    compiled = None if found.network is None else (config, found.network)
+    return LoadedConfig(file, name, config, lines, located, compiled)  # type: ignore[arg-type]
 
 
 def _valid_sections(data: object, problems: list[ConfigError]) -> Sections:
