@@ -68,7 +68,7 @@ class StudiesMixin:
         orders : engine orders [per rev] (default: 1, firing, 2x firing and the harmonics').
         rpm : (lo, hi) [rpm] (default 0 to the engine's maximum).
         """
-        from .cli.campbell import campbell_result
+        from .studies.campbell import campbell_result
 
         return campbell_result(self.loaded, self.modes(), list(orders) if orders else None, rpm)
 
@@ -84,8 +84,8 @@ class StudiesMixin:
         order : engine order [per rev] (default the firing order). rpm : (lo, hi) [rpm]
         (default idle to maximum speed). compare_dmf : the SMF and the DMF variant side by side.
         """
-        from .cli.orders import order_result
-        from .cli.views import engine_or_default
+        from .studies.engine import engine_or_default
+        from .studies.orders import order_result
 
         if compare_dmf and self.settings.dmf:
             raise DrivetrainError(
@@ -114,7 +114,7 @@ class StudiesMixin:
         : second stage (default '30:70,20:80,10:90'). measured : clutch-mode frequency [Hz] to
         match (default transmission.clutch.measured_hz).
         """
-        from .cli.sweep import DEFAULT_SHARES, clutch_sweep_result
+        from .studies.clutch import DEFAULT_SHARES, clutch_sweep_result
 
         loaded = self._config_for("clutch_sweep")
         return clutch_sweep_result(
@@ -137,7 +137,7 @@ class StudiesMixin:
         amplitude : (lo, hi) or (lo, hi, n) 0-peak clutch angles [rad], a log grid (n = 60).
         mean_torque : mean clutch torque [N·m]. measured : clutch-mode frequency [Hz].
         """
-        from .cli.clutch_amplitude import amplitude_result, measured_frequency
+        from .studies.clutch import amplitude_result, measured_frequency
 
         loaded = self._config_for("clutch_amplitude")
         if self.settings.dmf:
@@ -157,13 +157,14 @@ class StudiesMixin:
 
     def check(self) -> CheckReport:
         """Every check of the config's ``checks:`` section (``drivetrain check``)."""
+        # the one import from the CLI: check_report moves out of cli/runner.py later
         from .cli.runner import check_report
 
         return check_report(self._config_for("check"))
 
     def gears(self, n_modes: int = 4) -> GearTable:
         """The modes of every gear, forward, R and N (``drivetrain gears``)."""
-        from .cli.gears import gear_table
+        from .studies.gears import gear_table
 
         return gear_table(
             self._config_for("gears"),
@@ -184,7 +185,7 @@ class StudiesMixin:
 
         sets : {path: (lo, hi, n)} in SI, or 'PATH=LO:HI:N' texts (units allowed), one or two.
         """
-        from .cli.study import parameter_sweep
+        from .studies.sweep import parameter_sweep
 
         texts = (
             [f"{path}={lo!r}:{hi!r}:{int(n)}" for path, (lo, hi, n) in sets.items()]
@@ -203,13 +204,13 @@ class StudiesMixin:
 
     def sensitivity(self, n_modes: int | None = None) -> Elasticities:
         """Elasticities of the natural frequencies to every spring and inertia."""
-        from .cli.sensitivity import elasticities_of
+        from .studies.sensitivity import elasticities_of
 
         return elasticities_of(self.network, self.system, bool(self.settings.reduced), n_modes)
 
     def tolerance(self, samples: int = 10_000, seed: int = 0) -> ToleranceStudy:
         """Monte Carlo spread of the natural frequencies under the config's ``tolerances:``."""
-        from .cli.tolerance import tolerance_study
+        from .studies.tolerance import tolerance_study
 
         return tolerance_study(
             self._config_for("tolerance"),
@@ -223,9 +224,8 @@ class StudiesMixin:
     def compare(self, other: StudiesMixin) -> DesignCompare:
         """This design (A) against ``other`` (B): modes paired by MAC, shifts, mobilities on
         this design's frequency grid, critical speeds with this design's firing order."""
-        from .cli.compare import design_compare
-        from .cli.engine import firing
-        from .cli.views import engine_or_default
+        from .studies.compare import design_compare
+        from .studies.engine import engine_or_default, firing
 
         engine, _ = engine_or_default(self.loaded)
         return design_compare(
@@ -252,14 +252,14 @@ class StudiesMixin:
         duration : simulated time [s] (default simulate.duration). compare_dmf : SMF and DMF.
         """
         from .analysis.time.simulation import SimulationPair
-        from .cli.simulate import (
+        from .config.simulate import Simulate
+        from .studies.simulate import (
             check_duration,
             parse_speeds,
             pick_scenario,
             simulation_of,
             time_model,
         )
-        from .config.simulate import Simulate
 
         loaded = self._config_for("simulate")
         spec = loaded.config.simulate or Simulate()

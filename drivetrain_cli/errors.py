@@ -92,3 +92,15 @@ class ConfigWarning(UserWarning):
 
 class ModelError(DrivetrainError):
     """A model (network, system) cannot be built or analysed as asked."""
+
+
+class OptionError(DrivetrainError):
+    """An option of a command (or the argument of a study that stands for it) has a value it
+    cannot take; the message names both.
+
+    option : the option's name (``--fmin``), the ``field`` of the ``--json`` error document.
+    """
+
+    def __init__(self, message: str, *, option: str | None = None) -> None:
+        super().__init__(message)
+        self.option = option

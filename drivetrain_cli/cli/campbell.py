@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from ..config import LoadedConfig
+from ..studies.campbell import campbell_result
+from ..studies.engine import check_order, engine_of
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -23,11 +25,10 @@ from .common import (
     prepare,
     variant_tags,
 )
-from .engine import RpmOpt, check_order, default_orders, engine_of, firing, parse_rpm
-from .views import engine_or_default, results_run
+from .engine import RpmOpt, parse_rpm
+from .views import results_run
 
 if TYPE_CHECKING:
-    from ..analysis.orders import CampbellDiagram
     from ..model import System
 
 OrdersOpt = Annotated[
@@ -81,31 +82,6 @@ def campbell(
         run = campbell_run(loaded, system, chosen, span, plots=not no_plots)
         folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
-
-
-def campbell_result(
-    loaded: LoadedConfig | None,
-    modal: Any,
-    orders: list[float] | None = None,
-    rpm_range: tuple[float, float] | None = None,
-) -> CampbellDiagram:
-    """Critical speeds N = 60·f_n/order of every elastic mode of ``modal`` inside ``rpm_range``
-    [rpm] (default 0 to the engine's maximum), for ``orders`` (default :func:`default_orders`)."""
-    from ..analysis.orders import campbell as diagram
-    from ..config.network_staged import pendulum_absorbers
-
-    engine, note = engine_or_default(loaded)
-    return diagram(
-        modal,
-        orders or default_orders(engine),
-        rpm_range or (0.0, engine.max_rpm),
-        idle_rpm=engine.idle_rpm,
-        max_rpm=engine.max_rpm,
-        firing=firing(engine),
-        operating_rpm=tuple(engine.operating_rpm),
-        engine=note,
-        absorbers=pendulum_absorbers(loaded.config.network) if loaded is not None else (),
-    )
 
 
 def campbell_run(

@@ -10,28 +10,22 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import numpy as np
-
 from ..config import LoadedConfig, load
-from ..errors import ConfigError
 from ..report.export import csv_bytes
+from ..studies.clutch import amplitude_result, clutch_curve_of, measured_frequency
 from .common import (
     OptionError,
     Run,
-    damping_model,
     finish,
     output_folder,
     parse_span,
     rich_console,
-    solver,
     variant_tags,
 )
-from .engine import engine_of, firing, torque_harmonic
 from .views import results_run
 
 if TYPE_CHECKING:
-    from ..analysis.clutch_results import ClutchAmplitude
-    from ..model import System
+    pass
 
 MIN_AMPLITUDE, MAX_AMPLITUDE = math.radians(1e-6), 2.0 * math.pi  # 0-peak clutch angles [rad]
 MAX_AMPLITUDES = 10_000  # amplitudes of a sweep (two modal solutions each)
@@ -95,81 +89,6 @@ def clutch_amplitude(
     finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
-def measured_frequency(loaded: LoadedConfig, measured: float | None) -> float | None:
-    """The clutch-mode frequency to compare with [Hz]: ``measured`` (the option), else the
-    config's ``transmission.clutch.measured_hz``, else None (nothing was measured)."""
-    if measured is not None:
-        return measured
-    tm = loaded.config.transmission
-    return None if tm is None else tm.clutch.measured_hz
-
-
-def clutch_curve_of(
-    loaded: LoadedConfig,
-    clutch: str | None = None,
-    *,
-    dmf: bool = False,
-    engaged: str | None = None,
-):
-    """The multi-stage clutch (paper Fig 9) as a :class:`ClutchCurve`: the staged spring
-    ``clutch`` (a coupling name, default the ``clutch`` role) of a network, else the template's
-    transmission.clutch.stages."""
-    from ..model.clutch import ClutchCurve
-
-    tm = loaded.config.transmission
-    if clutch is not None or tm is None:
-        from ..errors import ModelError
-        from ..model.variants import staged_curve
-
-        try:
-            return staged_curve(loaded.network(dmf=dmf, engaged=engaged), clutch)
-        except ModelError as exc:
-            if clutch is not None:
-                raise OptionError(f"--clutch: {exc}") from None
-            raise loaded.locate(
-                ConfigError(
-                    "clutch-sweep needs the clutch's stages (it needs a multi-stage clutch: a "
-                    f"'type: staged' coupling as the clutch role, or --clutch NAME): {exc}",
-                    field="network.roles.clutch",
-                )
-            ) from None
-    if tm.clutch.stages is None:
-        raise loaded.locate(
-            ConfigError(
-                "the amplitude sweep needs a multi-stage clutch: transmission.clutch.stages",
-                field="transmission.clutch",
-            )
-        )
-    stages = tm.clutch.stages
-    return ClutchCurve(
-        np.array([s.stiffness for s in stages]),
-        np.array([s.end_angle for s in stages[:-1]]),
-        tuple(s.label for s in stages),
-    )
-
-
-def clutch_system_factory(
-    loaded: LoadedConfig,
-    engaged: str | None,
-    reduced: bool,
-    name: str | None = None,
-    dmf: bool = False,
-):
-    """k [N·m/rad] → the model with that clutch stiffness; and the clutch's two DOF names.
-    ``name`` picks the staged spring (default: the ``clutch`` role)."""
-    from ..model.variants import clutch_of, with_coupling_stiffness
-
-    network = loaded.network(engaged=engaged, dmf=dmf)
-    clutch = clutch_of(network, name)  # the clutch role, or the coupling named
-    ends = (clutch.a, clutch.b)
-    solve = solver(loaded, reduced)
-
-    def system_for(k: float) -> System:
-        return solve(with_coupling_stiffness(network, clutch.name, k))
-
-    return system_for, ends
-
-
 def clutch_amplitude_run(
     loaded: LoadedConfig,
     grid: tuple[float, float, int],
@@ -194,57 +113,3 @@ def clutch_amplitude_run(
     if result.fixed:
         run.outputs.add("clutch_fixed_points.csv", csv_bytes(result.fixed_columns()))
     return run
-
-
-def amplitude_result(
-    loaded: LoadedConfig,
-    grid: tuple[float, float, int],
-    mean_torque: float,
-    reduced: bool = False,
-    engaged: str | None = None,
-    measured: float | None = None,
-    clutch: str | None = None,
-    dmf: bool = False,
-) -> ClutchAmplitude:
-    """The amplitude sweep on the log grid ``grid`` = (lo, hi, n) [rad] at ``mean_torque``
-    [N·m], and the self-consistent amplitudes at the first operating point; ``clutch`` names
-    the staged spring (default: the ``clutch`` role)."""
-    from ..analysis.clutch import amplitude_sweep, self_consistent_amplitude, spring_mode
-    from ..analysis.clutch_results import clutch_amplitude_result
-
-    curve = clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged)
-    system_for, ends = clutch_system_factory(loaded, engaged, reduced, clutch, dmf)
-    selector = spring_mode(loaded.network(engaged=engaged, dmf=dmf), clutch)
-    A = np.geomspace(grid[0], grid[1], grid[2])
-    sweep = amplitude_sweep(curve, mean_torque, A, system_for, selector)
-    engine, _ = engine_of(loaded)
-    fo = firing(engine)
-    harmonic = torque_harmonic(engine, fo)
-    operating = engine.operating_rpm[0] if engine.operating_rpm else None
-    fixed: tuple = ()
-    point_note = ""
-    if operating is None or not harmonic.given:
-        point_note = (
-            f"no torque harmonic for the firing engine order {fo:g} in engine.harmonics: "
-            "no self-consistent amplitude"
-        )
-    else:
-        torque = float(harmonic.at(operating))
-        f_exc = fo * operating / 60.0
-        excitation = system_for(float(curve.stiffness[-1])).roles.get("engine", ends[0])
-        fixed = self_consistent_amplitude(
-            curve,
-            mean_torque,
-            torque,
-            f_exc,
-            system_for,
-            ends,
-            excitation,
-            damping_model(loaded, None),
-            selector=selector,
-        )
-        point_note = (
-            f"operating point {operating:g} rpm: order {fo:g} at {f_exc:g} Hz, "
-            f"{torque:g} N·m 0-peak at {excitation}"
-        )
-    return clutch_amplitude_result(loaded.name, reduced, sweep, measured, fixed, point_note)

@@ -17,9 +17,12 @@ import typer
 
 from ..api import Driveline, config_damping, solve_network
 from ..config import LoadedConfig
-from ..errors import ConfigError, ConfigErrors, DrivetrainError
+from ..errors import ConfigError, ConfigErrors, DrivetrainError, OptionError
 from ..model import Network, System
 from ..report.export import Outputs, csv_bytes, figure_bytes, json_text, npz_bytes
+from ..studies.solver import solver as solver  # re-exported: the commands' import of it
+from ..studies.spans import check_points
+from ..studies.spans import parse_span as parse_span  # re-exported: the commands' import of it
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -45,18 +48,6 @@ FmaxOpt = Annotated[float | None, typer.Option("--fmax", help="band: highest fre
 PointsOpt = Annotated[int | None, typer.Option("--points", help="frequencies in the band")]
 
 MIN_HZ, MAX_HZ = 1e-6, 1e6  # frequencies an option may name [Hz]; beyond, ω² under/overflows
-MAX_POINTS = 100_000  # points of a frequency or speed grid
-
-
-class OptionError(DrivetrainError):
-    """A command-line option has a value it cannot take; the message names both.
-
-    option : the option's name (``--fmin``), the ``field`` of the ``--json`` error document.
-    """
-
-    def __init__(self, message: str, *, option: str | None = None) -> None:
-        super().__init__(message)
-        self.option = option
 
 
 def check_hz(value: float, option: str) -> float:
@@ -65,15 +56,6 @@ def check_hz(value: float, option: str) -> float:
         raise OptionError(
             f"{option} must be a frequency between {MIN_HZ:g} and {MAX_HZ:g} Hz, got {value:g}",
             option=option,
-        )
-    return value
-
-
-def check_points(value: int, option: str = "--points") -> int:
-    """``value`` if it is a grid size from 2 to :data:`MAX_POINTS`."""
-    if not 2 <= value <= MAX_POINTS:
-        raise OptionError(
-            f"{option} must be a whole number from 2 to {MAX_POINTS}, got {value}", option=option
         )
     return value
 
@@ -102,12 +84,6 @@ def variant_system(
 ) -> System:
     """The assembled system of one model variant; model errors point at the config file."""
     return Driveline(loaded).variant(engaged=engaged, dmf=dmf, reduced=reduced).system
-
-
-def solver(loaded: LoadedConfig, reduced: bool) -> Callable[[Network], System]:
-    """Network → System: assembly, or the default reduction (paper Eqs 20-28) for ``--reduced``;
-    a model error becomes a ConfigError at the config's field (:func:`~..api.solve_network`)."""
-    return lambda network: solve_network(loaded, network, reduced)
 
 
 def reduced_system(loaded: LoadedConfig, network: Network) -> System:
@@ -153,43 +129,6 @@ def frf_grid(
             f"{'' if fmax is not None else ' (frf.fmax)'}; set --fmin and --fmax"
         )
     return frequency_grid(lo, hi, n, log or spec.log)
-
-
-def parse_span(
-    text: str, option: str, unit: str | None = None, max_n: int | None = None
-) -> tuple[float, float, int | None]:
-    """'LO:HI', or 'LO:HI:N' when ``max_n`` is given → (lo, hi, n); with ``unit`` (a dimension)
-    values may carry units. Checks 0 <= LO < HI, both finite, and 2 <= N <= ``max_n``."""
-    from ..units import UnitError, parse_quantity
-
-    parts = text.split(":")
-    form = "LO:HI or LO:HI:N" if max_n else "LO:HI"
-    if len(parts) not in ((2, 3) if max_n else (2,)):
-        raise OptionError(f"{option} must be {form}, got {text!r}", option=option)
-    values = []
-    for part in parts[:2]:
-        try:
-            values.append(parse_quantity(part, unit) if unit else float(part))
-        except UnitError as exc:
-            raise OptionError(f"{option} {text!r}: {exc}", option=option) from None
-        except ValueError:
-            raise OptionError(
-                f"{option} {text!r}: {part.strip()!r} is not a number", option=option
-            ) from None
-    lo, hi = values
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi):
-        raise OptionError(f"{option} needs finite values 0 <= LO < HI, got {text!r}", option=option)
-    n = None
-    if len(parts) == 3:
-        try:
-            n = int(parts[2])
-        except ValueError:
-            raise OptionError(
-                f"{option} {text!r}: N must be a whole number", option=option
-            ) from None
-        if not 2 <= n <= (max_n or 0):
-            raise OptionError(f"{option} {text!r}: N must be from 2 to {max_n}", option=option)
-    return lo, hi, n
 
 
 def variant_tags(engaged: str | None, dmf: bool, reduced: bool = False) -> tuple[str, ...]:

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
-import numpy as np
 import typer
 
 from ..config import load
+from ..studies.compare import design_compare
+from ..studies.engine import engine_of, firing
 from .common import (
     DmfOpt,
     EngagedOpt,
@@ -26,47 +27,12 @@ from .common import (
     safe_name,
     variant_system,
 )
-from .engine import engine_of, firing
 from .views import results_run
 
 if TYPE_CHECKING:
-    from ..analysis.pairing import DesignCompare
+    pass
 
 DesignArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
-MAX_FRF_DOFS = 4
-
-
-def design_compare(
-    names: tuple[str, str],
-    modal: tuple[Any, Any],
-    damping: tuple[Any, Any],
-    firing_order: float,
-    grid: np.ndarray,
-) -> DesignCompare:
-    """Designs A and B (solved alike) paired by MAC, with mobility overlays on ``grid`` [Hz]."""
-    from ..analysis import frequency_response
-    from ..analysis.pairing import DesignCompare, compare_designs
-
-    result = compare_designs(*modal)
-    if names[0] == names[1]:
-        names = (f"{names[0]} (A)", f"{names[1]} (B)")
-    shown = tuple(result.shared[:MAX_FRF_DOFS])
-    mobility = np.zeros((2, len(shown), grid.size))
-    for side, (m, d) in enumerate(zip(modal, damping, strict=True)):
-        excite = m.system.roles.get("engine") or m.system.dofs[0]
-        frf = frequency_response(m, grid, excite, d)
-        for j, dof in enumerate(shown):
-            mobility[side, j] = abs(frf.response(frf.mobility, dof))
-    return DesignCompare(
-        names,
-        result,
-        (np.asarray(modal[0].frequencies_hz), np.asarray(modal[1].frequencies_hz)),
-        (tuple(modal[0].descriptions), tuple(modal[1].descriptions)),
-        firing_order,
-        np.asarray(grid, dtype=float),
-        shown,
-        mobility,
-    )
 
 
 def compare_run(

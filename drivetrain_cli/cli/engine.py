@@ -2,25 +2,22 @@
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from ..config import LoadedConfig
-from ..config.schema import Engine
-from ..errors import ConfigError
+from ..studies.engine import MAX_RPM
+from ..studies.engine import engine_of as engine_of  # re-exported for the commands
+from ..studies.engine import firing_hz as firing_hz  # re-exported for the commands
 from .common import OptionError, parse_span
 
 if TYPE_CHECKING:
-    from ..analysis.orders import TorqueHarmonic
+    pass
 
 RpmOpt = Annotated[
     str | None,
     typer.Option("--rpm", help="speed range LO:HI in rpm (campbell: 0:max, orders: idle:max)"),
 ]
-MAX_RPM = 100_000.0  # highest speed --rpm may name [rpm]
-MAX_ORDER = 1000.0  # highest engine order --order/--orders may name [per rev]
 
 
 def parse_rpm(text: str, positive: bool = False) -> tuple[float, float]:
@@ -31,67 +28,3 @@ def parse_rpm(text: str, positive: bool = False) -> tuple[float, float]:
     if positive and lo <= 0.0:
         raise OptionError(f"--rpm {text!r}: a forced response needs LO > 0 rpm", option="--rpm")
     return lo, hi
-
-
-def check_order(value: float, option: str) -> float:
-    """``value`` if it is an engine order in (0, :data:`MAX_ORDER`] [per rev]."""
-    if not (math.isfinite(value) and 0.0 < value <= MAX_ORDER):
-        raise OptionError(
-            f"{option} must be an engine order > 0 and at most {MAX_ORDER:g}, got {value:g}",
-            option=option,
-        )
-    return value
-
-
-def engine_of(loaded: LoadedConfig) -> tuple[Engine, str]:
-    """The config's engine, or the schema's default one, and a note saying which."""
-    if loaded.config.engine is not None:
-        e = loaded.config.engine
-        return e, f"{e.cylinders}-cylinder {e.strokes}-stroke engine"
-    return Engine(), "no 'engine:' section: assuming a 4-cylinder four-stroke, 800-6000 rpm"
-
-
-def firing(engine: Engine) -> float:
-    """The engine's firing order [per rev]: cylinders/2 (four-stroke) or cylinders (two-stroke)."""
-    from ..analysis.orders import firing_order
-
-    return firing_order(engine.cylinders, engine.strokes)
-
-
-def firing_hz(loaded: LoadedConfig) -> float:
-    """Firing frequency [Hz] at the config's first operating speed (paper Sec 3.1)."""
-    from ..analysis.orders import firing_order, order_frequency
-
-    engine = loaded.config.engine
-    if engine is None or not engine.operating_rpm:
-        raise ConfigError(
-            "no 'engine:' section with operating_rpm to take the firing frequency from; "
-            "give --at HZ",
-            file=loaded.path,
-            field="engine",
-        )
-    order = firing_order(engine.cylinders, engine.strokes)
-    return float(order_frequency(order, engine.operating_rpm[0]))
-
-
-def default_orders(engine: Engine) -> list[float]:
-    """Order 1 (unbalance, cylinder-to-cylinder scatter), the firing order and twice it, plus
-    every order the config gives a torque harmonic for."""
-    fo = firing(engine)
-    return sorted({1.0, fo, 2.0 * fo, *(h.order for h in engine.harmonics)})
-
-
-def torque_harmonic(engine: Engine, order: float) -> TorqueHarmonic:
-    """The config's 0-peak torque of ``order`` [N·m], or a unit 1 N·m marked as not given."""
-    import numpy as np
-
-    from ..analysis.orders import TorqueHarmonic
-
-    for h in engine.harmonics:
-        if math.isclose(h.order, order, rel_tol=1e-9):
-            if h.table is not None:
-                rows = np.array(h.table, dtype=float)
-                return TorqueHarmonic(order, rows[:, 0], rows[:, 1])
-            assert h.amplitude is not None
-            return TorqueHarmonic.constant(order, h.amplitude)
-    return TorqueHarmonic.constant(order, 1.0, given=False)

@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
-import numpy as np
 import typer
 
 from ..config import LoadedConfig, load
-from ..config.schema import Engine
-from ..errors import ConfigError
 from ..report.export import csv_bytes
+from ..studies.engine import engine_of
+from ..studies.orders import order_result
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -22,7 +21,6 @@ from .common import (
     ReducedOpt,
     Run,
     check_points,
-    damping_model,
     finish,
     guarded,
     output_folder,
@@ -30,12 +28,10 @@ from .common import (
     rich_console,
     variant_tags,
 )
-from .engine import RpmOpt, check_order, engine_of, firing, parse_rpm, torque_harmonic
-from .views import engine_or_default, results_run
+from .engine import RpmOpt, parse_rpm
+from .views import results_run
 
 if TYPE_CHECKING:
-    from ..analysis.order_rattle import OrderRattle
-    from ..analysis.orders import OrderResponse, TorqueHarmonic
     from ..model import System
 
 
@@ -77,129 +73,6 @@ def orders(
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
-def rattle_dofs(loaded: LoadedConfig | None, system: System) -> tuple[str, str]:
-    """Engine and gearbox DOFs of the ratio criterion: ``rattle:`` or the model's roles."""
-    spec = loaded.config.rattle if loaded is not None else None
-    chosen = {}
-    for role in ("engine", "gearbox"):
-        name = getattr(spec, role) if spec is not None else None
-        field = f"rattle.{role}"
-        if name is None:
-            name = system.roles.get(role)
-            field = f"network.roles.{role}"
-        if not name:
-            raise _located(
-                loaded, ConfigError(f"no {role} DOF for the rattle criterion; set rattle.{role}")
-            )
-        if name not in system.dofs:
-            raise _located(
-                loaded,
-                ConfigError(
-                    f"{name!r} is not a DOF of {system.name}; DOFs: {', '.join(system.dofs)}",
-                    field=field,
-                ),
-            )
-        chosen[role] = name
-    return chosen["engine"], chosen["gearbox"]
-
-
-def _located(loaded: LoadedConfig | None, error: ConfigError) -> ConfigError:
-    return loaded.locate(error) if loaded is not None else error
-
-
-def _one_variant(
-    loaded: LoadedConfig | None,
-    modal: Any,
-    damping: Any,
-    harmonic: TorqueHarmonic,
-    rpm_range: tuple[float, float],
-    points: int,
-) -> tuple[OrderResponse, Any, tuple, list[str]]:
-    from ..analysis.orders import OrderProblem, order_response
-    from ..analysis.rattle import drag_rattle, ratio_rattle
-    from ..config.network_staged import pendulum_absorbers
-
-    system = modal.system
-    excitation = system.roles.get("engine") or system.dofs[0]
-    pendulums = pendulum_absorbers(loaded.config.network) if loaded is not None else ()
-    problem = OrderProblem(modal, harmonic, excitation, damping, pendulums)
-    response = order_response(problem, np.linspace(*rpm_range, points))
-    engine, gearbox = rattle_dofs(loaded, system)
-    ratio = ratio_rattle(response, engine, gearbox)
-    notes: list[str] = []
-    rattle = loaded.config.rattle if loaded is not None else None
-    drags = rattle.drag_torques if rattle else {}
-    usable = {g: t for g, t in drags.items() if g in system.dofs}
-    skipped = [g for g in drags if g not in system.dofs]
-    if skipped:
-        notes.append(f"drag torques of {', '.join(skipped)} skipped: not DOFs of {system.name}")
-    drag: tuple = ()
-    if not drags:
-        notes.append("no drag torques in 'rattle:': acceleration-ratio criterion only")
-    elif not harmonic.given:
-        notes.append(
-            "the drag-torque criterion needs the order's torque amplitude (engine.harmonics); "
-            "acceleration-ratio criterion only"
-        )
-    elif usable:
-        drag = drag_rattle(response, usable)
-    return response, ratio, drag, notes
-
-
-def order_result(
-    loaded: LoadedConfig | None,
-    modals: list[Any],
-    dmf_flags: list[bool],
-    order: float | None,
-    rpm_range: tuple[float, float],
-    points: int = 400,
-    damping: Any = None,
-) -> OrderRattle:
-    """Accelerations, rattle ranges and drag-torque margins for one order, per model variant
-    (one solved ``modal`` each); ``damping`` defaults to the config's."""
-    from ..analysis.order_rattle import OrderRattle, order_variant
-
-    engine, note = engine_or_default(loaded)
-    order = check_order(order, "--order") if order is not None else firing(engine)
-    harmonic = torque_harmonic(engine, order)
-    torque_note = (
-        f"order {order:g} torque from engine.harmonics"
-        if harmonic.given
-        else f"no engine.harmonics entry for order {order:g}: unit torque 1 N·m (0-peak)"
-    )
-    notes = held_flat(harmonic, rpm_range)
-    inside, outside = operating_points(engine, rpm_range)
-    if outside:
-        notes.append(
-            f"operating points outside {rpm_range[0]:g}-{rpm_range[1]:g} rpm, not shown: "
-            f"{', '.join(f'{r:g}' for r in outside)} rpm"
-        )
-    if damping is None:
-        from ..analysis.orders import DEFAULT_DAMPING
-
-        damping = damping_model(loaded, None) if loaded is not None else DEFAULT_DAMPING
-    variants = []
-    for modal, dmf in zip(modals, dmf_flags, strict=True):
-        response, ratio, drag, variant_notes = _one_variant(
-            loaded, modal, damping, harmonic, rpm_range, points
-        )
-        name = "DMF" if dmf else "SMF"
-        variants.append(order_variant(name, response, ratio, drag, inside, variant_notes))
-    system = modals[0].system
-    return OrderRattle(
-        system.name,
-        dict(system.roles),
-        float(order),
-        firing(engine),
-        note,
-        torque_note,
-        engine.idle_rpm,
-        tuple(inside),
-        tuple(notes),
-        tuple(variants),
-    )
-
-
 def orders_run(
     loaded: LoadedConfig,
     systems: list[System],
@@ -238,34 +111,3 @@ def orders_run(
         suffix = f"_{v.name.lower()}" if len(result.variants) > 1 else ""
         run.outputs.add(f"orders{suffix}.csv", csv_bytes(v.columns()))
     return run
-
-
-def held_flat(harmonic: TorqueHarmonic, rpm_range: tuple[float, float]) -> list[str]:
-    """Notes for the parts of ``rpm_range`` [rpm] where a harmonic's torque table is held at
-    its end values (:meth:`TorqueHarmonic.at` extrapolates flat); none for a constant."""
-    if not harmonic.given or harmonic.rpm.size < 2:
-        return []
-    lo, hi = rpm_range
-    first, last = float(harmonic.rpm[0]), float(harmonic.rpm[-1])
-    name = f"engine.harmonics order {harmonic.order:g}"
-    notes = []
-    if lo < first:
-        notes.append(
-            f"{name}: the table starts at {first:g} rpm; below it the torque is held at "
-            f"{harmonic.torque[0]:g} N·m ({lo:g}-{first:g} rpm)"
-        )
-    if hi > last:
-        notes.append(
-            f"{name}: the table ends at {last:g} rpm; above it the torque is held at "
-            f"{harmonic.torque[-1]:g} N·m ({last:g}-{hi:g} rpm)"
-        )
-    return notes
-
-
-def operating_points(
-    engine: Engine, rpm_range: tuple[float, float]
-) -> tuple[list[float], list[float]]:
-    """The engine's operating speeds [rpm] inside ``rpm_range`` (ends included), and outside."""
-    lo, hi = rpm_range
-    inside = [r for r in engine.operating_rpm if lo <= r <= hi]
-    return inside, [r for r in engine.operating_rpm if not lo <= r <= hi]

@@ -13,8 +13,19 @@ import typer
 
 from ..config import LoadedConfig, load
 from ..config.simulate import Scenario, Simulate
-from ..errors import ConfigError
 from ..report.export import Outputs, csv_bytes, figure_bytes
+from ..studies.engine import MAX_RPM, engine_of, firing, torque_harmonic
+from ..studies.mappers import chunk_mapper
+from ..studies.simulate import (
+    check_duration,
+    excitation,
+    impact_law,
+    parse_speeds,
+    pick_scenario,
+    resolve_method,
+    simulation_of,
+    time_model,
+)
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -25,7 +36,6 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
-    check_points,
     damping_model,
     finish,
     guarded,
@@ -34,8 +44,7 @@ from .common import (
     rich_console,
     variant_tags,
 )
-from .engine import MAX_RPM, engine_of, firing, torque_harmonic
-from .study import DaskOpt, chunk_mapper
+from .study import DaskOpt
 from .views import results_run
 
 if TYPE_CHECKING:
@@ -165,208 +174,6 @@ def speed_mapper(jobs: int | None, dask: str | None, runs: int) -> Iterator[Any]
 
     with multiprocessing.get_context("fork").Pool(workers) as pool:
         yield lambda task, items: pool.map(task, items, chunksize=1)
-
-
-def pick_scenario(loaded: LoadedConfig, spec: Simulate, name: str | None) -> tuple[str, Scenario]:
-    """The named scenario, the first of ``simulate.scenarios``, or a plain steady one."""
-    if not spec.scenarios:
-        if name is not None:
-            raise OptionError(
-                f"--scenario {name!r}: the config has no simulate.scenarios; leave --scenario out"
-            )
-        return "steady", Scenario()
-    if name is None:
-        return next(iter(spec.scenarios.items()))
-    if name not in spec.scenarios:
-        raise OptionError(
-            f"--scenario {name!r} is not in simulate.scenarios; candidates: "
-            + ", ".join(spec.scenarios)
-        )
-    return name, spec.scenarios[name]
-
-
-def parse_speeds(
-    text: str | None, loaded: LoadedConfig, scenario: Scenario, points: int
-) -> list[float]:
-    """Speeds [rpm] to run: --rpm R, --rpm LO:HI (``points`` of them), or the scenario's."""
-    engine, _ = engine_of(loaded)
-    if text is None:
-        if scenario.kind == "idle":
-            return [engine.idle_rpm]
-        if scenario.rpm is not None:
-            return [scenario.rpm]
-        if not engine.operating_rpm:
-            raise OptionError("no speed: give --rpm, a scenario rpm or engine.operating_rpm")
-        return [engine.operating_rpm[0]]
-    if ":" in text:
-        lo, hi, _ = parse_span(text, "--rpm")
-        if lo <= 0.0 or hi > MAX_RPM:
-            raise OptionError(f"--rpm {text!r}: need 0 < LO < HI <= {MAX_RPM:g} rpm")
-        return list(np.linspace(lo, hi, check_points(points)))
-    try:
-        value = float(text)
-    except ValueError:
-        raise OptionError(f"--rpm must be R or LO:HI in rpm, got {text!r}") from None
-    if not (math.isfinite(value) and 0.0 < value <= MAX_RPM):
-        raise OptionError(f"--rpm must be a speed > 0 and <= {MAX_RPM:g} rpm, got {text!r}")
-    return [value]
-
-
-def check_duration(value: float, settle: float) -> float:
-    """``--duration`` [s] if it is finite, at most an hour and longer than the settling time."""
-    if not (math.isfinite(value) and settle < value <= 3600.0):
-        raise OptionError(
-            f"--duration must exceed the settling time simulate.settle = {settle:g} s and be at "
-            f"most 3600 s, got {value:g}"
-        )
-    return value
-
-
-def _staged_clutch(network):
-    """The curve of the network's ``clutch`` role if that coupling is a staged spring."""
-    from ..model.clutch import ClutchCurve
-
-    name = network.roles.get("clutch")
-    for c in network.couplings:
-        if c.name == name and isinstance(getattr(c, "curve", None), ClutchCurve):
-            return c.curve
-    return None
-
-
-def time_model(
-    loaded: LoadedConfig,
-    scenario: Scenario,
-    rpm: float,
-    engaged: str | None,
-    dmf: bool,
-    reduced: bool = False,
-) -> tuple[TimeModel, list[str]]:
-    """The time-domain model of the config variant, and notes on what it holds."""
-    from ..analysis.time.model import LINEAR_NOTE, build_time_model
-    from ..model.clutch import ClutchCurve
-    from .common import reduced_system
-
-    spec = loaded.config.simulate or Simulate()
-    network = loaded.network(dmf=dmf, engaged=engaged)
-    notes = [LINEAR_NOTE + " (here the backlash is simulated)"]
-    system = reduced_system(loaded, network) if reduced else None
-    if system is not None:
-        notes.append(f"reduced model: {system.size} DOFs ({', '.join(system.dofs)})")
-    curve = None
-    tm = loaded.config.transmission
-    if tm is not None and tm.clutch.stages is not None and not dmf:
-        stages = tm.clutch.stages
-        curve = ClutchCurve(
-            np.array([s.stiffness for s in stages]),
-            np.array([s.end_angle for s in stages[:-1]]),
-            tuple(s.label for s in stages),
-        )
-        notes.append(f"clutch: the {curve.size}-stage curve of transmission.clutch.stages")
-    elif dmf:
-        notes.append("DMF: its spring and the clutch are linear (dmf.stiffness, clutch_stiffness)")
-    staged = _staged_clutch(network) if tm is None else None
-    preload = spec.clutch_preload
-    friction = None
-    if staged is not None:  # a network's staged clutch carries its own preload and friction
-        curve, preload, friction = staged, staged.preload, staged.friction
-        notes.append(f"clutch: the {curve.size}-stage staged spring {network.roles['clutch']!r}")
-    if spec.clutch_friction is not None:
-        if curve is None or len(spec.clutch_friction) != curve.size:
-            raise loaded.locate(
-                ConfigError(
-                    "simulate.clutch_friction needs one value per clutch stage of "
-                    "transmission.clutch.stages (and no --dmf)",
-                    field="simulate.clutch_friction",
-                )
-            )
-        friction = np.array(spec.clutch_friction)
-    nodes = set(network.names) if system is None else set(system.dofs)
-    drags = loaded.config.rattle.drag_torques if loaded.config.rattle else {}
-    drag = {
-        g: (t * scenario.drag_factor, spec.drag_viscous.get(g, 0.0))
-        for g, t in drags.items()
-        if g in nodes
-    }
-    skipped = [g for g in drags if g not in nodes]
-    if skipped:
-        notes.append(f"drag torques of {', '.join(skipped)} skipped: not in the model")
-    mean_angle = curve.operating_angle(scenario.mean_torque) if curve is not None else 0.0
-    model = build_time_model(
-        network,
-        clutch=network.roles.get("clutch") if curve is not None else None,
-        clutch_curve=curve,
-        clutch_preload=preload,
-        clutch_friction=friction,
-        drag=drag,
-        damping=damping_model(loaded, None),
-        contact_damping=spec.contact_damping,
-        mean_clutch_angle=mean_angle,
-        slip_speed=spec.slip_speed,
-        system=system,
-    )
-    if not model.names_b:
-        notes.append("no gear mesh has a backlash: no rattle metrics (give gears' backlash)")
-    return model, notes
-
-
-def excitation(
-    loaded: LoadedConfig, model: TimeModel, scenario: Scenario, rpm: float, ramp: float = 0.0
-):
-    """The engine torque of ``scenario`` at ``rpm``: mean plus every order harmonic given, the
-    torque table against speed for a ramp, and a tip scenario's step."""
-    from ..analysis.time.integrate import Excitation, TorqueStep
-
-    engine, _ = engine_of(loaded)
-    orders = [h.order for h in engine.harmonics]
-    tables = [torque_harmonic(engine, o) for o in orders]
-    grid = np.unique(np.concatenate([t.rpm for t in tables])) if tables else np.array([rpm])
-    table = np.array([t.at(grid) for t in tables]).reshape(len(orders), grid.size)
-    table = table * scenario.harmonic_scale
-    amps = [float(np.interp(rpm, grid, row)) for row in table]
-    step = None
-    if scenario.kind == "tip":
-        t_off = np.inf if scenario.t_off is None else scenario.t_off
-        step = TorqueStep(scenario.step_torque, scenario.t_on, scenario.rise, t_off, scenario.fall)
-    system = model.system
-    return Excitation(
-        system.roles.get("engine", system.dofs[0]),
-        float(rpm),
-        scenario.mean_torque,
-        np.array(orders, dtype=float),
-        np.array(amps, dtype=float),
-        system.roles.get("vehicle"),
-        ramp,
-        grid,
-        table,
-        step,
-    )
-
-
-def simulation_of(
-    loaded: LoadedConfig,
-    model: TimeModel,
-    spec: Simulate,
-    name: str,
-    scenario: Scenario,
-    speeds: list[float],
-    duration: float,
-    notes: list[str],
-    mapper: Any = None,
-) -> Simulation:
-    """Run ``scenario`` at every speed [rpm] for ``duration`` [s] (through ``mapper``, a process
-    pool or Dask; None runs here) and take the rattle metrics."""
-    from ..analysis.time.simulation import simulation
-    from ..analysis.time.study import rattle_runs
-
-    engine, _ = engine_of(loaded)
-    fo = firing(engine)
-    notes = list(notes)
-    method = resolve_method(spec, notes)
-    exs = [excitation(loaded, model, scenario, rpm) for rpm in speeds]
-    runs = rattle_runs(
-        model, exs, name, fo, duration, spec.settle, method, spec.rtol, mapper, impact_law(spec)
-    )
-    return simulation(model.system.name, notes, spec.settle, runs)
 
 
 def simulate_run(
@@ -540,27 +347,3 @@ def runup_run(
         console.print(table("rattle per speed bin", view))
 
     return Run(outputs, payload, show)
-
-
-def resolve_method(spec: Simulate, notes: list[str]) -> str:
-    """``simulate.method`` with ``auto`` resolved (the compiled kernel if numba is installed)."""
-    from ..analysis.time.integrate import COMPILED
-    from ..analysis.time.kernel import available
-
-    method = spec.method
-    if method == "auto":
-        method = COMPILED if available() else "RK45"
-        if method == "RK45":
-            notes.append("numba is not installed: scipy RK45 (slow; pip install numba)")
-    elif method == COMPILED and not available():
-        raise OptionError("simulate.method DP54-numba needs numba: pip install numba")
-    return method
-
-
-def impact_law(spec: Simulate) -> Any:
-    """The event-driven restitution law if ``simulate.contact_law`` asks for it, else None."""
-    if spec.contact_law != "restitution":
-        return None
-    from ..analysis.time.impact import ImpactLaw
-
-    return ImpactLaw(spec.restitution, spec.capture_speed)

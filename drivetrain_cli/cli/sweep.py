@@ -7,14 +7,15 @@
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from ..config import LoadedConfig, load
-from ..errors import ConfigError
-from .clutch_amplitude import clutch_amplitude, measured_frequency
+from ..studies.clutch import DEFAULT_SHARES, clutch_sweep_result
+from ..studies.clutch import clutch_stages as clutch_stages  # re-exported for reproduce
+from ..studies.clutch import sweep_results as sweep_results  # re-exported for reproduce
+from .clutch_amplitude import clutch_amplitude
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -29,103 +30,12 @@ from .common import (
     finish,
     guarded,
     output_folder,
-    reduced_system,
     variant_tags,
 )
 from .views import results_run
 
 if TYPE_CHECKING:
-    from ..analysis.sweep import ClutchSweep, Stage
-    from ..model import Network
-
-DEFAULT_SHARES = "30:70,20:80,10:90"
-
-
-def clutch_stages(
-    loaded: LoadedConfig,
-    names: tuple[str, str] | None,
-    clutch: str | None = None,
-    *,
-    dmf: bool = False,
-    engaged: str | None = None,
-) -> tuple[Stage, Stage]:
-    """The two stages to combine: ``names`` from transmission.clutch.stages, or from the staged
-    spring ``clutch`` of a network (default: the ``clutch`` role); default the last two."""
-    from ..analysis.sweep import Stage
-
-    tm = loaded.config.transmission
-    stages = tm.clutch.stages if tm is not None and clutch is None else None
-    if not stages and (clutch is not None or tm is None):
-        from .clutch_amplitude import clutch_curve_of
-
-        curve = clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged)
-        if curve.size < 2:
-            raise OptionError(
-                f"the staged spring has one stage ({curve.labels[0]}); nothing to sweep"
-            )
-        stages = [
-            Stage(lab, float(k)) for lab, k in zip(curve.labels, curve.stiffness, strict=True)
-        ]
-    if not stages:
-        raise ConfigError(
-            "clutch-sweep needs the clutch's stages (transmission.clutch.stages)",
-            file=loaded.path,
-            field="transmission.clutch.stages",
-        )
-    by_label = {s.label: s for s in stages}
-    chosen = names or (stages[-2].label, stages[-1].label)
-    if chosen[0] == chosen[1]:
-        raise OptionError(
-            f"--stages names stage {chosen[0]!r} twice; give two different stages of "
-            f"{', '.join(by_label)}"
-        )
-    for name in chosen:
-        if name not in by_label:
-            raise ConfigError(
-                f"no clutch stage {name!r}; stages: {', '.join(by_label)}",
-                file=loaded.path,
-                field="transmission.clutch.stages",
-            )
-    a, b = (Stage(n, by_label[n].stiffness) for n in chosen)
-    return a, b
-
-
-def parse_shares(text: str, first: Stage, second: Stage) -> tuple[list[float], list[str]]:
-    """'30:70,20:80' -> shares in the softer stage and labels; numbers go with first:second."""
-    shares, labels = [], []
-    for item in filter(None, (t.strip() for t in text.split(","))):
-        try:
-            a, b = (float(v) for v in item.split(":"))
-        except ValueError:
-            raise OptionError(
-                f"--shares item {item!r} is not 'a:b' (time in {first.symbol} : time in "
-                f"{second.symbol}), e.g. 30:70"
-            ) from None
-        if not (math.isfinite(a + b) and a >= 0.0 and b >= 0.0 and a + b > 0.0):
-            raise OptionError(
-                f"--shares item {item!r} needs two finite, non-negative parts, not both 0"
-            )
-        x_first = a / (a + b)
-        shares.append(x_first if first.stiffness <= second.stiffness else 1.0 - x_first)
-        labels.append(f"{first.symbol}:{second.symbol} = {item}")
-    if not shares:
-        raise OptionError(f"--shares needs at least one item a:b, e.g. {DEFAULT_SHARES}")
-    return shares, labels
-
-
-def sweep_results(
-    network: Network,
-    stages: tuple[Stage, Stage],
-    shares: list[float],
-    labels: list[str],
-    measured: float | None,
-    reduced: bool,
-    clutch: str | None = None,
-) -> ClutchSweep:
-    """Table 6: each stage alone and each share, and the share matching ``measured``."""
-    from ..analysis.sweep import clutch_sweep as sweep
-
-    return sweep(network, stages[0], stages[1], shares, labels, measured, reduced, clutch=clutch)
+    pass
 
 
 def clutch_sweep_run(
@@ -151,38 +61,6 @@ def clutch_sweep_run(
     )
     after = [result.summary] if result.summary else []
     return results_run(result, "clutch_sweep.csv", "clutch_sweep.png", plots, after=after)
-
-
-def clutch_sweep_result(
-    loaded: LoadedConfig,
-    network: Network,
-    stages: tuple[str, str] | None = None,
-    shares: str = DEFAULT_SHARES,
-    measured: float | None = None,
-    reduced: bool = False,
-    clutch: str | None = None,
-    *,
-    dmf: bool = False,
-    engaged: str | None = None,
-) -> ClutchSweep:
-    """The two ``stages`` of the config's clutch (or of the staged spring ``clutch``) combined
-    by ``shares`` in ``network`` (the config's variant ``dmf``/``engaged``); a warning when no
-    share matches ``measured`` [Hz]."""
-    pair = clutch_stages(loaded, stages, clutch, dmf=dmf, engaged=engaged)
-    measured = measured_frequency(loaded, measured)
-    xs, labels = parse_shares(shares, *pair)
-    if reduced:  # the sweep reduces each row; say once, in terms of the roles, why it cannot
-        reduced_system(loaded, network)
-    result = sweep_results(network, pair, xs, labels, measured, reduced, clutch)
-    if measured is not None and result.matching_share is None:
-        import warnings
-
-        warnings.warn(
-            f"no time share between {pair[0].symbol} and {pair[1].symbol} gives a clutch "
-            f"mode at {measured:g} Hz",
-            stacklevel=1,
-        )
-    return result
 
 
 def clutch_sweep(

@@ -40,14 +40,3 @@ def results_run(
             console.print(line)
 
     return Run(outputs, result.to_dict(), show)
-
-
-def engine_or_default(loaded: Any) -> tuple[Any, str]:
-    """:func:`~.engine.engine_of` the config, or the schema's default engine for a model built
-    in code (``loaded`` None), with a note saying which."""
-    from ..config.schema import Engine
-    from .engine import engine_of
-
-    if loaded is not None:
-        return engine_of(loaded)
-    return Engine(), "no config: assuming a 4-cylinder four-stroke engine, 800-6000 rpm"

@@ -1,0 +1,36 @@
+"""Campbell diagram of a solved driveline: critical speeds of its modes against engine orders."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from ..config import LoadedConfig
+from .engine import default_orders, engine_or_default, firing
+
+if TYPE_CHECKING:
+    from ..analysis.orders import CampbellDiagram
+
+
+def campbell_result(
+    loaded: LoadedConfig | None,
+    modal: Any,
+    orders: list[float] | None = None,
+    rpm_range: tuple[float, float] | None = None,
+) -> CampbellDiagram:
+    """Critical speeds N = 60·f_n/order of every elastic mode of ``modal`` inside ``rpm_range``
+    [rpm] (default 0 to the engine's maximum), for ``orders`` (default :func:`default_orders`)."""
+    from ..analysis.orders import campbell as diagram
+    from ..config.network_staged import pendulum_absorbers
+
+    engine, note = engine_or_default(loaded)
+    return diagram(
+        modal,
+        orders or default_orders(engine),
+        rpm_range or (0.0, engine.max_rpm),
+        idle_rpm=engine.idle_rpm,
+        max_rpm=engine.max_rpm,
+        firing=firing(engine),
+        operating_rpm=tuple(engine.operating_rpm),
+        engine=note,
+        absorbers=pendulum_absorbers(loaded.config.network) if loaded is not None else (),
+    )

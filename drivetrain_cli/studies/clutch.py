@@ -1,0 +1,269 @@
+"""The multi-stage clutch (paper Fig 9, Sec 3.4): its stages combined by time shares (Table 6),
+and its effective stiffness against vibration amplitude."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..api import config_damping, solve_network
+from ..config import LoadedConfig
+from ..errors import ConfigError, OptionError
+from .engine import engine_of, firing, torque_harmonic
+from .solver import solver
+
+if TYPE_CHECKING:
+    from ..analysis.clutch_results import ClutchAmplitude
+    from ..analysis.sweep import ClutchSweep, Stage
+    from ..model import Network, System
+
+
+DEFAULT_SHARES = "30:70,20:80,10:90"
+
+
+def clutch_stages(
+    loaded: LoadedConfig,
+    names: tuple[str, str] | None,
+    clutch: str | None = None,
+    *,
+    dmf: bool = False,
+    engaged: str | None = None,
+) -> tuple[Stage, Stage]:
+    """The two stages to combine: ``names`` from transmission.clutch.stages, or from the staged
+    spring ``clutch`` of a network (default: the ``clutch`` role); default the last two."""
+    from ..analysis.sweep import Stage
+
+    tm = loaded.config.transmission
+    stages = tm.clutch.stages if tm is not None and clutch is None else None
+    if not stages and (clutch is not None or tm is None):
+        curve = clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged)
+        if curve.size < 2:
+            raise OptionError(
+                f"the staged spring has one stage ({curve.labels[0]}); nothing to sweep"
+            )
+        stages = [
+            Stage(lab, float(k)) for lab, k in zip(curve.labels, curve.stiffness, strict=True)
+        ]
+    if not stages:
+        raise ConfigError(
+            "clutch-sweep needs the clutch's stages (transmission.clutch.stages)",
+            file=loaded.path,
+            field="transmission.clutch.stages",
+        )
+    by_label = {s.label: s for s in stages}
+    chosen = names or (stages[-2].label, stages[-1].label)
+    if chosen[0] == chosen[1]:
+        raise OptionError(
+            f"--stages names stage {chosen[0]!r} twice; give two different stages of "
+            f"{', '.join(by_label)}"
+        )
+    for name in chosen:
+        if name not in by_label:
+            raise ConfigError(
+                f"no clutch stage {name!r}; stages: {', '.join(by_label)}",
+                file=loaded.path,
+                field="transmission.clutch.stages",
+            )
+    a, b = (Stage(n, by_label[n].stiffness) for n in chosen)
+    return a, b
+
+
+def parse_shares(text: str, first: Stage, second: Stage) -> tuple[list[float], list[str]]:
+    """'30:70,20:80' -> shares in the softer stage and labels; numbers go with first:second."""
+    shares, labels = [], []
+    for item in filter(None, (t.strip() for t in text.split(","))):
+        try:
+            a, b = (float(v) for v in item.split(":"))
+        except ValueError:
+            raise OptionError(
+                f"--shares item {item!r} is not 'a:b' (time in {first.symbol} : time in "
+                f"{second.symbol}), e.g. 30:70"
+            ) from None
+        if not (math.isfinite(a + b) and a >= 0.0 and b >= 0.0 and a + b > 0.0):
+            raise OptionError(
+                f"--shares item {item!r} needs two finite, non-negative parts, not both 0"
+            )
+        x_first = a / (a + b)
+        shares.append(x_first if first.stiffness <= second.stiffness else 1.0 - x_first)
+        labels.append(f"{first.symbol}:{second.symbol} = {item}")
+    if not shares:
+        raise OptionError(f"--shares needs at least one item a:b, e.g. {DEFAULT_SHARES}")
+    return shares, labels
+
+
+def sweep_results(
+    network: Network,
+    stages: tuple[Stage, Stage],
+    shares: list[float],
+    labels: list[str],
+    measured: float | None,
+    reduced: bool,
+    clutch: str | None = None,
+) -> ClutchSweep:
+    """Table 6: each stage alone and each share, and the share matching ``measured``."""
+    from ..analysis.sweep import clutch_sweep as sweep
+
+    return sweep(network, stages[0], stages[1], shares, labels, measured, reduced, clutch=clutch)
+
+
+def clutch_sweep_result(
+    loaded: LoadedConfig,
+    network: Network,
+    stages: tuple[str, str] | None = None,
+    shares: str = DEFAULT_SHARES,
+    measured: float | None = None,
+    reduced: bool = False,
+    clutch: str | None = None,
+    *,
+    dmf: bool = False,
+    engaged: str | None = None,
+) -> ClutchSweep:
+    """The two ``stages`` of the config's clutch (or of the staged spring ``clutch``) combined
+    by ``shares`` in ``network`` (the config's variant ``dmf``/``engaged``); a warning when no
+    share matches ``measured`` [Hz]."""
+    pair = clutch_stages(loaded, stages, clutch, dmf=dmf, engaged=engaged)
+    measured = measured_frequency(loaded, measured)
+    xs, labels = parse_shares(shares, *pair)
+    if reduced:  # the sweep reduces each row; say once, in terms of the roles, why it cannot
+        solve_network(loaded, network, True)
+    result = sweep_results(network, pair, xs, labels, measured, reduced, clutch)
+    if measured is not None and result.matching_share is None:
+        import warnings
+
+        warnings.warn(
+            f"no time share between {pair[0].symbol} and {pair[1].symbol} gives a clutch "
+            f"mode at {measured:g} Hz",
+            stacklevel=1,
+        )
+    return result
+
+
+def measured_frequency(loaded: LoadedConfig, measured: float | None) -> float | None:
+    """The clutch-mode frequency to compare with [Hz]: ``measured`` (the option), else the
+    config's ``transmission.clutch.measured_hz``, else None (nothing was measured)."""
+    if measured is not None:
+        return measured
+    tm = loaded.config.transmission
+    return None if tm is None else tm.clutch.measured_hz
+
+
+def clutch_curve_of(
+    loaded: LoadedConfig,
+    clutch: str | None = None,
+    *,
+    dmf: bool = False,
+    engaged: str | None = None,
+):
+    """The multi-stage clutch (paper Fig 9) as a :class:`ClutchCurve`: the staged spring
+    ``clutch`` (a coupling name, default the ``clutch`` role) of a network, else the template's
+    transmission.clutch.stages."""
+    from ..model.clutch import ClutchCurve
+
+    tm = loaded.config.transmission
+    if clutch is not None or tm is None:
+        from ..errors import ModelError
+        from ..model.variants import staged_curve
+
+        try:
+            return staged_curve(loaded.network(dmf=dmf, engaged=engaged), clutch)
+        except ModelError as exc:
+            if clutch is not None:
+                raise OptionError(f"--clutch: {exc}") from None
+            raise loaded.locate(
+                ConfigError(
+                    "clutch-sweep needs the clutch's stages (it needs a multi-stage clutch: a "
+                    f"'type: staged' coupling as the clutch role, or --clutch NAME): {exc}",
+                    field="network.roles.clutch",
+                )
+            ) from None
+    if tm.clutch.stages is None:
+        raise loaded.locate(
+            ConfigError(
+                "the amplitude sweep needs a multi-stage clutch: transmission.clutch.stages",
+                field="transmission.clutch",
+            )
+        )
+    stages = tm.clutch.stages
+    return ClutchCurve(
+        np.array([s.stiffness for s in stages]),
+        np.array([s.end_angle for s in stages[:-1]]),
+        tuple(s.label for s in stages),
+    )
+
+
+def clutch_system_factory(
+    loaded: LoadedConfig,
+    engaged: str | None,
+    reduced: bool,
+    name: str | None = None,
+    dmf: bool = False,
+):
+    """k [N·m/rad] → the model with that clutch stiffness; and the clutch's two DOF names.
+    ``name`` picks the staged spring (default: the ``clutch`` role)."""
+    from ..model.variants import clutch_of, with_coupling_stiffness
+
+    network = loaded.network(engaged=engaged, dmf=dmf)
+    clutch = clutch_of(network, name)  # the clutch role, or the coupling named
+    ends = (clutch.a, clutch.b)
+    solve = solver(loaded, reduced)
+
+    def system_for(k: float) -> System:
+        return solve(with_coupling_stiffness(network, clutch.name, k))
+
+    return system_for, ends
+
+
+def amplitude_result(
+    loaded: LoadedConfig,
+    grid: tuple[float, float, int],
+    mean_torque: float,
+    reduced: bool = False,
+    engaged: str | None = None,
+    measured: float | None = None,
+    clutch: str | None = None,
+    dmf: bool = False,
+) -> ClutchAmplitude:
+    """The amplitude sweep on the log grid ``grid`` = (lo, hi, n) [rad] at ``mean_torque``
+    [N·m], and the self-consistent amplitudes at the first operating point; ``clutch`` names
+    the staged spring (default: the ``clutch`` role)."""
+    from ..analysis.clutch import amplitude_sweep, self_consistent_amplitude, spring_mode
+    from ..analysis.clutch_results import clutch_amplitude_result
+
+    curve = clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged)
+    system_for, ends = clutch_system_factory(loaded, engaged, reduced, clutch, dmf)
+    selector = spring_mode(loaded.network(engaged=engaged, dmf=dmf), clutch)
+    A = np.geomspace(grid[0], grid[1], grid[2])
+    sweep = amplitude_sweep(curve, mean_torque, A, system_for, selector)
+    engine, _ = engine_of(loaded)
+    fo = firing(engine)
+    harmonic = torque_harmonic(engine, fo)
+    operating = engine.operating_rpm[0] if engine.operating_rpm else None
+    fixed: tuple = ()
+    point_note = ""
+    if operating is None or not harmonic.given:
+        point_note = (
+            f"no torque harmonic for the firing engine order {fo:g} in engine.harmonics: "
+            "no self-consistent amplitude"
+        )
+    else:
+        torque = float(harmonic.at(operating))
+        f_exc = fo * operating / 60.0
+        excitation = system_for(float(curve.stiffness[-1])).roles.get("engine", ends[0])
+        fixed = self_consistent_amplitude(
+            curve,
+            mean_torque,
+            torque,
+            f_exc,
+            system_for,
+            ends,
+            excitation,
+            config_damping(loaded),
+            selector=selector,
+        )
+        point_note = (
+            f"operating point {operating:g} rpm: order {fo:g} at {f_exc:g} Hz, "
+            f"{torque:g} N·m 0-peak at {excitation}"
+        )
+    return clutch_amplitude_result(loaded.name, reduced, sweep, measured, fixed, point_note)

@@ -1,0 +1,98 @@
+"""The modes of every gear (forward, R, N) and their critical speeds, in one table."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..config import LoadedConfig
+from ..errors import ConfigError, ModelError, OptionError
+from .engine import default_orders, engine_of
+from .solver import solver
+
+if TYPE_CHECKING:
+    from ..analysis import ModalResult
+    from ..analysis.gear_table import GearTable
+    from ..analysis.orders import CriticalSpeed
+
+
+@dataclass(frozen=True)
+class GearModes:
+    """The modes of one engaged gear and the critical speeds inside the operating range."""
+
+    gear: str
+    modal: ModalResult
+    surging: int | None  # index into modal: the lowest elastic mode of a connected driveline
+    clutch: int | None
+    crossings: tuple[CriticalSpeed, ...]
+
+
+def gear_names(loaded: LoadedConfig) -> list[str]:
+    """Forward gears as the config lists them, then R (if the config has one) and N."""
+    tm, net = loaded.config.transmission, loaded.config.network
+    if tm is None:
+        if net is not None and net.gears:
+            return [*net.gears, "N"]
+        raise ConfigError(
+            "gears needs a 'transmission:' config or a network with 'gears:' (this network has "
+            "a single, fixed path)",
+            file=loaded.path,
+        )
+    return [*tm.gears, *(["R"] if tm.reverse is not None else []), "N"]
+
+
+def gear_modes(
+    loaded: LoadedConfig, gear: str, *, dmf: bool, reduced: bool, orders: list[float]
+) -> GearModes:
+    """Solve one gear; the surging mode is the lowest elastic mode when the driveline is one
+    connected part with a vehicle (describe.py's definition), none in neutral."""
+    from ..analysis import solve_modes
+    from ..analysis.orders import critical_speeds
+    from ..analysis.sweep import clutch_mode
+
+    system = solver(loaded, reduced)(loaded.network(engaged=gear, dmf=dmf))
+    modal = solve_modes(system)
+    connected = modal.n_rigid == 1 and "vehicle" in system.roles
+    surging = modal.n_rigid if connected and modal.omega.size > 1 else None
+    try:
+        clutch: int | None = clutch_mode(modal)
+    except ModelError:
+        clutch = None
+    engine, _ = engine_of(loaded)
+    from ..config.network_staged import pendulum_absorbers
+
+    pendulums = pendulum_absorbers(loaded.config.network)
+    found = critical_speeds(modal, orders, (engine.idle_rpm, engine.max_rpm), pendulums)
+    return GearModes(gear, modal, surging, clutch, found)
+
+
+def gear_table(
+    loaded: LoadedConfig, *, dmf: bool = False, reduced: bool = False, n_modes: int = 4
+) -> GearTable:
+    """Every gear's modes and critical speeds inside the engine's idle to maximum speed."""
+    from ..analysis.gear_table import GearRow, GearTable
+
+    if n_modes < 1:
+        raise OptionError(f"--modes must be at least 1, got {n_modes}")
+    engine, note = engine_of(loaded)
+    orders = default_orders(engine)
+    results = [
+        gear_modes(loaded, g, dmf=dmf, reduced=reduced, orders=orders) for g in gear_names(loaded)
+    ]
+    rows = tuple(
+        GearRow(
+            g.gear,
+            g.modal.n_rigid,
+            np.asarray(g.modal.frequencies_hz, dtype=float),
+            tuple(g.modal.descriptions),
+            g.surging,
+            g.clutch,
+            g.crossings,
+        )
+        for g in results
+    )
+    name = results[0].modal.system.name.split(" (gear")[0]
+    span = (float(engine.idle_rpm), float(engine.max_rpm))
+    return GearTable(name, note, tuple(orders), span, n_modes, rows)

@@ -1,0 +1,169 @@
+"""Monte Carlo spread of the natural frequencies from the config's ``tolerances:`` section."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..config import LoadedConfig
+from ..config.paths import PathError, numeric_fields, parse_value
+from ..errors import ConfigError, ModelError, OptionError
+from .mappers import chunk_mapper
+from .sweep import builder, mode_labels
+
+if TYPE_CHECKING:
+    from ..analysis.study_results import ToleranceStudy
+
+
+MAX_SAMPLES = 10_000_000
+
+
+def spreads(loaded: LoadedConfig) -> list[tuple[str, float, str, float]]:
+    """(path, nominal, distribution, width in SI) of each ``tolerances:`` entry."""
+    entries = loaded.config.tolerances
+    if not entries:
+        raise ConfigError(
+            "tolerance needs a 'tolerances:' section (see config/tolerances.py)", file=loaded.path
+        )
+    fields = numeric_fields(loaded.config)
+    out = []
+    for k, t in enumerate(entries):
+        where = f"tolerances.{k}"
+        if t.path not in fields:
+            try:
+                parse_value(loaded.config, t.path, "1")
+            except PathError as exc:
+                raise loaded.locate(ConfigError(str(exc), field=f"{where}.path")) from None
+        nominal = fields[t.path]
+        text = str(t.spread).strip()
+        if text.endswith("%"):
+            try:
+                width = float(text[:-1]) / 100.0 * nominal
+            except ValueError:
+                raise loaded.locate(
+                    ConfigError(f"{text!r} is not a percentage", field=f"{where}.{t.distribution}")
+                ) from None
+        else:
+            try:
+                width = (
+                    parse_value(loaded.config, t.path, text)
+                    if isinstance(t.spread, str)
+                    else float(t.spread)
+                )
+            except PathError as exc:
+                raise loaded.locate(
+                    ConfigError(f"{text!r}: {exc}", field=f"{where}.{t.distribution}")
+                ) from None
+        if not (np.isfinite(width) and width > 0.0):
+            raise loaded.locate(
+                ConfigError(
+                    f"the spread must be > 0, got {text!r}", field=f"{where}.{t.distribution}"
+                )
+            )
+        out.append((t.path, nominal, t.distribution, width))
+    return out
+
+
+def tolerance_study(
+    loaded: LoadedConfig,
+    samples: int,
+    seed: int,
+    *,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+    dask: str | None = None,
+) -> ToleranceStudy:
+    """Natural frequencies of ``samples`` variants drawn from the config's tolerances."""
+    from ..analysis import solve_modes
+    from ..analysis.batched import linearise, solve_variants
+    from ..analysis.orders import firing_order
+    from ..analysis.study_results import Spread, ToleranceStudy
+    from ..analysis.tolerance import draw, spread
+
+    if not 2 <= samples <= MAX_SAMPLES:
+        raise OptionError(f"--samples must be from 2 to {MAX_SAMPLES}, got {samples}")
+    if seed < 0:
+        raise OptionError(f"--seed must be >= 0, got {seed}")
+    entries = spreads(loaded)
+    build, base = builder(loaded, engaged=engaged, dmf=dmf, reduced=reduced)
+    params = []
+    for path, p0, _, width in entries:
+        try:
+            params.append(linearise(build, base, path, p0, (p0 - width / 2, p0 + width / 2)))
+        except (ModelError, PathError) as exc:
+            raise OptionError(f"tolerance on {path}: {exc}") from None
+    values = draw(
+        [e[1] for e in entries], [e[2] for e in entries], [e[3] for e in entries], samples, seed
+    )
+    nominal = solve_modes(base)
+    r = nominal.n_rigid
+    with chunk_mapper(dask) as mapper:
+        result = solve_variants(
+            base,
+            params,
+            values,
+            track=True,
+            build=build,
+            n_rigid=r,
+            reference=nominal.shapes[:, r:],
+            mapper=mapper,
+        )
+    freqs = result.frequencies_hz[:, r:]
+    labels, clutch = mode_labels(nominal)
+    engine = loaded.config.engine
+    order = rpm_range = None
+    if engine is not None:
+        order = firing_order(engine.cylinders, engine.strokes)
+        rpm_range = (engine.idle_rpm, engine.max_rpm)
+    stats = spread(freqs, nominal.frequencies_hz[r:], order, rpm_range)
+    rates = check_rates(loaded, nominal, result.frequencies_hz, (engaged, dmf, reduced))
+    return ToleranceStudy(
+        base.name,
+        samples,
+        seed,
+        tuple(Spread(*e) for e in entries),
+        order,
+        rpm_range,
+        clutch,
+        tuple(labels),
+        tuple(stats),
+        tuple(rates),
+    )
+
+
+def check_rates(loaded: LoadedConfig, nominal: Any, freqs: np.ndarray, variant: tuple) -> list[Any]:
+    """The failure rate over the samples ``freqs`` (N, n) [Hz] of each ``checks:`` entry that
+    reads natural frequencies of this run's model variant (engaged, dmf, reduced); the others
+    say why they are not evaluated per sample."""
+    from ..analysis.checks import order_band_hz
+    from ..analysis.tolerance import CheckRate, mode_frequency_failures, order_clearance_failures
+    from ..cli.runner import check_label  # moves out of the CLI with check_report (later)
+
+    out = []
+    for check in loaded.config.checks:
+        label = check_label(check)
+        own = (check.engaged, check.dmf, getattr(check, "reduced", False))
+        if check.type not in ("mode-frequency", "order-clearance"):
+            note = f"not evaluated per sample: a {check.type} check needs more than frequencies"
+            out.append(CheckRate(label, check.type, None, 0, note))
+            continue
+        if own != variant:
+            note = (
+                "not evaluated per sample: it runs on another model variant (engaged/dmf/reduced)"
+            )
+            out.append(CheckRate(label, check.type, None, 0, note))
+            continue
+        if check.type == "mode-frequency":
+            try:
+                k = nominal.select(check.mode)
+            except ModelError as exc:
+                out.append(CheckRate(label, check.type, None, 0, f"not evaluated: {exc}"))
+                continue
+            fail = mode_frequency_failures(freqs, k, check.below, check.above)
+        else:
+            lo, hi = order_band_hz(check.order, *check.rpm, check.margin_percent / 100.0)
+            fail = order_clearance_failures(freqs, nominal.n_rigid, lo, hi)
+        out.append(CheckRate(label, check.type, float(fail.mean()), int(fail.sum())))
+    return out
