@@ -84,3 +84,26 @@ def test_a_command_imports_only_its_own_module(tmp_path: Path) -> None:
     assert "drivetrain_cli.cli.core" in loaded
     others = {f"drivetrain_cli.cli.{m}" for m in ("simulate", "batch", "report", "study", "sweep")}
     assert not loaded & others, loaded & others
+
+
+STUDIES_FORBIDDEN = ["typer", "rich", "click", "matplotlib"]
+
+
+def test_api_studies_run_without_the_cli() -> None:
+    """Every module of drivetrain_cli.studies imports, and the Driveline's studies run (on the
+    RWD config; gears and clutch stages on the paper's, which has them), without
+    typer, rich, click or matplotlib: the studies are library code, the CLI only calls them."""
+    configs = Path(__file__).parents[1] / "configs"
+    statement = (
+        "import importlib, pkgutil\n"
+        "import drivetrain_cli, drivetrain_cli.studies as studies\n"
+        "for m in pkgutil.iter_modules(studies.__path__):\n"
+        "    importlib.import_module(f'drivetrain_cli.studies.{m.name}')\n"
+        f"rwd = drivetrain_cli.load({str(configs / 'rwd_propshaft.yaml')!r})\n"
+        "rwd.campbell(); rwd.orders(points=20); rwd.sensitivity()\n"
+        "rwd.sweep({'network.couplings.clutch.stiffness': (500.0, 3000.0, 4)})\n"
+        "rwd.compare(rwd.variant(dmf=True))\n"
+        f"paper = drivetrain_cli.load({str(configs / 'paper.yaml')!r})\n"
+        "paper.gears(); paper.clutch_sweep()\n"
+    )
+    assert imported(statement, STUDIES_FORBIDDEN) == []
