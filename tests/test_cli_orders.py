@@ -158,8 +158,8 @@ def test_held_flat_and_operating_points() -> None:
     import numpy as np
 
     from drivetrain_cli.analysis.orders import TorqueHarmonic
-    from drivetrain_cli.studies.orders import held_flat, operating_points
     from drivetrain_cli.config.schema import Engine
+    from drivetrain_cli.studies.orders import held_flat, operating_points
 
     table = TorqueHarmonic(2.0, np.array([1000.0, 3000.0]), np.array([100.0, 50.0]))
     assert held_flat(table, (1000.0, 3000.0)) == []

@@ -18,9 +18,9 @@ from distributed import LocalCluster
 from drivetrain_cli.analysis.batched import linearise, solve_variants
 from drivetrain_cli.cli import app
 from drivetrain_cli.cli.common import solver
-from drivetrain_cli.cli.study import chunk_mapper
 from drivetrain_cli.config import load
 from drivetrain_cli.config.paths import with_values
+from drivetrain_cli.studies.mappers import chunk_mapper
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = str(ROOT / "configs" / "paper.yaml")

@@ -1,14 +1,14 @@
 """`clutch-sweep --amplitude`: the clutch's effective stiffness from its vibration amplitude.
 
 The multi-stage clutch (paper Fig 9) swept over amplitude by time shares and by the describing
-function, and the self-consistent amplitude at the operating point.
+function, and the self-consistent amplitude at the operating point: the option checks and the
+outputs of :func:`drivetrain_cli.studies.clutch.amplitude_result`.
 """
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from ..config import LoadedConfig, load
 from ..report.export import csv_bytes
@@ -23,9 +23,6 @@ from .common import (
     variant_tags,
 )
 from .views import results_run
-
-if TYPE_CHECKING:
-    pass
 
 MIN_AMPLITUDE, MAX_AMPLITUDE = math.radians(1e-6), 2.0 * math.pi  # 0-peak clutch angles [rad]
 MAX_AMPLITUDES = 10_000  # amplitudes of a sweep (two modal solutions each)

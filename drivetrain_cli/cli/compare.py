@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import Annotated
 
 import typer
 
@@ -28,9 +28,6 @@ from .common import (
     variant_system,
 )
 from .views import results_run
-
-if TYPE_CHECKING:
-    pass
 
 DesignArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
 

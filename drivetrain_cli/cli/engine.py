@@ -1,8 +1,9 @@
-"""The engine of a config: its firing order and frequency, orders, torque harmonics, --rpm."""
+"""``--rpm``; the engine of a config (firing order, orders, harmonics) is
+:mod:`drivetrain_cli.studies.engine`."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated
+from typing import Annotated
 
 import typer
 
@@ -10,9 +11,6 @@ from ..studies.engine import MAX_RPM
 from ..studies.engine import engine_of as engine_of  # re-exported for the commands
 from ..studies.engine import firing_hz as firing_hz  # re-exported for the commands
 from .common import OptionError, parse_span
-
-if TYPE_CHECKING:
-    pass
 
 RpmOpt = Annotated[
     str | None,

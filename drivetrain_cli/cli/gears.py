@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated
+from typing import Annotated
 
 import typer
 
@@ -24,9 +24,6 @@ from .common import (
     variant_tags,
 )
 from .views import results_run
-
-if TYPE_CHECKING:
-    pass
 
 ModesOpt = Annotated[int, typer.Option("--modes", help="elastic modes listed per gear")]
 

@@ -1,13 +1,12 @@
 """`sweep`: natural frequencies over a 1-D or 2-D grid of any numeric config field.
 
-The model is assembled (or reduced) once; each ``--set`` parameter becomes its effect on M and K
-(:func:`drivetrain_cli.analysis.batched.linearise`) and the grid is solved as stacked
-eigenproblems, with the modes tracked by MAC from one grid point to its neighbour.
+The study (batched eigenproblems, modes tracked by MAC) is
+:func:`drivetrain_cli.studies.sweep.parameter_sweep`; here are its options and its outputs.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated
+from typing import Annotated
 
 import typer
 
@@ -29,9 +28,6 @@ from .common import (
     variant_tags,
 )
 from .views import results_run
-
-if TYPE_CHECKING:
-    pass
 
 SetOpt = Annotated[
     list[str],

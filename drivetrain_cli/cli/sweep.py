@@ -1,13 +1,12 @@
 """`clutch-sweep`: clutch stages and time shares, k_eff and natural frequencies (Sec 3.4, Table 6).
 
-:func:`clutch_sweep_run` stages the sweep for the command and for `batch`; `reproduce` calls
-:func:`clutch_stages` and :func:`sweep_results`. With ``--amplitude`` the command hands over to
-:mod:`.clutch_amplitude`.
+:func:`clutch_sweep_run` stages the sweep of :mod:`drivetrain_cli.studies.clutch` for the
+command and for `batch`. With ``--amplitude`` the command hands over to :mod:`.clutch_amplitude`.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated
+from typing import Annotated
 
 import typer
 
@@ -33,9 +32,6 @@ from .common import (
     variant_tags,
 )
 from .views import results_run
-
-if TYPE_CHECKING:
-    pass
 
 
 def clutch_sweep_run(

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated
+from typing import Annotated
 
 import typer
 
@@ -24,9 +24,6 @@ from .common import (
 )
 from .study import DaskOpt
 from .views import results_run
-
-if TYPE_CHECKING:
-    pass
 
 
 def tolerance_run(
