@@ -19,7 +19,6 @@ if TYPE_CHECKING:
     from ..analysis.sweep import ClutchSweep, Stage
     from ..model import Network, System
 
-
 DEFAULT_SHARES = "30:70,20:80,10:90"
 
 

@@ -9,7 +9,6 @@ import numpy as np
 if TYPE_CHECKING:
     from ..analysis.pairing import DesignCompare
 
-
 MAX_FRF_DOFS = 4
 
 

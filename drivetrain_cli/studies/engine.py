@@ -12,10 +12,7 @@ from ..errors import ConfigError, OptionError
 if TYPE_CHECKING:
     from ..analysis.orders import TorqueHarmonic
 
-
 MAX_RPM = 100_000.0  # highest speed --rpm may name [rpm]
-
-
 MAX_ORDER = 1000.0  # highest engine order --order/--orders may name [per rev]
 
 

@@ -26,7 +26,6 @@ if TYPE_CHECKING:
     from ..analysis.study_results import ParameterSweep
     from ..model import System
 
-
 MAX_VARIANTS = 10_000_000  # grid points of one sweep
 
 

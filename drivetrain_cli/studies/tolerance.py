@@ -15,7 +15,6 @@ from .sweep import builder, mode_labels
 if TYPE_CHECKING:
     from ..analysis.study_results import ToleranceStudy
 
-
 MAX_SAMPLES = 10_000_000
 
 
