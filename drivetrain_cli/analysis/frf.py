@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -76,16 +77,20 @@ class FrequencyResponse(Results):
         """
         name = reference or self.excitation
         ref = self.response(self.receptance, name)
+        self._check_reference(ref, name)
+        ratio = self.receptance / ref
+        if name in self.dofs:
+            ratio[self.dofs.index(name)] = 1.0  # exactly, not x/x in complex arithmetic
+        return ratio
+
+    def _check_reference(self, ref: np.ndarray, name: str) -> None:
+        """A ModelError where the reference receptance ``ref`` (f,) of ``name`` vanishes."""
         if np.any(ref == 0.0):
             at = float(self.frequencies_hz[np.flatnonzero(ref == 0.0)[0]])
             raise ModelError(
                 f"the transmissibility relative to {name!r} is undefined: {name!r} does not move "
                 f"at {at:g} Hz under a torque at {self.excitation!r}"
             )
-        ratio = self.receptance / ref
-        if name in self.dofs:
-            ratio[self.dofs.index(name)] = 1.0  # exactly, not x/x in complex arithmetic
-        return ratio
 
     def to_uff(
         self,
@@ -127,11 +132,52 @@ class FrequencyResponse(Results):
     @property
     def curves(self) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """(mobility Y, transmissibility TR) of each shown response, (f,) complex each."""
-        mobility, transmissibility = self.mobility, self.transmissibility()
         return (
-            {r: self.response(mobility, r) for r in self.shown},
-            {r: self.response(transmissibility, r) for r in self.shown},
+            {r: self._curve("mobility", r) for r in self.shown},
+            {r: self._curve("transmissibility", r) for r in self.shown},
         )
+
+    @cached_property
+    def polar(self) -> dict[str, dict[str, dict[str, np.ndarray]]]:
+        """|·| and phase [deg] of :attr:`curves`, (f,) read-only each, computed once for the
+        CSV and the JSON: ``polar["mobility" | "transmissibility"][response]["abs" | "deg"]``."""
+        out: dict[str, dict[str, dict[str, np.ndarray]]] = {}
+        for kind in ("mobility", "transmissibility"):
+            out[kind] = {}
+            for r in self.shown:  # one complex curve at a time
+                c = self._curve(kind, r)
+                parts = {"abs": np.abs(c), "deg": np.degrees(np.angle(c))}
+                for values in parts.values():
+                    values.flags.writeable = False
+                out[kind][r] = parts
+        return out
+
+    def _curve(self, kind: str, name: str) -> np.ndarray:
+        """(f,) Y (``kind`` mobility) or TR (transmissibility) of DOF or node ``name``: the
+        floats of :meth:`response` of :attr:`mobility` or :meth:`transmissibility`."""
+        if kind == "mobility":
+            iw = 1j * self.omega
+            return self._rows(lambda rows: iw * self.receptance[rows], name)
+        ref = self.response(self.receptance, self.excitation)
+        self._check_reference(ref, self.excitation)
+        at = self.dofs.index(self.excitation) if self.excitation in self.dofs else -1
+
+        def ratio(rows: np.ndarray) -> np.ndarray:
+            out = self.receptance[rows] / ref
+            out[rows == at] = 1.0  # exactly, as :meth:`transmissibility`
+            return out
+
+        return self._rows(ratio, name)
+
+    def _rows(self, quantity: Any, name: str) -> np.ndarray:
+        """(f,) :meth:`response` of the (n, f) array whose rows ``quantity(rows)`` gives, from
+        the rows the selector of ``name`` picks only (the same floats, without the (n, f) array:
+        a DOF's or a geared node's row is one nonzero)."""
+        row = self.system.selector(name)
+        rows = np.flatnonzero(row)
+        if rows.size != 1:
+            return row @ quantity(np.arange(row.size))
+        return row[rows] @ quantity(rows)
 
     @property
     def title(self) -> str:
@@ -153,31 +199,25 @@ class FrequencyResponse(Results):
 
     def csv_tables(self) -> dict[str, dict[str, Any]]:
         """``frf.csv``: magnitude and phase of Y and TR of every shown response."""
-        Y, TR = self.curves
         exc = self.excitation
         columns: dict[str, Any] = {"frequency_hz": self.frequencies_hz}
-        for r, y in Y.items():
-            columns[f"Y_{r}{exc}_abs [rad/s/(N*m)]"] = np.abs(y)
-            columns[f"Y_{r}{exc}_deg [deg]"] = np.degrees(np.angle(y))
-        for r, tr in TR.items():
-            columns[f"TR_{r}{exc}_abs [-]"] = np.abs(tr)
-            columns[f"TR_{r}{exc}_deg [deg]"] = np.degrees(np.angle(tr))
+        for r, y in self.polar["mobility"].items():
+            columns[f"Y_{r}{exc}_abs [rad/s/(N*m)]"] = y["abs"]
+            columns[f"Y_{r}{exc}_deg [deg]"] = y["deg"]
+        for r, tr in self.polar["transmissibility"].items():
+            columns[f"TR_{r}{exc}_abs [-]"] = tr["abs"]
+            columns[f"TR_{r}{exc}_deg [deg]"] = tr["deg"]
         return {"frf.csv": columns}
 
     def payload(self) -> dict[str, Any]:
         """The `frf --json` document: |·| and phase [deg] of Y and TR per response."""
-        Y, TR = self.curves
-
-        def polar(curves: dict[str, np.ndarray]) -> dict[str, Any]:
-            return {
-                r: {"abs": np.abs(c), "deg": np.degrees(np.angle(c))} for r, c in curves.items()
-            }
-
         return {
             "excitation": self.excitation,
             "frequency_hz": self.frequencies_hz,
-            "mobility": polar(Y),
-            "transmissibility": polar(TR),
+            **{
+                kind: {r: dict(parts) for r, parts in curves.items()}
+                for kind, curves in self.polar.items()
+            },
         }
 
     def plot(self, ax: Any = None, scale: str = "log") -> Any:
@@ -196,6 +236,10 @@ class FrequencyResponse(Results):
 
     def _figure(self, ax: Any = None) -> Any:
         return self.plot(ax)
+
+
+FRF_BLOCK = 4096
+"""Frequencies computed at a time: the (modes, frequencies) temporaries of one block only."""
 
 
 def interpolate(frequencies_hz: np.ndarray, values: np.ndarray, frequency_hz: float) -> complex:
@@ -258,29 +302,33 @@ def frequency_response(
     w = 2.0 * np.pi * f
     zeta = damping_ratios(modal, damping)
     wr = modal.omega
-    denominator = wr[:, None] ** 2 - w[None, :] ** 2 + 2j * (zeta * wr)[:, None] * w[None, :]
     participation = modal.shapes.T @ force
     excited = np.abs(participation) > 0.0
-    singular = excited[:, None] & (
-        np.abs(denominator) <= 1e-12 * np.maximum(wr[:, None] ** 2, w[None, :] ** 2)
-    )
-    if system.has_dampers:  # dampers may damp an elastic mode; relative ones never a rigid one
-        singular &= (wr == 0.0)[:, None]
-    if np.any(singular):
-        r, k = (int(v[0]) for v in np.nonzero(singular))
+    undamped = not system.has_dampers
+    H = np.empty((system.size, w.size), dtype=complex) if undamped else None
+    hits = []
+    for start in range(0, w.size, FRF_BLOCK):  # O(n·f) memory, not thrice O(modes·f)
+        block = slice(start, start + FRF_BLOCK)
+        denominator = _denominator(wr, zeta, w[block])
+        hit = _unbounded(denominator, wr, w[block], excited, system.has_dampers)
+        if hit is not None:
+            hits.append((hit[0], start + hit[1]))
+        elif H is not None and not hits:
+            weights = np.divide(
+                participation[:, None],
+                denominator,
+                out=np.zeros_like(denominator),
+                where=excited[:, None],
+            )
+            H[:, block] = modal.shapes @ weights
+    if hits:
+        r, k = min(hits)
         what = "0 Hz on a free driveline" if wr[r] == 0.0 else "an undamped natural frequency"
         raise ModelError(
             f"the receptance is unbounded at {f[k]:g} Hz ({what}, mode {r}); "
             "add damping or leave that frequency out of the grid"
         )
-    if not system.has_dampers:
-        weights = np.divide(
-            participation[:, None],
-            denominator,
-            out=np.zeros_like(denominator),
-            where=excited[:, None],
-        )
-        H = modal.shapes @ weights
+    if H is not None:
         method = "modal superposition"
     else:
         H = modal_sum_response(state_space_modes(modal, damping), force, w)
@@ -289,6 +337,28 @@ def frequency_response(
     for name in shown:
         system.index(name)
     return FrequencyResponse(system, excitation, f, H, method, shown)
+
+
+def _denominator(wr: np.ndarray, zeta: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """(m, f) ωr² − ω² + 2i·ζr·ωr·ω [rad²/s²] of each mode at each frequency (Ewins Eq 2.68)."""
+    return wr[:, None] ** 2 - w[None, :] ** 2 + 2j * (zeta * wr)[:, None] * w[None, :]
+
+
+def _unbounded(
+    denominator: np.ndarray, wr: np.ndarray, w: np.ndarray, excited: np.ndarray, dampers: bool
+) -> tuple[int, int] | None:
+    """(mode, frequency) indices of the first excited mode whose modal ``denominator`` (m, f)
+    vanishes at the frequencies ``w`` [rad/s], or None. With dampers on couplings only the
+    undamped rigid-body modes count (the dampers may damp an elastic mode)."""
+    singular = excited[:, None] & (
+        np.abs(denominator) <= 1e-12 * np.maximum(wr[:, None] ** 2, w[None, :] ** 2)
+    )
+    if dampers:
+        singular &= (wr == 0.0)[:, None]
+    if not np.any(singular):
+        return None
+    r, k = (int(v[0]) for v in np.nonzero(singular))
+    return r, k
 
 
 def direct_response(

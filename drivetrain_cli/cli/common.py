@@ -19,7 +19,7 @@ from ..api import Driveline, config_damping, solve_network
 from ..config import LoadedConfig
 from ..errors import ConfigError, ConfigErrors, DrivetrainError
 from ..model import Network, System
-from ..report.export import Outputs, csv_bytes, figure_bytes, json_text, npz_bytes
+from ..report.export import Outputs, csv_bytes, figure_bytes, npz_bytes, write_json
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -338,7 +338,7 @@ def finish(
     """Write the staged files, then print JSON or the human view and the files written."""
     written = commit(outputs, folder)
     if as_json:
-        sys.stdout.write(json_text(payload))
+        write_json(payload, sys.stdout)
         return
     show()
     rich_console().print(f"[dim]wrote {', '.join(str(p) for p in written)}[/dim]")

@@ -14,6 +14,7 @@ from ..config import LoadedConfig
 from ..config.network_elements import coupling_row
 from ..model import System
 from ..model.elements import Damper, GearMesh, Shaft, Weld
+from ..report.export import shared_floats
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -70,7 +71,7 @@ def modes(
     export: ModesExportOpt = None,
 ) -> None:
     """Natural frequencies and mode shapes (paper Eqs 1-19, Table 4, Fig 4)."""
-    with guarded():
+    with guarded(), shared_floats(as_json):
         d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced)
         run = modes_run(d, n_modes=n_modes, refer_to=refer_to, plots=not no_plots)
         stage_modes_exports(run.outputs, d.system, n_modes, export)
@@ -140,7 +141,7 @@ def frf(
     export: FrfExportOpt = None,
 ) -> None:
     """Mobility and transmissibility for a unit harmonic torque (paper Eqs 29-32, Fig 5)."""
-    with guarded():
+    with guarded(), shared_floats(as_json):
         d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced)
         loaded, system = d.loaded, d.system
         run = frf_run(

@@ -7,14 +7,17 @@ files and a reader never sees half a file.
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import math
 import os
 import re
 import tempfile
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from pathlib import Path
+from typing import TextIO
 
 import numpy as np
 
@@ -43,23 +46,72 @@ def csv_bytes(columns: Mapping[str, Sequence[float] | np.ndarray | Sequence[str]
 
     Columns are formatted whole (``repr`` over a list of Python floats runs in C), in chunks of
     :data:`CSV_CHUNK` rows, so time and memory grow with the cells, not with Python calls.
+    Inside :func:`shared_floats`, the JSON text of each long float column is kept for
+    :func:`json_text`, from the same cells.
     """
     names = list(columns)
     data = [_column(columns[n]) for n in names]
     rows = len(data[0]) if data else 0
     if any(len(d) != rows for d in data):
         raise ValueError("CSV columns differ in length")
-    parts = [",".join(_quote(n) for n in names) + "\n"]
+    kept = {j: ["["] for j, d in enumerate(data) if _SHARED is not None and _shareable(d)}
+    buffer = io.BytesIO()  # getvalue() hands over its buffer: the CSV is held once
+    buffer.write((",".join(_quote(n) for n in names) + "\n").encode())
     for start in range(0, rows, CSV_CHUNK):
         cells = [_texts(d[start : start + CSV_CHUNK]) for d in data]
-        parts.append("\n".join(map(",".join, zip(*cells, strict=True))) + "\n")
-    return "".join(parts).encode()
+        buffer.write(("\n".join(map(",".join, zip(*cells, strict=True))) + "\n").encode())
+        for j, pieces in kept.items():
+            pieces.extend((", " if start else "", ", ".join(cells[j])))
+    for j, pieces in kept.items():
+        pieces.append("]")
+        _SHARED[_key(data[j])] = pieces  # type: ignore[index, arg-type]
+    return buffer.getvalue()
+
+
+_SHARED: dict[bytes, list[str]] | None = None
+"""The JSON text of each float array :func:`csv_bytes` wrote, in pieces, by :func:`_key`;
+inside :func:`shared_floats` only."""
+
+
+@contextmanager
+def shared_floats(enabled: bool = True) -> Iterator[None]:
+    """Within this block a float is formatted once for the CSV and the JSON of a run.
+
+    :func:`csv_bytes` keeps the JSON text of every long, finite float column it writes, and
+    :func:`json_text` and :func:`write_json` reuse it for an array of the same floats, bit for
+    bit (a float's ``repr`` is the text both formats write). Such an array stays an array in
+    :func:`to_jsonable` (no list of Python floats is built for a text already made). The texts
+    are dropped on leaving the block; ``enabled=False`` (a run printing no JSON) keeps none.
+    """
+    global _SHARED
+    outer = _SHARED
+    if enabled and _SHARED is None:
+        _SHARED = {}
+    try:
+        yield
+    finally:
+        _SHARED = outer
+
+
+def _shareable(values: np.ndarray | list) -> bool:
+    return (
+        isinstance(values, np.ndarray)
+        and values.dtype.kind == "f"
+        and values.size > JSON_INLINE
+        and bool(np.isfinite(values).all())
+    )
+
+
+def _key(values: np.ndarray) -> bytes:
+    """The identity of a float array's values: a 256-bit digest of its float64 bits."""
+    data = np.ascontiguousarray(values, dtype=np.float64)
+    return hashlib.blake2b(data.tobytes(), digest_size=32).digest() + str(data.size).encode()
 
 
 def _column(values: object) -> np.ndarray | list:
     """A float or integer ndarray where the column is numeric, else the list of its values."""
     if isinstance(values, np.ndarray) and values.dtype.kind in "fiu":
-        return values.astype(float) if values.dtype.kind == "f" else values
+        return np.asarray(values, dtype=float) if values.dtype.kind == "f" else values
     items = list(values)  # type: ignore[call-overload]
     if items and all(isinstance(v, float | np.floating) for v in items):
         return np.array(items, dtype=float)
@@ -87,8 +139,14 @@ def _quote(text: str) -> str:
 
 
 def to_jsonable(value: object) -> object:
-    """numpy arrays and scalars to lists and floats, recursively; NaN and ±inf become null."""
+    """numpy arrays and scalars to lists and floats, recursively; NaN and ±inf become null.
+
+    Inside :func:`shared_floats`, a float array whose JSON text :func:`csv_bytes` kept is
+    returned as it is, for :func:`json_text` to write from that text.
+    """
     if isinstance(value, np.ndarray):
+        if _kept(value) is not None:
+            return value
         if value.dtype.kind in "fiub":
             listed = value.tolist()
             if value.dtype.kind != "f" or np.isfinite(value).all():
@@ -98,6 +156,8 @@ def to_jsonable(value: object) -> object:
     if isinstance(value, Mapping):
         return {str(k): to_jsonable(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
+        if value and all(type(v) is float for v in value):  # a shape's .tolist(): in C
+            return list(value) if all(map(math.isfinite, value)) else _finite_or_none(list(value))
         return [to_jsonable(v) for v in value]
     if isinstance(value, float | np.floating):
         return float(value) if math.isfinite(value) else None
@@ -118,25 +178,60 @@ _SLOT = re.compile(r'"\\u0000(\d+)\\u0000"')
 def json_text(value: object) -> str:
     """JSON with full float precision (repr), stable key order as given.
 
-    Indented, except that a numeric array longer than :data:`JSON_INLINE` goes on one line,
-    written by the json module's C encoder.
+    Indented, except that an array of numbers or strings longer than :data:`JSON_INLINE` goes
+    on one line, written by the json module's C encoder (or taken from :func:`shared_floats`).
     """
-    inline: list[str] = []
+    return "".join(_json_pieces(value))
+
+
+def write_json(value: object, stream: TextIO) -> None:
+    """:func:`json_text` of ``value`` written to ``stream`` piece by piece: a long array's text
+    is never joined into one string with the rest of the document."""
+    for piece in _json_pieces(value):
+        stream.write(piece)
+
+
+def _json_pieces(value: object) -> Iterator[str]:
+    inline: list[list[str]] = []
 
     def slot(item: object) -> object:
         if isinstance(item, np.ndarray) and item.dtype.kind in "fiu" and item.size > JSON_INLINE:
-            inline.append(json.dumps(to_jsonable(item), allow_nan=False))
+            inline.append(_array_pieces(item))
             return f"\x00{len(inline) - 1}\x00"
         if isinstance(item, Mapping):
             return {str(k): slot(v) for k, v in item.items()}
         if isinstance(item, list | tuple):
             if len(item) > JSON_INLINE and all(type(v) is float for v in item):
                 return slot(np.array(item, dtype=float))
+            if len(item) > JSON_INLINE and all(type(v) in _SCALARS for v in item):
+                inline.append([json.dumps(to_jsonable(item), allow_nan=False)])
+                return f"\x00{len(inline) - 1}\x00"
             return [slot(v) for v in item]
         return to_jsonable(item)
 
-    text = json.dumps(slot(value), indent=2, allow_nan=False) + "\n"
-    return _SLOT.sub(lambda m: inline[int(m.group(1))], text) if inline else text
+    parts = _SLOT.split(json.dumps(slot(value), indent=2, allow_nan=False) + "\n")
+    for k, part in enumerate(parts):
+        if k % 2:
+            yield from inline[int(part)]
+        else:
+            yield part
+
+
+_SCALARS = (str, int, bool, type(None))
+"""Item types of a long list that :func:`json_text` writes on one line (floats go as arrays)."""
+
+
+def _array_pieces(values: np.ndarray) -> list[str]:
+    """The compact JSON of a numeric array: the text :func:`shared_floats` kept, else encoded."""
+    kept = _kept(values)
+    return kept if kept is not None else [json.dumps(to_jsonable(values), allow_nan=False)]
+
+
+def _kept(values: np.ndarray) -> list[str] | None:
+    """The JSON text :func:`csv_bytes` kept for ``values``' floats, if any."""
+    if not _SHARED or values.dtype.kind != "f" or values.size <= JSON_INLINE:
+        return None
+    return _SHARED.get(_key(values))
 
 
 def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
