@@ -238,8 +238,9 @@ class FrequencyResponse(Results):
         return self.plot(ax)
 
 
-FRF_BLOCK = 4096
-"""Frequencies computed at a time: the (modes, frequencies) temporaries of one block only."""
+FRF_BLOCK = 16384
+"""Frequencies computed at a time: the (modes, frequencies) temporaries of one block only
+(few blocks: each is one BLAS product, and BLAS threads cost per call)."""
 
 
 def interpolate(frequencies_hz: np.ndarray, values: np.ndarray, frequency_hz: float) -> complex:
@@ -304,8 +305,7 @@ def frequency_response(
     wr = modal.omega
     participation = modal.shapes.T @ force
     excited = np.abs(participation) > 0.0
-    undamped = not system.has_dampers
-    H = np.empty((system.size, w.size), dtype=complex) if undamped else None
+    H = np.empty((system.size, w.size), dtype=complex) if not system.has_dampers else None
     hits = []
     for start in range(0, w.size, FRF_BLOCK):  # O(n·f) memory, not thrice O(modes·f)
         block = slice(start, start + FRF_BLOCK)
