@@ -85,15 +85,18 @@ class ModeCharacter:
         return f"driveline surging ({text})" if self.kind == "surging" else text
 
     def to_dict(self) -> dict:
-        """The JSON view: kind, dominant group, the shares of the groups, and those of the
-        :data:`JSON_SPRINGS` springs holding most energy (the rest summed, so that a model of
-        thousands of shaft elements does not write every element's share for every mode)."""
-        shown = self.springs[:JSON_SPRINGS]
-        rest = self.springs[JSON_SPRINGS:]
+        """The JSON view: kind, dominant group, and the shares of the :data:`JSON_SPRINGS`
+        groups and of the :data:`JSON_SPRINGS` springs holding most energy, the rest of each
+        counted and summed (so that a model of thousands of shaft elements, or of as many
+        one-spring groups, does not write every element's share for every mode)."""
+        shown, rest = self.springs[:JSON_SPRINGS], self.springs[JSON_SPRINGS:]
+        groups, others = self.groups[:JSON_SPRINGS], self.groups[JSON_SPRINGS:]
         return {
             "kind": self.kind,
             "dominant_group": self.dominant_group,
-            "groups": [{"group": g, "fraction": f} for g, f in self.groups],
+            "groups": [{"group": g, "fraction": f} for g, f in groups],
+            "groups_omitted": len(others),
+            "groups_omitted_fraction": float(sum(f for _, f in others)),
             "springs": [{"name": s.name, "group": s.group, "fraction": s.fraction} for s in shown],
             "springs_omitted": len(rest),
             "omitted_fraction": float(sum(s.fraction for s in rest)),
@@ -142,11 +145,14 @@ def characterise(
     Groups of equal share rank by name, so the result does not depend on the springs' order.
     """
     springs = system.springs
-    groups = sorted({s.group for s in springs})
+    names, members = [s.name for s in springs], [s.group for s in springs]
+    groups = sorted(set(members))
     position = {g: i for i, g in enumerate(groups)}
     by_group = np.zeros((len(groups), omega.size))  # (groups, m) share of each group
-    if springs:
-        np.add.at(by_group, [position[s.group] for s in springs], fractions)
+    if springs:  # summed in the springs' order, as np.add.at would, one mode at a time
+        at = np.array([position[g] for g in members])
+        for mode in range(omega.size):
+            by_group[:, mode] = np.bincount(at, fractions[:, mode], minlength=len(groups))
     kinds = group_kinds(system)
     # a free driveline only: with a spring to ground (a clamped end, a dynamometer) the
     # lowest mode is not the powertrain swinging against a free vehicle
@@ -159,16 +165,16 @@ def characterise(
             out.append(ModeCharacter("rigid" if omega[mode] == 0.0 else "shaft", (), ()))
             continue
         order = np.argsort(-col, kind="stable")
+        order = order[col[order] > 0.0]
         shares = tuple(
-            SpringShare(springs[i].name, springs[i].group, float(col[i]))
-            for i in order
-            if col[i] > 0.0
+            SpringShare(names[i], members[i], v)
+            for i, v in zip(order.tolist(), col[order].tolist(), strict=True)
         )
         totals = by_group[:, mode]
+        ranking = np.argsort(-totals, kind="stable")
+        ranking = ranking[totals[ranking] > 0.0]
         ranked = tuple(
-            (groups[g], float(totals[g]))
-            for g in np.argsort(-totals, kind="stable")
-            if totals[g] > 0.0
+            zip([groups[g] for g in ranking.tolist()], totals[ranking].tolist(), strict=True)
         )
         top = ranked[0][0]
         kind = "surging" if surging else kinds[top]
