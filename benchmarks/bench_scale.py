@@ -7,7 +7,8 @@ Each figure comes with a baseline measured in the same run (interleaved medians)
 6. ``assemble`` of a 1,000- and a 10,000-DOF chain (targets 20 ms and 200 ms; the baseline of
    the 10,000 chain is ten times the 1,000 chain, so a ratio near 1 is linear growth);
 7. ``solve_modes(system, 20)`` on the 10,000-DOF chain, and the process ``drivetrain modes
-   chain.yaml --modes 20 --json --no-plots`` (target 2 s), against a bare python start-up;
+   chain.yaml --modes 20 --json --no-plots`` (target 2 s), against a bare python start-up, with
+   the share of it that the config load takes (the rest is the analysis and the outputs);
 8. a damped FRF (a damper on every shaft, 5 % modal damping) of a 1,000-DOF chain at 2,000
    frequencies: time and peak memory (targets 10 s, 2 GiB), against the bare eigen-solution
    ``numpy.linalg.eig`` of its 2n-state matrix, the O(n³) part it cannot avoid;
@@ -98,6 +99,14 @@ def main() -> None:
             t["modes"],
             t["bare"],
             "<= 2 s; baseline bare start-up",
+            unit="s",
+        )
+        t_load = interleaved({"load": lambda: load(folder / "chain.yaml")}, 1)
+        line(
+            "   of which the config load (in-process)",
+            t_load["load"],
+            t["modes"],
+            "ratio: its share of the process",
             unit="s",
         )
 

@@ -107,6 +107,8 @@ def test_shared_texts_are_used_and_dropped() -> None:
         assert isinstance(to_jsonable(x.copy()), np.ndarray)  # the same floats, another array
         assert isinstance(to_jsonable(y), list) and to_jsonable(y)[3] is None
         assert isinstance(to_jsonable(x + 1.0), list)  # other floats: nothing kept
+        as_row = json.loads(json_text(to_jsonable(x[None, :])))  # the same bits, 2-D
+        assert np.array(as_row).shape == (1, x.size)
     assert isinstance(to_jsonable(x), list)
     with shared_floats(enabled=False):
         csv_bytes({"x": x})

@@ -97,6 +97,7 @@ def _shareable(values: np.ndarray | list) -> bool:
     return (
         isinstance(values, np.ndarray)
         and values.dtype.kind == "f"
+        and values.ndim == 1
         and values.size > JSON_INLINE
         and bool(np.isfinite(values).all())
     )
@@ -229,7 +230,7 @@ def _array_pieces(values: np.ndarray) -> list[str]:
 
 def _kept(values: np.ndarray) -> list[str] | None:
     """The JSON text :func:`csv_bytes` kept for ``values``' floats, if any."""
-    if not _SHARED or values.dtype.kind != "f" or values.size <= JSON_INLINE:
+    if not _SHARED or values.dtype.kind != "f" or values.ndim != 1 or values.size <= JSON_INLINE:
         return None
     return _SHARED.get(_key(values))
 
