@@ -206,16 +206,9 @@ def _reports(
         for path in configs:
             yield run_config(path, plots)
         return
-    import multiprocessing
+    from .pool import pool_map
 
-    methods = multiprocessing.get_all_start_methods()
-    fork = "fork" in methods and sys.platform != "darwin"
-    if fork:
-        _preload(plots)
-    context = multiprocessing.get_context("fork" if fork else "spawn")
-    chunk = max(1, len(configs) // (4 * workers))
-    with context.Pool(workers) as pool:
-        yield from pool.imap(partial(run_config, plots=plots), configs, chunksize=chunk)
+    yield from pool_map(partial(run_config, plots=plots), configs, workers, partial(_preload, plots))
 
 
 def _preload(plots: bool) -> None:
