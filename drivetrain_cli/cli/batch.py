@@ -208,7 +208,9 @@ def _reports(
         return
     from .pool import pool_map
 
-    yield from pool_map(partial(run_config, plots=plots), configs, workers, partial(_preload, plots))
+    yield from pool_map(
+        partial(run_config, plots=plots), configs, workers, partial(_preload, plots)
+    )
 
 
 def _preload(plots: bool) -> None:

@@ -1,0 +1,121 @@
+"""The local pool of `batch --jobs N`: the bytes of --jobs 1, reports in order, one BLAS thread."""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import time
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from drivetrain_cli.cli import app
+from drivetrain_cli.cli.pool import blas_libraries, pool_map
+
+ROOT = Path(__file__).parents[1]
+CONFIGS = ["rwd_propshaft", "six_speed", "paper", "test_rig", "grounded_chain"]
+
+
+def files(folder: Path) -> dict[str, bytes]:
+    return {
+        str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()
+    }
+
+
+def batch(*args: str) -> tuple[int, str]:
+    result = CliRunner().invoke(app, ["batch", *args])
+    assert "Traceback" not in result.output
+    return result.exit_code, result.output
+
+
+def folder_of_configs(tmp_path: Path) -> Path:
+    src = tmp_path / "src"
+    src.mkdir()
+    for stem in CONFIGS:
+        (src / f"{stem}.yaml").write_bytes((ROOT / "configs" / f"{stem}.yaml").read_bytes())
+    # a second copy under another file name: same config name, so its own folder rwd_propshaft-2
+    (src / "z_copy.yaml").write_bytes((ROOT / "configs" / "rwd_propshaft.yaml").read_bytes())
+    return src
+
+
+def test_two_workers_write_the_bytes_of_one(tmp_path: Path) -> None:
+    src = folder_of_configs(tmp_path)
+    serial, parallel = tmp_path / "serial", tmp_path / "parallel"
+    code_s, text_s = batch(str(src), "--out", str(serial), "--no-plots", "--jobs", "1")
+    code_p, text_p = batch(str(src), "--out", str(parallel), "--no-plots", "--jobs", "2")
+    assert code_s == code_p == 0, text_p
+    assert files(serial) == files(parallel)
+    assert {"six_speed/modes.csv", "rwd_propshaft-2/frf.csv"} <= set(files(parallel))
+    progress = [
+        [s for s in t.splitlines() if s.startswith(("[", "warning", "error"))]
+        for t in (text_s, text_p)
+    ]
+    assert progress[0] == progress[1] and len(progress[0]) >= len(CONFIGS) + 1  # same order
+
+
+def test_a_bad_config_among_them_exits_2_and_writes_nothing_of_its_own(tmp_path: Path) -> None:
+    src = folder_of_configs(tmp_path)
+    text = (ROOT / "configs" / "rwd_propshaft.yaml").read_text()
+    line = next(k for k, s in enumerate(text.splitlines(), 1) if "{name: e, inertia: 0.05" in s)
+    bad = text.replace("name: rwd_propshaft", "name: bad").replace(
+        "{name: e, inertia: 0.05", "{name: e, inertia: -0.05"
+    )
+    (src / "m_bad.yaml").write_text(bad)
+    runs = {}
+    for jobs in ("1", "2"):
+        out = tmp_path / f"out{jobs}"
+        code, output = batch(str(src), "--out", str(out), "--no-plots", "--jobs", jobs)
+        assert code == 2
+        assert f"m_bad.yaml:{line}: network.inertias.0.inertia: must be >= 0" in output
+        assert not (out / "bad").exists()  # the bad config leaves no folder, not even a part
+        summary = json.loads((out / "summary.json").read_text())
+        entry = next(c for c in summary["configs"] if c["path"].endswith("m_bad.yaml"))
+        assert entry["status"] == "invalid" and entry["folder"] is None
+        assert sum(c["status"] == "passed" for c in summary["configs"]) == len(CONFIGS) + 1
+        runs[jobs] = files(out)
+    assert runs["1"] == runs["2"]
+
+
+def _started(path: str) -> tuple[str, int]:
+    return path, time.monotonic_ns()
+
+
+def test_costliest_first_but_results_in_order(tmp_path: Path) -> None:
+    paths = []
+    for k, size in enumerate([10, 5000, 20, 3000, 1, 800, 40]):
+        path = tmp_path / f"c{k}.yaml"
+        path.write_text("#" * size)
+        paths.append(str(path))
+    results = list(pool_map(_started, paths, 2, lambda: None))
+    assert [p for p, _ in results] == paths
+    start = dict(results)
+    assert start[paths[1]] < start[paths[4]]  # 5000 bytes taken before 1 byte, whatever the load
+
+
+def _blas_threads(_: str) -> list[int]:
+    return [_get_threads(path) for path in blas_libraries()]
+
+
+def _get_threads(path: str) -> int:
+    library = ctypes.CDLL(path)
+    for name in (
+        "openblas_get_num_threads",
+        "scipy_openblas_get_num_threads64_",
+        "scipy_openblas_get_num_threads",
+    ):
+        getter = getattr(library, name, None)
+        if getter is not None:
+            return int(getter())
+    raise AssertionError(f"{path} has no thread count getter")
+
+
+def test_workers_run_one_blas_thread_and_the_caller_keeps_its_own() -> None:
+    import scipy.linalg  # noqa: F401  (loads scipy's OpenBLAS too)
+
+    before = _blas_threads("")
+    if not before:
+        pytest.skip("no OpenBLAS loaded (another BLAS, or not Linux)")
+    in_workers = list(pool_map(_blas_threads, ["a", "b", "c"], 2, lambda: None))
+    assert in_workers == [[1] * len(before)] * 3
+    assert _blas_threads("") == before
