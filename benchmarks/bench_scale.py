@@ -13,8 +13,10 @@ Each figure comes with a baseline measured in the same run (interleaved medians)
    ``numpy.linalg.eig`` of its 2n-state matrix, the O(n³) part it cannot avoid;
 9. the process ``frf paper.yaml --points 100000 --json --no-plots`` against the FRF computation
    in-process plus a bare start-up (target <= 3x), and its peak memory (target 150 MiB);
-10. ``batch --jobs 2 --no-plots`` on a folder of 10 configs against ``--jobs 1`` (target: the
-    parallel run 1.5x faster, i.e. a ratio <= 0.67).
+10. ``batch --jobs 2 --no-plots`` on a folder of two copies of every ``configs/*.yaml`` against
+    ``--jobs 1`` (target: the parallel run 1.5x faster, i.e. a ratio <= 0.67); and, for the
+    record, against ``--jobs 1`` run with one BLAS thread (``OPENBLAS_NUM_THREADS=1``), as the
+    workers run, so that the part of the gain that is BLAS threads rather than processes shows.
 """
 
 from __future__ import annotations
@@ -171,12 +173,14 @@ def main() -> None:
                 (configs / f"{path.stem}_{k}.yaml").write_bytes(path.read_bytes())
         n_configs = len(list(configs.iterdir()))
         batch = [*cli, "batch", str(configs), "--no-plots"]
+        one_blas = ["env", "OPENBLAS_NUM_THREADS=1", "OMP_NUM_THREADS=1"]
         t = processes(
             {
                 "2": [*batch, "--jobs", "2", "--out", str(folder / "b2")],
                 "1": [*batch, "--jobs", "1", "--out", str(folder / "b1")],
+                "1 blas": [*one_blas, *batch, "--jobs", "1", "--out", str(folder / "b1b")],
             },
-            max(3, rounds // 2),
+            max(5, rounds),
             folder,
         )
         line(
@@ -184,6 +188,13 @@ def main() -> None:
             t["2"],
             t["1"],
             "ratio <= 0.67 (1.5x faster); baseline --jobs 1",
+            unit="s",
+        )
+        line(
+            "    the same against --jobs 1 with one BLAS thread",
+            t["2"],
+            t["1 blas"],
+            "for the record; baseline OPENBLAS_NUM_THREADS=1 --jobs 1",
             unit="s",
         )
     print(f"numpy {np.__version__}, python {sys.version.split()[0]}")
