@@ -11,7 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from drivetrain_cli.cli import app
-from drivetrain_cli.cli.pool import blas_libraries, pool_map
+from drivetrain_cli.cli.pool import blas_libraries, cost, pool_map, schedule
 
 ROOT = Path(__file__).parents[1]
 CONFIGS = ["rwd_propshaft", "six_speed", "paper", "test_rig", "grounded_chain"]
@@ -91,6 +91,24 @@ def test_costliest_first_but_results_in_order(tmp_path: Path) -> None:
     assert [p for p, _ in results] == paths
     start = dict(results)
     assert start[paths[1]] < start[paths[4]]  # 5000 bytes taken before 1 byte, whatever the load
+
+
+def test_schedule_sorts_within_windows_and_covers_every_path(tmp_path: Path) -> None:
+    sizes = [(37 * k) % 101 for k in range(1000)]  # a deterministic jumble of sizes
+    paths = []
+    for k, size in enumerate(sizes):
+        path = tmp_path / f"c{k}.yaml"
+        path.write_bytes(b"#" * size)
+        paths.append(str(path))
+    order, chunk = schedule(paths, 2)
+    assert chunk == 8 and sorted(order) == list(range(1000))
+    window = 8 * 2 * chunk
+    for start in range(0, 1000, window):
+        block = order[start : start + window]
+        assert sorted(block) == list(range(start, min(start + window, 1000)))
+        costs = [cost(paths[k]) for k in block]
+        assert costs == sorted(costs, reverse=True)
+    assert schedule(paths[:7], 2) == (sorted(range(7), key=lambda k: -sizes[k]), 1)
 
 
 def _blas_threads(_: str) -> list[int]:

@@ -78,6 +78,26 @@ def cost(path: str) -> int:
         return 0
 
 
+def schedule(paths: list[str], workers: int) -> tuple[list[int], int]:
+    """The order the paths go out in, and the chunk size (paths per task).
+
+    Costliest first (longest-processing-time scheduling, so the batch does not end waiting on
+    one long config), but only within windows of ``8 * workers`` chunks taken in the given
+    order: the results held back for the ordered output stay about one window, not the batch.
+    Chunks of 1 to 8 paths, about 16 per worker, amortise a task's round trip.
+    """
+    chunk = max(1, min(8, len(paths) // (16 * workers)))
+    window = 8 * workers * chunk
+    order = [
+        k
+        for start in range(0, len(paths), window)
+        for k in sorted(
+            range(start, min(start + window, len(paths))), key=lambda k: -cost(paths[k])
+        )
+    ]
+    return order, chunk
+
+
 def pool_map(
     work: Callable[[str], Any], paths: list[str], workers: int, preload: Callable[[], None]
 ) -> Iterator[Any]:
@@ -85,18 +105,17 @@ def pool_map(
     ``paths``.
 
     Forked where the platform allows it (not macOS, where fork is unsafe), after ``preload``
-    has imported what every path needs, so the workers start warm. The paths go out the
-    costliest first (see :func:`cost`), in chunks small enough to balance the load, and the
-    results are held back until every earlier path's result is in.
+    has imported what every path needs, so the workers start warm, each with one BLAS thread.
+    The paths go out as :func:`schedule` orders them, and each result is held back until every
+    earlier path's result is in.
     """
     fork = "fork" in multiprocessing.get_all_start_methods() and sys.platform != "darwin"
     if fork:
         preload()
         gc.freeze()  # the parent's objects stay out of the workers' collections (no copies)
     context = multiprocessing.get_context("fork" if fork else "spawn")
-    order = sorted(range(len(paths)), key=lambda k: -cost(paths[k]))
+    order, chunk = schedule(paths, workers)
     tasks = [(k, work, paths[k]) for k in order]
-    chunk = max(1, len(paths) // (16 * workers))
     done: dict[int, Any] = {}
     next_index = 0
     try:
