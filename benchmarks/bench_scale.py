@@ -194,7 +194,7 @@ def main() -> None:
             "    the same against --jobs 1 with one BLAS thread",
             t["2"],
             t["1 blas"],
-            "for the record; baseline OPENBLAS_NUM_THREADS=1 --jobs 1",
+            "none, for the record; baseline --jobs 1, OPENBLAS_NUM_THREADS=1",
             unit="s",
         )
     print(f"numpy {np.__version__}, python {sys.version.split()[0]}")
