@@ -1,0 +1,130 @@
+"""The local worker pool of ``batch --jobs N``: one pool per batch, forked where the platform
+allows it, one BLAS thread per worker, the costliest configs first, the reports in order."""
+
+from __future__ import annotations
+
+import ctypes
+import gc
+import multiprocessing
+import os
+import sys
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+#: OpenBLAS's setter of its thread count, as the builds name it (system, numpy's and scipy's
+#: wheels); each takes a C int
+_SETTERS = (
+    "openblas_set_num_threads",
+    "scipy_openblas_set_num_threads64_",
+    "scipy_openblas_set_num_threads",
+)
+
+
+def blas_libraries() -> list[str]:
+    """The OpenBLAS libraries loaded in this process (read from /proc/self/maps: Linux only,
+    elsewhere none)."""
+    try:
+        maps = Path("/proc/self/maps").read_text()
+    except OSError:
+        return []
+    found = []
+    for line in maps.splitlines():
+        fields = line.split(maxsplit=5)
+        path = fields[5] if len(fields) == 6 else ""
+        if "openblas" in os.path.basename(path).lower() and path not in found:
+            found.append(path)
+    return found
+
+
+def limit_blas_threads(threads: int) -> int:
+    """Set every loaded OpenBLAS to ``threads`` threads; returns how many libraries took it.
+
+    Two BLAS threads in each of two workers on two cores only fight over them (the batch's
+    matrices are small); the environment variables come too late, numpy being imported before
+    the workers fork.
+    """
+    done = 0
+    for path in blas_libraries():
+        try:
+            library = ctypes.CDLL(path)
+        except OSError:
+            continue
+        for name in _SETTERS:
+            setter = getattr(library, name, None)
+            if setter is not None:
+                setter.argtypes = [ctypes.c_int]
+                setter.restype = None
+                setter(threads)
+                done += 1
+                break
+    return done
+
+
+def _start_worker() -> None:
+    limit_blas_threads(1)
+
+
+def _run(task: tuple[int, Callable[[str], Any], str]) -> tuple[int, Any]:
+    index, work, path = task
+    return index, work(path)
+
+
+def cost(path: str) -> int:
+    """A guess at a config's run time: its size in bytes (0 when it cannot be read)."""
+    try:
+        return os.path.getsize(path)
+    except OSError:
+        return 0
+
+
+def schedule(paths: list[str], workers: int) -> tuple[list[int], int]:
+    """The order the paths go out in, and the chunk size (paths per task).
+
+    Costliest first (longest-processing-time scheduling, so the batch does not end waiting on
+    one long config), but only within windows of ``8 * workers`` chunks taken in the given
+    order: the results held back for the ordered output stay about one window, not the batch.
+    Chunks of 1 to 8 paths, about 16 per worker, amortise a task's round trip.
+    """
+    chunk = max(1, min(8, len(paths) // (16 * workers)))
+    window = 8 * workers * chunk
+    order = [
+        k
+        for start in range(0, len(paths), window)
+        for k in sorted(
+            range(start, min(start + window, len(paths))), key=lambda k: -cost(paths[k])
+        )
+    ]
+    return order, chunk
+
+
+def pool_map(
+    work: Callable[[str], Any], paths: list[str], workers: int, preload: Callable[[], None]
+) -> Iterator[Any]:
+    """``work(path)`` for each of ``paths`` on ``workers`` processes, yielded in the order of
+    ``paths``.
+
+    Forked where the platform allows it (not macOS, where fork is unsafe), after ``preload``
+    has imported what every path needs, so the workers start warm, each with one BLAS thread.
+    The paths go out as :func:`schedule` orders them, and each result is held back until every
+    earlier path's result is in.
+    """
+    fork = "fork" in multiprocessing.get_all_start_methods() and sys.platform != "darwin"
+    if fork:
+        preload()
+        gc.freeze()  # the parent's objects stay out of the workers' collections (no copies)
+    context = multiprocessing.get_context("fork" if fork else "spawn")
+    order, chunk = schedule(paths, workers)
+    tasks = [(k, work, paths[k]) for k in order]
+    done: dict[int, Any] = {}
+    next_index = 0
+    try:
+        with context.Pool(workers, initializer=_start_worker) as pool:
+            for index, result in pool.imap_unordered(_run, tasks, chunksize=chunk):
+                done[index] = result
+                while next_index in done:
+                    yield done.pop(next_index)
+                    next_index += 1
+    finally:
+        if fork:
+            gc.unfreeze()
