@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import ctypes
 import json
 import time
 from pathlib import Path
@@ -11,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from drivetrain_cli.cli import app
-from drivetrain_cli.cli.pool import blas_libraries, cost, pool_map, schedule
+from drivetrain_cli.cli.pool import cost, pool_map, schedule
 
 ROOT = Path(__file__).parents[1]
 CONFIGS = ["rwd_propshaft", "six_speed", "paper", "test_rig", "grounded_chain"]
@@ -112,28 +111,17 @@ def test_schedule_sorts_within_windows_and_covers_every_path(tmp_path: Path) -> 
 
 
 def _blas_threads(_: str) -> list[int]:
-    return [_get_threads(path) for path in blas_libraries()]
+    from threadpoolctl import threadpool_info
 
-
-def _get_threads(path: str) -> int:
-    library = ctypes.CDLL(path)
-    for name in (
-        "openblas_get_num_threads",
-        "scipy_openblas_get_num_threads64_",
-        "scipy_openblas_get_num_threads",
-    ):
-        getter = getattr(library, name, None)
-        if getter is not None:
-            return int(getter())
-    raise AssertionError(f"{path} has no thread count getter")
+    return [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
 
 
 def test_workers_run_one_blas_thread_and_the_caller_keeps_its_own() -> None:
     import scipy.linalg  # noqa: F401  (loads scipy's OpenBLAS too)
 
     before = _blas_threads("")
-    if not before:
-        pytest.skip("no OpenBLAS loaded (another BLAS, or not Linux)")
+    if not before or max(before) == 1:
+        pytest.skip("no threaded BLAS loaded")
     in_workers = list(pool_map(_blas_threads, ["a", "b", "c"], 2, lambda: None))
     assert in_workers == [[1] * len(before)] * 3
     assert _blas_threads("") == before

@@ -3,66 +3,21 @@ allows it, one BLAS thread per worker, the costliest configs first, the reports 
 
 from __future__ import annotations
 
-import ctypes
 import gc
 import multiprocessing
 import os
 import sys
 from collections.abc import Callable, Iterator
-from pathlib import Path
 from typing import Any
-
-#: OpenBLAS's setter of its thread count, as the builds name it (system, numpy's and scipy's
-#: wheels); each takes a C int
-_SETTERS = (
-    "openblas_set_num_threads",
-    "scipy_openblas_set_num_threads64_",
-    "scipy_openblas_set_num_threads",
-)
-
-
-def blas_libraries() -> list[str]:
-    """The OpenBLAS libraries loaded in this process (read from /proc/self/maps: Linux only,
-    elsewhere none)."""
-    try:
-        maps = Path("/proc/self/maps").read_text()
-    except OSError:
-        return []
-    found = []
-    for line in maps.splitlines():
-        fields = line.split(maxsplit=5)
-        path = fields[5] if len(fields) == 6 else ""
-        if "openblas" in os.path.basename(path).lower() and path not in found:
-            found.append(path)
-    return found
-
-
-def limit_blas_threads(threads: int) -> int:
-    """Set every loaded OpenBLAS to ``threads`` threads; returns how many libraries took it.
-
-    Two BLAS threads in each of two workers on two cores only fight over them (the batch's
-    matrices are small); the environment variables come too late, numpy being imported before
-    the workers fork.
-    """
-    done = 0
-    for path in blas_libraries():
-        try:
-            library = ctypes.CDLL(path)
-        except OSError:
-            continue
-        for name in _SETTERS:
-            setter = getattr(library, name, None)
-            if setter is not None:
-                setter.argtypes = [ctypes.c_int]
-                setter.restype = None
-                setter(threads)
-                done += 1
-                break
-    return done
 
 
 def _start_worker() -> None:
-    limit_blas_threads(1)
+    """One BLAS thread per worker: two BLAS threads in each of two workers on two cores only
+    fight over them (a batch's matrices are small). The environment variables come too late,
+    numpy being imported before the workers fork, so threadpoolctl sets every loaded BLAS."""
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(1, user_api="blas")
 
 
 def _run(task: tuple[int, Callable[[str], Any], str]) -> tuple[int, Any]:
