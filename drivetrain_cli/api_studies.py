@@ -157,8 +157,7 @@ class StudiesMixin:
 
     def check(self) -> CheckReport:
         """Every check of the config's ``checks:`` section (``drivetrain check``)."""
-        # the one import from the CLI: check_report moves out of cli/runner.py later
-        from .cli.runner import check_report
+        from .studies.checks import check_report
 
         return check_report(self._config_for("check"))
 

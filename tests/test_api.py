@@ -266,7 +266,7 @@ def test_driveline_needs_one_source() -> None:
 
 
 def test_models_is_the_driveline() -> None:
-    from drivetrain_cli.cli.runner import Models
+    from drivetrain_cli.studies.checks import Models
 
     assert Models is dt.Driveline
 

@@ -89,11 +89,16 @@ def test_a_command_imports_only_its_own_module(tmp_path: Path) -> None:
 STUDIES_FORBIDDEN = ["typer", "rich", "click", "matplotlib"]
 
 
-def test_api_studies_run_without_the_cli() -> None:
+def test_api_studies_run_without_the_cli(tmp_path: Path) -> None:
     """Every module of drivetrain_cli.studies imports, and the Driveline's studies run (on the
     RWD config; gears and clutch stages on the paper's, which has them), without
     typer, rich, click or matplotlib: the studies are library code, the CLI only calls them."""
     configs = Path(__file__).parents[1] / "configs"
+    spread = tmp_path / "rwd_spread.yaml"
+    spread.write_text(
+        (configs / "rwd_propshaft.yaml").read_text()
+        + "tolerances:\n  - {path: network.couplings.clutch.stiffness, normal: 5 %}\n"
+    )
     statement = (
         "import importlib, pkgutil\n"
         "import drivetrain_cli, drivetrain_cli.studies as studies\n"
@@ -102,7 +107,8 @@ def test_api_studies_run_without_the_cli() -> None:
         f"rwd = drivetrain_cli.load({str(configs / 'rwd_propshaft.yaml')!r})\n"
         "rwd.campbell(); rwd.orders(points=20); rwd.sensitivity()\n"
         "rwd.sweep({'network.couplings.clutch.stiffness': (500.0, 3000.0, 4)})\n"
-        "rwd.compare(rwd.variant(dmf=True))\n"
+        "rwd.compare(rwd.variant(dmf=True)); rwd.check()\n"
+        f"drivetrain_cli.load({str(spread)!r}).tolerance(samples=50)\n"
         f"paper = drivetrain_cli.load({str(configs / 'paper.yaml')!r})\n"
         "paper.gears(); paper.clutch_sweep()\n"
     )

@@ -284,7 +284,8 @@ def check(
 ) -> None:
     """Evaluate the design checks of the config's checks: section; exit 1 when one fails."""
     from ..config import load
-    from .runner import ConfigReport, check_report
+    from ..studies.checks import check_report
+    from .runner import ConfigReport
 
     code = 0
     with guarded():

@@ -190,7 +190,7 @@ def run_report(config: Path, out: Path | None, engaged: str | None, browser_chec
     from ..report.html import document_html
     from ..report.model_report import document_markdown, model_report
     from ..report.plots.schematic import schematic_figure
-    from .runner import Models, evaluate_checks
+    from ..studies.checks import Models, evaluate_checks
 
     loaded = load(config)
     network = loaded.network(engaged=engaged)

@@ -12,24 +12,18 @@ import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ..analysis.checks import CheckOutcome
-from ..api import Driveline
 from ..config import LoadedConfig, load
 from ..config.loader import locate_model_error
 from ..config.references import analysis_lacks
 from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
 from ..report.export import Outputs, json_text
+from ..studies.checks import Models, evaluate_checks
 from .common import Run
 
-if TYPE_CHECKING:
-    from ..analysis.checks import CheckReport
-
 DEFAULT_ANALYSES = ("modes", "frf")
-
-#: the loaded config and its variants, each assembled and solved once (the Python API's facade)
-Models = Driveline
 
 
 def _modes(models: Models, plots: bool) -> Run:
@@ -130,137 +124,6 @@ def run_analyses(models: Models, names: list[str], plots: bool = True) -> tuple[
             outputs.add(file, content)
         payloads[name] = run.payload
     return outputs, payloads
-
-
-def check_label(check: Any) -> str:
-    """A readable name for a check without a ``name:``."""
-    if check.name:
-        return check.name
-    variant = "".join(
-        f", {t}"
-        for t, on in (("DMF", check.dmf), ("reduced", getattr(check, "reduced", False)))
-        if on
-    ) + (f", gear {check.engaged}" if check.engaged else "")
-    if check.type == "order-clearance":
-        text = (
-            f"no mode within ±{check.margin_percent:g} % of order {check.order:g} "
-            f"over {check.rpm[0]:g}-{check.rpm[1]:g} rpm"
-        )
-    elif check.type == "mode-frequency":
-        limits = [
-            f"{word} {value:g} Hz"
-            for word, value in (("above", check.above), ("below", check.below))
-            if value is not None
-        ]
-        text = f"mode {check.mode!r} {' and '.join(limits)}"
-    elif check.type == "transmissibility":
-        where = (
-            f"at {check.at:g} Hz"
-            if check.at is not None
-            else (f"over {check.band[0]:g}-{check.band[1]:g} Hz")
-        )
-        text = f"|TR_{check.response}{check.excite or ''}| {where} below {check.below:g}"
-    else:
-        text = f"reduced-model frequencies within {check.within_percent:g} % of the full model"
-    return text + (f" ({variant[2:]})" if variant else "")
-
-
-def evaluate_check(models: Models, check: Any) -> Any:
-    """The :class:`~drivetrain_cli.analysis.checks.CheckResult` of one check of the config."""
-    from ..analysis import checks as rules
-    from ..analysis import solve_modes
-
-    engaged, dmf = check.engaged, check.dmf
-    if check.type == "reduction":
-        keep = tuple(check.keep) if check.keep else None
-        reduction = models.variant(engaged=engaged, dmf=dmf).reduction(keep, check.method)
-        return rules.reduction_agreement(
-            solve_modes(reduction.full),
-            solve_modes(reduction.reduced),
-            reduction.scale,
-            check.within_percent / 100.0,
-            check.modes,
-        )
-    modal = models.variant(engaged=engaged, dmf=dmf, reduced=check.reduced).modes()
-    if check.type == "order-clearance":
-        return rules.order_clearance(
-            modal, check.order, check.rpm[0], check.rpm[1], check.margin_percent / 100.0
-        )
-    if check.type == "mode-frequency":
-        return rules.mode_frequency(modal, check.mode, below=check.below, above=check.above)
-    system = modal.system
-    excite = check.excite or models.config.frf.excite or system.roles.get("engine")
-    if dmf and check.excite is None:
-        excite = system.roles["engine"]
-    return rules.transmissibility_limit(
-        modal,
-        models.damping,
-        excite or system.dofs[0],
-        check.response,
-        check.below,
-        at=check.at,
-        band=check.band,
-    )
-
-
-def _message(exc: DrivetrainError) -> str:
-    return exc.message if isinstance(exc, ConfigError) else str(exc)
-
-
-def evaluate_checks(models: Models) -> list[CheckOutcome]:
-    """Every check of the config; one that cannot be evaluated is an 'error' at its line."""
-    outcomes = []
-    for k, entry in enumerate(models.loaded.config.checks):
-        line = models.loaded.lines.get(("checks", str(k)))
-        try:
-            variants = check_variants(models.loaded, entry)
-        except ConfigError as exc:
-            nan = float("nan")
-            located = models.loaded.locate(ConfigError(exc.message, field=f"checks.{k}.engaged"))
-            label = check_label(entry)
-            outcomes.append(
-                CheckOutcome(label, entry.type, "error", nan, nan, nan, "", str(located), line)
-            )
-            continue
-        for check in variants:
-            outcomes.append(_outcome(models, k, check, line))
-    return outcomes
-
-
-def check_report(loaded: LoadedConfig, models: Models | None = None) -> CheckReport:
-    """The :class:`~drivetrain_cli.analysis.checks.CheckReport` of every check of ``loaded``."""
-    from ..analysis.checks import CheckReport
-
-    outcomes = evaluate_checks(models or Models(loaded))
-    return CheckReport(loaded.path, loaded.name, tuple(outcomes))
-
-
-def check_variants(loaded: LoadedConfig, check: Any) -> list[Any]:
-    """The check itself, or with ``engaged: all`` one copy per gear (forward, R, N), each
-    reported on its own under its gear's name."""
-    if check.engaged != "all":
-        return [check]
-    from .gears import gear_names
-
-    return [check.model_copy(update={"engaged": g}) for g in gear_names(loaded)]
-
-
-def _outcome(models: Models, k: int, check: Any, line: int | None) -> CheckOutcome:
-    """The outcome of one check on one model variant."""
-    label = check_label(check)
-    try:
-        r = evaluate_check(models, check)
-    except DrivetrainError as exc:
-        # an error that already names its file and line keeps them; others get the check's
-        located = (
-            exc
-            if isinstance(exc, ConfigError) and exc.file and exc.line
-            else models.loaded.locate(ConfigError(_message(exc), field=f"checks.{k}"))
-        )
-        nan = float("nan")
-        return CheckOutcome(label, check.type, "error", nan, nan, nan, "", str(located), line)
-    status = "passed" if r.passed else "failed"
-    return CheckOutcome(label, r.kind, status, r.value, r.limit, r.margin, r.unit, r.message, line)
 
 
 @dataclass(frozen=True)

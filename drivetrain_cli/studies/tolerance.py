@@ -138,7 +138,7 @@ def check_rates(loaded: LoadedConfig, nominal: Any, freqs: np.ndarray, variant: 
     say why they are not evaluated per sample."""
     from ..analysis.checks import order_band_hz
     from ..analysis.tolerance import CheckRate, mode_frequency_failures, order_clearance_failures
-    from ..cli.runner import check_label  # moves out of the CLI with check_report (later)
+    from .checks import check_label
 
     out = []
     for check in loaded.config.checks:
