@@ -30,8 +30,21 @@ def interleaved(cases: dict[str, Callable[[], object]], rounds: int, inner: int 
     return {name: statistics.median(t) for name, t in times.items()}
 
 
+def compiled_package() -> None:
+    """Byte-compile drivetrain_cli, as an installed package is: under PYTHONDONTWRITEBYTECODE
+    an edited module's stale .pyc would be compiled again in every timed process (numpy and
+    scipy, the baseline, are compiled at install)."""
+    import compileall
+
+    import drivetrain_cli
+
+    compileall.compile_dir(Path(drivetrain_cli.__file__).parent, quiet=1)
+
+
 def processes(commands: dict[str, list[str]], rounds: int, cwd: Path) -> dict[str, float]:
-    """Median wall time [s] of each command, interleaved, after one warm-up run each."""
+    """Median wall time [s] of each command, interleaved, after one warm-up run each (the
+    package byte-compiled first, :func:`compiled_package`)."""
+    compiled_package()
 
     def runner(command: list[str]) -> Callable[[], object]:
         return lambda: subprocess.run(command, check=True, capture_output=True, cwd=cwd)

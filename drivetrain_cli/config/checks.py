@@ -26,10 +26,10 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
+from pydantic import BaseModel, BeforeValidator, Field, WithJsonSchema, model_validator
 
+from .quantities import STRICT, Percent
 from .quantities import Frequency as FrequencyQ
-from .quantities import Percent
 from .quantities import Speed as RpmQ
 
 
@@ -38,7 +38,7 @@ def _gear_text(value: object) -> object:
 
 
 class _Check(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = STRICT
 
     name: str | None = Field(None, description="label in reports; made from the check if absent")
     engaged: Annotated[

@@ -6,15 +6,15 @@ The engine itself (cylinders, strokes, speeds, torque harmonics) is the ``engine
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, Field, field_validator
 
-from .quantities import Torque
+from .quantities import STRICT, Torque
 
 
 class Rattle(BaseModel):
     """Rattle criteria (paper Sec. 3.1, and the drag-torque threshold of loose wheels)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = STRICT
 
     engine: str | None = Field(
         None, description="engine-side DOF [default: the engine role; the primary mass with DMF]"

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+from pydantic import BaseModel, Discriminator, Field, Tag, model_validator
 
 from ..errors import ConfigError
 from ..model.elements import (
@@ -26,6 +26,7 @@ from ..model.elements import (
 )
 from ..model.shaft import distributed_shaft, polar_moment, shaft_stiffness
 from .quantities import (
+    STRICT,
     InertiaOrZero,
     Length,
     LinearDamping,
@@ -46,7 +47,7 @@ LengthOrZero = _quantity("length", positive=False)
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = STRICT
 
 
 class NetInertia(_Strict):

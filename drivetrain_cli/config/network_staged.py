@@ -18,17 +18,25 @@ import itertools
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, Field, field_validator, model_validator
 
 from ..model.absorbers import PendulumAbsorber
 from ..model.clutch import ClutchCurve
-from .quantities import Angle, InertiaQ, Length, Torque, TorsionalDamping, TorsionalStiffness
+from .quantities import (
+    STRICT,
+    Angle,
+    InertiaQ,
+    Length,
+    Torque,
+    TorsionalDamping,
+    TorsionalStiffness,
+)
 
 NEUTRAL_GEARS = {"N", "n", "neutral"}
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = STRICT
 
 
 class StagedStage(_Strict):

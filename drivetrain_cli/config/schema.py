@@ -10,7 +10,6 @@ from typing import Annotated, Literal
 
 from pydantic import (
     BaseModel,
-    ConfigDict,
     Discriminator,
     Field,
     Tag,
@@ -32,6 +31,7 @@ from .network_elements import (
 )
 from .network_staged import Absorber, NetGear, NetStaged, StagedStage, check_stages
 from .quantities import (
+    STRICT,
     Angle,
     Fraction,
     Frequency,
@@ -51,7 +51,7 @@ from .tolerances import Tolerance
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = STRICT
 
 
 # --- manual transmission template -------------------------------------------------------------

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
+from pydantic import BaseModel, BeforeValidator, Field, WithJsonSchema, model_validator
 
 from ..units import UnitError, parse_quantity
-from .quantities import Length, Speed, Torque, TorsionalDamping
+from .quantities import STRICT, Length, Speed, Torque, TorsionalDamping
 
 
 def _signed_torque(value: object) -> float:
@@ -46,7 +46,7 @@ class Scenario(BaseModel):
     back at ``t_off`` over ``fall`` s.
     """
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = STRICT
 
     kind: Literal["steady", "idle", "runup", "tip"] = "steady"
     rpm: Speed | None = Field(None, description="crank speed (steady; default operating_rpm[0])")
@@ -95,7 +95,7 @@ class Scenario(BaseModel):
 class Simulate(BaseModel):
     """Time-domain simulation settings (``drivetrain simulate``)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = STRICT
 
     scenarios: dict[str, Scenario] = Field(
         default_factory=dict, description="named scenarios; the first is the default"

@@ -16,7 +16,9 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field, WithJsonSchema, model_validator
+from pydantic import BaseModel, Field, WithJsonSchema, model_validator
+
+from .quantities import STRICT
 
 Spread = Annotated[
     float | str,
@@ -30,7 +32,7 @@ Spread = Annotated[
 
 
 class Tolerance(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = STRICT
 
     path: str = Field(description="numeric model field, e.g. transmission.clutch.stiffness")
     normal: Spread | None = Field(None, description="standard deviation σ")
