@@ -337,7 +337,7 @@ class Roles(Strict):
 class NetworkSpec(Strict):
     inertias: list[NetNode] = Field(min_length=1)
     couplings: list[NetCoupling] = Field(default_factory=list)
-    roles: Roles = Roles()
+    roles: Roles = Field(default_factory=Roles)
     vehicle_speed: VehicleSpeed | None = Field(
         None,
         description="vehicle speed v [m/s] for tyre slip damping and road load, e.g. '50 km/h'",
@@ -486,8 +486,8 @@ class DrivetrainConfig(Strict):
     transmission: TransmissionSpec | None = None
     network: NetworkSpec | None = None
     dmf: DMF | None = None
-    damping: DampingSpec = DampingSpec()
-    frf: FrfSpec = FrfSpec()
+    damping: DampingSpec = Field(default_factory=DampingSpec)
+    frf: FrfSpec = Field(default_factory=FrfSpec)
     engine: Engine | None = None
     rattle: Rattle | None = None
     simulate: Simulate | None = None
