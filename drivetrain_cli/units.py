@@ -157,13 +157,20 @@ def parse_quantity(value: object, dimension: str) -> float:
 
     Numbers are taken as already in SI. Strings are ``"<number> <unit>"``.
     """
-    expected, si = DIMENSIONS[dimension]
+    si = DIMENSIONS[dimension][1]
     if isinstance(value, bool):
         raise UnitError(f"expected a number or a quantity in {si}, got {value!r}")
     if isinstance(value, int | float):
         return float(value)
     if not isinstance(value, str):
         raise UnitError(f"expected a number or a quantity in {si}, got {type(value).__name__}")
+    return _parse_text(value, dimension)
+
+
+@functools.lru_cache(maxsize=8192)
+def _parse_text(value: str, dimension: str) -> float:
+    """:func:`parse_quantity` of a string (cached: a config writes the same values often)."""
+    expected, si = DIMENSIONS[dimension]
     match = _QUANTITY.match(value)
     if not match:
         raise UnitError(f"expected '<number> <unit>' with a unit of {si}, got {value!r}")

@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from test_properties import Case, networks
 
@@ -75,6 +75,21 @@ def with_dampers(network: Network, values: list[float]) -> Network:
     st.lists(st.floats(0.0, 20.0), min_size=1, max_size=4),
     st.sampled_from([ModalDamping((0.0,)), ModalDamping((0.05,)), RayleighDamping(0.0, 1e-5)]),
 )
+@example(  # stiff meshes on light wheels: the direct reference is 1e-7 off at 0.3 Hz
+    Case(
+        Network(
+            "stiff",
+            (Inertia("p0n0", 0.001), Inertia("p0n1", 0.001)),
+            (
+                GearMesh("t0.1", "p0n0", "p0n1", 0.03162277660168379, 0.023713737056616554, 1e7),
+                GearMesh("x0.0", "p0n0", "p0n1", 0.05623413251903491, 0.04216965034285823, 1e9),
+            ),
+        ),
+        1,
+    ),
+    [0.0],
+    ModalDamping((0.0,)),
+)
 def test_complex_modal_sum_equals_the_direct_solve(case: Case, dampers, damping) -> None:
     net = with_dampers(case.network, dampers)
     s = assemble(net)
@@ -89,9 +104,13 @@ def test_complex_modal_sum_equals_the_direct_solve(case: Case, dampers, damping)
             continue
         H = frequency_response(modal, f, excite, damping).receptance
         # per frequency, relative to the largest response: the direct reference itself loses
-        # ~ε·λ_max/ω² near the rigid-body singularity at low frequency (up to ~1e-8 here)
+        # ~ε·cond(K − ω²M) ≈ ε·λ_max/ω² near the rigid-body singularity at low frequency (stiff
+        # meshes on light wheels: 1e-7 at 0.3 Hz), so that much more is allowed there
         scale = np.abs(expected).max(axis=0)
-        np.testing.assert_allclose(np.abs(H - expected).max(axis=0) / scale, 0.0, atol=1e-7)
+        w = 2.0 * np.pi * f
+        conditioning = 10.0 * np.finfo(float).eps * modal.omega.max() ** 2 / w**2
+        error = np.abs(H - expected).max(axis=0) / scale
+        assert np.all(error <= 1e-7 + conditioning), (error, conditioning)
 
 
 def test_damped_paper_variant_equals_the_direct_solve() -> None:

@@ -8,6 +8,7 @@ refused before they cost memory or a stack.
 from __future__ import annotations
 
 import difflib
+import functools
 import os
 import re
 import types
@@ -50,7 +51,18 @@ _STR = "tag:yaml.org,2002:str"
 _MAP = "tag:yaml.org,2002:map"
 _SEQ = "tag:yaml.org,2002:seq"
 _FLOAT = "tag:yaml.org,2002:float"
-_FAST_TAGS = {_STR, _FLOAT, "tag:yaml.org,2002:int"}
+_INT = "tag:yaml.org,2002:int"
+_FAST_TAGS = {_STR, _FLOAT, _INT}
+
+
+@functools.lru_cache(maxsize=8192)
+def _plain_tag(value: str) -> str:
+    """The tag YAML 1.1 gives a plain scalar, as PyYAML's safe resolver decides it (cached: a
+    config spells the same keys and units again and again)."""
+    for tag, regexp in yaml.SafeLoader.yaml_implicit_resolvers.get(value[:1], ()):
+        if regexp.match(value):
+            return tag
+    return _STR
 
 
 @dataclass
@@ -93,7 +105,6 @@ class _Builder:
         self.stack: list[_Open] = []
         self.anchors: dict[str, _Anchored] = {}
         self.constructor = yaml.SafeLoader("")
-        self.resolvers = yaml.SafeLoader.yaml_implicit_resolvers
 
     def error(self, event: yaml.Event, path: Path_, message: str) -> ConfigError:
         return ConfigError(
@@ -111,7 +122,7 @@ class _Builder:
     def _build(self, next_event: typing.Callable[[], yaml.Event]) -> tuple[object, bool]:
         root: list[object] = []
         documents = 0
-        stack, lines, resolvers = self.stack, self.lines, self.resolvers
+        stack, lines, resolved = self.stack, self.lines, _plain_tag
         scalar_event, str_tag, no_key = yaml.ScalarEvent, _STR, _NO_KEY
         mapping_start, sequence_start = yaml.MappingStartEvent, yaml.SequenceStartEvent
         while True:
@@ -121,12 +132,7 @@ class _Builder:
                 # the common case inline: a plain or quoted value of a mapping or sequence
                 tag, value = event.tag, event.value
                 if tag is None or tag == "!":
-                    tag = str_tag
-                    if event.implicit[0]:
-                        for candidate, regexp in resolvers.get(value[:1], ()):
-                            if regexp.match(value):
-                                tag = candidate
-                                break
+                    tag = resolved(value) if event.implicit[0] else str_tag
                 top = stack[-1] if stack else None
                 if top is None or event.anchor is not None or tag not in _FAST_TAGS:
                     self.scalar(event, tag, root)
@@ -252,6 +258,13 @@ class _Builder:
                 return float(value)
             except ValueError:
                 pass  # .inf, .nan: the constructor's spellings
+        if (
+            tag == _INT
+            and value.isascii()
+            and value.isdigit()
+            and (value[0] != "0" or value == "0")
+        ):
+            return int(value)  # plain decimal digits (a leading 0 is octal in YAML 1.1)
         node = yaml.ScalarNode(tag, value)
         return self.constructor.yaml_constructors[tag](self.constructor, node)
 

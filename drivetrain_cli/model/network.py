@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 
 from ..errors import ModelError
 from .elements import GROUND, Coupling, Damper, GearMesh, Inertia, Shaft
@@ -77,8 +78,9 @@ class Network:
                     f"DOF {lonely[0]!r} is not connected to anything; add a coupling or remove it"
                 )
 
-    @property
+    @cached_property
     def names(self) -> tuple[str, ...]:
+        """The DOF names, in order (computed once: the network is frozen)."""
         return tuple(i.name for i in self.inertias)
 
     def inertia(self, name: str) -> Inertia:
