@@ -266,3 +266,33 @@ def test_the_json_of_a_long_chain_names_the_largest_shares_and_sums_the_rest() -
         assert len(shares) == JSON_SPRINGS and shares == sorted(shares, reverse=True)
         assert doc["springs_omitted"] == n - 1 - JSON_SPRINGS
         assert sum(shares) + doc["omitted_fraction"] == pytest.approx(1.0, rel=1e-12)
+
+
+def test_spring_shares_are_a_sequence_of_spring_share_made_on_access() -> None:
+    """A mode's springs are built on access from the shares, equal to the tuple of objects
+    they stand for, and pickle; the JSON sums the springs it leaves out in their order."""
+    import pickle
+
+    from drivetrain_cli.analysis.describe import (
+        JSON_SPRINGS,
+        ModeCharacter,
+        SpringShare,
+        SpringShares,
+    )
+
+    loaded = load(ROOT / "configs" / "rwd_propshaft.yaml")
+    modal = solve_modes(assemble(loaded.network()))
+    character = modal.characters[modal.n_rigid]
+    springs = character.springs
+    assert isinstance(springs, SpringShares)
+    as_tuple = tuple(springs)
+    assert all(isinstance(s, SpringShare) for s in as_tuple)
+    assert springs == as_tuple and springs[:3] == as_tuple[:3] and springs[-1] == as_tuple[-1]
+    assert [s.fraction for s in as_tuple] == sorted((s.fraction for s in as_tuple), reverse=True)
+    assert pickle.loads(pickle.dumps(springs)) == springs
+    long = SpringShares(
+        [f"s{k}" for k in range(50)], ["g"] * 50, [1.0 / (k + 1) for k in range(50)]
+    )
+    shown = ModeCharacter("shaft", long, (("g", 1.0),)).to_dict()
+    assert shown["springs_omitted"] == 50 - JSON_SPRINGS
+    assert shown["omitted_fraction"] == sum(1.0 / (k + 1) for k in range(JSON_SPRINGS, 50))

@@ -23,7 +23,9 @@ follows from the roles and the group's own words, never from a display string:
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import overload
 
 import numpy as np
 
@@ -52,6 +54,51 @@ class SpringShare:
     fraction: float
 
 
+class SpringShares(Sequence[SpringShare]):
+    """Every spring's share of one mode's strain energy, largest first: a sequence of
+    :class:`SpringShare` made on access, so that a model of 10,000 shaft elements does not
+    build 10,000 objects per mode (the JSON shows :data:`JSON_SPRINGS` of them).
+
+    fractions : the shares [-], a list of floats in the sequence's order.
+    """
+
+    __slots__ = ("_groups", "_names", "fractions")
+
+    def __init__(self, names: list[str], groups: list[str], fractions: list[float]) -> None:
+        self._names, self._groups, self.fractions = names, groups, fractions
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+    @overload
+    def __getitem__(self, k: int) -> SpringShare: ...
+    @overload
+    def __getitem__(self, k: slice) -> tuple[SpringShare, ...]: ...
+    def __getitem__(self, k: int | slice) -> SpringShare | tuple[SpringShare, ...]:
+        if isinstance(k, slice):
+            rows = zip(self._names[k], self._groups[k], self.fractions[k], strict=True)
+            return tuple(SpringShare(*row) for row in rows)
+        return SpringShare(self._names[k], self._groups[k], self.fractions[k])
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, SpringShares):
+            return (self._names, self._groups, self.fractions) == (
+                other._names,
+                other._groups,
+                other.fractions,
+            )
+        return isinstance(other, Sequence) and tuple(self) == tuple(other)
+
+    def __hash__(self) -> int:
+        return hash((tuple(self._names), tuple(self.fractions)))
+
+    def __repr__(self) -> str:
+        return f"SpringShares({list(self)!r})"
+
+    def __reduce__(self) -> tuple:
+        return (SpringShares, (self._names, self._groups, self.fractions))
+
+
 @dataclass(frozen=True)
 class ModeCharacter:
     """One mode as data.
@@ -62,7 +109,7 @@ class ModeCharacter:
     """
 
     kind: str
-    springs: tuple[SpringShare, ...]
+    springs: Sequence[SpringShare]
     groups: tuple[tuple[str, float], ...]
 
     @property
@@ -89,7 +136,11 @@ class ModeCharacter:
         groups and of the :data:`JSON_SPRINGS` springs holding most energy, the rest of each
         counted and summed (so that a model of thousands of shaft elements, or of as many
         one-spring groups, does not write every element's share for every mode)."""
-        shown, rest = self.springs[:JSON_SPRINGS], self.springs[JSON_SPRINGS:]
+        shown = self.springs[:JSON_SPRINGS]
+        if isinstance(self.springs, SpringShares):  # the same floats, none made into objects
+            rest = self.springs.fractions[JSON_SPRINGS:]
+        else:
+            rest = [s.fraction for s in self.springs[JSON_SPRINGS:]]
         groups, others = self.groups[:JSON_SPRINGS], self.groups[JSON_SPRINGS:]
         return {
             "kind": self.kind,
@@ -99,7 +150,7 @@ class ModeCharacter:
             "groups_omitted_fraction": float(sum(f for _, f in others)),
             "springs": [{"name": s.name, "group": s.group, "fraction": s.fraction} for s in shown],
             "springs_omitted": len(rest),
-            "omitted_fraction": float(sum(s.fraction for s in rest)),
+            "omitted_fraction": float(sum(rest)),
         }
 
 
@@ -146,6 +197,7 @@ def characterise(
     """
     springs = system.springs
     names, members = [s.name for s in springs], [s.group for s in springs]
+    name_array, group_array = np.array(names, dtype=object), np.array(members, dtype=object)
     groups = sorted(set(members))
     position = {g: i for i, g in enumerate(groups)}
     by_group = np.zeros((len(groups), omega.size))  # (groups, m) share of each group
@@ -166,9 +218,8 @@ def characterise(
             continue
         order = np.argsort(-col, kind="stable")
         order = order[col[order] > 0.0]
-        shares = tuple(
-            SpringShare(names[i], members[i], v)
-            for i, v in zip(order.tolist(), col[order].tolist(), strict=True)
+        shares = SpringShares(
+            name_array[order].tolist(), group_array[order].tolist(), col[order].tolist()
         )
         totals = by_group[:, mode]
         ranking = np.argsort(-totals, kind="stable")
