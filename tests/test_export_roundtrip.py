@@ -11,12 +11,20 @@ import math
 from pathlib import Path
 
 import numpy as np
+import orjson
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from drivetrain_cli.cli import app
-from drivetrain_cli.report.export import JSON_INLINE, csv_bytes, fmt, json_text, npz_bytes
+from drivetrain_cli.report.export import (
+    JSON_INLINE,
+    csv_bytes,
+    float_texts,
+    fmt,
+    json_text,
+    npz_bytes,
+)
 
 runner = CliRunner()
 ROOT = Path(__file__).resolve().parents[1]
@@ -31,7 +39,7 @@ def same_bits(a: np.ndarray, b: np.ndarray) -> bool:
 
 
 def per_cell_csv(columns: dict) -> bytes:
-    """The writer before issue 11: one ``fmt`` call per cell."""
+    """One call per cell: a finite float as orjson writes that one number, else ``fmt``."""
     names = list(columns)
     data = [list(columns[n]) for n in names]
 
@@ -40,6 +48,8 @@ def per_cell_csv(columns: dict) -> bytes:
             return f'"{v}"' if "," in v else v
         if isinstance(v, int | np.integer) and not isinstance(v, bool):
             return str(int(v))
+        if isinstance(v, float) and math.isfinite(v):
+            return orjson.dumps(float(v)).decode()
         return fmt(float(v))
 
     lines = [",".join(names)] + [",".join(cell(d[r]) for d in data) for r in range(len(data[0]))]
@@ -84,7 +94,8 @@ def test_json_round_trips_short_and_long_arrays(values: list[float]) -> None:
     assert same_bits(np.array(back["nested"]["m"][0], dtype=float), x)
     assert back["nested"]["m"][1] == "label" and back["k"] == 3
     long_inline = x.size > JSON_INLINE
-    assert (json.dumps(x.tolist()) in text) == long_inline or x.size == 0
+    on_one_line = '"x": [' + ", ".join(float_texts(x)) + "]"
+    assert (on_one_line in text) == long_inline or x.size == 0
 
 
 def test_json_writes_nonfinite_as_null_in_long_arrays() -> None:
@@ -146,6 +157,6 @@ def test_json_inlines_long_lists_of_floats() -> None:
     """A long list of Python floats (a mode shape's .tolist()) goes on one line, exactly."""
     values = [float(v) for v in np.geomspace(1e-300, 1e300, 200)] + [0.1, -0.0]
     text = json_text({"shape": values, "short": [0.5, 1.5]})
-    assert json.dumps(values) in text
+    assert "[" + ", ".join(orjson.dumps(v).decode() for v in values) + "]" in text
     assert same_bits(np.array(json.loads(text)["shape"]), np.array(values))
     assert '"short": [\n    0.5,\n    1.5\n  ]' in text

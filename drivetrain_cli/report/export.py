@@ -25,7 +25,8 @@ from ..errors import DrivetrainError
 
 
 def fmt(value: float) -> str:
-    """Shortest text that reads back to the same float (``repr``), 'nan' and 'inf' spelled out."""
+    """Shortest text that reads back to the same float (``repr``), 'nan' and 'inf' spelled out
+    (a single value; arrays go through :func:`float_texts`)."""
     value = float(value)
     if math.isnan(value):
         return "nan"
@@ -121,9 +122,28 @@ def _column(values: object) -> np.ndarray | list:
     return items
 
 
+def float_texts(values: np.ndarray, missing: str | None = None) -> list[str]:
+    """The shortest text that reads back to each float of a 1-D array, bit for bit.
+
+    orjson formats the digits (the shortest round-trip ones, as ``repr`` gives, about eight
+    times faster; it spells exponents ``1e-9``, not ``1e-09``, and writes 1e-5 as ``0.00001``).
+    NaN and ±inf are ``missing`` if given (JSON's null), else spelled out as :func:`fmt` does.
+    """
+    import orjson
+
+    data = np.ascontiguousarray(values, dtype=np.float64)
+    if not data.size:
+        return []
+    texts = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)[1:-1].decode().split(",")
+    bad = np.flatnonzero(~np.isfinite(data))
+    for k in bad.tolist():
+        texts[k] = fmt(data[k]) if missing is None else missing
+    return texts
+
+
 def _texts(values: np.ndarray | list) -> list[str]:
     if isinstance(values, np.ndarray):
-        return list(map(repr if values.dtype.kind == "f" else str, values.tolist()))
+        return float_texts(values) if values.dtype.kind == "f" else list(map(str, values.tolist()))
     return [_cell(v) for v in values]
 
 
@@ -223,9 +243,14 @@ _SCALARS = (str, int, bool, type(None))
 
 
 def _array_pieces(values: np.ndarray) -> list[str]:
-    """The compact JSON of a numeric array: the text :func:`shared_floats` kept, else encoded."""
+    """The compact JSON of a numeric array: the text :func:`shared_floats` kept, else encoded
+    (a float vector's numbers as the CSV writes them, :func:`float_texts`)."""
     kept = _kept(values)
-    return kept if kept is not None else [json.dumps(to_jsonable(values), allow_nan=False)]
+    if kept is not None:
+        return kept
+    if values.dtype.kind == "f" and values.ndim == 1:
+        return ["[", ", ".join(float_texts(values, missing="null")), "]"]
+    return [json.dumps(to_jsonable(values), allow_nan=False)]
 
 
 def _kept(values: np.ndarray) -> list[str] | None:
