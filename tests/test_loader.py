@@ -191,3 +191,21 @@ def test_a_changed_config_is_compiled_anew() -> None:
     changed = dataclasses.replace(loaded, config=with_values(loaded.config, {field: 6.0e5}))
     stiffness = {c.name: getattr(c, "stiffness", None) for c in changed.network().couplings}
     assert stiffness["crankshaft"] == 6.0e5
+
+
+def test_load_pauses_the_collector_and_puts_it_back(tmp_path: Path) -> None:
+    """load() collects no garbage while it parses, and leaves the collector as it found it,
+    even when the file is refused."""
+    import gc
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("network: [\n")
+    for enabled in (True, False):
+        (gc.enable if enabled else gc.disable)()
+        try:
+            load(ROOT / "configs" / "paper.yaml")
+            with pytest.raises(ConfigError):
+                load(bad)
+            assert gc.isenabled() is enabled
+        finally:
+            gc.enable()

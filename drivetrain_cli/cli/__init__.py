@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import gc
 import importlib
 from typing import Annotated
 
@@ -95,6 +96,16 @@ def _root(
     """Torsional vibration of vehicle drivelines: modes, FRFs, reduction, DMF, clutch."""
 
 
+#: the cyclic collector's generation-0 threshold of a command run (Python's default is 700)
+GC_THRESHOLD = (100_000, 50, 100)
+
+
 def main() -> None:
-    """Console-script entry point."""
+    """Console-script entry point.
+
+    A run allocates several objects per config value and per result cell, few of them in
+    reference cycles; at Python's default threshold the collector walks the growing heap
+    hundreds of times (a third of loading a 10,000-DOF chain), so a run collects less often.
+    """
+    gc.set_threshold(*GC_THRESHOLD)
     app()

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import gc
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -109,8 +112,23 @@ def load(path: str | Path) -> LoadedConfig:
     path = Path(path)
     file = str(path)
     text = read_text(path)
-    data, lines = parse_yaml(text, file)
-    return _loaded(data, lines, file, path.stem)
+    with _collector_paused():
+        data, lines = parse_yaml(text, file)
+        return _loaded(data, lines, file, path.stem)
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """The cyclic garbage collector paused (and restored as it was): a load makes some ten
+    objects per value of the file and no reference cycles, and collecting while they pile up
+    walks them again and again (a third of the load of a 10,000-DOF chain)."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def loaded_from_data(data: object, name: str) -> LoadedConfig:
