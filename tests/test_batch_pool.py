@@ -125,3 +125,28 @@ def test_workers_run_one_blas_thread_and_the_caller_keeps_its_own() -> None:
     in_workers = list(pool_map(_blas_threads, ["a", "b", "c"], 2, lambda: None))
     assert in_workers == [[1] * len(before)] * 3
     assert _blas_threads("") == before
+
+
+def _scipy_blas_threads(_: str) -> list[int]:
+    import scipy.linalg  # noqa: F401  (loaded in the worker, after the fork)
+    from threadpoolctl import threadpool_info
+
+    return [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+
+
+def test_a_blas_a_worker_loads_later_runs_one_thread_too() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; sys.path.insert(0, 'tests')\n"
+        "from test_batch_pool import _scipy_blas_threads\n"
+        "from drivetrain_cli.cli.pool import pool_map\n"
+        "import json\n"
+        "print(json.dumps(list(pool_map(_scipy_blas_threads, ['a', 'b'], 2, lambda: None))))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    threads = json.loads(out.stdout.strip().splitlines()[-1])
+    assert threads and all(t and max(t) == 1 for t in threads), threads

@@ -214,10 +214,10 @@ def _reports(
 
 
 def _preload(plots: bool) -> None:
-    """Import what every config needs once, before the workers fork."""
-    import scipy.linalg  # noqa: F401
-
+    """Import what every config needs once, before the workers fork (not scipy: a small
+    model never imports it, and a worker that needs it imports it in parallel)."""
     from .. import analysis, config  # noqa: F401
+    from . import core, runner  # noqa: F401
 
     if plots:
         from ..report.plots import pyplot

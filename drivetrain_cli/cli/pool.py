@@ -13,11 +13,18 @@ from typing import Any
 
 def _start_worker() -> None:
     """One BLAS thread per worker: two BLAS threads in each of two workers on two cores only
-    fight over them (a batch's matrices are small). The environment variables come too late,
-    numpy being imported before the workers fork, so threadpoolctl sets every loaded BLAS."""
+    fight over them (a batch's matrices are small). threadpoolctl sets every BLAS already
+    loaded (numpy's, imported before the fork); the environment sets those loaded later
+    (scipy's, imported by a worker whose config needs it)."""
     from threadpoolctl import threadpool_limits
 
+    for name in BLAS_THREADS:
+        os.environ[name] = "1"
     threadpool_limits(1, user_api="blas")
+
+
+#: the variables BLAS libraries read their thread count from when they load
+BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def _run(task: tuple[int, Callable[[str], Any], str]) -> tuple[int, Any]:
