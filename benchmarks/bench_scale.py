@@ -17,7 +17,9 @@ Each figure comes with a baseline measured in the same run (interleaved medians)
 10. ``batch --jobs 2 --no-plots`` on a folder of two copies of every ``configs/*.yaml`` against
     ``--jobs 1`` (target: the parallel run 1.5x faster, i.e. a ratio <= 0.67); and, for the
     record, against ``--jobs 1`` run with one BLAS thread (``OPENBLAS_NUM_THREADS=1``), as the
-    workers run, so that the part of the gain that is BLAS threads rather than processes shows.
+    workers run, so that the part of the gain that is BLAS threads rather than processes shows;
+    then on eight copies, where the serial start-up (about a third of the two-copy run) is
+    shared by four times the work.
 """
 
 from __future__ import annotations
@@ -204,6 +206,28 @@ def main() -> None:
             t["2"],
             t["1 blas"],
             "none, for the record; baseline --jobs 1, OPENBLAS_NUM_THREADS=1",
+            unit="s",
+        )
+        # eight copies: the serial start-up shared by four times the work
+        big = folder / "configs8"
+        big.mkdir()
+        for k in range(8):
+            for path in sorted((ROOT / "configs").glob("*.yaml")):
+                (big / f"{path.stem}_{k}.yaml").write_bytes(path.read_bytes())
+        batch = [*cli, "batch", str(big), "--no-plots"]
+        t = processes(
+            {
+                "2": [*batch, "--jobs", "2", "--out", str(folder / "c2")],
+                "1": [*batch, "--jobs", "1", "--out", str(folder / "c1")],
+            },
+            max(3, rounds // 2),
+            folder,
+        )
+        line(
+            f"    batch --jobs 2 --no-plots, {len(list(big.iterdir()))} configs",
+            t["2"],
+            t["1"],
+            "ratio <= 0.67 (1.5x faster); baseline --jobs 1",
             unit="s",
         )
     print(f"numpy {np.__version__}, python {sys.version.split()[0]}")
