@@ -18,8 +18,9 @@ Each figure comes with a baseline measured in the same run (interleaved medians)
     ``--jobs 1`` (target: the parallel run 1.5x faster, i.e. a ratio <= 0.67); and, for the
     record, against ``--jobs 1`` run with one BLAS thread (``OPENBLAS_NUM_THREADS=1``), as the
     workers run, so that the part of the gain that is BLAS threads rather than processes shows;
-    then on eight copies, where the serial start-up (about a third of the two-copy run) is
-    shared by four times the work.
+    then the machine's own parallelism in the same run (two CPU-bound processes side by side
+    against one: 1.0 on two free cores), and the batch on eight copies, where the serial
+    start-up (about a third of the two-copy run) is shared by four times the work.
 """
 
 from __future__ import annotations
@@ -42,6 +43,10 @@ from drivetrain_cli.model import Inertia, Network, Shaft, assemble
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "configs" / "paper.yaml"
 BARE = [sys.executable, "-c", "import numpy, scipy.linalg"]
+PAIR = (
+    "import subprocess, sys; ps = [subprocess.Popen(sys.argv[1:]) for _ in range(2)]; "
+    "[p.wait() for p in ps]"
+)
 
 
 def chain(n: int, damping: float = 0.0) -> Network:
@@ -206,6 +211,18 @@ def main() -> None:
             t["2"],
             t["1 blas"],
             "none, for the record; baseline --jobs 1, OPENBLAS_NUM_THREADS=1",
+            unit="s",
+        )
+        # the machine's own parallelism in this run: two CPU-bound processes side by side
+        # against one (1.0 on two free cores; a shared VM's second core comes and goes)
+        spin = [sys.executable, "-c", "s = 0\nfor i in range(4_000_000): s += i"]
+        pair = [sys.executable, "-c", PAIR, *spin]
+        t = processes({"pair": pair, "one": spin}, max(5, rounds), folder)
+        line(
+            "    two CPU-bound processes side by side, against one",
+            t["pair"],
+            t["one"],
+            "none, for the record: 1.0 is two free cores",
             unit="s",
         )
         # eight copies: the serial start-up shared by four times the work
