@@ -104,8 +104,10 @@ def test_complex_modal_sum_equals_the_direct_solve(case: Case, dampers, damping)
             continue
         H = frequency_response(modal, f, excite, damping).receptance
         # per frequency, relative to the largest response: the direct reference itself loses
-        # ~ε·cond(K − ω²M) ≈ ε·λ_max/ω² near the rigid-body singularity at low frequency (stiff
-        # meshes on light wheels: 1e-7 at 0.3 Hz), so that much more is allowed there
+        # ~ε·cond(K − ω²M) ≈ ε·λ_max/ω² near the rigid-body singularity at low frequency (the
+        # backward-stable solve's forward error, Higham 2002, Accuracy and Stability of
+        # Numerical Algorithms, §7.1; stiff meshes on light wheels: 1e-7 at 0.3 Hz), so that
+        # much more, and no more, is allowed there
         scale = np.abs(expected).max(axis=0)
         w = 2.0 * np.pi * f
         conditioning = 10.0 * np.finfo(float).eps * modal.omega.max() ** 2 / w**2

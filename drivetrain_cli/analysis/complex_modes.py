@@ -130,7 +130,8 @@ def damped_modes(modal: ModalResult, damping: Damping | None = None) -> DampedMo
     ratios = np.where(np.abs(roots.imag) <= 1e-12 * scale, 1.0, ratios)
     ratios[np.abs(roots.real) <= 1e-12 * scale] = 0.0  # a mode no damper reaches, to round-off
     # the undamped mode each damped mode is mostly made of: its largest share of the
-    # mass-weighted displacement Σ|z_j|² in the mass-normalised undamped modes
+    # mass-weighted displacement θ = Φ·z, θᴴ·M·θ = Σ|z_j|² as Φᵀ·M·Φ = I (mass-normalised
+    # modes, Ewins 2000, §2.3), [rad²·kg·m²] per unit modal amplitude
     m = space.elastic.shape[1]
     weight = np.abs(space.vectors[:m, index]) ** 2
     share = weight / np.maximum(weight.sum(axis=0), np.finfo(float).tiny)

@@ -11,7 +11,7 @@ import typer
 import typer.core
 
 from .. import __version__
-from .options import StrictCommand
+from .options import StrictCommand, UsageError
 
 # (command, module of drivetrain_cli.cli, function), in the order `drivetrain --help` lists
 # them. A command's module is imported only when that command runs (or help lists them all), so
@@ -60,7 +60,7 @@ class LazyGroup(typer.core.TyperGroup):
     def resolve_command(self, ctx: typer.Context, args: list[str]) -> tuple:
         try:
             return super().resolve_command(ctx, args)
-        except typer.core._click.exceptions.UsageError as exc:
+        except UsageError as exc:
             close = difflib.get_close_matches(args[0], self.list_commands(ctx)) if args else []
             if close and "Did you mean" not in exc.message:
                 names = ", ".join(f"{m!r}" for m in close)

@@ -10,6 +10,9 @@ import sys
 from collections.abc import Callable, Iterator
 from typing import Any
 
+#: the variables BLAS libraries read their thread count from when they load
+BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
 
 def _start_worker() -> None:
     """One BLAS thread per worker: two BLAS threads in each of two workers on two cores only
@@ -21,10 +24,6 @@ def _start_worker() -> None:
     for name in BLAS_THREADS:
         os.environ[name] = "1"
     threadpool_limits(1, user_api="blas")
-
-
-#: the variables BLAS libraries read their thread count from when they load
-BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def _run(task: tuple[int, Callable[[str], Any], str]) -> tuple[int, Any]:

@@ -26,10 +26,10 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, BeforeValidator, Field, WithJsonSchema, model_validator
+from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
-from .quantities import STRICT, Percent
 from .quantities import Frequency as FrequencyQ
+from .quantities import Percent, Strict
 from .quantities import Speed as RpmQ
 
 
@@ -37,9 +37,7 @@ def _gear_text(value: object) -> object:
     return str(value) if isinstance(value, int) and not isinstance(value, bool) else value
 
 
-class _Check(BaseModel):
-    model_config = STRICT
-
+class _Check(Strict):
     name: str | None = Field(None, description="label in reports; made from the check if absent")
     engaged: Annotated[
         str | None,

@@ -6,15 +6,13 @@ The engine itself (cylinders, strokes, speeds, torque harmonics) is the ``engine
 
 from __future__ import annotations
 
-from pydantic import BaseModel, Field, field_validator
+from pydantic import Field, field_validator
 
-from .quantities import STRICT, Torque
+from .quantities import Strict, Torque
 
 
-class Rattle(BaseModel):
+class Rattle(Strict):
     """Rattle criteria (paper Sec. 3.1, and the drag-torque threshold of loose wheels)."""
-
-    model_config = STRICT
 
     engine: str | None = Field(
         None, description="engine-side DOF [default: the engine role; the primary mass with DMF]"

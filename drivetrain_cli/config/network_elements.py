@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, Discriminator, Field, Tag, model_validator
+from pydantic import Discriminator, Field, Tag, model_validator
 
 from ..errors import ConfigError
 from ..model.elements import (
@@ -26,10 +26,10 @@ from ..model.elements import (
 )
 from ..model.shaft import distributed_shaft, polar_moment, shaft_stiffness
 from .quantities import (
-    STRICT,
     InertiaOrZero,
     Length,
     LinearDamping,
+    Strict,
     TorsionalDamping,
     TorsionalStiffness,
     _quantity,
@@ -46,11 +46,7 @@ QuadraticDamping = _quantity("quadratic_damping", positive=False)
 LengthOrZero = _quantity("length", positive=False)
 
 
-class _Strict(BaseModel):
-    model_config = STRICT
-
-
-class NetInertia(_Strict):
+class NetInertia(Strict):
     """A rigid disk of the network."""
 
     name: str = Field(pattern=DOF_NAME)
@@ -64,7 +60,7 @@ class NetInertia(_Strict):
     )
 
 
-class RoadLoad(_Strict):
+class RoadLoad(Strict):
     """Coast-down road-load law F(v) = F0 + F1·v + F2·v² (SAE J2263), linearised at the
     vehicle speed: a damper to ground c = (F1 + 2·F2·v)·r² [N·m·s/rad]; F0 adds no damping."""
 
@@ -74,7 +70,7 @@ class RoadLoad(_Strict):
     )
 
 
-class NetVehicle(_Strict):
+class NetVehicle(Strict):
     """The vehicle as an inertia m·r² referred to the driven wheels [kg·m²]."""
 
     type: Literal["vehicle"]
@@ -108,7 +104,7 @@ NetNode = Annotated[
 ]
 
 
-class NetShaft(_Strict):
+class NetShaft(Strict):
     """A torsional spring: a stiffness, or the geometry of a uniform tube (k = G·J/L); with a
     density and a number of elements, a distributed shaft whose own inertia ρ·J·L is spread
     over its internal nodes ``<name>.1 … <name>.(n−1)``."""
@@ -179,7 +175,7 @@ class NetShaft(_Strict):
         )
 
 
-class NetDamper(_Strict):
+class NetDamper(Strict):
     """A pure viscous damper [N·m·s/rad] between two DOFs or a DOF and ground."""
 
     type: Literal["damper"]
@@ -191,7 +187,7 @@ class NetDamper(_Strict):
     group: str | None = None
 
 
-class NetTyre(_Strict):
+class NetTyre(Strict):
     """A tyre between a wheel and the vehicle: the carcass's torsional stiffness, and the slip
     damping C_x·r²/v at the network's ``vehicle_speed`` (Pacejka 2012, §7.2)."""
 
@@ -222,7 +218,7 @@ class NetTyre(_Strict):
         )
 
 
-class TemplateTyres(_Strict):
+class TemplateTyres(Strict):
     """Flexible tyres of the template (``transmission.vehicle.tyres``): each driven tyre's
     carcass stiffness and slip stiffness; both tyres act in parallel between the wheels ``t``
     (``tire_inertia``) and the vehicle ``v``, replacing the weld of the rigid-tyre template."""

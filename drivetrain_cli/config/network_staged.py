@@ -18,15 +18,15 @@ import itertools
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from ..model.absorbers import PendulumAbsorber
 from ..model.clutch import ClutchCurve
 from .quantities import (
-    STRICT,
     Angle,
     InertiaQ,
     Length,
+    Strict,
     Torque,
     TorsionalDamping,
     TorsionalStiffness,
@@ -35,11 +35,7 @@ from .quantities import (
 NEUTRAL_GEARS = {"N", "n", "neutral"}
 
 
-class _Strict(BaseModel):
-    model_config = STRICT
-
-
-class StagedStage(_Strict):
+class StagedStage(Strict):
     """One stage of a staged spring, symmetric about δ = 0."""
 
     label: str = Field(description="stage name, e.g. '1'")
@@ -81,7 +77,7 @@ def stage_curve(stages: list[StagedStage], preload: float = 0.0) -> ClutchCurve:
     )
 
 
-class NetStaged(_Strict):
+class NetStaged(Strict):
     """A staged, hysteretic spring between two DOFs (a clutch damper, a DMF arc spring)."""
 
     type: Literal["staged"]
@@ -125,7 +121,7 @@ def staged_note(name: str, curve: ClutchCurve, torque: float) -> str:
     )
 
 
-class NetGear(_Strict):
+class NetGear(Strict):
     """A gear of a network: the couplings that exist only while it is engaged."""
 
     couplings: list[str] = Field(
@@ -134,7 +130,7 @@ class NetGear(_Strict):
     label: str = ""
 
 
-class TunedAbsorber(_Strict):
+class TunedAbsorber(Strict):
     """Tuned torsional vibration absorber: inertia J_a on a spring k_a and damper c_a to the host
     (Den Hartog 1956, ch. 3). Tuned to f_a = √(k_a/J_a)/(2π) [Hz]; undamped, the host does not
     move at f_a whatever excites it."""
@@ -147,7 +143,7 @@ class TunedAbsorber(_Strict):
     damping: TorsionalDamping = Field(0.0, description="absorber damper c_a [N·m·s/rad]")
 
 
-class PendulumSpec(_Strict):
+class PendulumSpec(Strict):
     """Centrifugal pendulum absorber: pendulums of total mass m [kg] on pivots at radius r [m]
     from the axis, of length l [m]; tuned order n_t = √(r/l). Give ``length`` or
     ``tuned_order`` (then l = r/n_t²)."""

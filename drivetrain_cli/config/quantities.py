@@ -13,16 +13,19 @@ import re
 from dataclasses import dataclass
 from typing import Annotated
 
-from pydantic import AfterValidator, BeforeValidator, ConfigDict, Field, WithJsonSchema
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema
 
 from ..units import DIMENSIONS, UnitError, parse_quantity
 
 RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)  # 1 rad/s in rpm
 
-#: the model config of every schema class: unknown keys refused, values frozen and finite; the
-#: validators are built on first use, as one schema from the top (DrivetrainConfig), rather
-#: than class by class at import (a third less start-up)
-STRICT = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, defer_build=True)
+
+class Strict(BaseModel):
+    """Base of every schema class: unknown keys refused, values frozen and finite. Validators
+    are built on first use, as one schema from the top (DrivetrainConfig), not class by class at
+    import (a third less start-up)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, defer_build=True)
 
 
 @dataclass(frozen=True)

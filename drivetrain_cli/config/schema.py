@@ -9,7 +9,6 @@ import itertools
 from typing import Annotated, Literal
 
 from pydantic import (
-    BaseModel,
     Discriminator,
     Field,
     Tag,
@@ -31,7 +30,6 @@ from .network_elements import (
 )
 from .network_staged import Absorber, NetGear, NetStaged, StagedStage, check_stages
 from .quantities import (
-    STRICT,
     Angle,
     Fraction,
     Frequency,
@@ -42,17 +40,13 @@ from .quantities import (
     LinearStiffness,
     Ratio,
     Speed,
+    Strict,
     Torque,
     TorsionalDamping,
     TorsionalStiffness,
 )
 from .simulate import Backlash, Simulate
 from .tolerances import Tolerance
-
-
-class Strict(BaseModel):
-    model_config = STRICT
-
 
 # --- manual transmission template -------------------------------------------------------------
 

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, BeforeValidator, Field, WithJsonSchema, model_validator
+from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
 from ..units import UnitError, parse_quantity
-from .quantities import STRICT, Length, Speed, Torque, TorsionalDamping
+from .quantities import Length, Speed, Strict, Torque, TorsionalDamping
 
 
 def _signed_torque(value: object) -> float:
@@ -34,7 +34,7 @@ Backlash = Annotated[
 Seconds = Annotated[float, Field(gt=0.0, le=3600.0, allow_inf_nan=False)]
 
 
-class Scenario(BaseModel):
+class Scenario(Strict):
     """One excitation from the ``engine:`` section.
 
     steady: constant speed ``rpm`` (default: the first operating speed), mean torque plus the
@@ -45,8 +45,6 @@ class Scenario(BaseModel):
     stepped by ``step_torque`` at ``t_on`` over ``rise`` s (tip-in; negative: tip-out) and
     back at ``t_off`` over ``fall`` s.
     """
-
-    model_config = STRICT
 
     kind: Literal["steady", "idle", "runup", "tip"] = "steady"
     rpm: Speed | None = Field(None, description="crank speed (steady; default operating_rpm[0])")
@@ -92,10 +90,8 @@ class Scenario(BaseModel):
         return self
 
 
-class Simulate(BaseModel):
+class Simulate(Strict):
     """Time-domain simulation settings (``drivetrain simulate``)."""
-
-    model_config = STRICT
 
     scenarios: dict[str, Scenario] = Field(
         default_factory=dict, description="named scenarios; the first is the default"

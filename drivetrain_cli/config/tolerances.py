@@ -16,9 +16,9 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import BaseModel, Field, WithJsonSchema, model_validator
+from pydantic import Field, WithJsonSchema, model_validator
 
-from .quantities import STRICT
+from .quantities import Strict
 
 Spread = Annotated[
     float | str,
@@ -31,9 +31,7 @@ Spread = Annotated[
 ]
 
 
-class Tolerance(BaseModel):
-    model_config = STRICT
-
+class Tolerance(Strict):
     path: str = Field(description="numeric model field, e.g. transmission.clutch.stiffness")
     normal: Spread | None = Field(None, description="standard deviation σ")
     uniform: Spread | None = Field(None, description="half-width ± of a uniform distribution")
