@@ -129,12 +129,17 @@ class System:
         object.__setattr__(self, "parts", parts)
         object.__setattr__(self, "rigid_modes", modes)
         object.__setattr__(self, "free_motion", free)
-        width = max((sp.index.size for sp in self.springs), default=0)
-        idx = np.zeros((len(self.springs), width), dtype=int)
-        val = np.zeros((len(self.springs), width))
-        for row, sp in enumerate(self.springs):
-            idx[row, : sp.index.size] = sp.index
-            val[row, : sp.index.size] = sp.values
+        sizes = [sp.index.size for sp in self.springs]
+        width = max(sizes, default=0)
+        if width and min(sizes) == width:  # the usual case: every spring on `width` DOFs
+            idx = np.array([sp.index for sp in self.springs])
+            val = np.array([sp.values for sp in self.springs], dtype=float)
+        else:
+            idx = np.zeros((len(self.springs), width), dtype=int)
+            val = np.zeros((len(self.springs), width))
+            for row, sp in enumerate(self.springs):
+                idx[row, : sp.index.size] = sp.index
+                val[row, : sp.index.size] = sp.values
         object.__setattr__(self, "_padded", (idx, val))
 
     @property
@@ -320,65 +325,70 @@ def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndar
     return T, dofs, column, value
 
 
-def _close(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """``np.isclose(x, y, rtol=RATIO_RTOL)`` for finite arrays, without its per-call overhead."""
-    return np.abs(x - y) <= 1e-8 + RATIO_RTOL * np.abs(y)
+def _close(x: float, y: float) -> bool:
+    """``np.isclose(x, y, rtol=RATIO_RTOL)`` for finite floats, without its per-call overhead."""
+    return abs(x - y) <= 1e-8 + RATIO_RTOL * abs(y)
 
 
 def _dof_columns(network: Network) -> tuple[list[str], np.ndarray, np.ndarray]:
     """The DOF names (each rigid group's first node), and per node its DOF column and speed
     ratio. A node tied rigidly to :data:`GROUND` is clamped: column −1, ratio 0. Every rigid
-    link between free nodes is checked at once against the ratios found.
+    link between free nodes is checked against the ratios found.
+
+    Scalar work on plain lists (a walk over the links): numpy's per-call overhead would be most
+    of it for the tens of nodes of a driveline.
     """
-    names = list(network.names)
-    ground = len(names)  # the fixed frame, a node of the walk that owns no DOF
-    index = {n: i for i, n in enumerate(names)} | {GROUND: ground}
-    links = [(index[c.a], index[c.b], ratio_b_over_a(c)) for c in network.couplings if is_rigid(c)]
-    column = np.full(ground + 1, -1)
-    value = np.ones(ground + 1)
-    clamped = np.zeros(ground + 1, dtype=bool)
+    names = network.names
+    n = len(names)
+    links = [(c.a, c.b, ratio_b_over_a(c)) for c in network.couplings if is_rigid(c)]
+    if not links:
+        return list(names), np.arange(n), np.ones(n)
+    index = {name: i for i, name in enumerate(names)}
+    index[GROUND] = n  # the fixed frame, a node of the walk that owns no DOF
+    rigid: list[list[tuple[int, float]]] = [[] for _ in range(n + 1)]
+    pairs = []
+    for a_name, b_name, r in links:
+        a, b = index[a_name], index[b_name]
+        rigid[a].append((b, r))
+        rigid[b].append((a, 1.0 / r))
+        pairs.append((a, b, r))
+    clamped = [False] * (n + 1)
+    clamped[n] = True
+    queue = deque([n])
+    while queue:  # everything rigidly tied to ground is clamped
+        for j, _ in rigid[queue.popleft()]:
+            if not clamped[j]:
+                clamped[j] = True
+                queue.append(j)
+    column = [-1] * (n + 1)
+    value = [1.0] * (n + 1)
     masters: list[int] = []
-    if links:
-        rigid: dict[int, list[tuple[int, float]]] = {}
-        for a, b, r in links:
-            rigid.setdefault(a, []).append((b, r))
-            rigid.setdefault(b, []).append((a, 1.0 / r))
-        clamped[ground] = True
-        queue = deque([ground])
-        while queue:  # everything rigidly tied to ground is clamped
-            for j, _ in rigid.get(queue.popleft(), ()):
-                if not clamped[j]:
-                    clamped[j] = True
+    for start in range(n):
+        if column[start] >= 0 or clamped[start]:
+            continue
+        column[start] = len(masters)
+        masters.append(start)
+        queue = deque([start])
+        while queue:
+            i = queue.popleft()
+            for j, r in rigid[i]:
+                if column[j] < 0:
+                    column[j] = column[start]
+                    value[j] = value[i] * r
                     queue.append(j)
-        for start in range(len(names)):
-            if column[start] >= 0 or clamped[start]:
-                continue
-            column[start] = len(masters)
-            masters.append(start)
-            queue = deque([start])
-            while queue:
-                i = queue.popleft()
-                for j, r in rigid.get(i, ()):
-                    if column[j] < 0:
-                        column[j] = column[start]
-                        value[j] = value[i] * r
-                        queue.append(j)
-        a, b, r = (np.array(v) for v in zip(*links, strict=True))
+    for a, b, r in pairs:
+        if clamped[a]:
+            continue
         forward = _close(value[b], value[a] * r)
-        backward = _close(value[a], value[b] / r)
-        bad = np.flatnonzero(~(forward & backward) & ~clamped[a])
-        if bad.size:
-            k = int(bad[0])
-            node = names[int(b[k]) if not forward[k] else int(a[k])]
+        if not (forward and _close(value[a], value[b] / r)):
+            node = names[b if not forward else a]
             raise ModelError(
                 f"rigid links lock {node!r}: two rigid paths give it different speed "
                 "ratios; make one of the meshes flexible or remove a weld"
             )
-        value[clamped] = 0.0
-    else:
-        column[:ground] = np.arange(len(names))
-        masters = list(range(len(names)))
-    return [names[m] for m in masters], column[:ground], value[:ground]
+    ratio = np.array(value[:n])
+    ratio[np.array(clamped[:n], dtype=bool)] = 0.0
+    return [names[m] for m in masters], np.array(column[:n]), ratio
 
 
 def connected_parts(network: Network) -> list[tuple[str, ...]]:
@@ -388,8 +398,8 @@ def connected_parts(network: Network) -> list[tuple[str, ...]]:
     Two DOFs are connected by a flexible coupling whose ends move in each (a damper does not
     connect: it does not hold a rigid-body motion); rigid couplings make one DOF of their nodes.
     """
-    dofs, column, _ = _dof_columns(network)
-    index = {name: i for i, name in enumerate(network.names)}
+    dofs, column_array, _ = _dof_columns(network)
+    column = dict(zip(network.names, column_array.tolist(), strict=True))
     parent = list(range(len(dofs)))
 
     def root(i: int) -> int:
@@ -401,9 +411,9 @@ def connected_parts(network: Network) -> list[tuple[str, ...]]:
     for c in network.couplings:
         if is_rigid(c) or isinstance(c, Damper):
             continue
-        ends = {int(column[index[x]]) for x in (c.a, c.b) if x in index and column[index[x]] >= 0}
-        if len(ends) == 2:
-            a, b = (root(e) for e in ends)
+        a, b = column.get(c.a, -1), column.get(c.b, -1)
+        if a >= 0 and b >= 0 and a != b:
+            a, b = root(a), root(b)
             parent[max(a, b)] = min(a, b)
     parts: dict[int, list[str]] = {}
     for i, name in enumerate(dofs):
@@ -424,19 +434,24 @@ def assemble(network: Network) -> System:
     n = len(dofs)
     if n == 0:
         raise ModelError("every inertia is clamped to ground; nothing is left to move")
-    index = {name: i for i, name in enumerate(network.names)}
     free = column >= 0
     J = np.array([i.inertia for i in network.inertias])
     diagonal = np.zeros(n)
     np.add.at(diagonal, column[free], (ratio * (J * ratio))[free])
+    # each moving node's (DOF column, speed ratio), as plain numbers for the scalar loop below
+    moves = {
+        name: (c, r)
+        for name, c, r in zip(network.names, column.tolist(), ratio.tolist(), strict=True)
+        if c >= 0
+    }
 
     def free_ends(c: Coupling, ta: float, tb: float) -> list[tuple[int, float]]:
         """(DOF column, coefficient·speed ratio) of each end of ``c`` that moves."""
         out = []
         for node, t in ((c.a, ta), (c.b, tb)):
-            i = index.get(node, -1)
-            if i >= 0 and column[i] >= 0:
-                out.append((int(column[i]), t * ratio[i]))
+            move = moves.get(node)
+            if move is not None:
+                out.append((move[0], t * move[1]))
         return out
 
     def ends(c: Coupling, ta: float, tb: float) -> tuple[np.ndarray, np.ndarray, tuple]:
@@ -488,14 +503,15 @@ def assemble(network: Network) -> System:
                     mass_vals.append((on if p == q else off) * ti * tj)
     if mass_rows:
         np.add.at(diagonal, mass_rows, np.where(np.equal(mass_rows, mass_cols), mass_vals, 0.0))
-    for name, m in zip(dofs, diagonal, strict=True):
+    masses = diagonal.tolist()
+    for name, m in zip(dofs, masses, strict=True):
         if not m > 0.0:
             raise ModelError(
                 f"DOF {name!r} has zero inertia, so the mass matrix is singular; give it an "
                 "inertia or weld it to a neighbour"
             )
     # cond₂ of a diagonal positive M is the ratio of its extreme entries (Golub & Van Loan §2.7)
-    if diagonal.max() > 1e14 * diagonal.min():
+    if max(masses) > 1e14 * min(masses):
         raise ModelError("the mass matrix is numerically singular (condition number > 1e14)")
     off = [k for k in range(len(mass_rows)) if mass_rows[k] != mass_cols[k] and mass_vals[k]]
     if off:  # the consistent mass of shaft elements couples their end DOFs
@@ -508,17 +524,18 @@ def assemble(network: Network) -> System:
     entries = np.array(spring_entries, dtype=float).reshape(-1, 4)
     stiffness = np.array([s.stiffness for s in springs])
     K = _scatter(n, entries, stiffness)
-    absolute = np.array([i.damping for i in network.inertias]) * free
+    grounded = [i.damping for i in network.inertias]
+    absolute = np.array(grounded) * free if any(grounded) else None  # each disk's own damping
     dampers = (
         any(s.damping != 0.0 and s.index.size for s in springs)
         or any(d and (e[2] or e[3]) for d, e in zip(dampings, damper_entries, strict=True))
-        or bool(np.any(absolute))
+        or (absolute is not None and bool(np.any(absolute)))
     )  # C ≠ 0 exactly then
     if dampers:
         all_entries = np.array(spring_entries + damper_entries, dtype=float).reshape(-1, 4)
         coefficients = np.concatenate([[s.damping for s in springs], dampings])
         C = _scatter(n, all_entries, coefficients)
-        if np.any(absolute):
+        if absolute is not None and np.any(absolute):
             where = np.flatnonzero(absolute)
             C = C + _matrix(n, n, column[where], column[where], absolute[where] * ratio[where] ** 2)
     else:
@@ -551,10 +568,10 @@ def _scatter(n: int, entries: np.ndarray, coefficient: np.ndarray) -> np.ndarray
         return _matrix(n, n, _EMPTY_I, _EMPTY_I, _EMPTY_F)
     ca, cb = entries[:, 0].astype(int), entries[:, 1].astype(int)
     va, vb = entries[:, 2], entries[:, 3]
-    rows = np.stack([ca, ca, cb, cb], axis=1).ravel()
-    cols = np.stack([ca, cb, ca, cb], axis=1).ravel()
-    terms = np.stack([va * va, va * vb, vb * va, vb * vb], axis=1) * coefficient[:, None]
-    return _matrix(n, n, rows, cols, terms.ravel())
+    rows = np.array([ca, ca, cb, cb]).T.ravel()  # spring by spring: (a, a), (a, b), (b, a), (b, b)
+    cols = np.array([ca, cb, ca, cb]).T.ravel()
+    terms = (np.array([va * va, va * vb, vb * va, vb * vb]) * coefficient).T.ravel()
+    return _matrix(n, n, rows, cols, terms)
 
 
 def _matrix(rows: int, cols: int, i: np.ndarray, j: np.ndarray, v: np.ndarray) -> object:
@@ -565,7 +582,8 @@ def _matrix(rows: int, cols: int, i: np.ndarray, j: np.ndarray, v: np.ndarray) -
 
         return sp.csr_array((v, (i, j)), shape=(rows, cols))
     A = np.zeros((rows, cols))
-    np.add.at(A.ravel(), i * cols + j, v)
+    if len(v):
+        np.add.at(A.ravel(), i * cols + j, v)
     return A
 
 
