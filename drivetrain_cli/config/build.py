@@ -18,7 +18,7 @@ from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
 from ..model.absorbers import tuned_absorber, tuned_frequency_hz
 from ..model.elements import GROUND, Coupling, Damper
-from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, with_dmf
+from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, split_flywheel
 from .network_elements import NetVehicle, road_load_coupling, vehicle_model
 from .network_staged import NEUTRAL_GEARS, stage_curve, staged_note
 from .schema import DMF, NetworkSpec, Transmission
@@ -66,15 +66,14 @@ def finish_network(config: Driveline, network: Network, *, dmf: bool = False) ->
             secondary = spec.secondary_inertia or base * (spec.secondary_fraction or 0.0)
             curve = None if spec.stages is None else stage_curve(spec.stages, spec.preload)
             stiffness = spec.stiffness or curve.tangent_at(spec.operating_torque)  # type: ignore[union-attr]
-            network = with_dmf(
+            network = split_flywheel(
                 network,
+                plan,
                 primary,
                 secondary,
                 stiffness,
                 spec.clutch_stiffness,
                 spec.damping,
-                replaces=plan.replaced,
-                clutch=plan.clutch,
                 curve=curve,
             )
             if curve is not None:

@@ -57,20 +57,23 @@ class Network:
             if not (math.isfinite(inertia.damping) and inertia.damping >= 0.0):
                 raise ModelError(f"inertia {inertia.name!r}: damping must be finite and >= 0")
         coupling_names: set[str] = set()
+        connected: set[str] = set()
         for c in self.couplings:
             if c.name in coupling_names:
                 raise ModelError(f"duplicate coupling name {c.name!r}")
             coupling_names.add(c.name)
-            for end in (c.a, c.b):
+            a, b = c.a, c.b
+            for end in (a, b):
                 if end not in seen and end != GROUND:
                     raise ModelError(
                         f"coupling {c.name!r} refers to unknown DOF {end!r}; "
                         f"known DOFs: {', '.join(names)}"
                     )
-            if c.a == c.b:
-                raise ModelError(f"coupling {c.name!r} joins {c.a!r} to itself")
+            if a == b:
+                raise ModelError(f"coupling {c.name!r} joins {a!r} to itself")
             _check_values(c)
-        connected = {c.a for c in self.couplings} | {c.b for c in self.couplings}
+            connected.add(a)
+            connected.add(b)
         if len(self.inertias) > 1:
             lonely = [n for n in names if n not in connected]
             if lonely:
@@ -100,20 +103,26 @@ def _check_values(c: Coupling) -> None:
     A zero or negative spring would make K indefinite (or hide a mechanism) and a zero radius
     divides the speed ratio −Ra/Rb by zero; neither is a driveline.
     """
-    positive: list[tuple[str, float | None]] = []
+    isfinite = math.isfinite
     if isinstance(c, Shaft):
-        positive.append(("stiffness [N·m/rad]", c.stiffness))
-        if not (math.isfinite(c.inertia) and c.inertia >= 0.0):
+        if not (isfinite(c.inertia) and c.inertia >= 0.0):
             raise ModelError(f"coupling {c.name!r}: inertia must be finite and >= 0")
+        k = c.stiffness
+        if k is None or not (isfinite(k) and k > 0.0):
+            raise _not_positive(c, "stiffness [N·m/rad]", k)
     elif isinstance(c, GearMesh):
-        positive += [("radius_a [m]", c.radius_a), ("radius_b [m]", c.radius_b)]
-        if c.stiffness is not None:
-            positive.append(("stiffness [N/m]", c.stiffness))
-    for what, value in positive:
-        if value is None or not (math.isfinite(value) and value > 0.0):
-            raise ModelError(f"coupling {c.name!r}: {what} must be finite and > 0, got {value}")
+        for what, value in (("radius_a [m]", c.radius_a), ("radius_b [m]", c.radius_b)):
+            if value is None or not (isfinite(value) and value > 0.0):
+                raise _not_positive(c, what, value)
+        k = c.stiffness
+        if k is not None and not (isfinite(k) and k > 0.0):
+            raise _not_positive(c, "stiffness [N/m]", k)
     damping = getattr(c, "damping", 0.0)
-    if not (math.isfinite(damping) and damping >= 0.0):
+    if not (isfinite(damping) and damping >= 0.0):
         raise ModelError(f"coupling {c.name!r}: damping must be finite and >= 0, got {damping}")
     if isinstance(c, Damper) and not damping > 0.0:
         raise ModelError(f"damper {c.name!r}: damping must be > 0 N·m·s/rad, got {damping}")
+
+
+def _not_positive(c: Coupling, what: str, value: float | None) -> ModelError:
+    return ModelError(f"coupling {c.name!r}: {what} must be finite and > 0, got {value}")

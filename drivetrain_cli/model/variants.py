@@ -163,6 +163,24 @@ def with_dmf(
     then its tangent at the operating mean torque.
     """
     plan = plan_dmf(network, replaces, clutch)
+    return split_flywheel(
+        network, plan, primary, secondary, stiffness, clutch_stiffness, damping, curve=curve
+    )
+
+
+def split_flywheel(
+    network: Network,
+    plan: DmfPlan,
+    primary: float,
+    secondary: float,
+    stiffness: float,
+    clutch_stiffness: float,
+    damping: float = 0.0,
+    *,
+    curve: ClutchCurve | None = None,
+) -> Network:
+    """:func:`with_dmf` by a resolved ``plan`` (:func:`plan_dmf` of ``network``); the same
+    arguments, in the same units."""
     r = plan.replaced
     inertias: list[Inertia] = []
     for item in network.inertias:
