@@ -9,6 +9,7 @@ import itertools
 from typing import Annotated, Literal
 
 from pydantic import (
+    ConfigDict,
     Discriminator,
     Field,
     Tag,
@@ -18,6 +19,7 @@ from pydantic import (
 )
 
 from .checks import Check
+from .deferred import DEFERRED, untitled
 from .engine import Rattle
 from .gear_size import GearRatio, Teeth, pair_radii
 from .network_elements import (
@@ -277,7 +279,8 @@ def _layout(value: object) -> str:
 
 
 TransmissionSpec = Annotated[
-    Annotated[Transmission, Tag("fwd")] | Annotated[RwdTransmission, Tag("rwd")],
+    Annotated[Transmission, DEFERRED, Tag("fwd")]
+    | Annotated[RwdTransmission, DEFERRED, Tag("rwd")],
     Discriminator(_layout),
 ]
 
@@ -471,6 +474,11 @@ AnalysisName = Literal["modes", "frf", "reduce", "dmf", "clutch-sweep", "campbel
 class DrivetrainConfig(Strict):
     """A driveline: a manual-transmission template or a general network, and its studies."""
 
+    # (no more in the docstring: it is the JSON Schema's description) the optional sections
+    # are DEFERRED: each is validated by a validator built when a file first has it, so that
+    # a file pays only for its own sections (config/deferred.py)
+    model_config = ConfigDict(json_schema_extra=untitled)
+
     name: str | None = Field(
         None,
         description="model name and output folder; defaults to the file name",
@@ -478,18 +486,20 @@ class DrivetrainConfig(Strict):
     )
     description: str = ""
     transmission: TransmissionSpec | None = None
-    network: NetworkSpec | None = None
-    dmf: DMF | None = None
+    network: Annotated[NetworkSpec | None, DEFERRED] = None
+    dmf: Annotated[DMF | None, DEFERRED] = None
     damping: DampingSpec = Field(default_factory=DampingSpec)
     frf: FrfSpec = Field(default_factory=FrfSpec)
-    engine: Engine | None = None
-    rattle: Rattle | None = None
-    simulate: Simulate | None = None
-    analyses: list[AnalysisName] | None = None
-    checks: list[Check] = Field(
+    engine: Annotated[Engine | None, DEFERRED] = None
+    rattle: Annotated[Rattle | None, DEFERRED] = None
+    simulate: Annotated[Simulate | None, DEFERRED] = None
+    analyses: Annotated[list[AnalysisName] | None, DEFERRED] = None
+    checks: Annotated[list[Check], DEFERRED] = Field(
         default_factory=list, description="design checks (config/checks.py)"
     )
-    tolerances: list[Tolerance] = Field(default_factory=list, description="config/tolerances.py")
+    tolerances: Annotated[list[Tolerance], DEFERRED] = Field(
+        default_factory=list, description="config/tolerances.py"
+    )
 
     @model_validator(mode="after")
     def _one_driveline(self) -> DrivetrainConfig:
