@@ -9,13 +9,14 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pydantic import TypeAdapter, ValidationError
+from pydantic import ValidationError
 
 from ..errors import ConfigError, ConfigErrors, ConfigWarning
 from ..model import Network
 from ..model.network import tagged
 from .build import build_network, finish_network
 from .checks import Check
+from .deferred import adapter
 from .loader import parse_yaml, read_text, validate
 from .plausible import plausibility
 from .references import Sections, check_references
@@ -176,19 +177,19 @@ def _valid_sections(data: object, problems: list[ConfigError]) -> Sections:
     for key in ("transmission", "network", "dmf", "frf", "rattle", "engine", "analyses"):
         if key in bad_top or key not in data:
             continue
-        adapter = TypeAdapter(DrivetrainConfig.model_fields[key].annotation)
+        section = adapter(DrivetrainConfig.model_fields[key].annotation)  # as validate built it
         try:
-            kept[key] = adapter.validate_python(data[key])
+            kept[key] = section.validate_python(data[key])
         except ValidationError:
             continue
     checks = []
     if isinstance(data.get("checks"), list):
-        adapter = TypeAdapter(Check)
+        check = adapter(Check)
         for k, item in enumerate(data["checks"]):
             if ("checks", str(k)) in bad or ("checks",) in bad:
                 continue
             try:
-                checks.append((k, adapter.validate_python(item)))
+                checks.append((k, check.validate_python(item)))
             except ValidationError:
                 continue
     return Sections(**kept, checks=tuple(checks))

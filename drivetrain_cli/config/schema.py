@@ -488,8 +488,8 @@ class DrivetrainConfig(Strict):
     transmission: TransmissionSpec | None = None
     network: Annotated[NetworkSpec | None, DEFERRED] = None
     dmf: Annotated[DMF | None, DEFERRED] = None
-    damping: DampingSpec = Field(default_factory=DampingSpec)
-    frf: FrfSpec = Field(default_factory=FrfSpec)
+    damping: Annotated[DampingSpec, DEFERRED] = Field(default_factory=DampingSpec)
+    frf: Annotated[FrfSpec, DEFERRED] = Field(default_factory=FrfSpec)
     engine: Annotated[Engine | None, DEFERRED] = None
     rattle: Annotated[Rattle | None, DEFERRED] = None
     simulate: Annotated[Simulate | None, DEFERRED] = None
