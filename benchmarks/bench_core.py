@@ -15,7 +15,10 @@ their ratio (the machine is shared, so the ratio is the figure to read):
 4. the FRF of every DOF on 10,000 frequencies, against numpy modal superposition
    (target <= 1.5x);
 5. the process ``drivetrain modes configs/paper.yaml --json --no-plots``, against a bare
-   ``python -c 'import numpy, scipy.linalg'`` (target <= 1.3x).
+   ``python -c 'import numpy, scipy.linalg'`` (target <= 1.3x);
+6. the first load of a config in a fresh process (the validators of its sections built, see
+   config/deferred.py), against a process that imports the config package and loads nothing:
+   the difference is the first load, for a template, a network and a network with checks.
 """
 
 from __future__ import annotations
@@ -163,6 +166,32 @@ def main() -> None:
         "<= 1.3x python -c 'import numpy, scipy.linalg'",
         unit="s",
     )
+    first = {
+        name: ROOT / "configs" / f"{name}.yaml"
+        for name in ("paper", "two_gear_network", "rwd_propshaft")
+    }
+    importing = "from drivetrain_cli.config import load"
+    with tempfile.TemporaryDirectory() as tmp:
+        t = processes(
+            {
+                **{
+                    name: [sys.executable, "-W", "ignore", "-c", f"{importing}; load({str(p)!r})"]
+                    for name, p in first.items()
+                },
+                "bare": [sys.executable, "-c", importing],
+            },
+            max(5, rounds // 2),
+            Path(tmp),
+        )
+    for k, name in enumerate(first):
+        line(
+            f"{'6.' if k == 0 else '  '} process: first load of {name}.yaml "
+            f"({(t[name] - t['bare']) * 1e3:.0f} ms)",
+            t[name],
+            t["bare"],
+            "reference: the import alone",
+            unit="s",
+        )
     print(f"numpy {np.__version__}, python {sys.version.split()[0]}")
 
 

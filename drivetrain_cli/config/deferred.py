@@ -1,14 +1,21 @@
-"""Sections validated by a validator of their own, built when a file first has them.
+"""Sections validated by validators of their own, built when a file first has them.
 
 Pydantic builds a model's core schema as one piece: the first validation of a
-:class:`~drivetrain_cli.config.schema.DrivetrainConfig` built every section's validator,
-including those of the sections the file does not have (59 ms, of which ``transmission`` 17,
-``network`` 13, ``simulate`` 12, ``checks`` 10, ``engine`` 10; a ~400 ms process).
-:data:`DEFERRED` in a field's ``Annotated`` metadata validates the field with a
-``TypeAdapter`` of its type built on the first value it meets (once per process and type),
-so a config pays only for the sections it has. The adapter's ``ValidationError`` propagates
-with its locations under the field's, so every message keeps its field path; the JSON Schema
-is generated from the real type by the same generator (shared ``$defs``).
+:class:`~drivetrain_cli.config.schema.DrivetrainConfig` built the validator of every section,
+those the file does not have included (the whole model 59 ms in a ~400 ms process; one
+adapter per section: ``transmission`` 17 ms for its FWD and RWD layouts, ``network`` 13,
+``simulate`` 12, ``checks`` 10, ``engine`` 10). :data:`DEFERRED`, in a field's or a union
+member's ``Annotated`` metadata, validates the value with a ``TypeAdapter`` of its type built
+on the first value it meets (once per process and type, :func:`adapter`), so a file pays only
+for the sections it has: the top-level schema costs 3.5 ms instead of 26-30, and the first
+``load`` of configs/paper.yaml 28 ms instead of 44 (two_gear_network.yaml 26 instead of 49;
+fresh processes, medians).
+
+The adapter's ``ValidationError`` propagates with its locations under the field's, so every
+message keeps its field path; values are the section models themselves; the JSON Schema is
+generated from the real type by the same generator (one shared ``$defs``), byte for byte as
+without the marker. ``strict=`` and ``context=`` of a validation are not passed on to the
+sections (nothing in drivetrain uses them).
 """
 
 from __future__ import annotations

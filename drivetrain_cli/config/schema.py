@@ -278,6 +278,7 @@ def _layout(value: object) -> str:
     return "rwd" if layout == "rwd" else "fwd"
 
 
+# each layout DEFERRED on its own: a FWD file never builds the RWD template's validator
 TransmissionSpec = Annotated[
     Annotated[Transmission, DEFERRED, Tag("fwd")]
     | Annotated[RwdTransmission, DEFERRED, Tag("rwd")],
@@ -474,9 +475,10 @@ AnalysisName = Literal["modes", "frf", "reduce", "dmf", "clutch-sweep", "campbel
 class DrivetrainConfig(Strict):
     """A driveline: a manual-transmission template or a general network, and its studies."""
 
-    # (no more in the docstring: it is the JSON Schema's description) the optional sections
-    # are DEFERRED: each is validated by a validator built when a file first has it, so that
-    # a file pays only for its own sections (config/deferred.py)
+    # (not in the docstring: that is the JSON Schema's description) the sections are DEFERRED:
+    # pydantic would build one validator for all of them at the first validation; each is
+    # built when a file first has it instead (config/deferred.py). ``untitled`` keeps their
+    # JSON Schema as pydantic gives it without the marker.
     model_config = ConfigDict(json_schema_extra=untitled)
 
     name: str | None = Field(
