@@ -129,9 +129,8 @@ def test_schema_command_prints_deferred_sections_in_full() -> None:
     schema = json.loads(result.stdout)
     props, defs = schema["properties"], schema["$defs"]
     # a model section: a $ref or null, no title of its own (as pydantic gives a model field)
-    assert props["network"] == {"anyOf": [{"$ref": "#/$defs/NetworkSpec"}, {"type": "null"}]} | {
-        "default": None
-    }
+    network = {"anyOf": [{"$ref": "#/$defs/NetworkSpec"}, {"type": "null"}], "default": None}
+    assert props["network"] == network
     assert props["simulate"]["anyOf"][0] == {"$ref": "#/$defs/Simulate"}
     assert "title" not in props["rattle"] and props["damping"] == {"$ref": "#/$defs/DampingSpec"}
     # a list section keeps its title and description
