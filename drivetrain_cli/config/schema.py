@@ -9,6 +9,7 @@ import itertools
 from typing import Annotated, Literal
 
 from pydantic import (
+    ConfigDict,
     Discriminator,
     Field,
     Tag,
@@ -18,6 +19,7 @@ from pydantic import (
 )
 
 from .checks import Check
+from .deferred import DEFERRED, untitled
 from .engine import Rattle
 from .gear_size import GearRatio, Teeth, pair_radii
 from .network_elements import (
@@ -276,8 +278,10 @@ def _layout(value: object) -> str:
     return "rwd" if layout == "rwd" else "fwd"
 
 
+# each layout DEFERRED on its own: a FWD file never builds the RWD template's validator
 TransmissionSpec = Annotated[
-    Annotated[Transmission, Tag("fwd")] | Annotated[RwdTransmission, Tag("rwd")],
+    Annotated[Transmission, DEFERRED, Tag("fwd")]
+    | Annotated[RwdTransmission, DEFERRED, Tag("rwd")],
     Discriminator(_layout),
 ]
 
@@ -471,6 +475,12 @@ AnalysisName = Literal["modes", "frf", "reduce", "dmf", "clutch-sweep", "campbel
 class DrivetrainConfig(Strict):
     """A driveline: a manual-transmission template or a general network, and its studies."""
 
+    # (not in the docstring: that is the JSON Schema's description) the sections are DEFERRED:
+    # pydantic would build one validator for all of them at the first validation; each is
+    # built when a file first has it instead (config/deferred.py). ``untitled`` keeps their
+    # JSON Schema as pydantic gives it without the marker.
+    model_config = ConfigDict(json_schema_extra=untitled)
+
     name: str | None = Field(
         None,
         description="model name and output folder; defaults to the file name",
@@ -478,18 +488,20 @@ class DrivetrainConfig(Strict):
     )
     description: str = ""
     transmission: TransmissionSpec | None = None
-    network: NetworkSpec | None = None
-    dmf: DMF | None = None
-    damping: DampingSpec = Field(default_factory=DampingSpec)
-    frf: FrfSpec = Field(default_factory=FrfSpec)
-    engine: Engine | None = None
-    rattle: Rattle | None = None
-    simulate: Simulate | None = None
-    analyses: list[AnalysisName] | None = None
-    checks: list[Check] = Field(
+    network: Annotated[NetworkSpec | None, DEFERRED] = None
+    dmf: Annotated[DMF | None, DEFERRED] = None
+    damping: Annotated[DampingSpec, DEFERRED] = Field(default_factory=DampingSpec)
+    frf: Annotated[FrfSpec, DEFERRED] = Field(default_factory=FrfSpec)
+    engine: Annotated[Engine | None, DEFERRED] = None
+    rattle: Annotated[Rattle | None, DEFERRED] = None
+    simulate: Annotated[Simulate | None, DEFERRED] = None
+    analyses: Annotated[list[AnalysisName] | None, DEFERRED] = None
+    checks: Annotated[list[Check], DEFERRED] = Field(
         default_factory=list, description="design checks (config/checks.py)"
     )
-    tolerances: list[Tolerance] = Field(default_factory=list, description="config/tolerances.py")
+    tolerances: Annotated[list[Tolerance], DEFERRED] = Field(
+        default_factory=list, description="config/tolerances.py"
+    )
 
     @model_validator(mode="after")
     def _one_driveline(self) -> DrivetrainConfig:
