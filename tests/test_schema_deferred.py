@@ -8,6 +8,7 @@ and its validation errors must be the deferred model's.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import pickle
@@ -24,7 +25,7 @@ from pydantic import Field, TypeAdapter, ValidationError, create_model, model_va
 from typer.testing import CliRunner
 
 from drivetrain_cli.cli import app
-from drivetrain_cli.config import deferred, load, loaded_from_data
+from drivetrain_cli.config import deferred, load, loaded_from_data, parse_yaml
 from drivetrain_cli.config.checks import Check, ModeFrequency, OrderClearance
 from drivetrain_cli.config.deferred import DEFERRED, adapter
 from drivetrain_cli.config.engine import Rattle
@@ -43,7 +44,7 @@ from drivetrain_cli.config.schema import (
 from drivetrain_cli.config.schema_rwd import RwdTransmission
 from drivetrain_cli.config.simulate import Simulate
 from drivetrain_cli.config.tolerances import Tolerance
-from drivetrain_cli.errors import ConfigErrors
+from drivetrain_cli.errors import ConfigError, ConfigErrors
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = sorted((ROOT / "configs").glob("*.yaml"))
@@ -249,6 +250,38 @@ def test_each_validator_is_built_once(monkeypatch: pytest.MonkeyPatch) -> None:
         assert len(made) == 6
     finally:
         adapter.cache_clear()  # the next user builds its own, uncounted
+
+
+def test_build_all_leaves_nothing_for_a_load_to_build(monkeypatch: pytest.MonkeyPatch) -> None:
+    """What the batch parent builds before it forks: every validator any config needs, so that
+    no worker builds one (each of the project's configs, and the bad-config corpus)."""
+    made: list[object] = []
+
+    def counted(tp: object) -> TypeAdapter:
+        made.append(tp)
+        return TypeAdapter(tp)
+
+    monkeypatch.setattr(deferred, "TypeAdapter", counted)
+    adapter.cache_clear()
+    try:
+        deferred.build_all(DrivetrainConfig)
+        assert {"Transmission", "RwdTransmission"} <= {getattr(t, "__name__", "") for t in made}
+        built = len(made)
+        assert built == len(set(map(repr, made)))  # each once
+        paths = [*(ROOT / "configs").glob("*.yaml"), *(ROOT / "tests" / "bad_configs").glob("*")]
+        validated = 0
+        for path in sorted(paths):
+            try:  # drivetrain's parser: it bounds aliases (billion_laughs.yaml)
+                data, _ = parse_yaml(path.read_text(encoding="utf-8", errors="replace"), "x")
+            except ConfigError:
+                continue  # not YAML the schema sees
+            with contextlib.suppress(ValidationError):  # bad values build what good ones do
+                DrivetrainConfig.model_validate(data)
+            validated += 1
+        assert validated > 80
+        assert len(made) == built
+    finally:
+        adapter.cache_clear()
 
 
 def test_the_top_schema_holds_no_section() -> None:

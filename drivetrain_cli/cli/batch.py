@@ -215,9 +215,17 @@ def _reports(
 
 def _preload(plots: bool) -> None:
     """Import what every config needs once, before the workers fork (not scipy: a small
-    model never imports it, and a worker that needs it imports it in parallel)."""
-    from .. import analysis, config  # noqa: F401
+    model never imports it, and a worker that needs it imports it in parallel), and build
+    the config sections' validators (config/deferred.py), which each worker would otherwise
+    build again for its first config."""
+    import orjson  # noqa: F401  (the outputs' float formatting)
+
+    from .. import analysis  # noqa: F401
+    from ..config import DrivetrainConfig
+    from ..config.deferred import build_all
     from . import core, runner  # noqa: F401
+
+    build_all(DrivetrainConfig)
 
     if plots:
         from ..report.plots import pyplot

@@ -21,6 +21,7 @@ sections (nothing in drivetrain uses them).
 from __future__ import annotations
 
 import functools
+import typing
 from typing import Any
 
 from pydantic import BaseModel, GetCoreSchemaHandler, GetJsonSchemaHandler, TypeAdapter
@@ -69,3 +70,20 @@ def untitled(schema: dict[str, Any], model: type[BaseModel]) -> None:
             real = adapter(field.annotation).core_schema
             if not GenerateJsonSchema().field_title_should_be_set(real):
                 schema["properties"][name].pop("title", None)
+
+
+def build_all(model: type[BaseModel]) -> None:
+    """Build the validator of every deferred section of ``model`` now (its fields, and the
+    members of their unions at any depth): for a process about to fork workers, which then
+    inherit them instead of each building its own."""
+
+    def walk(tp: Any) -> None:
+        if DEFERRED in getattr(tp, "__metadata__", ()):
+            adapter(typing.get_args(tp)[0])
+        for arg in typing.get_args(tp):
+            walk(arg)
+
+    for field in model.model_fields.values():
+        if DEFERRED in field.metadata:
+            adapter(field.annotation)
+        walk(field.annotation)
