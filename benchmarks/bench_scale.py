@@ -20,9 +20,7 @@ Each figure comes with a baseline measured in the same run (interleaved medians)
     workers run, so that the part of the gain that is BLAS threads rather than processes shows;
     then the machine's own parallelism in the same run (two CPU-bound processes side by side
     against one: 1.0 on two free cores), and the batch on eight copies, where the serial
-    start-up (about a third of the two-copy run) is shared by four times the work; last, the
-    bound this run's machine sets: the start-up S and the work W of ``--jobs 1`` (from the two
-    folder sizes), with W shared by two workers slowed as two processes side by side are.
+    start-up (about a third of the two-copy run) is shared by four times the work.
 """
 
 from __future__ import annotations
@@ -192,7 +190,7 @@ def main() -> None:
         n_configs = len(list(configs.iterdir()))
         batch = [*cli, "batch", str(configs), "--no-plots"]
         one_blas = ["env", "OPENBLAS_NUM_THREADS=1", "OMP_NUM_THREADS=1"]
-        t = t_two = processes(
+        t = processes(
             {
                 "2": [*batch, "--jobs", "2", "--out", str(folder / "b2")],
                 "1": [*batch, "--jobs", "1", "--out", str(folder / "b1")],
@@ -220,7 +218,6 @@ def main() -> None:
         spin = [sys.executable, "-c", "s = 0\nfor i in range(4_000_000): s += i"]
         pair = [sys.executable, "-c", PAIR, *spin]
         t = processes({"pair": pair, "one": spin}, max(5, rounds), folder)
-        slowdown = t["pair"] / t["one"]
         line(
             "    two CPU-bound processes side by side, against one",
             t["pair"],
@@ -248,17 +245,6 @@ def main() -> None:
             t["2"],
             t["1"],
             "ratio <= 0.67 (1.5x faster); baseline --jobs 1",
-            unit="s",
-        )
-        # what this machine allows: --jobs 1 is start-up S plus work W (W from the two folder
-        # sizes, 4W - W); two workers share W, each slowed as two processes side by side are
-        work = (t["1"] - t_two["1"]) / 3
-        startup = t_two["1"] - work
-        line(
-            f"    bound from this run: S + W x (pair/one)/2, {n_configs} configs",
-            startup + work * slowdown / 2,
-            t_two["1"],
-            f"none: S {startup:.2f} s, W {work:.2f} s; the ratio --jobs 2 could reach here",
             unit="s",
         )
     print(f"numpy {np.__version__}, python {sys.version.split()[0]}")
