@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import atexit
+import contextlib
 import difflib
 import gc
 import importlib
-from typing import Annotated
+import os
+import sys
+import threading
+from typing import Annotated, NoReturn
 
 import typer
 import typer.core
@@ -106,6 +111,32 @@ def main() -> None:
     A run allocates several objects per config value and per result cell, few of them in
     reference cycles; at Python's default threshold the collector walks the growing heap
     hundreds of times (a third of loading a 10,000-DOF chain), so a run collects less often.
+
+    When the command is done, the process exits without tearing its modules down
+    (:func:`_exit_now`): freeing numpy's, pydantic's and the results' objects one by one was a
+    fifth of a ``modes`` run (about 90 of 450 ms), and the OS frees the memory at once.
     """
     gc.set_threshold(*GC_THRESHOLD)
-    app()
+    try:
+        app()
+    except SystemExit as done:
+        code = 0 if done.code is None else done.code
+        if isinstance(code, int) and _may_exit_now():
+            _exit_now(code)
+        raise
+
+
+def _may_exit_now() -> bool:
+    """No profiler or tracer that writes its results after ``main`` returns (``python -m
+    cProfile``, a debugger), and no thread but this one to wait for."""
+    return sys.getprofile() is None and sys.gettrace() is None and threading.active_count() == 1
+
+
+def _exit_now(code: int) -> NoReturn:
+    """Flush the standard streams, run the ``atexit`` handlers (multiprocessing's and logging's
+    among them), and end the process with ``code``, skipping the interpreter's teardown."""
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError):  # a closed pipe (`| head`) or stream
+            stream.flush()
+    atexit._run_exitfuncs()  # the interpreter's own shutdown runs these; os._exit does not
+    os._exit(code)
