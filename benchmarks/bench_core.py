@@ -17,14 +17,16 @@ their ratio (the machine is shared, so the ratio is the figure to read):
 5. the process ``drivetrain modes configs/paper.yaml --json --no-plots``, against a bare
    ``python -c 'import numpy, scipy.linalg'`` (target <= 1.3x);
 6. the first load of a config in a fresh process (the validators of its sections built, see
-   config/deferred.py), against a process that imports the config package and loads nothing:
-   the difference is the first load, for a template, a network and a network with checks.
+   config/deferred.py), timed inside the process, against the steady-state load of the same
+   file, for a template, a network and an RWD network (for the record).
 """
 
 from __future__ import annotations
 
 import argparse
 import shutil
+import statistics
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -166,31 +168,29 @@ def main() -> None:
         "<= 1.3x python -c 'import numpy, scipy.linalg'",
         unit="s",
     )
-    first = {
-        name: ROOT / "configs" / f"{name}.yaml"
-        for name in ("paper", "two_gear_network", "rwd_propshaft")
-    }
-    importing = "from drivetrain_cli.config import load"
-    with tempfile.TemporaryDirectory() as tmp:
-        t = processes(
-            {
-                **{
-                    name: [sys.executable, "-W", "ignore", "-c", f"{importing}; load({str(p)!r})"]
-                    for name, p in first.items()
-                },
-                "bare": [sys.executable, "-c", importing],
-            },
-            max(5, rounds // 2),
-            Path(tmp),
-        )
-    for k, name in enumerate(first):
+    # the first load, timed inside fresh processes (a process's own start and teardown would
+    # drown it), against the steady-state load of the same file in the same process
+    timing = (
+        "import sys, time, warnings; warnings.simplefilter('ignore')\n"
+        "from drivetrain_cli.config import load\n"
+        "t = time.perf_counter(); load(sys.argv[1]); first = time.perf_counter() - t\n"
+        "t = time.perf_counter(); [load(sys.argv[1]) for _ in range(20)]\n"
+        "print(first, (time.perf_counter() - t) / 20)"
+    )
+    for k, name in enumerate(("paper", "two_gear_network", "rwd_propshaft")):
+        path = str(ROOT / "configs" / f"{name}.yaml")
+        runs = [
+            subprocess.run(
+                [sys.executable, "-c", timing, path], capture_output=True, text=True, check=True
+            ).stdout.split()
+            for _ in range(max(5, rounds))
+        ]
+        first, steady = (statistics.median(float(r[i]) for r in runs) for i in (0, 1))
         line(
-            f"{'6.' if k == 0 else '  '} process: first load of {name}.yaml "
-            f"({(t[name] - t['bare']) * 1e3:.0f} ms)",
-            t[name],
-            t["bare"],
-            "reference: the import alone",
-            unit="s",
+            f"{'6.' if k == 0 else '  '} first load of {name}.yaml in a fresh process",
+            first,
+            steady,
+            "none, for the record; baseline its steady-state load",
         )
     print(f"numpy {np.__version__}, python {sys.version.split()[0]}")
 
