@@ -116,6 +116,30 @@ def test_same_names_get_their_own_folders(tmp_path: Path) -> None:
     assert sorted(p.name for p in out.iterdir()) == ["summary.json", "twin", "twin-2"]
 
 
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_a_folder_that_cannot_be_written_is_reported_and_the_rest_written(
+    tmp_path: Path, jobs: str
+) -> None:
+    """The folders are written by threads: a failure still names its config, in the configs'
+    order, makes the exit code 2, and leaves the other configs' folders whole."""
+    src = tmp_path / "src"
+    for stem in ("a", "b", "c", "d"):
+        write(src, stem)
+    out = tmp_path / "out"
+    out.mkdir()
+    for blocked in ("b", "d"):
+        (out / blocked).write_text("a file where the folder would go")
+    code, text = batch(str(src), "--out", str(out), "--no-plots", "--jobs", jobs)
+    assert code == 2
+    failures = [line for line in text.splitlines() if "nothing written" in line]
+    assert [line.split(": ")[1] for line in failures] == [str(src / "b.yaml"), str(src / "d.yaml")]
+    for written in ("a", "c"):
+        assert {"modes.csv", "frf.csv"} <= {p.name for p in (out / written).iterdir()}
+    assert (out / "b").read_text() == "a file where the folder would go"
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["exit_code"] == 2
+
+
 def test_json_is_the_summary(tmp_path: Path) -> None:
     result = runner.invoke(
         app, ["batch", str(write(tmp_path, "good")), "--out", str(tmp_path / "o"), "--json"]

@@ -7,6 +7,7 @@ import json
 import os
 import sys
 from collections.abc import Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
 from functools import partial
 from pathlib import Path
 from typing import Annotated
@@ -27,6 +28,9 @@ from .common import (
     safe_name,
     writable_folder,
 )
+
+#: threads that write the configs' folders (file-system latency, not CPU: the GIL is free)
+WRITERS = 4
 
 JunitOpt = Annotated[
     Path | None, typer.Option("--junit", help="also write the check results as JUnit XML")
@@ -94,25 +98,31 @@ def batch(
     folders: dict[str, str] = {}
     unwritten: list[str] = []
     reports_of = _reports(configs, jobs, not no_plots, dask)
-    for report in _progress(reports_of, len(configs), as_json):
-        reports.append(report)
-        for line in report.errors:
-            sys.stderr.write(f"error: {line}\n")
-        for line in report.warnings:
-            # config warnings name their file and line already; others get the config's path
-            where = "" if line.startswith(f"{report.path}:") else f"{report.path}: "
-            sys.stderr.write(f"warning: {where}{line}\n")
-        if report.files:
-            folder = _unique(safe_name(report.name), folders.values())
-            folders[report.path] = folder
-            staged = Outputs()
-            for name, content in report.files.items():
-                staged.add(name, content)
+    # each config's folder is committed by a writer thread, so that the next report is taken
+    # while the file system replaces the last one's files (about 1 ms a file over old ones)
+    with ThreadPoolExecutor(WRITERS, thread_name_prefix="drivetrain-writer") as writers:
+        written: list[tuple[str, Future]] = []
+        for report in _progress(reports_of, len(configs), as_json):
+            reports.append(report)
+            for line in report.errors:
+                sys.stderr.write(f"error: {line}\n")
+            for line in report.warnings:
+                # config warnings name their file and line already; others get its path
+                where = "" if line.startswith(f"{report.path}:") else f"{report.path}: "
+                sys.stderr.write(f"warning: {where}{line}\n")
+            if report.files:
+                folder = _unique(safe_name(report.name), folders.values())
+                folders[report.path] = folder
+                staged = Outputs()
+                for name, content in report.files.items():
+                    staged.add(name, content)
+                written.append((report.path, writers.submit(staged.commit, out / folder)))
+        for path, done in written:  # in the configs' order
             try:
-                staged.commit(out / folder)
+                done.result()
             except (OSError, DrivetrainError) as exc:
-                sys.stderr.write(f"error: {report.path}: nothing written: {exc}\n")
-                unwritten.append(report.path)
+                sys.stderr.write(f"error: {path}: nothing written: {exc}\n")
+                unwritten.append(path)
     code = max((r.exit_code for r in reports), default=2)
     if unwritten:
         code = 2
