@@ -18,9 +18,10 @@ Each figure comes with a baseline measured in the same run (interleaved medians)
     ``--jobs 1`` (target: the parallel run 1.5x faster, i.e. a ratio <= 0.67); and, for the
     record, against ``--jobs 1`` run with one BLAS thread (``OPENBLAS_NUM_THREADS=1``), as the
     workers run, so that the part of the gain that is BLAS threads rather than processes shows;
-    then the machine's own parallelism in the same run (two CPU-bound processes side by side
-    against one: 1.0 on two free cores), and the batch on eight copies, where the serial
-    start-up (about a third of the two-copy run) is shared by four times the work.
+    then the best a split in two can do here (two ``--jobs 1`` runs on half the folder each,
+    side by side, their start-ups in parallel), the machine's own parallelism in the same run
+    (two CPU-bound processes side by side against one: 1.0 on two free cores), and the batch
+    on eight copies, where the serial start-up is shared by four times the work.
 """
 
 from __future__ import annotations
@@ -46,6 +47,10 @@ BARE = [sys.executable, "-c", "import numpy, scipy.linalg"]
 PAIR = (
     "import subprocess, sys; ps = [subprocess.Popen(sys.argv[1:]) for _ in range(2)]; "
     "[p.wait() for p in ps]"
+)
+SPLIT = (  # two commands side by side: python -c SPLIT first ... -- second ...
+    "import subprocess, sys; i = sys.argv.index('--'); "
+    "ps = [subprocess.Popen(c) for c in (sys.argv[1:i], sys.argv[i + 1 :])]; [p.wait() for p in ps]"
 )
 
 
@@ -211,6 +216,29 @@ def main() -> None:
             t["2"],
             t["1 blas"],
             "none, for the record; baseline --jobs 1, OPENBLAS_NUM_THREADS=1",
+            unit="s",
+        )
+        # the best split in two on this machine: two --jobs 1 batches of half the folder each,
+        # side by side, one BLAS thread each (as the workers): their start-ups run in parallel
+        halves = [folder / "half0", folder / "half1"]
+        for k, path in enumerate(sorted(configs.iterdir())):
+            halves[k % 2].mkdir(exist_ok=True)
+            (halves[k % 2] / path.name).write_bytes(path.read_bytes())
+        split = [sys.executable, "-c", SPLIT]
+        for k, half in enumerate(halves):
+            split += ["--"] if k else []
+            split += [*one_blas, *cli, "batch", str(half), "--no-plots", "--jobs", "1"]
+            split += ["--out", str(folder / f"h{k}")]
+        t = processes(
+            {"split": split, "1": [*batch, "--jobs", "1", "--out", str(folder / "b1")]},
+            max(5, rounds),
+            folder,
+        )
+        line(
+            "    two --jobs 1 runs on half the folder each, side by side",
+            t["split"],
+            t["1"],
+            "none: the best a split in two gets here; baseline --jobs 1",
             unit="s",
         )
         # the machine's own parallelism in this run: two CPU-bound processes side by side
