@@ -230,58 +230,52 @@ print(built(Transmission), *(built(fields[k].annotation) for k in ('dmf', 'engin
     assert out.stdout.splitlines() == ["1 1 1 1 1 1 1", "0 0 0 0"]
 
 
-def test_each_validator_is_built_once(monkeypatch: pytest.MonkeyPatch) -> None:
-    made: list[object] = []
+@pytest.fixture
+def made(monkeypatch: pytest.MonkeyPatch) -> typing.Iterator[list[object]]:
+    """The types whose validators are built from now on, in order (the cache emptied first
+    and after: the next user builds its own, uncounted)."""
+    built: list[object] = []
 
     def counted(tp: object) -> TypeAdapter:
-        made.append(tp)
+        built.append(tp)
         return TypeAdapter(tp)
 
     monkeypatch.setattr(deferred, "TypeAdapter", counted)
     adapter.cache_clear()
-    try:
-        data = _data(ROOT / "configs" / "rwd_propshaft.yaml")
-        first = DrivetrainConfig.model_validate(data)
-        assert sorted(map(repr, made)) == sorted(
-            repr(DrivetrainConfig.model_fields[k].annotation)
-            for k in ("network", "dmf", "damping", "frf", "engine", "checks")
-        )
-        assert DrivetrainConfig.model_validate(data) == first
-        assert len(made) == 6
-    finally:
-        adapter.cache_clear()  # the next user builds its own, uncounted
+    yield built
+    adapter.cache_clear()
 
 
-def test_build_all_leaves_nothing_for_a_load_to_build(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_each_validator_is_built_once(made: list[object]) -> None:
+    data = _data(ROOT / "configs" / "rwd_propshaft.yaml")
+    first = DrivetrainConfig.model_validate(data)
+    assert sorted(map(repr, made)) == sorted(
+        repr(DrivetrainConfig.model_fields[k].annotation)
+        for k in ("network", "dmf", "damping", "frf", "engine", "checks")
+    )
+    assert DrivetrainConfig.model_validate(data) == first
+    assert len(made) == 6
+
+
+def test_build_all_leaves_nothing_for_a_load_to_build(made: list[object]) -> None:
     """What the batch parent builds before it forks: every validator any config needs, so that
     no worker builds one (each of the project's configs, and the bad-config corpus)."""
-    made: list[object] = []
-
-    def counted(tp: object) -> TypeAdapter:
-        made.append(tp)
-        return TypeAdapter(tp)
-
-    monkeypatch.setattr(deferred, "TypeAdapter", counted)
-    adapter.cache_clear()
-    try:
-        deferred.build_all(DrivetrainConfig)
-        assert {"Transmission", "RwdTransmission"} <= {getattr(t, "__name__", "") for t in made}
-        built = len(made)
-        assert built == len(set(map(repr, made)))  # each once
-        paths = [*(ROOT / "configs").glob("*.yaml"), *(ROOT / "tests" / "bad_configs").glob("*")]
-        validated = 0
-        for path in sorted(paths):
-            try:  # drivetrain's parser: it bounds aliases (billion_laughs.yaml)
-                data, _ = parse_yaml(path.read_text(encoding="utf-8", errors="replace"), "x")
-            except ConfigError:
-                continue  # not YAML the schema sees
-            with contextlib.suppress(ValidationError):  # bad values build what good ones do
-                DrivetrainConfig.model_validate(data)
-            validated += 1
-        assert validated > 80
-        assert len(made) == built
-    finally:
-        adapter.cache_clear()
+    deferred.build_all(DrivetrainConfig)
+    assert {"Transmission", "RwdTransmission"} <= {getattr(t, "__name__", "") for t in made}
+    built = len(made)
+    assert built == len(set(map(repr, made)))  # each once
+    paths = [*(ROOT / "configs").glob("*.yaml"), *(ROOT / "tests" / "bad_configs").glob("*")]
+    validated = 0
+    for path in sorted(paths):
+        try:  # drivetrain's parser: it bounds aliases (billion_laughs.yaml)
+            data, _ = parse_yaml(path.read_text(encoding="utf-8", errors="replace"), "x")
+        except ConfigError:
+            continue  # not YAML the schema sees
+        with contextlib.suppress(ValidationError):  # bad values build what good ones do
+            DrivetrainConfig.model_validate(data)
+        validated += 1
+    assert validated > 80
+    assert len(made) == built
 
 
 def test_the_top_schema_holds_no_section() -> None:
