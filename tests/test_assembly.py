@@ -132,10 +132,26 @@ def test_rigid_mesh_reflects_inertia_by_ratio_squared() -> None:
         (GearMesh("mesh", "a", "b", Ra, Rb, None),),
     )
     s = assemble(net)
-    assert s.dofs == ("a",)
-    np.testing.assert_allclose(s.M, [[Ja + (Ra / Rb) ** 2 * Jb]], rtol=1e-15)
-    np.testing.assert_allclose(s.T, [[1.0], [-Ra / Rb]], rtol=1e-15)
+    # b carries the group: in its coordinate J_a·(Rb/Ra)² = 0.18 < J_b = 0.5 kg·m²
+    assert s.dofs == ("b",)
+    np.testing.assert_allclose(s.M, [[Jb + (Rb / Ra) ** 2 * Ja]], rtol=1e-15)
+    np.testing.assert_allclose(s.T, [[-Rb / Ra], [1.0]], rtol=1e-15)
     np.testing.assert_array_equal(s.K, [[0.0]])
+
+
+@pytest.mark.parametrize("order", [(0, 1, 2), (2, 1, 0), (1, 2, 0)])
+def test_rigid_group_is_named_by_its_carrier_in_any_order(order: tuple[int, ...]) -> None:
+    """A loose wheel welded to its shaft never names the group, whichever is declared first: the
+    member of largest reflected inertia J·r² carries it (here the shaft s, 5e-3 kg·m²)."""
+    inertias = [Inertia("wheel", 1.2e-3), Inertia("s", 5e-3), Inertia("p", 2e-3)]
+    net = Network(
+        "synchro",
+        tuple(inertias[i] for i in order),
+        (Weld("synchro", "wheel", "s"), Shaft("k", "s", "p", 1e4)),
+    )
+    s = assemble(net)
+    assert sorted(s.dofs) == ["p", "s"]
+    assert s.M[s.dofs.index("s"), s.dofs.index("s")] == pytest.approx(6.2e-3, rel=1e-15)
 
 
 def test_flexible_mesh_stiffness_terms() -> None:
@@ -158,7 +174,7 @@ def test_shaft_and_weld_terms() -> None:
         (Shaft("s", "a", "b", 500.0, 0.25), Weld("w", "b", "c")),
     )
     s = assemble(net)
-    assert s.dofs == ("a", "b")
+    assert s.dofs == ("a", "c")  # c (3 kg·m²) carries the welded pair
     np.testing.assert_array_equal(s.M, np.diag([1.0, 5.0]))
     np.testing.assert_array_equal(s.K, 500.0 * np.array([[1.0, -1.0], [-1.0, 1.0]]))
     np.testing.assert_array_equal(s.C, 0.25 * np.array([[1.0, -1.0], [-1.0, 1.0]]))

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -19,6 +20,10 @@ EXAMPLES = ROOT / "examples"
 SCRIPTS = sorted(p.name for p in EXAMPLES.glob("*.py"))
 
 
+def _blas_env() -> dict[str, str]:
+    return {k: v for k, v in os.environ.items() if k.startswith(("OPENBLAS_", "OMP_", "MKL_"))}
+
+
 def run_example(name: str, out: Path, cwd: Path) -> str:
     """Run ``examples/<name>`` with the test's python, from ``cwd``, writing into ``out``."""
     done = subprocess.run(
@@ -26,7 +31,9 @@ def run_example(name: str, out: Path, cwd: Path) -> str:
         cwd=cwd,
         capture_output=True,
         text=True,
-        env={"PATH": "", "MPLBACKEND": "Agg", "COLUMNS": "200"},
+        # the BLAS kernel settings pass through: the results are compared with this process's
+        # to the last bit, and another kernel (OPENBLAS_CORETYPE) rounds differently
+        env={"PATH": "", "MPLBACKEND": "Agg", "COLUMNS": "200", **_blas_env()},
         timeout=300,
     )
     assert done.returncode == 0, done.stderr

@@ -386,9 +386,52 @@ def _dof_columns(network: Network) -> tuple[list[str], np.ndarray, np.ndarray]:
                 f"rigid links lock {node!r}: two rigid paths give it different speed "
                 "ratios; make one of the meshes flexible or remove a weld"
             )
+    masters = _carriers(network, masters, column, value)
     ratio = np.array(value[:n])
     ratio[np.array(clamped[:n], dtype=bool)] = 0.0
     return [names[m] for m in masters], np.array(column[:n]), ratio
+
+
+def _carriers(
+    network: Network, masters: list[int], column: list[int], value: list[float]
+) -> list[int]:
+    """The node that names and measures each rigid group: the one of largest inertia reflected
+    to the group's coordinate, J_i·r_i² (the shaft that carries its gears, never a loose wheel
+    locked to it), then the one with most flexible couplings, then the first name in sort order.
+    It never depends on the declaration order. ``value`` is re-based in place so that the carrier's
+    speed ratio is 1 (θ_node = value·θ_carrier).
+    """
+    members: dict[int, list[int]] = {}
+    for i, c in enumerate(column[: len(network.names)]):
+        if c >= 0:
+            members.setdefault(c, []).append(i)
+    if all(len(m) == 1 for m in members.values()):
+        return masters
+    names = network.names
+    inertia = [x.inertia for x in network.inertias]
+    degree = dict.fromkeys(names, 0)
+    for c in network.couplings:
+        if not is_rigid(c):
+            for end in (c.a, c.b):
+                if end in degree:
+                    degree[end] += 1
+    out = list(masters)
+    for c, group in members.items():
+        if len(group) == 1:
+            continue
+        best = max(
+            group, key=lambda i: (inertia[i] * value[i] ** 2, degree[names[i]], _neg(names[i]))
+        )
+        scale = value[best]
+        for i in group:
+            value[i] /= scale
+        out[c] = best
+    return out
+
+
+def _neg(name: str) -> tuple[int, ...]:
+    """A key under which ``max`` picks the first name in sort order."""
+    return tuple(-ord(ch) for ch in name) + (0,)
 
 
 def connected_parts(network: Network) -> list[tuple[str, ...]]:
