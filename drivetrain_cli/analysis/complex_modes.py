@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from .blas import blas_threads
 from .damping import Damping, damping_ratios
 from .modal import ModalResult
 
@@ -107,7 +108,8 @@ def state_space_modes(modal: ModalResult, damping: Damping | None = None) -> Sta
     S[:m, m:] = np.eye(m)
     S[m:, :m] = -np.diag(modal.omega[r:] ** 2)
     S[m:, m:] = -damping_in_modal_coordinates(modal, damping, r)
-    lam, V = np.linalg.eig(S)
+    with blas_threads(2 * m):
+        lam, V = np.linalg.eig(S)
     return StateSpaceModes(modal, lam, V, phi, rigid)
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..model.assembly import System, sparse_matrices
+from .blas import blas_threads
 
 SPARSE_ABOVE = 400
 """Models with more DOFs than this solve only the modes asked for, when that is under a quarter."""
@@ -29,6 +30,12 @@ def eigenpairs(system: System, n_modes: int | None = None) -> tuple[np.ndarray, 
         floor = _mass_floor(system)
         if floor > 0.0:
             return _lowest(system, n_modes, floor)
+    with blas_threads(n):
+        return _dense(system)
+
+
+def _dense(system: System) -> tuple[np.ndarray, np.ndarray, float]:
+    """Every eigenpair, by LAPACK's symmetric solver on the standard form."""
     if system.diagonal_mass:
         s = 1.0 / np.sqrt(np.diagonal(system.M))
         A = system.K * s[:, None] * s[None, :]

@@ -20,6 +20,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.assembly import System
+from .blas import blas_threads
 from .complex_modes import modal_sum_response, state_space_modes
 from .damping import Damping, ModalDamping, damping_ratios, modal_damping_matrix
 from .modal import ModalResult
@@ -384,7 +385,8 @@ def direct_response(
     rhs = np.zeros((w.size, system.size, 1), dtype=complex)
     rhs[:, :, 0] = unit_torque(system, excitation)
     try:
-        return np.linalg.solve(Z, rhs)[:, :, 0].T
+        with blas_threads(system.size):
+            return np.linalg.solve(Z, rhs)[:, :, 0].T
     except np.linalg.LinAlgError:
         raise ModelError(
             "the dynamic stiffness K − ω²M + iωC is singular on the grid (0 Hz on a free "
