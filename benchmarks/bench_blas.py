@@ -5,8 +5,8 @@ For each size n it prints the median time of ``eigh`` (n×n symmetric, modes), `
 state matrix, damped modes) and a batched ``solve`` (40 complex n×n systems, the direct FRF),
 each with one thread and with the BLAS's default, interleaved, and their ratio (one / default:
 below 1 one thread is faster). The crossover is the smallest size from which the default is
-faster at every larger size. ``--load K`` runs K busy processes beside the measurement (a shared machine); the default
-runs idle, then with as many busy processes as cores.
+faster at every larger size. ``--load K`` runs K busy processes beside the measurement (a
+shared machine); the default runs idle, then with as many busy processes as cores.
 
     python benchmarks/bench_blas.py [--rounds 5] [--sizes 32,64,128,256,512]
 """

@@ -69,7 +69,7 @@ def renamed(data: dict[str, Any], seed: int) -> tuple[dict[str, Any], dict[str, 
 
     def fix(value: Any, key: str | None, in_check: bool) -> Any:
         if isinstance(value, dict):
-            check = in_check or "type" in value and key is None
+            check = in_check or ("type" in value and key is None)
             return {
                 (mapping.get(k, k) if key in _KEYED_BY_NAME else k): fix(v, k, check)
                 for k, v in value.items()
@@ -112,7 +112,7 @@ def _dimension_of(text: str) -> tuple[str, float] | None:
     for dim in _OTHER_UNITS:
         try:
             return dim, parse_quantity(text, dim)
-        except Exception:  # noqa: BLE001 - not of this dimension: try the next
+        except Exception:
             continue
     return None
 
@@ -165,7 +165,7 @@ def scaled(data: dict[str, Any], factor: float) -> dict[str, Any]:
             for dim in _SCALED_DIMENSIONS:
                 try:
                     si = parse_quantity(value, dim)
-                except Exception:  # noqa: BLE001 - not of this dimension
+                except Exception:
                     continue
                 return f"{si * factor!r} {DIMENSIONS[dim][1]}"
         return value

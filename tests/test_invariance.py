@@ -13,10 +13,6 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from typer.testing import CliRunner
-
-from drivetrain_cli.cli import app
-
 from invariance import (
     differences,
     in_other_units,
@@ -26,6 +22,9 @@ from invariance import (
     renamed,
     scaled,
 )
+from typer.testing import CliRunner
+
+from drivetrain_cli.cli import app
 
 ROOT = Path(__file__).resolve().parents[1]
 runner = CliRunner()
@@ -149,7 +148,9 @@ def test_transformations_really_transform() -> None:
     assert "g*cm^2" in units and "N*mm/rad" in units and "N/mm" in units
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 @given(seed=st.integers(0, 10_000))
 def test_any_order_of_a_geared_network(seed: int, tmp_path: Path) -> None:
     """Any declaration order and any names of the two-gear network: the same modes, orders and

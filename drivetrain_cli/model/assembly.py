@@ -431,7 +431,7 @@ def _carriers(
 
 def _neg(name: str) -> tuple[int, ...]:
     """A key under which ``max`` picks the first name in sort order."""
-    return tuple(-ord(ch) for ch in name) + (0,)
+    return (*(-ord(ch) for ch in name), 0)
 
 
 def connected_parts(network: Network) -> list[tuple[str, ...]]:
