@@ -24,7 +24,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def dense_reference(network: Network) -> dict[str, np.ndarray]:
-    """M, K, C, T as the dense assembly built them: a BFS over rigid links, k·d·dᵀ per spring."""
+    """M, K, C, T as the dense assembly built them: a BFS over rigid links, each group re-based to
+    its carrier, k·d·dᵀ per spring."""
     names = list(network.names)
     index = {n: i for i, n in enumerate(names)}
     rigid: dict[int, list[tuple[int, float]]] = {i: [] for i in range(len(names))}
@@ -47,10 +48,28 @@ def dense_reference(network: Network) -> dict[str, np.ndarray]:
                 if j not in ratio:
                     ratio[j] = (ratio[i][0], ratio[i][1] * r)
                     queue.append(j)
+    J = np.array([i.inertia for i in network.inertias])
+    # each group measured by its carrier: largest J·r², then most flexible couplings, then the
+    # first name in sort order (never the declaration order)
+    degree = {n: 0 for n in names}
+    for c in network.couplings:
+        if not is_rigid(c):
+            for end in (c.a, c.b):
+                if end in degree:
+                    degree[end] += 1
+    groups: dict[int, list[int]] = {}
+    for node, (column, _) in ratio.items():
+        groups.setdefault(column, []).append(node)
+    for members in groups.values():
+        best = sorted(
+            members, key=lambda i: (-J[i] * ratio[i][1] ** 2, -degree[names[i]], names[i])
+        )[0]
+        scale = ratio[best][1]
+        for i in members:
+            ratio[i] = (ratio[i][0], ratio[i][1] / scale)
     T = np.zeros((len(names), len(masters)))
     for node, (column, value) in ratio.items():
         T[node, column] = value
-    J = np.array([i.inertia for i in network.inertias])
     n = len(masters)
     K, C = np.zeros((n, n)), np.zeros((n, n))
     D = []

@@ -46,7 +46,7 @@ def test_reduce_cli_keeps_d(tmp_path) -> None:
 
 
 def test_lumped_names_what_a_dof_holds() -> None:
-    with pytest.raises(ModelError, match=r"DOF 'gi' cannot be lumped away \(it holds gi, cs"):
+    with pytest.raises(ModelError, match=r"DOF 'os' cannot be lumped away \(it holds gi, cs"):
         reduction.reduce_network(load(RWD).network(), ["e", "d", "v"], "lumped")
 
 

@@ -84,9 +84,10 @@ def test_sections_follow_what_the_config_has(rwd_report: Path) -> None:
     for text in ("k = 300000 N·m/rad", "R = 24.4/95 mm, k = 6e+08 N/m", "roles: engine = e"):
         assert text in markdown
     assert "power path (the schematic's row): e – f – h – gi – cs" in markdown
-    # c3, m3 and os are welded or rigidly meshed to the countershaft: one DOF carries them
-    assert "| cs | countershaft with its fixed gears |" in markdown
-    assert "c3, m3, os" in markdown
+    # cs, c3 and m3 are welded or rigidly meshed to the main shaft os, the heaviest of them
+    # reflected to its speed: one DOF, the main shaft's, carries them
+    assert "| os | main (output) shaft with flange |" in markdown
+    assert "cs, c3, m3" in markdown
 
 
 def test_numbers_are_the_commands_numbers(rwd_report: Path, tmp_path: Path) -> None:

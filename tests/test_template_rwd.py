@@ -43,11 +43,13 @@ def pitch(teeth: tuple[int, int]) -> tuple[float, float]:
 def hand_built(gear: str) -> Network:
     """The RWD car as a general network with no welds: the fixed wheels (of zero inertia) are
     left out, the engaged loose wheel is lumped into the main shaft, and the direct gear makes
-    the input shaft and the main shaft one DOF."""
+    the input shaft and the main shaft one DOF, the main shaft's."""
     prop_k, prop_j, n = 2.5e4, 7.0e-3, 4
     main = 5.0e-3 + prop_j / (2 * n) + LOOSE.get(gear, 0.0)
     direct = gear == "5"
-    shaft = "i" if direct else "m"  # the DOF that carries the main shaft
+    shaft = "m"  # the DOF that carries the main shaft (and, in the direct gear, the input shaft:
+    # the heavier main shaft carries the welded pair)
+    inp = "m" if direct else "i"  # the DOF that carries the input shaft
     inertias = [
         Inertia("e", 0.06),
         Inertia("f", 0.11),
@@ -74,8 +76,8 @@ def hand_built(gear: str) -> Network:
     couplings = [
         Shaft("crank", "e", "f", 3.0e5),
         Shaft("clutch", "f", "h", 1300.0, 0.5),
-        Shaft("input", "h", "i", 9000.0),
-        GearMesh("headset", "i", "c", *pitch(HEADSET), KG),
+        Shaft("input", "h", inp, 9000.0),
+        GearMesh("headset", inp, "c", *pitch(HEADSET), KG),
         *meshes,
         GearMesh("r1", "c", "ri", 15.5e-3, 22e-3, KG),
         GearMesh("r2", "ri", "mr", 22e-3, 37.4e-3, KG),

@@ -188,7 +188,9 @@ def test_node_numbers_are_dof_index_plus_one_then_folded_nodes() -> None:
     system = frf.system
     assert node_number(frf, "e") == 1
     assert node_number(frf, system.dofs[-1]) == system.size
-    assert node_number(frf, "os") == system.size + 1 + system.nodes.index("os")
+    # the countershaft cs is carried by the main shaft os's DOF (rigid meshes in 3rd): folded
+    assert "cs" not in system.dofs
+    assert node_number(frf, "cs") == system.size + 1 + system.nodes.index("cs")
 
 
 def test_missing_pyuff_names_the_extra(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
