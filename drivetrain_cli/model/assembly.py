@@ -314,7 +314,7 @@ def _null_space(springs: Sequence[Spring], index: np.ndarray) -> np.ndarray:
 
 
 def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndarray, np.ndarray]:
-    """θ_node = T·θ_dof for the rigid couplings; DOF names are each group's first node.
+    """θ_node = T·θ_dof for the rigid couplings; DOF names are each group's carrier.
 
     Returns T (n_nodes, n), the DOF names, and per node its DOF column and speed ratio (the one
     non-zero of its row of T), as :func:`_dof_columns` finds them.
@@ -331,9 +331,9 @@ def _close(x: float, y: float) -> bool:
 
 
 def _dof_columns(network: Network) -> tuple[list[str], np.ndarray, np.ndarray]:
-    """The DOF names (each rigid group's first node), and per node its DOF column and speed
-    ratio. A node tied rigidly to :data:`GROUND` is clamped: column −1, ratio 0. Every rigid
-    link between free nodes is checked against the ratios found.
+    """The DOF names (each rigid group's carrier, :func:`_carriers`), and per node its DOF
+    column and speed ratio. A node tied rigidly to :data:`GROUND` is clamped: column −1, ratio
+    0. Every rigid link between free nodes is checked against the ratios found.
 
     Scalar work on plain lists (a walk over the links): numpy's per-call overhead would be most
     of it for the tens of nodes of a driveline.
