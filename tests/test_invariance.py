@@ -38,6 +38,11 @@ def _network_configs() -> list[Path]:
 
 
 CONFIGS = _network_configs()
+TEMPLATES = [
+    p
+    for p in sorted((ROOT / "configs").glob("*.yaml"))
+    if "transmission" in (yaml.safe_load(p.read_text()) or {})
+]
 
 
 def _commands(data: dict[str, Any]) -> list[list[str]]:
@@ -47,12 +52,13 @@ def _commands(data: dict[str, Any]) -> list[list[str]]:
         out += [["orders", "--points", "60"], ["campbell"]]
     if data.get("checks"):
         out.append(["check"])
-    if data["network"].get("gears"):
+    if data.get("network", {}).get("gears") or "transmission" in data:
         out.append(["gears"])
     return out
 
 
 def _run(data: dict[str, Any], command: list[str], tmp: Path) -> str:
+    tmp.mkdir(parents=True, exist_ok=True)
     path = tmp / f"{data.get('name', 'config')}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
     args = [command[0], str(path), "--json", *command[1:]]
@@ -108,14 +114,17 @@ def test_names_change_nothing(path: Path, baselines: dict, tmp_path: Path) -> No
         )
 
 
-@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", CONFIGS + TEMPLATES, ids=lambda p: p.stem)
 def test_units_change_nothing(path: Path, baselines: dict, tmp_path: Path) -> None:
+    """Every quantity in other units: networks and the gearbox templates alike."""
     data = yaml.safe_load(path.read_text())
     other = in_other_units(data)
     assert other != data, "the transformation must rewrite some quantity"
     for command in _commands(data):
         _assert_same(
-            baselines[path.name, command[0]],
+            baselines[path.name, command[0]]
+            if (path.name, command[0]) in baselines
+            else _run(data, command, tmp_path / "base"),
             _run(other, command, tmp_path),
             f"{path.name} {command[0]} in other units",
         )
