@@ -17,7 +17,8 @@ from .results import Results, ResultTable, serializable
 @dataclass(frozen=True, eq=False)
 class GearRow:
     """One engaged gear: all natural frequencies [Hz] ascending, their descriptions, the number
-    of rigid-body modes, the surging and clutch modes (indices, or None) and the crossings."""
+    of rigid-body modes, the surging and clutch modes (indices, or None) and the crossings.
+    problem : why this gear could not be built or solved (then it has no modes), else None."""
 
     gear: str
     n_rigid: int
@@ -26,6 +27,12 @@ class GearRow:
     surging: int | None
     clutch: int | None
     crossings: tuple[CriticalSpeed, ...]
+    problem: str | None = None
+
+    @classmethod
+    def failed(cls, gear: str, problem: str) -> GearRow:
+        """The row of a gear that could not be built or solved, saying why."""
+        return cls(gear, 0, np.zeros(0), (), None, None, (), problem)
 
     def hz(self, k: int | None) -> float | None:
         """Frequency [Hz] of mode ``k``; None for no mode."""
@@ -35,6 +42,11 @@ class GearRow:
         """Index of the ``j``-th elastic mode (0 the lowest), None past the last."""
         k = self.n_rigid + j
         return k if k < self.frequencies_hz.size else None
+
+    @property
+    def rigid(self) -> int | None:
+        """The number of rigid-body modes; None for a gear that could not be solved."""
+        return None if self.problem is not None else self.n_rigid
 
 
 def _nan(value: float | None) -> float:
@@ -75,19 +87,20 @@ class GearTable(Results):
         rows = self.rows
         columns: dict[str, Any] = {
             "gear": [g.gear for g in rows],
-            "rigid_body_modes": [g.n_rigid for g in rows],
+            "rigid_body_modes": [_nan(g.rigid) for g in rows],
             "surging_hz": [_nan(g.hz(g.surging)) for g in rows],
             "clutch_hz": [_nan(g.hz(g.clutch)) for g in rows],
         }
         for j in range(self.n_modes):
             columns[f"mode{j + 1}_hz"] = [_nan(g.hz(g.elastic(j))) for g in rows]
+        columns["problem"] = [g.problem or "" for g in rows]
         return columns
 
     def table(self) -> ResultTable:
         rows = self.rows
         view: dict[str, Any] = {
             "gear": [g.gear for g in rows],
-            "rigid": [g.n_rigid for g in rows],
+            "rigid": ["-" if g.rigid is None else g.rigid for g in rows],
             "surging [Hz]": [_cell(g.hz(g.surging)) for g in rows],
             "clutch mode [Hz]": [_cell(g.hz(g.clutch)) for g in rows],
         }
@@ -99,7 +112,8 @@ class GearTable(Results):
         view["critical speeds [rpm] (order)"] = [
             ", ".join(f"{c.rpm:.0f} ({c.order:g})" for c in g.crossings) or "-" for g in rows
         ]
-        return ResultTable(self.title, view)
+        failed = [f"gear {g.gear} could not be built: {g.problem}" for g in rows if g.problem]
+        return ResultTable(self.title, view, notes=tuple(failed))
 
     def payload(self) -> dict[str, Any]:
         return {
@@ -108,7 +122,8 @@ class GearTable(Results):
             "gears": [
                 {
                     "gear": g.gear,
-                    "n_rigid": g.n_rigid,
+                    "n_rigid": g.rigid,
+                    "problem": g.problem,
                     "surging_hz": g.hz(g.surging),
                     "clutch_hz": g.hz(g.clutch),
                     "modes": [

@@ -14,7 +14,7 @@ from pydantic import ValidationError
 from ..errors import ConfigError, ConfigErrors, ConfigWarning
 from ..model import Network
 from ..model.network import tagged
-from .build import build_network, finish_network
+from .build import build_network, finish_network, gear_label
 from .checks import Check
 from .deferred import adapter
 from .loader import parse_yaml, read_text, validate
@@ -82,6 +82,8 @@ class LoadedConfig:
             if engaged is not None and exc.field in ("transmission.engaged", "network.engaged"):
                 # the bad gear came from the command line, not from the file's line
                 raise ConfigError(f"--engaged {engaged}: {exc.message}", file=self.path) from None
+            if engaged is not None and not exc.message.startswith(gear_label(engaged)):
+                exc = ConfigError(f"{gear_label(engaged)}: {exc.message}", field=exc.field)
             raise self.locate(exc) from None
 
     def locate(self, exc: ConfigError) -> ConfigError:

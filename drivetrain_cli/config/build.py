@@ -18,6 +18,7 @@ from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
 from ..model.absorbers import tuned_absorber, tuned_frequency_hz
 from ..model.elements import GROUND, Coupling, Damper
+from ..model.loops import contradictory_loop
 from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, split_flywheel
 from .network_elements import NetVehicle, road_load_coupling, vehicle_model
 from .network_staged import NEUTRAL_GEARS, stage_curve, staged_note
@@ -102,6 +103,13 @@ def _dmf_plan(network: Network, spec: DMF) -> DmfPlan:
         return plan_dmf(network, replaced, spec.clutch)
     except ModelError as exc:
         raise ConfigError(str(exc), field="dmf") from None
+
+
+def gear_label(gear: str) -> str:
+    """How a variant is named in messages: 'gear 2', 'reverse' or 'neutral'."""
+    if gear in NEUTRAL:
+        return "neutral"
+    return "reverse" if gear in REVERSE else f"gear {gear}"
 
 
 def engaged_gear(tm: Transmission | RwdTransmission, engaged: str | None = None) -> str:
@@ -294,6 +302,13 @@ def transmission_network(
     return Network(name, tuple(inertias + fixed), tuple(couplings), roles, notes)
 
 
+def coupling_field(origin: dict[str, int], names: tuple[str, ...]) -> str:
+    """The field of the last of ``names`` that ``origin`` (coupling name -> index in
+    ``network.couplings``) knows; ``network.couplings`` if none."""
+    known = [origin[n] for n in names if n in origin]
+    return f"network.couplings.{known[-1]}" if known else "network.couplings"
+
+
 def network_gear(spec: NetworkSpec) -> str | None:
     """The engaged gear of a network with ``gears:``: a key of ``gears`` or ``'N'``; None
     without gears. Never a guess: gears without ``engaged`` are refused, naming them."""
@@ -358,7 +373,9 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
         else:
             inertias.append(Inertia(item.name, item.inertia, item.label, item.damping))
     used: set[str] = set()
+    origin: dict[str, int] = {}  # coupling name -> its index in network.couplings
     for k, c in enumerate(spec.couplings):
+        start = len(couplings)
         for end, node in enumerate(c.between):
             if node not in seen and node != GROUND:
                 raise ConfigError(
@@ -410,8 +427,17 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
             )
         else:
             couplings.append(Weld(label, a, b))
+        origin.update({x.name: k for x in couplings[start:]})
     absent, gear_notes = _gear_couplings(spec, [c.name for c in couplings])
+    written = {n for c in couplings for n in (c.a, c.b)}  # every gear's couplings
     couplings = [c for c in couplings if c.name not in absent]
+    joined = {n for c in couplings for n in (c.a, c.b)}
+    isolated = tuple(n for n in names if n in written and n not in joined)
+    if isolated:
+        gear_notes.append(
+            f"{', '.join(isolated)} turn(s) on their own in this gear: their only couplings "
+            "are those of other gears (a rigid-body mode each)"
+        )
     notes = gear_notes + notes
     for k, ab in enumerate(spec.absorbers):
         if ab.host not in seen:
@@ -438,10 +464,9 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
                 "orders and campbell apply it order by order; the other linear analyses "
                 "leave it out"
             )
-    connected = {n for c in couplings for n in (c.a, c.b)}
     if len(names) > 1:
         for k, n in enumerate(names):
-            if n not in connected:
+            if n not in written:
                 raise ConfigError(
                     f"DOF {n!r} is not connected to anything; add a coupling or remove it",
                     field=f"network.inertias.{k}",
@@ -463,9 +488,21 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
     roles["watch"] = ",".join(roles_spec.watch)
     roles.setdefault("engine", names[0])
     try:
-        network = Network(name, tuple(inertias), tuple(couplings), roles, tuple(notes))
+        network = Network(
+            name, tuple(inertias), tuple(couplings), roles, tuple(notes), isolated=isolated
+        )
     except ModelError as exc:
         raise ConfigError(str(exc), field="network") from None
+    loop = contradictory_loop(network, rigid_only=True)
+    if loop is not None:
+        gear = network_gear(spec)
+        raise ConfigError(
+            f"{'' if gear is None else gear_label(gear) + ': '}the rigid couplings around the "
+            f"loop {loop.text()} give contradictory speed ratios (they multiply to "
+            f"{loop.gain:.6g}, not 1), so the loop cannot turn; make one of its meshes flexible, "
+            "correct a radius or remove a weld",
+            field=coupling_field(origin, loop.couplings),
+        )
     if roles_spec.clutch is None:
         return network
     try:  # the role holds the coupling's name, whether a name or a group was written

@@ -19,10 +19,13 @@ from ..errors import ConfigError, ConfigWarning, ModelError
 from ..model import Network, assemble
 from ..model.assembly import connected_parts
 from ..model.elements import GROUND
+from ..model.loops import contradictory_loop
 from .build import (
     NEUTRAL,
+    coupling_field,
     engaged_gear,
     finish_network,
+    gear_label,
     general_network,
     network_gear,
     transmission_network,
@@ -93,20 +96,30 @@ class _Variants:
 
     @cached_property
     def by_label(self) -> dict[str, Network]:
-        """The other gears' networks, built only when a name is not in the config's own."""
+        """The other gears' networks, built only when a name is not in the config's own.
+
+        A gear that does not build is left out (its error is that variant's, reported when it
+        is used, and never the config's); the names are then checked against the others.
+        """
         out: dict[str, Network] = {}
         tm, net, name = self.sections.transmission, self.sections.network, self.name
+        builds = []
         if tm is not None:
             own = engaged_gear(tm)
             for gear in [*tm.gears, *(["R"] if tm.reverse else []), "N"]:
                 if gear != own:
-                    out[_gear_label(gear)] = transmission_network(tm, name, gear)
+                    builds.append((gear, lambda g=gear: transmission_network(tm, name, g)))
         if net is not None and net.gears:  # a network's gears, as the template's
             own = network_gear(net)
             for gear in [*net.gears, "N"]:
                 if gear != own:
                     other = net.model_copy(update={"engaged": gear})
-                    out[_gear_label(gear)] = general_network(other, name)
+                    builds.append((gear, lambda o=other: general_network(o, name)))
+        for gear, build in builds:
+            try:
+                out[gear_label(gear)] = build()
+            except (ConfigError, ModelError):
+                continue
         if self.dmf is not None:
             out[DMF] = self.dmf
         return out
@@ -153,10 +166,6 @@ def analysis_lacks(config: Any, name: str) -> str | None:
     return None
 
 
-def _gear_label(gear: str) -> str:
-    return {"R": "reverse", "N": "neutral"}.get(gear, f"gear {gear}")
-
-
 def check_references(sections: Sections, name: str, data: object = None) -> Findings:
     """Errors for names that no variant of the config has; warnings for names of other variants,
     and for a network in several parts.
@@ -195,6 +204,7 @@ def check_references(sections: Sections, name: str, data: object = None) -> Find
     for k, check in sections.checks:
         _check(sections, k, check, variants, found)
     _parts(sections, base, found)
+    _loop(sections, base, found)
     return found
 
 
@@ -239,7 +249,7 @@ def _by_raw_names(sections: Sections, data: object, found: Findings) -> None:
     network = data.get("network") if isinstance(data, dict) else None
     roles = network.get("roles") if isinstance(network, dict) else None
     if isinstance(roles, dict):
-        wanted += [(f"network.roles.{r}", v) for r, v in roles.items() if r != "watch"]
+        wanted += [(f"network.roles.{r}", v) for r, v in roles.items() if r in NETWORK_ROLES]
         watch = roles.get("watch")
         if isinstance(watch, list):
             wanted += [(f"network.roles.watch.{k}", w) for k, w in enumerate(watch)]
@@ -406,7 +416,7 @@ def _check(sections: Sections, k: int, check: Any, variants: _Variants, found: F
             found.error(f"{where}.engaged", exc.message)
             return
         if gear != own:
-            label = _gear_label(gear)
+            label = gear_label(gear)
     if check.dmf:
         if sections.dmf is None:
             found.error(f"{where}.dmf", "'dmf: true' needs a 'dmf:' section in the config")
@@ -467,4 +477,24 @@ def _parts(sections: Sections, base: Network, found: Findings) -> None:
         f"the model falls into {len(parts)} separate parts: {shown}. FRFs from one part to "
         "another are all zero and speed ratios between them print as 1.000; join them with a "
         "coupling (or is a gear meant to be engaged?)",
+    )
+
+
+def _loop(sections: Sections, base: Network, found: Findings) -> None:
+    """A warning when a part that nothing holds to ground has no rigid-body mode: a loop of
+    couplings whose speed ratios do not multiply to 1 (:mod:`~drivetrain_cli.model.loops`)."""
+    loop = contradictory_loop(base, rigid_only=False)
+    if loop is None:
+        return
+    spec = sections.network
+    origin = {}
+    if spec is not None:
+        for k, c in enumerate(spec.couplings):
+            origin[c.name or f"{c.type} {c.between[0]}-{c.between[1]}"] = k
+    found.warn(
+        coupling_field(origin, loop.couplings),
+        f"the loop {loop.text()} has speed ratios that multiply to {loop.gain:.6g}, not 1: "
+        "it can turn only by twisting its springs, so its part has no rigid-body mode although "
+        "nothing holds it to ground (two meshes in series turn the same way, one mesh "
+        "reverses); check the radii and which couplings are meshes",
     )

@@ -22,14 +22,12 @@ import numpy as np
 
 from ..errors import ModelError
 from .elements import GROUND, Coupling, Damper, GearMesh, Shaft, is_rigid, ratio_b_over_a
+from .loops import RATIO_RTOL, contradictory_loop
 from .network import Network
 
 DENSE_LIMIT = 2000
 """Models up to this many DOFs hold dense M, K, C, T; larger ones scipy.sparse CSR matrices
 (a dense 10,000-DOF matrix is 800 MB that the kernel must zero before use)."""
-
-RATIO_RTOL = 1e-9
-"""Relative tolerance of two speed ratios that rigid paths (or rigid-body motion) give a DOF."""
 
 
 @dataclass(frozen=True)
@@ -382,10 +380,7 @@ def _dof_columns(network: Network) -> tuple[list[str], np.ndarray, np.ndarray]:
         forward = _close(value[b], value[a] * r)
         if not (forward and _close(value[a], value[b] / r)):
             node = names[b if not forward else a]
-            raise ModelError(
-                f"rigid links lock {node!r}: two rigid paths give it different speed "
-                "ratios; make one of the meshes flexible or remove a weld"
-            )
+            raise ModelError(rigid_lock_message(network, node))
     masters = _carriers(network, masters, column, value)
     ratio = np.array(value[:n])
     ratio[np.array(clamped[:n], dtype=bool)] = 0.0
@@ -432,6 +427,17 @@ def _carriers(
 def _neg(name: str) -> tuple[int, ...]:
     """A key under which ``max`` picks the first name in sort order."""
     return (*(-ord(ch) for ch in name), 0)
+
+
+def rigid_lock_message(network: Network, node: str) -> str:
+    """Why the rigid couplings of ``network`` lock ``node``: the loop whose ratios disagree."""
+    loop = contradictory_loop(network, rigid_only=True)
+    where = (
+        f"around the loop {loop.text()} the speed ratios multiply to {loop.gain:.6g}, not 1"
+        if loop is not None
+        else "two rigid paths give it different speed ratios"
+    )
+    return f"rigid links lock {node!r}: {where}; make one of the meshes flexible or remove a weld"
 
 
 def connected_parts(network: Network) -> list[tuple[str, ...]]:

@@ -30,7 +30,9 @@ class Network:
     holds lines for ``drivetrain validate``, such as the power path of the engaged gear.
     ``renamed`` maps DOF names a variant replaced to their successors (the flywheel ``f`` to the
     DMF primary ``fa``), so that names written for the base driveline still resolve
-    (:meth:`System.resolve`).
+    (:meth:`System.resolve`). ``isolated`` names the DOFs that the variant (the engaged gear)
+    leaves with no coupling: each turns on its own, a rigid-body mode of its own (the main shaft
+    of a range-splitter gearbox in neutral); any other DOF without a coupling is refused.
     """
 
     name: str
@@ -39,6 +41,7 @@ class Network:
     roles: Mapping[str, str] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
     renamed: Mapping[str, str] = field(default_factory=dict)
+    isolated: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not self.inertias:
@@ -74,8 +77,11 @@ class Network:
             _check_values(c)
             connected.add(a)
             connected.add(b)
+        unknown = [n for n in self.isolated if n not in seen]
+        if unknown:
+            raise ModelError(f"isolated DOF {unknown[0]!r} is not a DOF of network {self.name!r}")
         if len(self.inertias) > 1:
-            lonely = [n for n in names if n not in connected]
+            lonely = [n for n in names if n not in connected and n not in self.isolated]
             if lonely:
                 raise ModelError(
                     f"DOF {lonely[0]!r} is not connected to anything; add a coupling or remove it"

@@ -78,21 +78,24 @@ def gear_table(
         raise OptionError(f"--modes must be at least 1, got {n_modes}")
     engine, note = engine_of(loaded)
     orders = default_orders(engine)
-    results = [
-        gear_modes(loaded, g, dmf=dmf, reduced=reduced, orders=orders) for g in gear_names(loaded)
-    ]
-    rows = tuple(
-        GearRow(
-            g.gear,
-            g.modal.n_rigid,
-            np.asarray(g.modal.frequencies_hz, dtype=float),
-            tuple(g.modal.descriptions),
-            g.surging,
-            g.clutch,
-            g.crossings,
+    rows = []
+    for gear in gear_names(loaded):
+        try:
+            g = gear_modes(loaded, gear, dmf=dmf, reduced=reduced, orders=orders)
+        except (ConfigError, ModelError) as exc:  # this gear's own problem: its row says why
+            rows.append(GearRow.failed(gear, str(exc)))
+            continue
+        rows.append(
+            GearRow(
+                g.gear,
+                g.modal.n_rigid,
+                np.asarray(g.modal.frequencies_hz, dtype=float),
+                tuple(g.modal.descriptions),
+                g.surging,
+                g.clutch,
+                g.crossings,
+            )
         )
-        for g in results
-    )
-    name = results[0].modal.system.name.split(" (gear")[0]
+    name = loaded.name
     span = (float(engine.idle_rpm), float(engine.max_rpm))
-    return GearTable(name, note, tuple(orders), span, n_modes, rows)
+    return GearTable(name, note, tuple(orders), span, n_modes, tuple(rows))
