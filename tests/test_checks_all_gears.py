@@ -16,7 +16,7 @@ from drivetrain_cli.model import assemble
 
 runner = CliRunner()
 SIX = "configs/six_speed.yaml"
-GEARS = ["1", "2", "3", "4", "5", "6", "R", "N"]
+GEARS = ["1", "2", "3", "4", "5", "6", "R"]  # 'all': the driving gears, not N
 
 
 def clutch_mode_hz(gear: str) -> float:
@@ -52,7 +52,7 @@ def test_every_gear_is_a_check_of_its_own(tmp_path: Path) -> None:
     junit = tmp_path / "checks.xml"
     runner.invoke(app, ["check", str(config), "--junit", str(junit)])
     text = junit.read_text()
-    assert 'tests="8"' in text and text.count("<failure") == sum(
+    assert 'tests="7"' in text and text.count("<failure") == sum(
         c["status"] == "failed" for c in checks
     )
 

@@ -232,7 +232,8 @@ class CheckOutcome:
     """One check of a config as reported: ``status`` is 'passed', 'failed' or 'error'.
 
     value, limit, margin : as in :class:`CheckResult`, NaN for an error; line : the check's
-    line in the config file, or None.
+    line in the config file, or None; gear : the engaged gear of the variant it ran on ('2',
+    'R', 'N'), None for a driveline without gears.
     """
 
     name: str
@@ -244,11 +245,13 @@ class CheckOutcome:
     unit: str
     message: str
     line: int | None
+    gear: str | None = None
 
     def as_dict(self) -> dict[str, Any]:
         return {
             "name": self.name,
             "type": self.kind,
+            "gear": self.gear,
             "status": self.status,
             "value": _finite(self.value),
             "limit": _finite(self.limit),
@@ -304,6 +307,7 @@ class CheckReport(Results):
         return {
             "check": [o.name for o in outcomes],
             "type": [o.kind for o in outcomes],
+            "gear": [o.gear or "" for o in outcomes],
             "status": [o.status for o in outcomes],
             "value": [o.value for o in outcomes],
             "limit": [o.limit for o in outcomes],
@@ -315,7 +319,7 @@ class CheckReport(Results):
 
     def table(self) -> ResultTable:
         c = self.columns()
-        keys = ("check", "status", "value", "limit", "margin", "unit")
+        keys = ("check", "gear", "status", "value", "limit", "margin", "unit")
         return ResultTable(self.title, {k: c[k] for k in keys})
 
     def payload(self) -> dict[str, Any]:

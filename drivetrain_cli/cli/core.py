@@ -213,6 +213,7 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
     with guarded():
         loaded, system = prepare(config, engaged=engaged, dmf=dmf)
         network = loaded.network(dmf=dmf, engaged=engaged)
+        from ..model.loops import what_holds
         from ..report.tables import table
 
         console = rich_console()
@@ -228,7 +229,7 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
         engine = system.roles.get("engine", system.dofs[0])
         parts = len(system.components())
         rigid = system.rigid_modes.shape[1]
-        held = " (held by ground)" if rigid < parts else ""
+        held = f" ({what_holds(network)})" if rigid < parts else ""
         grounded = f", {rigid} rigid-body mode(s){held}"
         count = len(loaded.warnings)
         warned = f", with {count} warning(s) on stderr" if count else ""

@@ -19,7 +19,10 @@ Each check is one mapping with a ``type``::
 
 ``engaged``, ``dmf`` and (except for ``reduction``) ``reduced`` pick the model variant a check
 runs on, as the command-line options of the same names do. ``engaged: all`` runs the check in
-every gear (forward, R, N), and each gear reports as a check of its own, named with the gear.
+every driving gear (the forward gears and R, not N: in neutral nothing drives the vehicle, and
+a check of the driven driveline, such as its surging mode, does not apply; write
+``engaged: N`` for a check in neutral), and each gear reports as a check of its own, its name
+ending in the gear and its ``gear`` field set.
 """
 
 from __future__ import annotations
@@ -47,8 +50,8 @@ class _Check(Strict):
         ),
     ] = Field(
         None,
-        description="run on this engaged gear instead of the config's; 'all': in every gear, "
-        "each reported on its own",
+        description="run on this engaged gear instead of the config's ('N' for neutral); "
+        "'all': in every forward gear and R (not N), each reported on its own",
     )
     dmf: bool = Field(False, description="run on the dual-mass-flywheel variant")
 

@@ -116,3 +116,15 @@ def _loop(
     steps = eb[:ib] + ea[:ia][::-1] + [closing]
     rigid = all(is_rigid(c) for c in steps)
     return Loop(tuple(dofs), tuple(c.name for c in steps), gain, rigid)
+
+
+def what_holds(network: Network) -> str:
+    """What keeps parts of ``network`` from turning freely: 'held by ground' (a spring or weld
+    to the fixed frame), and a loop whose speed ratios disagree (:func:`contradictory_loop`)."""
+    reasons = []
+    if any(GROUND in (c.a, c.b) and not isinstance(c, Damper) for c in network.couplings):
+        reasons.append("held by ground")
+    loop = contradictory_loop(network, rigid_only=False)
+    if loop is not None:
+        reasons.append(f"held by the loop {loop.text()}, whose ratios multiply to {loop.gain:.6g}")
+    return "; ".join(reasons) or "held by nothing"

@@ -1,8 +1,8 @@
 """The design checks of a config's ``checks:`` section, evaluated on its model variants.
 
 Each check runs on the variant it names (gear, DMF, reduced; ``engaged: all`` runs one per
-gear) through :mod:`drivetrain_cli.analysis.checks`; a check that cannot be evaluated is an
-'error' outcome at its line, never a pass.
+driving gear, forward and R) through :mod:`drivetrain_cli.analysis.checks`; a check that
+cannot be evaluated is an 'error' outcome at its line, never a pass.
 """
 
 from __future__ import annotations
@@ -108,7 +108,9 @@ def evaluate_checks(models: Models) -> list[CheckOutcome]:
             located = models.loaded.locate(ConfigError(exc.message, field=f"checks.{k}.engaged"))
             label = check_label(entry)
             outcomes.append(
-                CheckOutcome(label, entry.type, "error", nan, nan, nan, "", str(located), line)
+                CheckOutcome(
+                    label, entry.type, "error", nan, nan, nan, "", str(located), line, None
+                )
             )
             continue
         for check in variants:
@@ -125,18 +127,43 @@ def check_report(loaded: LoadedConfig, models: Models | None = None) -> CheckRep
 
 
 def check_variants(loaded: LoadedConfig, check: Any) -> list[Any]:
-    """The check itself, or with ``engaged: all`` one copy per gear (forward, R, N), each
-    reported on its own under its gear's name."""
+    """The check itself, or with ``engaged: all`` one copy per driving gear (forward and R;
+    neutral drives nothing, so a check of the driven driveline does not apply to it: write
+    ``engaged: N`` for one), each reported on its own, its name ending in its gear."""
     if check.engaged != "all":
         return [check]
     from .gears import gear_names
 
-    return [check.model_copy(update={"engaged": g}) for g in gear_names(loaded)]
+    return [
+        check.model_copy(
+            update={"engaged": g, "name": f"{check.name} (gear {g})" if check.name else None}
+        )
+        for g in gear_names(loaded)
+        if g != "N"
+    ]
+
+
+def check_gear(loaded: LoadedConfig, check: Any) -> str | None:
+    """The gear a check runs in: its ``engaged``, else the config's own; None without gears."""
+    from ..config.build import engaged_gear, network_gear
+
+    config = loaded.config
+    gear = None if check.engaged == "all" else check.engaged
+    try:
+        if config.transmission is not None:
+            return engaged_gear(config.transmission, gear)
+        if config.network is not None and config.network.gears:
+            spec = config.network
+            return network_gear(spec if gear is None else spec.model_copy(update={"engaged": gear}))
+    except ConfigError:
+        return gear
+    return gear
 
 
 def _outcome(models: Models, k: int, check: Any, line: int | None) -> CheckOutcome:
     """The outcome of one check on one model variant."""
     label = check_label(check)
+    gear = check_gear(models.loaded, check)
     try:
         r = evaluate_check(models, check)
     except DrivetrainError as exc:
@@ -147,6 +174,8 @@ def _outcome(models: Models, k: int, check: Any, line: int | None) -> CheckOutco
             else models.loaded.locate(ConfigError(_message(exc), field=f"checks.{k}"))
         )
         nan = float("nan")
-        return CheckOutcome(label, check.type, "error", nan, nan, nan, "", str(located), line)
+        return CheckOutcome(label, check.type, "error", nan, nan, nan, "", str(located), line, gear)
     status = "passed" if r.passed else "failed"
-    return CheckOutcome(label, r.kind, status, r.value, r.limit, r.margin, r.unit, r.message, line)
+    return CheckOutcome(
+        label, r.kind, status, r.value, r.limit, r.margin, r.unit, r.message, line, gear
+    )
