@@ -308,11 +308,10 @@ BAD = [
     ("mean_torque: 80", "mean_torq: 80"),
     ("type: order-clearance", "type: order-clearence"),
 ]
-# as main printed them before the sections were deferred
+# as main printed them before the sections were deferred (less the error that called the
+# clutch role, a coupling's name, an unknown DOF)
 EXPECTED = """\
 {file}:57: network.couplings.10.radii.1: unit 'kg' is not a length (expected m)
-{file}:71: network.roles.clutch: unknown DOF 'clutch'; known DOFs: e, f, h, gi, cs, m3, m4, os, \
-p1, pn, d, wl, wr, v
 {file}:88: rattle.drag_torques.m4: must be >= 0 N*m, got -0.3
 {file}:91: simulate.scenarios.cruise.mean_torq: unknown key 'mean_torq'; did you mean \
 'mean_torque'? Allowed: bins, drag_factor, fall, harmonic_scale, kind, mean_torque, ramp, rise, \
@@ -352,8 +351,8 @@ def test_errors_deep_in_every_section_reported_together(tmp_path: Path) -> None:
     assert str(caught.value) == EXPECTED.format(file=path)
     assert [(e.line, e.field) for e in caught.value.problems][:3] == [
         (57, "network.couplings.10.radii.1"),
-        (71, "network.roles.clutch"),
         (88, "rattle.drag_torques.m4"),
+        (91, "simulate.scenarios.cruise.mean_torq"),
     ]
 
 

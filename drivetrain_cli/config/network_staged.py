@@ -26,6 +26,7 @@ from .quantities import (
     Angle,
     InertiaQ,
     Length,
+    SignedTorque,
     Strict,
     Torque,
     TorsionalDamping,
@@ -85,10 +86,10 @@ class NetStaged(Strict):
     between: tuple[str, str]
     stages: list[StagedStage] = Field(min_length=1, description="softest (innermost) stage first")
     preload: Torque = Field(0.0, description="preload P [N·m]: torque to start compressing")
-    operating_torque: Torque = Field(
+    operating_torque: SignedTorque = Field(
         0.0,
-        description="mean torque [N·m] through the spring; the linear analyses use the tangent "
-        "stiffness there",
+        description="mean torque [N·m] through the spring, negative on the coast side "
+        "(regeneration, engine braking); the linear analyses use the tangent stiffness there",
     )
     damping: TorsionalDamping = 0.0
     group: str | None = Field(None, description="name used to describe modes, e.g. 'clutch'")
@@ -114,6 +115,7 @@ def staged_note(name: str, curve: ClutchCurve, torque: float) -> str:
     dm = curve.operating_angle(torque)
     stage = curve.labels[int(curve.stage(dm))]
     held = " (inside the preload: first stage)" if abs(torque) <= curve.preload else ""
+    held += " (coast side: the curve is wound the other way)" if torque < 0.0 else ""
     return (
         f"staged spring {name!r}: linear analyses use its tangent {curve.tangent_at(torque):g} "
         f"N·m/rad (stage {stage}) at the operating mean torque {torque:g} N·m{held}; preload "

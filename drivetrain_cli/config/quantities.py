@@ -46,9 +46,13 @@ def _schema(description: str) -> dict:
     }
 
 
-def _bounds(value: float, unit: str, positive: bool) -> float:
+def _bounds(value: float, unit: str, positive: bool | None) -> float:
+    """``value`` if finite and > 0 (``positive``), >= 0 (not ``positive``) or of either sign
+    (``positive`` None), else a ValueError that says which."""
     if not math.isfinite(value):
         raise ValueError(f"must be a finite number in {unit}, got {value}")
+    if positive is None:
+        return value
     if positive and value <= 0.0:
         raise ValueError(f"must be > 0 {unit}, got {value:g}")
     if not positive and value < 0.0:
@@ -56,7 +60,7 @@ def _bounds(value: float, unit: str, positive: bool) -> float:
     return value
 
 
-def _quantity(dimension: str, *, positive: bool) -> object:
+def _quantity(dimension: str, *, positive: bool | None) -> object:
     si = DIMENSIONS[dimension][1]
 
     def before(value: object) -> float:
@@ -113,6 +117,9 @@ LinearStiffness = _quantity("linear_stiffness", positive=True)
 TorsionalDamping = _quantity("torsional_damping", positive=False)
 LinearDamping = _quantity("linear_damping", positive=False)
 Torque = _quantity("torque", positive=False)
+SignedTorque = _quantity("torque", positive=None)
+"""A torque of either sign [N·m]: a mean torque is negative on the coast side (engine braking,
+regeneration), where it winds a staged spring the other way."""
 Angle = _quantity("angle", positive=True)
 Frequency = _quantity("frequency", positive=True)
 Speed = Annotated[

@@ -41,6 +41,7 @@ from .quantities import (
     LinearDamping,
     LinearStiffness,
     Ratio,
+    SignedTorque,
     Speed,
     Strict,
     Torque,
@@ -384,8 +385,10 @@ class DMF(Strict):
         None, description="staged arc spring instead of 'stiffness', softest stage first"
     )
     preload: Torque = Field(0.0, description="arc spring preload [N·m] (with 'stages')")
-    operating_torque: Torque = Field(
-        0.0, description="mean torque [N·m] where the staged arc spring's tangent is taken"
+    operating_torque: SignedTorque = Field(
+        0.0,
+        description="mean torque [N·m] where the staged arc spring's tangent is taken; "
+        "negative on the coast side",
     )
     damping: TorsionalDamping = 0.0
     clutch_stiffness: TorsionalStiffness = Field(description="clutch stiffness used with a DMF")

@@ -8,24 +8,9 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
+from pydantic import Field, model_validator
 
-from ..units import UnitError, parse_quantity
-from .quantities import Length, Speed, Strict, Torque, TorsionalDamping
-
-
-def _signed_torque(value: object) -> float:
-    try:
-        return parse_quantity(value, "torque")
-    except UnitError as exc:
-        raise ValueError(str(exc)) from None
-
-
-SignedTorque = Annotated[
-    float,
-    BeforeValidator(_signed_torque),
-    WithJsonSchema({"description": "torque in N*m (either sign), or a string with a unit"}),
-]
+from .quantities import Length, SignedTorque, Speed, Strict, Torque, TorsionalDamping
 
 Backlash = Annotated[
     Length | None,
@@ -48,7 +33,11 @@ class Scenario(Strict):
 
     kind: Literal["steady", "idle", "runup", "tip"] = "steady"
     rpm: Speed | None = Field(None, description="crank speed (steady; default operating_rpm[0])")
-    mean_torque: Torque = Field(0.0, description="mean engine torque at the engine DOF")
+    mean_torque: SignedTorque = Field(
+        0.0,
+        description="mean engine torque at the engine DOF [N·m]; negative on the coast side "
+        "(engine braking, regeneration)",
+    )
     drag_factor: Annotated[float, Field(gt=0.0, le=100.0)] = Field(
         1.0, description="multiplies every drag torque (idle: cold oil, e.g. 3)"
     )
