@@ -57,5 +57,3 @@ network:
   engaged: 1
   roles: {engine: e, flywheel: f, clutch: clutch, gearbox: gi, output: out, vehicle: v}
 engine: {cylinders: 6, strokes: 4, idle_rpm: 600, max_rpm: 2000}
-rattle:
-  drag_torques: {sh: 0.5 N*m, m2: 1 N*m, m3: 1 N*m, ms: 1 N*m}
