@@ -16,7 +16,7 @@ network:
     - {name: w2, inertia: 60 kg*m^2, label: rear axle wheels}
     - {name: v, inertia: 5000 kg*m^2, label: vehicle}
   couplings:
-    - {type: shaft, name: clutch and gearbox, between: [e, g], stiffness: 2.0e4 N*m/rad}
+    - {type: shaft, name: transmission, between: [e, g], stiffness: 2.0e4 N*m/rad}
     - {type: shaft, name: propshaft, between: [g, p1], stiffness: 3.0e4 N*m/rad}
     - {type: shaft, name: through-drive, between: [p1, p2], stiffness: 5.0e4 N*m/rad}
     - {type: mesh, name: forward bevel, between: [p1, a1], radii: [40 mm, 160 mm], stiffness: 1e9 N/m}

@@ -8,7 +8,7 @@ network:
     - {name: e, inertia: 1.2 kg*m^2, label: crankshaft}
     - {name: f, inertia: 2.0 kg*m^2, label: flywheel}
     - {name: h, inertia: 0.03 kg*m^2, label: clutch hub}
-    - {name: gi, inertia: 0.02 kg*m^2, label: input shaft}
+    - {name: gi, inertia: 0.05 kg*m^2, label: input shaft with splitter hub}
     - {name: sl, inertia: 0.03 kg*m^2, label: splitter low wheel}
     - {name: sh, inertia: 0.025 kg*m^2, label: splitter high wheel}
     - {name: cs, inertia: 0.08 kg*m^2, label: countershaft}
