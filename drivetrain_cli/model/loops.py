@@ -46,12 +46,8 @@ class Loop:
 
 def _links(network: Network, rigid_only: bool) -> list[tuple[str, str, float, Coupling]]:
     """(a, b, θb/θa, coupling) of every coupling that fixes a speed ratio between two DOFs."""
-    out = []
-    for c in network.couplings:
-        if isinstance(c, Damper) or (rigid_only and not is_rigid(c)):
-            continue
-        out.append((c.a, c.b, ratio_b_over_a(c), c))
-    return out
+    keep = is_rigid if rigid_only else (lambda c: not isinstance(c, Damper))
+    return [(c.a, c.b, ratio_b_over_a(c), c) for c in network.couplings if keep(c)]
 
 
 def contradictory_loop(network: Network, *, rigid_only: bool) -> Loop | None:
@@ -60,8 +56,46 @@ def contradictory_loop(network: Network, *, rigid_only: bool) -> Loop | None:
     rigid_only : look at the rigid couplings only (a contradiction there is an error: the
     constraints cannot all hold), else at every coupling but dampers, in the parts that nothing
     holds to ground (there a contradiction removes the rigid-body mode).
+
+    A weighted union-find (each node's speed ratio to its set's root) tells in near-linear
+    time whether any ungrounded part disagrees; only then is the loop traced by :func:`_trace`.
     """
     links = _links(network, rigid_only)
+    parent: dict[str, str] = {}  # a root has no entry
+    ratio: dict[str, float] = {}  # θ_node / θ_parent
+
+    def find(node: str) -> tuple[str, float]:
+        up = parent.get(node)
+        if up is None:
+            return node, 1.0
+        if up not in parent:  # the usual case: one step from the root
+            return up, ratio[node]
+        path = [node]
+        while up in parent:
+            path.append(up)
+            up = parent[up]
+        total = 1.0
+        for n in reversed(path):  # compress: every node on the path to the root directly
+            total *= ratio[n]
+            parent[n], ratio[n] = up, total
+        return up, total
+
+    bad: list[str] = []  # a node of each part whose ratios disagree
+    for a, b, r, _ in links:
+        (ra, va), (rb, vb) = find(a), find(b)
+        if ra == rb:
+            if abs(va * r / vb - 1.0) > 1e-8 + RATIO_RTOL:
+                bad.append(a)
+        else:  # θ_rb/θ_ra from θ_b = r·θ_a: vb·θ_rb = r·va·θ_ra
+            parent[rb], ratio[rb] = ra, r * va / vb
+    ground = find(GROUND)[0]
+    if not any(find(n)[0] != ground for n in bad):
+        return None
+    return _trace(network, links)
+
+
+def _trace(network: Network, links: list[tuple[str, str, float, Coupling]]) -> Loop | None:
+    """The first disagreeing loop of a walk over a spanning tree of each ungrounded part."""
     around: dict[str, list[tuple[str, float, Coupling]]] = {n: [] for n in network.names}
     around[GROUND] = []
     for a, b, r, c in links:
