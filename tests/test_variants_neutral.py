@@ -221,3 +221,22 @@ def test_other_commands_never_build_the_locked_gear(
     loaded = load(locked_gear_5(tmp_path))
     modal = Driveline(loaded).modes()
     assert modal.n_rigid == 1 and "5" not in built and "N" not in built
+
+
+def test_a_massless_dof_free_in_neutral_is_a_located_error(tmp_path: Path) -> None:
+    """A node of no inertia joined only by gear couplings has no equation of motion in
+    neutral: the neutral variant says so at the inertia's line; the gears still run."""
+    text = (
+        Path(HYBRID)
+        .read_text()
+        .replace("{name: pl1, inertia: 0.02 kg*m^2,", "{name: pl1, inertia: 0 kg*m^2,")
+    )
+    path = tmp_path / "massless.yaml"
+    path.write_text(text)
+    loaded = load(path)
+    with pytest.raises(ConfigError, match="neutral: DOF 'pl1' turns on its own") as caught:
+        loaded.network(engaged="N")
+    assert caught.value.field == "network.inertias.5.inertia" and caught.value.line is not None
+    rows = {r.gear: r for r in gear_table(loaded).rows}
+    assert rows["N"].problem is not None and "'pl1'" in rows["N"].problem
+    assert all(rows[g].problem is None for g in ("1", "2", "3", "4"))

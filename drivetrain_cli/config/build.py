@@ -433,6 +433,17 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
     couplings = [c for c in couplings if c.name not in absent]
     joined = {n for c in couplings for n in (c.a, c.b)}
     isolated = tuple(n for n in names if n in written and n not in joined)
+    own = {i.name: i.inertia for i in inertias}
+    for n in isolated:
+        k = names.index(n)
+        if not own[n] > 0.0:
+            raise ConfigError(
+                f"{gear_label(network_gear(spec) or 'N')}: DOF {n!r} turns on its own in this "
+                "gear (its only couplings are those of other gears) and has no inertia, so "
+                "nothing sets its motion; give it an inertia, or a coupling that stays in "
+                "every gear",
+                field=f"network.inertias.{k}.inertia",
+            )
     if isolated:
         gear_notes.append(
             f"{', '.join(isolated)} turn(s) on their own in this gear: their only couplings "
