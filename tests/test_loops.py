@@ -72,7 +72,7 @@ def test_a_contradictory_rigid_loop_names_every_dof_and_coupling(order) -> None:
     assert min(abs(loop.gain - 4 / 3), abs(loop.gain - 3 / 4)) < 1e-12
     text = loop.text()
     assert text.startswith(loop.dofs[0]) and text.endswith(loop.dofs[0])
-    with pytest.raises(ModelError, match=r"rigid links lock '.': around the loop "):
+    with pytest.raises(ModelError, match=r"rigid links lock '.': .* \(around the loop "):
         assemble(network)
 
 

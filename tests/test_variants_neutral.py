@@ -103,7 +103,7 @@ def test_truck_gears_every_row_solved() -> None:
     assert [r.gear for r in table.rows] == [*(str(k) for k in range(1, 13)), "N"]
     assert all(r.problem is None for r in table.rows)
     assert [r.n_rigid for r in table.rows] == [1] * 12 + [4]
-    # the 12 ratios give 12 different surging modes, falling as the gear gets lower
+    # the 12 overall ratios give 12 different surging modes
     surging = [r.hz(r.surging) for r in table.rows[:12]]
     assert len(set(np.round(surging, 9))) == 12
 

@@ -433,11 +433,14 @@ def rigid_lock_message(network: Network, node: str) -> str:
     """Why the rigid couplings of ``network`` lock ``node``: the loop whose ratios disagree."""
     loop = contradictory_loop(network, rigid_only=True)
     where = (
-        f"around the loop {loop.text()} the speed ratios multiply to {loop.gain:.6g}, not 1"
+        f" (around the loop {loop.text()} they multiply to {loop.gain:.6g}, not 1)"
         if loop is not None
-        else "two rigid paths give it different speed ratios"
+        else ""
     )
-    return f"rigid links lock {node!r}: {where}; make one of the meshes flexible or remove a weld"
+    return (
+        f"rigid links lock {node!r}: two rigid paths give it different speed ratios{where}; "
+        "make one of the meshes flexible or remove a weld"
+    )
 
 
 def connected_parts(network: Network) -> list[tuple[str, ...]]:
