@@ -429,6 +429,8 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
             couplings.append(Weld(label, a, b))
         origin.update({x.name: k for x in couplings[start:]})
     absent, gear_notes = _gear_couplings(spec, [c.name for c in couplings])
+    gear = network_gear(spec)
+    variant = "" if gear is None else f"{gear_label(gear)}: "
     written = {n for c in couplings for n in (c.a, c.b)}  # every gear's couplings
     couplings = [c for c in couplings if c.name not in absent]
     joined = {n for c in couplings for n in (c.a, c.b)}
@@ -438,8 +440,8 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
         k = names.index(n)
         if not own[n] > 0.0:
             raise ConfigError(
-                f"{gear_label(network_gear(spec) or 'N')}: DOF {n!r} turns on its own in this "
-                "gear (its only couplings are those of other gears) and has no inertia, so "
+                f"{variant}DOF {n!r} turns on its own in this gear (its only couplings are "
+                "those of other gears) and has no inertia, so "
                 "nothing sets its motion; give it an inertia, or a coupling that stays in "
                 "every gear",
                 field=f"network.inertias.{k}.inertia",
@@ -506,12 +508,10 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
         raise ConfigError(str(exc), field="network") from None
     loop = contradictory_loop(network, rigid_only=True)
     if loop is not None:
-        gear = network_gear(spec)
         raise ConfigError(
-            f"{'' if gear is None else gear_label(gear) + ': '}the rigid couplings around the "
-            f"loop {loop.text()} give contradictory speed ratios (they multiply to "
-            f"{loop.gain:.6g}, not 1), so the loop cannot turn; make one of its meshes flexible, "
-            "correct a radius or remove a weld",
+            f"{variant}the rigid couplings around the loop {loop.text()} give contradictory "
+            f"speed ratios (they multiply to {loop.gain:.6g}, not 1), so the loop cannot turn; "
+            "make one of its meshes flexible, correct a radius or remove a weld",
             field=coupling_field(origin, loop.couplings),
         )
     if roles_spec.clutch is None:
