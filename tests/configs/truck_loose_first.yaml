@@ -4,7 +4,7 @@
 # section as a shaft, a propeller shaft, one driven axle. The loose wheels are declared before the
 # main shaft that carries them when engaged (the declaration order once decided which DOF a
 # welded group was named after, and so which drag torque applied).
-name: truck_range
+name: truck_loose_first
 description: truck network, loose wheels declared before their main shaft, drag torques
 
 network:
