@@ -117,13 +117,26 @@ def test_cli_json_has_exactly_the_documented_keys(tmp_path) -> None:
         "schema_version",
         "rows",
         "veering_shares",
+        "ambiguous",
         "measured_hz",
         "matching_share",
     ]
-    keys = ["label", "share", "stiffness", "frequency_hz", "clutch_mode", "veering"]
+    keys = [
+        "label",
+        "share",
+        "stiffness",
+        "frequency_hz",
+        "clutch_mode",
+        "clutch_share",
+        "veering",
+        "ambiguous",
+        "by_mac",
+        "candidates",
+    ]
     assert [list(r) for r in data["rows"]] == [keys] * 5
     assert [r["clutch_mode"] for r in data["rows"]] == [2] * 5
     assert data["veering_shares"] == [] and not any(r["veering"] for r in data["rows"])
+    assert data["ambiguous"] == [] and not any(r["ambiguous"] for r in data["rows"])
     assert [r["share"] for r in data["rows"]] == [1.0, 0.0, 0.3, 0.2, 0.1]
     assert [f"{r['frequency_hz'][2]:.1f}" for r in data["rows"]] == [
         "40.6",

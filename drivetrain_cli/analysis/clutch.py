@@ -43,9 +43,9 @@ from ..model import Network
 from ..model.assembly import System
 from ..model.clutch import ClutchCurve
 from .damping import Damping, ModalDamping
-from .describe import CLUTCH, group_kind
+from .describe import CLUTCH, SECOND_GROUP_SHARE, group_kind, group_kinds
 from .frf import frequency_response
-from .mac import TrackedMode, mac_matrix, track_mode
+from .mac import VEERING_MAC, mac_matrix
 from .modal import ModalResult, solve_modes
 from .orders import bracketed_root
 
@@ -120,29 +120,121 @@ def nearest_mode(modal: ModalResult, reference: np.ndarray) -> int:
     return int(np.argmax(values))
 
 
-def track_selected_mode(modals: Sequence[ModalResult], selector: str = CLUTCH) -> TrackedMode:
-    """The mode ``selector`` names (:meth:`ModalResult.select`, default the clutch mode) followed
-    through ``modals``, the steps of one sweep, by mass-weighted MAC (:func:`weighted_shapes`).
+@dataclass(frozen=True)
+class Candidate:
+    """A mode that holds more than :data:`~.describe.SECOND_GROUP_SHARE` of its strain energy
+    in the springs a selector names: its index, frequency [Hz] and that share [-]."""
 
-    The anchor is the first step where ``selector`` names exactly one mode; from there each
-    neighbour takes the elastic mode of largest MAC, and a change of the mode's dominant spring
-    group marks a veering (:func:`~.mac.track_mode`). No such step is the first step's error.
+    mode: int
+    frequency_hz: float
+    share: float
+
+
+def selector_shares(modal: ModalResult, selector: str) -> np.ndarray:
+    """(m,) share [-] of each mode's strain energy in the springs ``selector`` names: the groups
+    of that kind (:func:`~.describe.group_kinds`: ``clutch`` is the clutch role's group), else
+    the group, else the spring of that name (modal strain energy; Friswell et al. 2010, §5.6)."""
+    wanted = selector.strip().lower()
+    kinds = group_kinds(modal.system)
+    groups = {g for g, k in kinds.items() if k == wanted} or {
+        g for g in kinds if g.lower() == wanted
+    }
+    if groups:
+        return np.array([sum(c.share(g) for g in groups) for c in modal.characters])
+    rows = [i for i, s in enumerate(modal.system.springs) if s.name.lower() == wanted]
+    return modal.energy_fractions[rows].sum(axis=0)
+
+
+def pick_mode(
+    modal: ModalResult, selector: str = CLUTCH
+) -> tuple[int | None, tuple[Candidate, ...]]:
+    """The mode ``selector`` names by strain energy alone, as ``modes`` labels it, and the
+    candidates, largest share first: every elastic mode holding more than
+    :data:`~.describe.SECOND_GROUP_SHARE` of its strain energy in the selector's springs (the
+    share at which a description names a second group), the surging mode only where it holds
+    more than the pick (``modes`` never calls it the clutch's, but then the clutch's energy sits
+    mostly in it).
+
+    The pick is the mode of the selector's kind (:meth:`ModalResult.matching`) of largest
+    share, else the non-surging candidate of largest share, else None: no mode is the
+    selector's. More than one candidate makes the pick ambiguous.
     """
-    anchor, start, first_error = None, 0, None
-    for step, modal in enumerate(modals):
-        try:
-            start = modal.select(selector)
-        except ModelError as exc:
-            first_error = first_error or exc
-            continue
-        anchor = step
-        break
-    if anchor is None:
-        assert first_error is not None
-        raise first_error
-    identity = [[c.dominant_group for c in m.characters] for m in modals]
+    shares = selector_shares(modal, selector)
+    f = modal.frequencies_hz
+    held = [int(k) for k in range(modal.n_rigid, f.size) if shares[k] > SECOND_GROUP_SHARE]
+    named = [k for k in modal.matching(selector) if k >= modal.n_rigid]
+    surging = {k for k in held if modal.characters[k].kind == "surging"}
+    pool = named or [k for k in held if k not in surging]
+    chosen = max(pool, key=lambda k: (shares[k], -k)) if pool else None
+    floor = -1.0 if chosen is None else shares[chosen]
+    kept = {k for k in held if k not in surging or shares[k] > floor} | set(named)
+    ranked = sorted(kept, key=lambda k: (-shares[k], k))
+    return chosen, tuple(Candidate(k, float(f[k]), float(shares[k])) for k in ranked)
+
+
+@dataclass(frozen=True)
+class SelectedMode:
+    """The mode a selector names at each step of a sweep.
+
+    index : (p,) its index in each step. share : (p,) its share [-] of strain energy in the
+    selector's springs. candidates : per step, every mode holding more than 30 % there (see
+    :func:`pick_mode`); more than one makes the step ambiguous. by_mac : (p,) True where no mode
+    was the selector's and the pick is the mode of largest MAC with a neighbour's. mac : (p,)
+    mass-weighted MAC with the pick of the step before (1 at the first step). veering : (p,)
+    that MAC below :data:`~.mac.VEERING_MAC`, or the dominant group changed.
+    """
+
+    index: np.ndarray
+    share: np.ndarray
+    candidates: tuple[tuple[Candidate, ...], ...]
+    by_mac: np.ndarray
+    mac: np.ndarray
+    veering: np.ndarray
+
+    @property
+    def ambiguous(self) -> np.ndarray:
+        """(p,) True where more than one mode holds more than 30 % in the selector's springs."""
+        return np.array([len(c) > 1 for c in self.candidates], dtype=bool)
+
+
+def track_selected_mode(modals: Sequence[ModalResult], selector: str = CLUTCH) -> SelectedMode:
+    """The mode ``selector`` names (default the clutch mode) at every step of one sweep
+    ``modals``, chosen at each step by its strain-energy share (:func:`pick_mode`), as
+    ``modes`` labels it. MAC (mass-weighted, :func:`weighted_shapes`) is taken only between
+    neighbouring steps: to say where the pick veers, and to bridge a step where no mode is the
+    selector's (from the nearest step that has one). No such step anywhere is the first step's
+    :meth:`ModalResult.select` error.
+    """
+    p = len(modals)
+    picks = [pick_mode(m, selector) for m in modals]
+    index = np.array([-1 if k is None else k for k, _ in picks])
+    by_mac = index < 0
+    if by_mac.all():
+        modals[0].select(selector)
+        raise ModelError(f"no mode is {selector!r} at any step")  # select raised already
     weighted = [weighted_shapes(m) for m in modals]
-    return track_mode(weighted, anchor, start, identity, first=modals[anchor].n_rigid)
+
+    def best_mac(step: int, towards: int) -> int:
+        values = mac_matrix(weighted[towards][:, [index[towards]]], weighted[step])[0]
+        values[: modals[step].n_rigid] = -1.0
+        return int(np.argmax(values))
+
+    while (index < 0).any():  # bridge one step a pass from the picked neighbours, outward
+        known = index.copy()
+        for step in np.flatnonzero(known < 0):
+            near = [n for n in (step - 1, step + 1) if 0 <= n < p and known[n] >= 0]
+            if near:
+                index[step] = best_mac(int(step), min(near, key=lambda n: (by_mac[n], n)))
+    mac = np.ones(p)
+    veering = np.zeros(p, dtype=bool)
+    for step in range(1, p):
+        a, b = weighted[step - 1][:, [index[step - 1]]], weighted[step][:, [index[step]]]
+        mac[step] = mac_matrix(a, b)[0, 0]
+        before = modals[step - 1].characters[index[step - 1]].dominant_group
+        now = modals[step].characters[index[step]].dominant_group
+        veering[step] = mac[step] < VEERING_MAC or before != now
+    share = np.array([selector_shares(m, selector)[k] for m, k in zip(modals, index, strict=True)])
+    return SelectedMode(index, share, tuple(c for _, c in picks), by_mac, mac, veering)
 
 
 SystemFor = Callable[[float], System]

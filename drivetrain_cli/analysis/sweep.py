@@ -29,7 +29,15 @@ import numpy as np
 from ..errors import ModelError
 from ..model import Network, System, assemble
 from ..model.variants import clutch_of, with_coupling_stiffness, with_stiffness
-from .clutch import clutch_mode, nearest_mode, spring_mode, track_selected_mode, weighted_shapes
+from .clutch import (
+    Candidate,
+    clutch_mode,
+    nearest_mode,
+    pick_mode,
+    spring_mode,
+    track_selected_mode,
+    weighted_shapes,
+)
 from .describe import CLUTCH, group_kind
 from .modal import ModalResult, solve_modes
 from .own_figure import new_figure_only
@@ -58,7 +66,11 @@ class SweepRow:
 
     share : fraction of time in the softer stage [-]. stiffness : k_eff [N·m/rad].
     frequencies_hz : (n,) all natural frequencies, ascending [Hz]. clutch_mode : index of the
-    tracked clutch mode into them. veering : the tracked mode veers at this share.
+    clutch mode into them, picked by its strain-energy share (:func:`~.clutch.pick_mode`).
+    veering : the pick veers from the share before it. clutch_share : its share [-] of strain
+    energy in the clutch. candidates : every mode holding more than 30 % in the clutch; more
+    than one makes the pick ambiguous. by_mac : no mode was the clutch's; the pick is the mode
+    of largest MAC with a neighbouring share's.
     """
 
     label: str
@@ -68,10 +80,29 @@ class SweepRow:
     descriptions: tuple[str, ...]
     clutch_mode: int
     veering: bool
+    clutch_share: float = 1.0
+    candidates: tuple[Candidate, ...] = ()
+    by_mac: bool = False
 
     @property
     def clutch_hz(self) -> float:
         return float(self.frequencies_hz[self.clutch_mode])
+
+    @property
+    def ambiguous(self) -> bool:
+        """More than one mode holds more than 30 % of its strain energy in the clutch."""
+        return len(self.candidates) > 1
+
+    @property
+    def pick_note(self) -> str:
+        """'' for a clear pick, else what makes it doubtful, naming the candidates."""
+        listed = ", ".join(
+            f"mode {c.mode} {c.frequency_hz:.4g} Hz ({100 * c.share:.0f} %)"
+            for c in self.candidates
+        )
+        if self.by_mac:
+            return f"no clutch-dominated mode: by MAC ({100 * self.clutch_share:.0f} %)"
+        return f"ambiguous: {listed}" if self.ambiguous else ""
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -86,6 +117,8 @@ class ClutchSweep(Results):
     matching_share : root of f_clutch(x) = measured_hz in [0, 1], None if the measurement is
     outside the range the two stages span. matching_stiffness : k_eff there [N·m/rad].
     first, second : the stages in the order asked for; name : the model's name.
+    curve_candidates : per grid step, the modes holding more than 30 % of their strain energy in
+    the clutch (:func:`~.clutch.pick_mode`); more than one makes that step's pick ambiguous.
     """
 
     kind = "clutch-sweep"
@@ -104,11 +137,18 @@ class ClutchSweep(Results):
     first: Stage | None = None
     second: Stage | None = None
     name: str = ""
+    curve_candidates: tuple[tuple[Candidate, ...], ...] = ()
 
     @property
     def veering_shares(self) -> np.ndarray:
         """Shares [-] where the tracked clutch mode veers."""
         return self.curve_shares[self.curve_veering]
+
+    @property
+    def ambiguous_shares(self) -> np.ndarray:
+        """Shares [-] of the curve where more than one mode holds over 30 % in the clutch."""
+        flags = np.array([len(c) > 1 for c in self.curve_candidates], dtype=bool)
+        return self.curve_shares[flags] if flags.size else np.zeros(0)
 
     @property
     def title(self) -> str:
@@ -118,13 +158,29 @@ class ClutchSweep(Results):
 
     @property
     def summary(self) -> str:
-        """The matching share, printed under the table ('' without a measurement or match)."""
-        if self.matching_share is None:
-            return ""
-        return (
-            f"measured {self.measured_hz:g} Hz: share in {self.soft.symbol} = "
-            f"{100 * self.matching_share:.2f} % (k_eff = {self.matching_stiffness:.1f} N·m/rad)"
-        )
+        """Lines printed under the table: where the clutch mode veers to another mode, where
+        its pick is ambiguous, and the matching share ('' where there is none of these)."""
+        lines = []
+        soft = f"stage {self.soft.label}"  # no brackets: the terminal reads them as markup
+        if self.veering_shares.size:
+            at = ", ".join(f"{100 * x:g} %" for x in self.veering_shares)
+            lines.append(
+                f"the clutch mode moves to another branch (veering) at {at} in {soft}: each "
+                "share's clutch mode is the one holding most strain energy in the clutch"
+            )
+        for x, found in zip(self.curve_shares, self.curve_candidates, strict=True):
+            if len(found) > 1:
+                listed = ", ".join(
+                    f"{c.frequency_hz:.4g} Hz ({100 * c.share:.0f} %)" for c in found
+                )
+                lines.append(f"ambiguous at {100 * x:g} % in {soft}: {listed} in the clutch")
+        if self.matching_share is not None:
+            lines.append(
+                f"measured {self.measured_hz:g} Hz: share in {self.soft.symbol} = "
+                f"{100 * self.matching_share:.2f} % (k_eff = {self.matching_stiffness:.1f} "
+                "N·m/rad)"
+            )
+        return "\n".join(lines)
 
     def columns(self) -> dict[str, Any]:
         n = max(r.frequencies_hz.size for r in self.rows)
@@ -143,6 +199,8 @@ class ClutchSweep(Results):
             f"in {self.soft.symbol} [%]": [f"{100.0 * r.share:g}" for r in rows],
             "k_eff [N·m/rad]": [f"{r.stiffness:.2f}" for r in rows],
             "clutch mode [Hz]": [r.clutch_hz for r in rows],
+            "clutch share [%]": [f"{100.0 * r.clutch_share:.0f}" for r in rows],
+            **({"pick": [r.pick_note for r in rows]} if any(r.pick_note for r in rows) else {}),
             "lowest modes [Hz]": [
                 ", ".join(f"{f:.1f}" for f in r.frequencies_hz[:4]) + ", ..." for r in rows
             ],
@@ -158,11 +216,29 @@ class ClutchSweep(Results):
                     "stiffness": r.stiffness,
                     "frequency_hz": r.frequencies_hz,
                     "clutch_mode": r.clutch_mode,
+                    "clutch_share": r.clutch_share,
                     "veering": r.veering,
+                    "ambiguous": r.ambiguous,
+                    "by_mac": r.by_mac,
+                    "candidates": [
+                        {"mode": c.mode, "frequency_hz": c.frequency_hz, "share": c.share}
+                        for c in r.candidates
+                    ],
                 }
                 for r in self.rows
             ],
             "veering_shares": self.veering_shares,
+            "ambiguous": [
+                {
+                    "share": float(x),
+                    "candidates": [
+                        {"mode": c.mode, "frequency_hz": c.frequency_hz, "share": c.share}
+                        for c in found
+                    ],
+                }
+                for x, found in zip(self.curve_shares, self.curve_candidates, strict=True)
+                if len(found) > 1
+            ],
             "measured_hz": self.measured_hz,
             "matching_share": self.matching_share,
         }
@@ -229,7 +305,8 @@ def clutch_sweep(
     near = np.abs(grid[:, None] - np.asarray(shares, dtype=float)[None, :]).min(axis=1) < 1e-9
     grid = np.union1d(grid[~near], np.asarray(shares, dtype=float))  # the rows' shares exactly
     modals = [at(float(x)) for x in grid]
-    tracked = track_selected_mode(modals, spring_mode(network, clutch))
+    selector = spring_mode(network, clutch)
+    tracked = track_selected_mode(modals, selector)
     curve_hz = np.array([m.frequencies_hz[i] for m, i in zip(modals, tracked.index, strict=True)])
     names = labels or [f"{100 * x:g}:{100 * (1 - x):g}" for x in shares]
     columns = [(s.symbol, 1.0 if s is soft else 0.0) for s in (first, second)] + list(
@@ -248,17 +325,23 @@ def clutch_sweep(
                 m.descriptions,
                 int(tracked.index[j]),
                 bool(tracked.veering[j]),
+                float(tracked.share[j]),
+                tracked.candidates[j],
+                bool(tracked.by_mac[j]),
             )
         )
 
     def clutch_hz(x: float) -> float:
-        """The mode at share x of largest MAC with the tracked mode at the grid step nearest x."""
+        """The clutch mode at share x by its strain-energy share (:func:`~.clutch.pick_mode`),
+        else the mode of largest MAC with the pick at the grid step nearest x."""
         j = int(np.argmin(np.abs(grid - x)))
         if grid[j] == x:
             return float(curve_hz[j])
         m = at(x)
-        reference = weighted_shapes(modals[j])[:, [tracked.index[j]]]
-        return float(m.frequencies_hz[nearest_mode(m, reference)])
+        k = pick_mode(m, selector)[0]
+        if k is None:
+            k = nearest_mode(m, weighted_shapes(modals[j])[:, [tracked.index[j]]])
+        return float(m.frequencies_hz[k])
 
     share = None
     if measured_hz is not None:
@@ -279,6 +362,7 @@ def clutch_sweep(
         first,
         second,
         network.name,
+        tracked.candidates,
     )
 
 
