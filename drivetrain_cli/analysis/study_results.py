@@ -18,6 +18,44 @@ serializable(ModeSpread)
 serializable(CheckRate)
 
 
+@serializable
+@dataclass(frozen=True)
+class StageShift:
+    """A swept field of one stage of a staged spring, at grid points where the spring's
+    operating torque falls in another stage: there the linear model's tangent is that stage's
+    stiffness, and the swept value changes nothing.
+
+    path : the swept field. coupling : the staged spring. swept : the stage the field belongs
+    to. torque : its operating mean torque [N·m]. stages : the stage holding that torque at each
+    grid point (C order of the grid).
+    """
+
+    path: str
+    coupling: str
+    swept: str
+    torque: float
+    stages: tuple[str, ...]
+
+    def text(self, values: tuple[np.ndarray, ...], paths: tuple[str, ...]) -> str:
+        """One line naming the points (value ranges along a 1-D sweep, a count on a grid)."""
+        off = np.array([s != self.swept for s in self.stages])
+        others = sorted({s for s in self.stages if s != self.swept})
+        where = f"{int(off.sum())} of {off.size} grid points"
+        if len(values) == 1:
+            v = values[0]
+            runs = np.split(
+                np.flatnonzero(off), np.flatnonzero(np.diff(np.flatnonzero(off)) > 1) + 1
+            )
+            where = f"{paths[0]} = " + ", ".join(
+                f"{v[r[0]]:g}" if r.size == 1 else f"{v[r[0]]:g}-{v[r[-1]]:g}" for r in runs
+            )
+        return (
+            f"{self.coupling}: at {where} the operating torque {self.torque:g} N·m falls in stage "
+            f"{'/'.join(others)}, not in the swept stage {self.swept}: the linear model takes "
+            f"that stage's tangent there and the swept value changes nothing"
+        )
+
+
 @dataclass(frozen=True, repr=False, eq=False)
 class ParameterSweep(Results):
     """Natural frequencies over a 1-D or 2-D grid of config fields.
@@ -28,6 +66,13 @@ class ParameterSweep(Results):
     effects : field → how it enters M, K ('spring', 'inertia', 'affine'); notes : one line per
     field saying so. rebuilt : points solved from a rebuilt model. firing : firing order [per
     rev], or None without an engine. log : geometric spacing.
+    clutch_at : (*shape,) the column that is the clutch mode at each point, by its strain-energy
+    share as ``modes`` picks it (:func:`~.clutch.pick_mode`), −1 where no mode is; None where
+    the points were not described one by one (then ``clutch`` is the first point's).
+    clutch_share : (*shape,) that mode's share [-] of strain energy in the clutch.
+    ambiguous : (*shape,) more than one mode holds more than 30 % in the clutch there.
+    point_labels : per point (C order), each column's description there.
+    stage_shifts : the swept stage fields whose staged spring operates in another stage.
     """
 
     kind = "sweep"
@@ -44,6 +89,51 @@ class ParameterSweep(Results):
     notes: tuple[str, ...]
     firing: float | None
     log: bool
+    clutch_at: np.ndarray | None = None
+    clutch_share: np.ndarray | None = None
+    ambiguous: np.ndarray | None = None
+    point_labels: tuple[tuple[str, ...], ...] = ()
+    stage_shifts: tuple[StageShift, ...] = ()
+
+    def _clutch_tag(self, k: int) -> str:
+        """' (clutch)' where column k is the clutch mode at every point, the points otherwise."""
+        if self.clutch_at is None:
+            return " (clutch)" if k == self.clutch else ""
+        at = (self.clutch_at == k).ravel()
+        if not at.any():
+            return ""
+        if at.all():
+            return " (clutch)"
+        if len(self.values) == 1:
+            v = self.values[0]
+            idx = np.flatnonzero(at)
+            runs = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+            spans = ", ".join(
+                f"{v[r[0]]:g}" if r.size == 1 else f"{v[r[0]]:g}-{v[r[-1]]:g}" for r in runs
+            )
+            return f" (clutch at {spans})"
+        return f" (clutch at {int(at.sum())} of {at.size} points)"
+
+    @property
+    def summary(self) -> tuple[str, ...]:
+        """Lines that say where the clutch pick is ambiguous or missing, and the stage shifts."""
+        lines = [s.text(self.values, self.paths) for s in self.stage_shifts]
+        if self.ambiguous is not None and self.ambiguous.any():
+            where = f"{int(self.ambiguous.sum())} of {self.ambiguous.size} points"
+            if len(self.values) == 1:
+                picked = self.values[0][self.ambiguous]
+                where = f"{self.paths[0]} = " + ", ".join(f"{v:g}" for v in picked)
+            lines.append(
+                f"clutch mode ambiguous at {where}: more than one mode holds over 30 % of its "
+                "strain energy in the clutch (each point's pick holds the most)"
+            )
+        if (
+            self.clutch_at is not None
+            and (self.clutch_at < 0).any()
+            and (self.clutch_at >= 0).any()
+        ):
+            lines.append(f"no mode is the clutch's at {int((self.clutch_at < 0).sum())} points")
+        return tuple(lines)
 
     @property
     def title(self) -> str:
@@ -60,9 +150,7 @@ class ParameterSweep(Results):
     def table(self) -> ResultTable:
         flat = self.frequencies_hz.reshape(-1, self.frequencies_hz.shape[-1])
         view: dict[str, Any] = {
-            "mode": [
-                f"{k + 1}{' (clutch)' if k == self.clutch else ''}" for k in range(len(self.labels))
-            ],
+            "mode": [f"{k + 1}{self._clutch_tag(k)}" for k in range(len(self.labels))],
             "description": list(self.labels),
             "at first point [Hz]": flat[0],
             "at last point [Hz]": flat[-1],
@@ -83,6 +171,9 @@ class ParameterSweep(Results):
                 "description": label,
                 "frequency_hz": self.frequencies_hz[..., k],
             }
+            if self.point_labels:
+                at = np.array([row[k] for row in self.point_labels], dtype=object)
+                entry["description_at"] = at.reshape(self.frequencies_hz.shape[:-1]).tolist()
             if self.firing is not None:
                 entry["firing_order_rpm"] = 60.0 * self.frequencies_hz[..., k] / self.firing
             modes.append(entry)
@@ -92,6 +183,20 @@ class ParameterSweep(Results):
             ],
             "modes": modes,
             "clutch_mode": self.clutch,
+            "clutch_mode_at": None if self.clutch_at is None else self.clutch_at,
+            "clutch_share_at": self.clutch_share,
+            "clutch_ambiguous_at": self.ambiguous,
+            "stage_shifts": [
+                {
+                    "path": s.path,
+                    "coupling": s.coupling,
+                    "swept_stage": s.swept,
+                    "operating_torque": s.torque,
+                    "stage_at": list(s.stages),
+                    "note": s.text(self.values, self.paths),
+                }
+                for s in self.stage_shifts
+            ],
             "tracked": self.tracked,
             "rebuilt": list(self.rebuilt),
             "effects": dict(self.effects),

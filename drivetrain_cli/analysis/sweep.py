@@ -43,6 +43,8 @@ from .modal import ModalResult, solve_modes
 from .own_figure import new_figure_only
 from .results import Results, ResultTable, serializable
 
+serializable(Candidate)
+
 
 @serializable
 @dataclass(frozen=True)

@@ -23,10 +23,13 @@ from .solver import solver
 if TYPE_CHECKING:
     from ..analysis import ModalResult
     from ..analysis.batched import Builder
-    from ..analysis.study_results import ParameterSweep
+    from ..analysis.study_results import ParameterSweep, StageShift
     from ..model import System
 
 MAX_VARIANTS = 10_000_000  # grid points of one sweep
+#: grid points whose modes are described one by one from their own strain energy (a modal
+#: solution each); a larger grid takes its descriptions and clutch mode from its first point
+LABEL_POINTS = 400
 
 
 @dataclasses.dataclass(frozen=True)
@@ -88,6 +91,90 @@ def mode_labels(modal: ModalResult) -> tuple[list[str], int | None]:
     return labels, clutch
 
 
+@dataclasses.dataclass(frozen=True)
+class PointModes:
+    """Each grid point's modes described from its own strain energy, in the tracked columns.
+
+    labels : per point, each column's description. clutch : (N,) the clutch mode's column
+    (:func:`~drivetrain_cli.analysis.clutch.pick_mode`), −1 where none is. share : (N,) its
+    share [-] of strain energy in the clutch. ambiguous : (N,) more than one candidate.
+    """
+
+    labels: tuple[tuple[str, ...], ...]
+    clutch: np.ndarray
+    share: np.ndarray
+    ambiguous: np.ndarray
+
+
+def point_modes(
+    build: Builder, paths: list[str], values: np.ndarray, freqs: np.ndarray
+) -> PointModes:
+    """:class:`PointModes` of the points ``values`` (N, P), one modal solution each; ``freqs``
+    (N, m) their tracked elastic frequencies [Hz]. Column j at a point is the mode of that
+    point's ascending order that its rank among the point's tracked frequencies gives."""
+    from ..analysis import solve_modes
+    from ..analysis.clutch import pick_mode, selector_shares
+
+    labels, clutch, share, ambiguous = [], [], [], []
+    for row, f in zip(values, freqs, strict=True):
+        modal = solve_modes(build(dict(zip(paths, (float(v) for v in row), strict=True))))
+        r = modal.n_rigid
+        column = np.empty(f.size, dtype=int)
+        column[np.argsort(f, kind="stable")] = np.arange(f.size)  # tracked column -> rank
+        text = modal.descriptions[r:]
+        labels.append(tuple(text[column[j]] for j in range(f.size)))
+        k, found = pick_mode(modal)
+        rank_to_column = np.argsort(f, kind="stable")
+        clutch.append(-1 if k is None else int(rank_to_column[k - r]))
+        share.append(0.0 if k is None else float(selector_shares(modal, "clutch")[k]))
+        ambiguous.append(len(found) > 1)
+    return PointModes(
+        tuple(labels), np.array(clutch), np.array(share), np.array(ambiguous, dtype=bool)
+    )
+
+
+def column_labels(labels: tuple[tuple[str, ...], ...]) -> list[str]:
+    """Each column's description: one where it holds at every point, else the first and the
+    last of the descriptions in the order they appear ('a → b', 'a → … → z'; every point's is
+    in the JSON)."""
+    out = []
+    for j in range(len(labels[0])):
+        seen = list(dict.fromkeys(row[j] for row in labels))
+        out.append(" → ".join(seen if len(seen) < 3 else [seen[0], "…", seen[-1]]))
+    return out
+
+
+def stage_shifts(
+    loaded: LoadedConfig, axes: list[Axis], grid: np.ndarray
+) -> tuple[StageShift, ...]:
+    """The swept fields of one stage of a staged network coupling
+    (``network.couplings.<c>.stages.<s>.<field>``) whose operating torque falls in another stage
+    at some of the grid points ``grid`` (N, P), C order (:meth:`ClutchCurve.operating_angle`)."""
+    from ..analysis.study_results import StageShift
+    from ..config.paths import field_keys
+
+    keys = field_keys(loaded.config)
+    out = []
+    for a in axes:
+        k = keys[a.path]
+        if not (len(k) == 6 and k[:2] == ("network", "couplings") and k[3] == "stages"):
+            continue
+        spec = loaded.config.network.couplings[k[2]]  # type: ignore[union-attr]
+        if getattr(spec, "type", None) != "staged":
+            continue
+        stages = []
+        for row in grid:
+            config = with_values(loaded.config, dict(zip((b.path for b in axes), row, strict=True)))
+            c = config.network.couplings[k[2]]  # type: ignore[union-attr]
+            curve = c.curve
+            stages.append(curve.labels[int(curve.stage(curve.operating_angle(c.operating_torque)))])
+        swept = spec.curve.labels[int(k[4])]
+        if any(s != swept for s in stages):
+            name = spec.name or f"network.couplings.{k[2]}"
+            out.append(StageShift(a.path, name, swept, float(spec.operating_torque), tuple(stages)))
+    return tuple(out)
+
+
 def parameter_sweep(
     loaded: LoadedConfig,
     sets: list[str],
@@ -133,9 +220,23 @@ def parameter_sweep(
     r = result.n_rigid
     freqs = result.frequencies_hz[order][:, r:].reshape(*shape, -1)
     labels, clutch = mode_labels(first)
+    points = None
+    if values.shape[0] <= LABEL_POINTS:
+        flat = result.frequencies_hz[:, r:]
+        points = point_modes(build, [a.path for a in axes], values, flat)
+        points = PointModes(
+            tuple(points.labels[i] for i in order),
+            points.clutch[order].reshape(shape),
+            points.share[order].reshape(shape),
+            points.ambiguous[order].reshape(shape),
+        )
+        labels = column_labels(points.labels)
+        found = points.clutch[points.clutch >= 0]
+        clutch = int(np.bincount(found).argmax()) if found.size else None
     if not track:
         labels = [f"mode {k + 1} (by order)" for k in range(len(labels))]
-        clutch = None
+        clutch, points = None, None
+    grid_c = values[order]  # the points in C order of the grid
     engine = loaded.config.engine
     firing = None
     if engine is not None:
@@ -147,7 +248,7 @@ def parameter_sweep(
         + (p.note or {"spring": "k·d·dᵀ", "inertia": "through T", "affine": "affine"}[p.how])
         for p in params
     )
-    return ParameterSweep(
+    sweep = ParameterSweep(
         base.name,
         tuple(a.path for a in axes),
         tuple(a.values for a in axes),
@@ -160,4 +261,10 @@ def parameter_sweep(
         notes,
         firing,
         log,
+        None if points is None else points.clutch,
+        None if points is None else points.share,
+        None if points is None else points.ambiguous,
+        () if points is None else points.labels,
+        stage_shifts(loaded, axes, grid_c),
     )
+    return dataclasses.replace(sweep, notes=sweep.notes + sweep.summary)
