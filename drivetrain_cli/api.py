@@ -345,7 +345,8 @@ class Driveline(StudiesMixin):
             n_modes = None  # every mode: the cached full solution
         key = (self._settings, n_modes)
         if key not in self._cache.modes:
-            self._cache.modes[key] = solve_modes(system, n_modes)
+            # the damped-modes view takes the FRF's damping (issue 18, item 7)
+            self._cache.modes[key] = replace(solve_modes(system, n_modes), damping=self.damping)
         modal = self._cache.modes[key]
         if refer_to is not None:
             system.index(refer_to)

@@ -15,8 +15,10 @@ import numpy as np
 
 from ..errors import ModelError
 from .modal import ModalResult
+from .results import serializable
 
 
+@serializable
 @dataclass(frozen=True)
 class ModalDamping:
     """Modal damping ratios ζ [-]: one value for every elastic mode, or one per elastic mode.
@@ -41,6 +43,7 @@ class ModalDamping:
             ) from None
 
 
+@serializable
 @dataclass(frozen=True)
 class RayleighDamping:
     """C = α·M + β·K; alpha [1/s], beta [s]."""
@@ -50,6 +53,15 @@ class RayleighDamping:
 
 
 Damping = ModalDamping | RayleighDamping
+
+
+def damping_label(damping: Damping) -> str:
+    """Short text of a damping model: '3 % modal damping', 'Rayleigh damping α = …, β = …'."""
+    if isinstance(damping, RayleighDamping):
+        return f"Rayleigh damping α = {damping.alpha:g} 1/s, β = {damping.beta:g} s"
+    if len(damping.ratios) == 1:
+        return f"{100.0 * damping.ratios[0]:g} % modal damping"
+    return "modal damping ratios per mode"
 
 
 def damping_ratios(modal: ModalResult, damping: Damping) -> np.ndarray:

@@ -47,6 +47,8 @@ class ModalResult(Results):
     n_rigid : number of rigid-body modes (one per connected part).
     refer_to : the DOF whose shaft the shapes of the table, CSV and JSON are referred to
     (None: as they are); the figure refers them to the engine's shaft unless this is set.
+    damping : the damping model (:mod:`.damping`) the forced response adds to the couplings'
+    dampers; the damped-modes table includes it, so that its C is the FRF's (None: none).
 
     Rule for results objects: what takes no argument is an attribute or a property (computed
     once on first use where it costs work: :attr:`characters`, :attr:`descriptions`,
@@ -61,6 +63,7 @@ class ModalResult(Results):
     shapes: np.ndarray
     n_rigid: int
     refer_to: str | None = None
+    damping: Any = None
 
     @property
     def frequencies_hz(self) -> np.ndarray:
@@ -183,12 +186,15 @@ class ModalResult(Results):
         from .complex_modes import damped_modes
 
         full = self.system.has_dampers and len(self.omega) == self.system.size
-        return damped_modes(self).columns() if full else {}
+        return damped_modes(self, self.damping).columns() if full else {}
 
     def table(self) -> ResultTable:
         more = ()
         if self.damped:
-            title = f"{self.system.name}: damped modes (dampers on couplings)"
+            from .damping import damping_label
+
+            extra = "" if self.damping is None else f" + {damping_label(self.damping)}"
+            title = f"{self.system.name}: damped modes (dampers on couplings{extra})"
             more = (ResultTable(title, self.damped),)
         return ResultTable(self.title, self.columns(), more=more)
 

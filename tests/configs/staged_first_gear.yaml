@@ -1,7 +1,8 @@
 # A front-wheel-drive car as a general network in 1st gear with a 4-stage clutch damper whose
 # stop stage (2e5 N*m/rad) is stiffer than the crankshaft's torsion spring: the softening clutch
 # mode crosses the crankshaft mode. Plausible magnitudes, not the data of one vehicle; used by
-# tests/test_clutch_mode_selection.py (issue 18, items 2 and 3).
+# tests/test_clutch_mode_selection.py and tests/test_damped_modes_config.py (issue 18, items 2,
+# 3 and 7).
 #
 # Gearbox: input shaft -> 1st (14 mm pinion, 50 mm loose wheel) and 2nd (22 mm, 44 mm) on the
 # output shaft; the 1st synchro welds its wheel to the output shaft. Final drive 16/64 mm.
@@ -32,6 +33,7 @@ network:
         - {label: drive, stiffness: 11000 N*m/rad, end_angle: 18 deg}
         - {label: stop, stiffness: 2.0e5 N*m/rad}
       operating_torque: 1500 N*m
+      damping: 0.8 N*m*s/rad           # the damper's viscous part: a damper on a coupling
       group: clutch spring
     - {type: shaft, name: input shaft, between: [h, gi], stiffness: 1.0e4 N*m/rad}
     - {type: mesh, name: 1st gear, between: [gi, w1], radii: [14 mm, 50 mm], stiffness: 2.5e8 N/m, group: "mesh: 1st"}
