@@ -178,3 +178,17 @@ def test_no_stage_note_where_the_torque_stays_in_the_swept_stage() -> None:
     )
     assert result.stage_shifts == ()
     assert result.clutch_at.tolist() == [3] * 5
+
+
+def test_no_matching_share_where_the_clutch_mode_jumps_past_the_measurement(network) -> None:
+    """Between 92.5 % and 95 % in stage drive the clutch's energy moves from the ~500 Hz to the
+    ~225 Hz branch: no share puts the clutch mode at 400 Hz, though the ends bracket it. At
+    250 Hz (on the lower branch, 95-100 %) the root is a true one."""
+    assert (
+        clutch_sweep(network, DRIVE, STOP, [0.5], measured_hz=400.0, reduced=False).matching_share
+        is None
+    )
+    found = clutch_sweep(network, DRIVE, STOP, [0.5], measured_hz=200.0, reduced=False)
+    assert found.matching_share is not None and 0.95 < found.matching_share < 1.0
+    check = clutch_sweep(network, DRIVE, STOP, [found.matching_share], reduced=False)
+    assert check.rows[-1].clutch_hz == pytest.approx(200.0, abs=1e-6)

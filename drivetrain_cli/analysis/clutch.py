@@ -276,9 +276,9 @@ def clutch_frequencies(
 ) -> np.ndarray:
     """Clutch-mode natural frequency [Hz] of the model built with each clutch ``stiffness``.
 
-    The models are solved from the stiffest clutch down and the clutch mode is tracked through
-    them by MAC (:func:`track_selected_mode`), so a softening clutch keeps its mode where that mode
-    trades places with another.
+    The models are solved from the stiffest clutch down and the clutch mode is picked at each
+    stiffness by its strain-energy share (:func:`track_selected_mode`), MAC bridging only a
+    stiffness where no mode is the clutch's.
     """
     k = np.asarray(stiffness, dtype=float)
     steps = np.unique(k)[::-1]

@@ -7,12 +7,12 @@ modelled by one effective stiffness: if it spends the share x of the time in the
 
 (the paper's reading: "the third stage can operate for x % of the time, and the fourth stage
 operates for (100 − x) %"). For each stage alone and each share, the model is rebuilt with the
-clutch at k_eff and solved. The clutch mode is the mode of kind ``clutch`` (the largest share of
-its strain energy sits in the clutch's spring group) where it is unique, and is followed from
-there across the shares by MAC, so that the curve stays on one mode where two modes veer. The
-share that
-reproduces a measured clutch-mode frequency is the root of f_clutch(x) − f_measured on [0, 1]
-(Brent's method, scipy.optimize.brentq).
+clutch at k_eff and solved. At each share the clutch mode is picked by its strain energy as
+``modes`` picks it (:func:`~.clutch.pick_mode`: the mode of kind ``clutch`` of largest share in
+the clutch's springs); MAC between neighbouring shares only marks where the pick veers to another
+branch and bridges a share where no mode is the clutch's. The share that reproduces a measured
+clutch-mode frequency is the root of f_clutch(x) − f_measured on [0, 1] (Brent's method,
+scipy.optimize.brentq).
 
 Alternative readings of "time share" (compliance, frequency or period averages) are computed by
 :func:`share_readings` for the paper's discrepancy analysis.
@@ -369,7 +369,9 @@ def clutch_sweep(
 
 
 def matching_share(clutch_hz: Callable[[float], float], measured_hz: float) -> float | None:
-    """Root x in [0, 1] of clutch_hz(x) = measured_hz (scipy.optimize.brentq), None if none."""
+    """Root x in [0, 1] of clutch_hz(x) = measured_hz (scipy.optimize.brentq), None if none:
+    also where the sign changes only by a jump of the clutch mode to another branch (Brent's
+    method then ends on the jump, where the residual stays large)."""
     from scipy.optimize import brentq
 
     low, high = clutch_hz(0.0) - measured_hz, clutch_hz(1.0) - measured_hz
@@ -379,7 +381,8 @@ def matching_share(clutch_hz: Callable[[float], float], measured_hz: float) -> f
         return 1.0
     if np.sign(low) == np.sign(high):
         return None
-    return float(brentq(lambda x: clutch_hz(x) - measured_hz, 0.0, 1.0, xtol=1e-12, rtol=1e-12))
+    x = float(brentq(lambda x: clutch_hz(x) - measured_hz, 0.0, 1.0, xtol=1e-12, rtol=1e-12))
+    return x if abs(clutch_hz(x) - measured_hz) <= 1e-6 * abs(measured_hz) else None
 
 
 @dataclass(frozen=True)
@@ -442,8 +445,9 @@ def stiffness_for(
     ``target_hz``.
 
     The mode is the one of the group's kind (``clutch``, ``flywheel``; analysis.describe), else
-    the one the group leads (:meth:`ModalResult.select`), tracked by MAC down ``steps``
-    geometric steps from ``high`` to ``low`` (:func:`~.clutch.track_selected_mode`); the root
+    the one the group leads (:meth:`ModalResult.select`), picked by its strain-energy share at
+    each of ``steps`` geometric steps from ``high`` to ``low``
+    (:func:`~.clutch.track_selected_mode`, MAC only where no mode is the group's); the root
     between the two steps that bracket it is refined by scipy.optimize.brentq.
     """
     from scipy.optimize import brentq
@@ -480,6 +484,17 @@ def stiffness_for(
 
     def residual(k: float) -> float:
         m = _modes(solve, varied(k))
-        return float(m.frequencies_hz[nearest_mode(m, reference)]) - target_hz
+        pick = pick_mode(m, selector)[0]
+        return (
+            float(m.frequencies_hz[nearest_mode(m, reference) if pick is None else pick])
+            - target_hz
+        )
 
-    return float(brentq(residual, ks[i + 1], ks[i], xtol=1e-10, rtol=1e-12))
+    k = float(brentq(residual, ks[i + 1], ks[i], xtol=1e-10, rtol=1e-12))
+    if abs(residual(k)) > 1e-6 * abs(target_hz):  # the sign changed by a jump of branch
+        raise ModelError(
+            f"the {selector} mode jumps past {target_hz:g} Hz between branches near {k:.6g} "
+            f"N·m/rad ({residual(k) + target_hz:.4g} Hz there): no stiffness in "
+            f"[{low:g}, {high:g}] N·m/rad puts it exactly there"
+        )
+    return k
