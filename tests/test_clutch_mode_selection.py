@@ -192,3 +192,22 @@ def test_no_matching_share_where_the_clutch_mode_jumps_past_the_measurement(netw
     assert found.matching_share is not None and 0.95 < found.matching_share < 1.0
     check = clutch_sweep(network, DRIVE, STOP, [found.matching_share], reduced=False)
     assert check.rows[-1].clutch_hz == pytest.approx(200.0, abs=1e-6)
+
+
+def test_sweep_is_invariant_to_order_and_names(tmp_path: Path, drive_sweep) -> None:
+    other = parameter_sweep(load(permuted_and_renamed(tmp_path)), [SWEEP])
+    np.testing.assert_allclose(other.frequencies_hz, drive_sweep.frequencies_hz, rtol=1e-9)
+    assert other.clutch_at.tolist() == drive_sweep.clutch_at.tolist()
+    assert other.stage_shifts == drive_sweep.stage_shifts
+    assert other.labels == drive_sweep.labels
+
+
+def test_a_grid_too_large_to_describe_point_by_point_says_so(monkeypatch) -> None:
+    import drivetrain_cli.studies.sweep as study
+
+    monkeypatch.setattr(study, "LABEL_POINTS", 4)
+    result = parameter_sweep(
+        load(CONFIG), ["network.couplings.clutch.stages.drive.stiffness=6000:20000:5"]
+    )
+    assert result.clutch_at is None and result.point_labels == ()
+    assert any("the first point's: the grid has more than 4 points" in n for n in result.notes)

@@ -29,7 +29,7 @@ if TYPE_CHECKING:
 MAX_VARIANTS = 10_000_000  # grid points of one sweep
 #: grid points whose modes are described one by one from their own strain energy (a modal
 #: solution each); a larger grid takes its descriptions and clutch mode from its first point
-LABEL_POINTS = 400
+LABEL_POINTS = 200
 
 
 @dataclasses.dataclass(frozen=True)
@@ -149,26 +149,44 @@ def stage_shifts(
 ) -> tuple[StageShift, ...]:
     """The swept fields of one stage of a staged network coupling
     (``network.couplings.<c>.stages.<s>.<field>``) whose operating torque falls in another stage
-    at some of the grid points ``grid`` (N, P), C order (:meth:`ClutchCurve.operating_angle`)."""
+    at some of the grid points ``grid`` (N, P), C order (:meth:`ClutchCurve.operating_angle`).
+    The curve of each point has the swept stage stiffnesses, end angles and operating torque of
+    that coupling set to the point's values (SI), one curve per distinct combination."""
     from ..analysis.study_results import StageShift
     from ..config.paths import field_keys
+    from ..model.clutch import ClutchCurve
 
     keys = field_keys(loaded.config)
+    couplings = loaded.config.network.couplings if loaded.config.network else []
     out = []
     for a in axes:
         k = keys[a.path]
         if not (len(k) == 6 and k[:2] == ("network", "couplings") and k[3] == "stages"):
             continue
-        spec = loaded.config.network.couplings[k[2]]  # type: ignore[union-attr]
+        spec = couplings[k[2]]
         if getattr(spec, "type", None) != "staged":
             continue
+        curve0 = spec.curve
+        mine = [j for j, b in enumerate(axes) if keys[b.path][:3] == k[:3]]
+        known: dict[tuple[float, ...], str] = {}
         stages = []
         for row in grid:
-            config = with_values(loaded.config, dict(zip((b.path for b in axes), row, strict=True)))
-            c = config.network.couplings[k[2]]  # type: ignore[union-attr]
-            curve = c.curve
-            stages.append(curve.labels[int(curve.stage(curve.operating_angle(c.operating_torque)))])
-        swept = spec.curve.labels[int(k[4])]
+            combo = tuple(float(row[j]) for j in mine)
+            if combo not in known:
+                stiff, ends = curve0.stiffness.copy(), curve0.transitions.copy()
+                torque = float(spec.operating_torque)
+                for j, v in zip(mine, combo, strict=True):
+                    kb = keys[axes[j].path]
+                    if kb[3:4] == ("stages",) and kb[5] == "stiffness":
+                        stiff[int(kb[4])] = v
+                    elif kb[3:4] == ("stages",) and kb[5] == "end_angle":
+                        ends[int(kb[4])] = v
+                    elif kb[3] == "operating_torque":
+                        torque = v
+                curve = ClutchCurve(stiff, ends, curve0.labels, curve0.preload)
+                known[combo] = curve.labels[int(curve.stage(curve.operating_angle(torque)))]
+            stages.append(known[combo])
+        swept = curve0.labels[int(k[4])]
         if any(s != swept for s in stages):
             name = spec.name or f"network.couplings.{k[2]}"
             out.append(StageShift(a.path, name, swept, float(spec.operating_torque), tuple(stages)))
@@ -248,6 +266,11 @@ def parameter_sweep(
         + (p.note or {"spring": "k·d·dᵀ", "inertia": "through T", "affine": "affine"}[p.how])
         for p in params
     )
+    if points is None and track:
+        notes += (
+            "descriptions and the clutch mode are the first point's: the grid has more than "
+            f"{LABEL_POINTS} points",
+        )
     sweep = ParameterSweep(
         base.name,
         tuple(a.path for a in axes),
