@@ -16,7 +16,7 @@ This module does no I/O beyond reading the config; it never imports the CLI.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -25,29 +25,25 @@ import numpy as np
 from .api_studies import StudiesMixin
 from .config import LoadedConfig, loaded_from_data
 from .config import load as load_config
-from .config.loader import locate_model_error
 from .config.schema import FrfSpec
-from .errors import ConfigError, ModelError
-from .model import Network, System, assemble
+from .errors import ConfigError
+from .model import Network, System
+from .studies.variant import (
+    Variant,
+    Variants,
+    assemble_at,
+    config_damping,
+    gear,
+    kept_responses,
+    modal_damping,
+    solve_network,
+    system_frf,
+)
 
 if TYPE_CHECKING:
     from .analysis import Damping, FrequencyResponse, ModalResult
     from .analysis.compare import DmfComparison, ReductionComparison
     from .analysis.reduction import Reduction
-
-
-@dataclass(frozen=True)
-class Variant:
-    """One model variant of a driveline.
-
-    engaged : the engaged gear ('1'.., 'R', 'N'), None for the config's own. dmf : the config's
-    dual-mass flywheel replaces the flywheel. reduced : the default reduction (paper Eqs 20-28)
-    to the DOFs the roles name.
-    """
-
-    engaged: str | None = None
-    dmf: bool = False
-    reduced: bool = False
 
 
 class _Keep:
@@ -60,124 +56,6 @@ class _Keep:
 KEEP: Any = _Keep()
 
 
-def _gear(engaged: object) -> str | None:
-    """``engaged`` as the config writes it: 2 and '2' are one gear; None is the config's."""
-    if isinstance(engaged, bool) or not isinstance(engaged, str | int | None):
-        raise ConfigError(f"engaged must be a gear number, 'R' or 'N', got {engaged!r}")
-    return None if engaged is None else str(engaged)
-
-
-class _Cache:
-    """Networks, systems, modes and reductions of the variants of one driveline."""
-
-    def __init__(self) -> None:
-        self.networks: dict[tuple[str | None, bool], Network] = {}
-        self.systems: dict[Variant, System] = {}
-        self.modes: dict[tuple[Variant, int | None], ModalResult] = {}
-        self.reductions: dict[tuple, Reduction] = {}
-
-
-def config_damping(loaded: LoadedConfig) -> Damping:
-    """The damping model of the config's ``damping:`` section (paper Eq 29: 5 % modal)."""
-    from .analysis import ModalDamping, RayleighDamping
-
-    spec = loaded.config.damping
-    if spec.rayleigh is not None:
-        return RayleighDamping(spec.rayleigh.alpha, spec.rayleigh.beta)
-    if isinstance(spec.modal, list):
-        return ModalDamping(tuple(spec.modal))
-    return ModalDamping((spec.modal if spec.modal is not None else 0.0,))
-
-
-def modal_damping(zeta: float | Damping) -> Damping:
-    """A damping model from one modal ratio ζ [-] in [0, 1), or the model given."""
-    from .analysis import ModalDamping
-
-    if not isinstance(zeta, int | float):
-        return zeta
-    if not 0.0 <= zeta < 1.0:
-        raise ModelError(f"damping must be a modal damping ratio in [0, 1), got {zeta:g}")
-    return ModalDamping((float(zeta),))
-
-
-def assemble_at(loaded: LoadedConfig | None, network: Network) -> System:
-    """:func:`~drivetrain_cli.model.assemble`, a model error pointing at the config's field."""
-    try:
-        return assemble(network)
-    except ModelError as exc:
-        if loaded is None:
-            raise
-        raise locate_model_error(loaded, exc) from None
-
-
-def reduction_error(loaded: LoadedConfig | None, network: Network, exc: ModelError) -> Exception:
-    """Why the default reduction of ``network`` (the DOFs its roles name) cannot be made."""
-    from .analysis.reduction import KEEP_ROLES, default_keep
-
-    keep = default_keep(network)
-    named = ", ".join(keep) or "none"
-    why = "at least two are needed" if len(keep) < 2 else f"reducing to them fails ({exc})"
-    message = (
-        f"--reduced keeps the DOFs named by the roles ({', '.join(KEEP_ROLES)}); this "
-        f"model's roles name {named}, and {why}. --reduced has no --keep or --method: "
-        "name the DOFs to keep in the roles, or use `drivetrain reduce --keep A --keep B "
-        "--method guyan` (Driveline.reduce(keep=..., method=...))"
-    )
-    if loaded is None:
-        return ModelError(message)
-    field = "network.roles" if loaded.config.network is not None else None
-    return loaded.locate(ConfigError(message, field=field))
-
-
-def solve_network(loaded: LoadedConfig | None, network: Network, reduced: bool) -> System:
-    """Network → System: its assembly, or for ``reduced`` its default reduction (paper
-    Eqs 20-28); errors point at the config's fields."""
-    from .analysis.reduction import reduce_network
-
-    system = assemble_at(loaded, network)
-    if not reduced:
-        return system
-    try:
-        return reduce_network(network).reduced
-    except ModelError as exc:
-        raise reduction_error(loaded, network, exc) from None
-
-
-def system_frf(
-    system: System,
-    modal: ModalResult,
-    spec: FrfSpec,
-    damping: Damping,
-    grid: np.ndarray,
-    excite: str | None = None,
-    responses: Sequence[str] | None = None,
-    resonances: bool = False,
-) -> FrequencyResponse:
-    """The FRF the ``frf:`` section ``spec`` asks for, names given here overriding it
-    (:meth:`Driveline.frf`); ``modal`` holds every mode of ``system``."""
-    from .analysis import frequency_response
-
-    default = spec.excite or system.roles.get("engine") or system.dofs[0]
-    # the config's names were written for the base driveline: they follow a variant (the
-    # flywheel f is fa with a DMF); names given here are taken as they are
-    exc = system.resolve(default) if excite is None else excite
-    names = list(responses or ()) or [system.resolve(r) for r in spec.responses or system.dofs]
-    for r in [exc, *names]:
-        system.index(r)
-    if resonances:
-        f_n = modal.frequencies_hz[modal.n_rigid :]
-        grid = np.union1d(grid, f_n[(f_n > grid[0]) & (f_n < grid[-1])])
-    return frequency_response(modal, grid, exc, damping, responses=names)
-
-
-def kept_responses(spec: FrfSpec, reduced: System) -> list[str]:
-    """The ``frf:`` responses a reduced model keeps (names resolved through the variant), else
-    its first three DOFs: the mobilities the reduction figure draws."""
-    kept = reduced.dofs
-    wanted = [reduced.resolve(r) for r in spec.responses or kept[:3]]
-    return [r for r in wanted if r in kept] or list(kept[:3])
-
-
 class Driveline(StudiesMixin):
     """A driveline and one of its variants, with the analyses the CLI runs.
 
@@ -188,19 +66,14 @@ class Driveline(StudiesMixin):
     def __init__(
         self,
         loaded: LoadedConfig | None = None,
-        settings: Variant = Variant(),
+        settings: Variant | None = None,
         *,
         network: Network | None = None,
         damping: float | Damping = 0.05,
-        _cache: _Cache | None = None,
+        _variants: Variants | None = None,
     ) -> None:
-        if (loaded is None) == (network is None):
-            raise ModelError("a Driveline needs exactly one of a loaded config and a network")
-        self._loaded = loaded
-        self._base_network = network
-        self._damping = None if loaded is not None else modal_damping(damping)
-        self._settings = settings
-        self._cache = _cache or _Cache()
+        self._variants = _variants or Variants(loaded, network=network, damping=damping)
+        self._settings = settings if settings is not None else Variant()
 
     # --- construction ------------------------------------------------------------------------
 
@@ -232,12 +105,11 @@ class Driveline(StudiesMixin):
         """
         s = self._settings
         settings = Variant(
-            s.engaged if engaged is KEEP else _gear(engaged),
+            s.engaged if engaged is KEEP else gear(engaged),
             s.dmf if dmf is KEEP else bool(dmf),
             s.reduced if reduced is KEEP else bool(reduced),
         )
-        other = Driveline(self._loaded, settings, network=self._base_network, _cache=self._cache)
-        other._damping = self._damping
+        other = Driveline(settings=settings, _variants=self._variants)
         other.network  # noqa: B018 -- a gear or DMF the config lacks fails here, not later
         return other
 
@@ -246,17 +118,17 @@ class Driveline(StudiesMixin):
     @property
     def name(self) -> str:
         """The config's (or the network's) name."""
-        return self._loaded.name if self._loaded is not None else self._base_network.name  # type: ignore[union-attr]
+        return self._variants.name
 
     @property
     def loaded(self) -> LoadedConfig | None:
         """The validated config with its file and lines; None for a network built in code."""
-        return self._loaded
+        return self._variants.loaded
 
     @property
     def config(self) -> Any:
         """The validated config (:class:`~drivetrain_cli.config.DrivetrainConfig`), or None."""
-        return None if self._loaded is None else self._loaded.config
+        return self._variants.config
 
     @property
     def settings(self) -> Variant:
@@ -264,91 +136,46 @@ class Driveline(StudiesMixin):
         return self._settings
 
     @property
+    def variants(self) -> Variants:
+        """The variant layer this driveline and its variants share (one cache)."""
+        return self._variants
+
+    @property
     def network(self) -> Network:
         """The variant's network (before any reduction)."""
-        key = (self._settings.engaged, self._settings.dmf)
-        cache = self._cache.networks
-        if key not in cache:
-            if self._loaded is not None:
-                cache[key] = self._loaded.network(dmf=key[1], engaged=key[0])
-            elif key != (None, False):
-                raise ModelError(
-                    f"{self.name}: a network built in code has no gear to engage nor DMF to "
-                    "fit; build the variant's network and use Driveline.from_network"
-                )
-            else:
-                cache[key] = self._base_network  # type: ignore[assignment]
-        return cache[key]
+        return self._variants.network(self._settings)
 
     @property
     def system(self) -> System:
         """The variant's assembled system, or its default reduction when ``reduced``."""
-        key = self._settings
-        if key not in self._cache.systems:
-            self._cache.systems[key] = self._reduced() if key.reduced else self._assembled()
-        return self._cache.systems[key]
+        return self._variants.system(self._settings)
 
     @property
     def damping(self) -> Damping:
         """The config's damping model (``damping:``), or the one given to :meth:`from_network`."""
-        if self._loaded is None:
-            return self._damping  # type: ignore[return-value]
-        return config_damping(self._loaded)
+        return self._variants.damping
 
     def frequencies(self, frequencies_hz: Sequence[float] | np.ndarray | None = None) -> np.ndarray:
         """(f,) the grid [Hz]: ``frequencies_hz`` as given, else the config's ``frf:`` band."""
-        from .analysis import frequency_grid
-
-        if frequencies_hz is not None:
-            grid = np.asarray(frequencies_hz, dtype=float)
-            if grid.ndim != 1 or grid.size < 1 or not np.all(np.isfinite(grid)):
-                raise ModelError("frequencies_hz must be a 1-D array of finite frequencies [Hz]")
-            return grid
-        spec = self._frf_spec
-        return frequency_grid(spec.fmin, spec.fmax, spec.points, spec.log)
+        return self._variants.frequencies(frequencies_hz)
 
     def reduction(self, keep: Sequence[str] | None = None, method: str = "lumped") -> Reduction:
         """:func:`~drivetrain_cli.analysis.reduction.reduce_network` of the variant's network
         to ``keep`` (default: the DOFs the roles name) by ``method`` (paper Eqs 20-28)."""
-        from .analysis.reduction import reduce_network
-
-        s = self._settings
-        key = (s.engaged, s.dmf, None if keep is None else tuple(keep), method)
-        if key not in self._cache.reductions:
-            self._cache.reductions[key] = reduce_network(self.network, key[2], method)
-        return self._cache.reductions[key]
-
-    def _assembled(self) -> System:
-        return assemble_at(self._loaded, self.network)
-
-    def _reduced(self) -> System:
-        """The default reduction, or why it cannot be made, in terms of the roles."""
-        self.variant(reduced=False).system  # noqa: B018 -- assembly errors at their field
-        try:
-            return self.reduction().reduced
-        except ModelError as exc:
-            raise reduction_error(self._loaded, self.network, exc) from None
+        return self._variants.reduction(self._settings, keep, method)
 
     @property
     def _frf_spec(self) -> FrfSpec:
-        return self.config.frf if self._loaded is not None else FrfSpec()
+        return self._variants.frf_spec
 
     # --- analyses ----------------------------------------------------------------------------
 
     def modes(self, n_modes: int | None = None, refer_to: str | None = None) -> ModalResult:
         """Natural frequencies and mode shapes (paper Eqs 1-19); the lowest ``n_modes`` only
         if given; tables and JSON show shapes referred to ``refer_to``'s shaft if given."""
-        from .analysis import solve_modes
-
-        system = self.system
-        if n_modes is not None and n_modes >= system.size:
-            n_modes = None  # every mode: the cached full solution
-        key = (self._settings, n_modes)
-        if key not in self._cache.modes:
-            self._cache.modes[key] = solve_modes(system, n_modes)
-        modal = self._cache.modes[key]
+        modal = self._variants.modes(self._settings, n_modes)
         if refer_to is not None:
-            system.index(refer_to)
+            modal.system.index(refer_to)
             modal = replace(modal, refer_to=refer_to)
         return modal
 
@@ -415,12 +242,12 @@ class Driveline(StudiesMixin):
         """Firing frequency [Hz] at the config's first operating speed (paper Sec 3.1)."""
         from .analysis.orders import firing_order, order_frequency
 
-        engine = self.config.engine if self._loaded is not None else None
+        engine = self.config.engine if self.loaded is not None else None
         if engine is None or not engine.operating_rpm:
             raise ConfigError(
                 "no 'engine:' section with operating_rpm to take the firing frequency from; "
                 "give at_hz",
-                file=None if self._loaded is None else self._loaded.path,
+                file=None if self.loaded is None else self.loaded.path,
                 field="engine",
             )
         order = firing_order(engine.cylinders, engine.strokes)

@@ -38,6 +38,7 @@ class StudiesMixin:
     network: Any
     damping: Any
 
+    variants: Any
     modes: Any  # the methods modes(), frequencies() and variant(...) of the Driveline
     frequencies: Any
     variant: Any
@@ -159,7 +160,7 @@ class StudiesMixin:
         """Every check of the config's ``checks:`` section (``drivetrain check``)."""
         from .studies.checks import check_report
 
-        return check_report(self._config_for("check"))
+        return check_report(self._config_for("check"), self.variants)
 
     def gears(self, n_modes: int = 4) -> GearTable:
         """The modes of every gear, forward, R and N (``drivetrain gears``)."""

@@ -265,10 +265,12 @@ def test_driveline_needs_one_source() -> None:
         dt.Driveline(dt.load(PAPER).loaded, network=chain())
 
 
-def test_models_is_the_driveline() -> None:
-    from drivetrain_cli.studies.checks import Models
-
-    assert Models is dt.Driveline
+def test_checks_run_on_the_drivelines_variants(rwd) -> None:
+    """The checks of a Driveline use its own variant cache: a variant solved before is reused."""
+    modal = rwd.modes()
+    report = rwd.check()
+    assert report.outcomes
+    assert rwd.variants.modes(rwd.settings) is modal
 
 
 def test_the_api_does_not_import_the_cli() -> None:

@@ -22,6 +22,7 @@ from drivetrain_cli.api_studies import StudiesMixin
 from drivetrain_cli.cli import app
 from drivetrain_cli.cli.common import damping_model, frf_grid, variant_system
 from drivetrain_cli.config import load as load_config
+from drivetrain_cli.studies.variant import Variants
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = str(ROOT / "configs" / "paper.yaml")
@@ -46,6 +47,7 @@ class Line(StudiesMixin):
         self.network = self.loaded.network(dmf=dmf, engaged=engaged)
         self.system = variant_system(self.loaded, engaged=engaged, dmf=dmf, reduced=reduced)
         self.damping = damping_model(self.loaded, None)
+        self.variants = Variants(self.loaded)
         self._modes: Any = None
 
     def modes(self) -> Any:

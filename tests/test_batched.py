@@ -16,11 +16,11 @@ from drivetrain_cli.analysis.batched import (
     loop_variants,
     solve_variants,
 )
-from drivetrain_cli.cli.common import solver
 from drivetrain_cli.config import load
 from drivetrain_cli.config.paths import numeric_fields, with_values
 from drivetrain_cli.errors import ModelError
 from drivetrain_cli.model import Inertia, Network, Shaft, assemble
+from drivetrain_cli.studies.variant import solver
 
 PAPER = "configs/paper.yaml"
 RWD = "configs/rwd_propshaft.yaml"

@@ -17,10 +17,10 @@ from distributed import LocalCluster
 
 from drivetrain_cli.analysis.batched import linearise, solve_variants
 from drivetrain_cli.cli import app
-from drivetrain_cli.cli.common import solver
 from drivetrain_cli.config import load
 from drivetrain_cli.config.paths import with_values
 from drivetrain_cli.studies.mappers import chunk_mapper
+from drivetrain_cli.studies.variant import solver
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = str(ROOT / "configs" / "paper.yaml")

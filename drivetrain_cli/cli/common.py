@@ -15,14 +15,14 @@ from typing import TYPE_CHECKING, Annotated, Any
 import numpy as np
 import typer
 
-from ..api import Driveline, config_damping, solve_network
+from ..api import Driveline
 from ..config import LoadedConfig
 from ..errors import ConfigError, ConfigErrors, DrivetrainError, OptionError
 from ..model import Network, System
 from ..report.export import Outputs, csv_bytes, figure_bytes, npz_bytes, write_json
-from ..studies.solver import solver as solver  # re-exported: the commands' import of it
 from ..studies.spans import check_points
 from ..studies.spans import parse_span as parse_span  # re-exported: the commands' import of it
+from ..studies.variant import config_damping, solve_network
 
 if TYPE_CHECKING:
     from rich.console import Console

@@ -190,14 +190,15 @@ def run_report(config: Path, out: Path | None, engaged: str | None, browser_chec
     from ..report.html import document_html
     from ..report.model_report import document_markdown, model_report
     from ..report.plots.schematic import schematic_figure
-    from ..studies.checks import Models, evaluate_checks
+    from ..studies.checks import evaluate_checks
+    from ..studies.variant import Variants
 
     loaded = load(config)
     network = loaded.network(engaged=engaged)
     system = variant_system(loaded, engaged=engaged)
     facts = replace(model_facts(loaded, network, system), engaged=engaged)
     runs, skipped = analysis_runs(loaded, system, engaged)
-    checks = [c.as_dict() for c in evaluate_checks(Models(loaded))]
+    checks = [c.as_dict() for c in evaluate_checks(Variants(loaded))]
 
     outputs = Outputs()
     for run in runs.values():

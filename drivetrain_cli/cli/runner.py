@@ -1,7 +1,7 @@
 """Runs what a config asks for: the analyses named in ``analyses:`` and the ``checks:``.
 
-The analyses are a registry keyed by name. Each entry takes a :class:`Models` (a
-:class:`~drivetrain_cli.api.Driveline`: the loaded config and its solved model variants) and
+The analyses are a registry keyed by name. Each entry takes a
+:class:`~drivetrain_cli.api.Driveline` (the loaded config and its solved model variants) and
 whether to draw plots, and returns a :class:`Run`, built by
 the very functions the commands of the same name use. Adding an analysis is one entry.
 """
@@ -15,37 +15,38 @@ from pathlib import Path
 from typing import Any
 
 from ..analysis.checks import CheckOutcome
+from ..api import Driveline
 from ..config import LoadedConfig, load
 from ..config.loader import locate_model_error
 from ..config.references import analysis_lacks
 from ..errors import ConfigError, ConfigErrors, DrivetrainError, ModelError
 from ..report.export import Outputs, json_text
-from ..studies.checks import Models, evaluate_checks
+from ..studies.checks import evaluate_checks
 from .common import Run
 
 DEFAULT_ANALYSES = ("modes", "frf")
 
 
-def _modes(models: Models, plots: bool) -> Run:
+def _modes(models: Driveline, plots: bool) -> Run:
     from .core import modes_run
 
     return modes_run(models, plots=plots)
 
 
-def _frf(models: Models, plots: bool) -> Run:
+def _frf(models: Driveline, plots: bool) -> Run:
     from .core import frf_run
 
     return frf_run(models.loaded, models.system, plots=plots)  # type: ignore[arg-type]
 
 
-def _reduce(models: Models, plots: bool) -> Run:
+def _reduce(models: Driveline, plots: bool) -> Run:
     """``drivetrain reduce``: the full model against its default reduction (Eqs 20-28, Table 4)."""
     from .reduce import reduce_run
 
     return reduce_run(models, None, "lumped", models.frequencies(), plots=plots)
 
 
-def _dmf(models: Models, plots: bool) -> Run:
+def _dmf(models: Driveline, plots: bool) -> Run:
     """``drivetrain dmf --reduced``: SMF against DMF at the firing frequency (Table 5, Figs 7-8)."""
     from .dmf import dmf_run
     from .engine import firing_hz
@@ -55,20 +56,20 @@ def _dmf(models: Models, plots: bool) -> Run:
     return dmf_run(reduced, firing_hz(loaded), models.frequencies(), plots=plots)  # type: ignore[arg-type]
 
 
-def _clutch_sweep(models: Models, plots: bool) -> Run:
+def _clutch_sweep(models: Driveline, plots: bool) -> Run:
     """Table 6's stage and time-share sweep on the reduced model (paper Sec 3.4)."""
     from .sweep import clutch_sweep_run
 
     return clutch_sweep_run(models.loaded, reduced=True, plots=plots)
 
 
-def _campbell(models: Models, plots: bool) -> Run:
+def _campbell(models: Driveline, plots: bool) -> Run:
     from .campbell import campbell_run
 
     return campbell_run(models.loaded, models.system, plots=plots)
 
 
-def _orders(models: Models, plots: bool) -> Run:
+def _orders(models: Driveline, plots: bool) -> Run:
     """Forced response to the firing order from idle to maximum speed, with rattle ranges."""
     from .engine import engine_of
     from .orders import orders_run
@@ -78,7 +79,7 @@ def _orders(models: Models, plots: bool) -> Run:
     return orders_run(models.loaded, [models.system], [False], None, span, plots=plots)
 
 
-ANALYSES: dict[str, Callable[[Models, bool], Run]] = {
+ANALYSES: dict[str, Callable[[Driveline, bool], Run]] = {
     "modes": _modes,
     "frf": _frf,
     "reduce": _reduce,
@@ -112,7 +113,7 @@ def analysis_names(loaded: LoadedConfig) -> list[str]:
     return names
 
 
-def run_analyses(models: Models, names: list[str], plots: bool = True) -> tuple[Outputs, dict]:
+def run_analyses(models: Driveline, names: list[str], plots: bool = True) -> tuple[Outputs, dict]:
     """Run ``names`` in order; one set of staged files and the payload of each analysis."""
     outputs = Outputs()
     payloads: dict[str, Any] = {}
@@ -175,13 +176,13 @@ def _run_config(path: str, plots: bool) -> ConfigReport:
         loaded = load(path)
         name = loaded.name
         names = analysis_names(loaded)
-        models = Models(loaded)
+        models = Driveline(loaded)
         try:
             outputs, _ = run_analyses(models, names, plots)
         except ModelError as exc:
             located = locate_model_error(loaded, exc)
             return ConfigReport(path, name, "error", tuple(names), errors=(str(located),))
-        outcomes = evaluate_checks(models)
+        outcomes = evaluate_checks(models.variants)
     except ConfigErrors as exc:
         return ConfigReport(path, name, "invalid", errors=tuple(str(e) for e in exc.errors))
     except ConfigError as exc:

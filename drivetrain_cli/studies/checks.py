@@ -10,15 +10,12 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from ..analysis.checks import CheckOutcome
-from ..api import Driveline
 from ..config import LoadedConfig
 from ..errors import ConfigError, DrivetrainError
+from .variant import Variant, Variants, gear
 
 if TYPE_CHECKING:
     from ..analysis.checks import CheckReport
-
-#: the loaded config and its variants, each assembled and solved once (the Python API's facade)
-Models = Driveline
 
 
 def check_label(check: Any) -> str:
@@ -54,15 +51,15 @@ def check_label(check: Any) -> str:
     return text + (f" ({variant[2:]})" if variant else "")
 
 
-def evaluate_check(models: Models, check: Any) -> Any:
+def evaluate_check(variants: Variants, check: Any) -> Any:
     """The :class:`~drivetrain_cli.analysis.checks.CheckResult` of one check of the config."""
     from ..analysis import checks as rules
     from ..analysis import solve_modes
 
-    engaged, dmf = check.engaged, check.dmf
+    engaged, dmf = gear(check.engaged), bool(check.dmf)
     if check.type == "reduction":
         keep = tuple(check.keep) if check.keep else None
-        reduction = models.variant(engaged=engaged, dmf=dmf).reduction(keep, check.method)
+        reduction = variants.reduction(Variant(engaged, dmf), keep, check.method)
         return rules.reduction_agreement(
             solve_modes(reduction.full),
             solve_modes(reduction.reduced),
@@ -70,7 +67,7 @@ def evaluate_check(models: Models, check: Any) -> Any:
             check.within_percent / 100.0,
             check.modes,
         )
-    modal = models.variant(engaged=engaged, dmf=dmf, reduced=check.reduced).modes()
+    modal = variants.modes(Variant(engaged, dmf, bool(check.reduced)))
     if check.type == "order-clearance":
         return rules.order_clearance(
             modal, check.order, check.rpm[0], check.rpm[1], check.margin_percent / 100.0
@@ -78,12 +75,12 @@ def evaluate_check(models: Models, check: Any) -> Any:
     if check.type == "mode-frequency":
         return rules.mode_frequency(modal, check.mode, below=check.below, above=check.above)
     system = modal.system
-    excite = check.excite or models.config.frf.excite or system.roles.get("engine")
+    excite = check.excite or variants.config.frf.excite or system.roles.get("engine")
     if dmf and check.excite is None:
         excite = system.roles["engine"]
     return rules.transmissibility_limit(
         modal,
-        models.damping,
+        variants.damping,
         excite or system.dofs[0],
         check.response,
         check.below,
@@ -96,31 +93,31 @@ def _message(exc: DrivetrainError) -> str:
     return exc.message if isinstance(exc, ConfigError) else str(exc)
 
 
-def evaluate_checks(models: Models) -> list[CheckOutcome]:
+def evaluate_checks(variants: Variants) -> list[CheckOutcome]:
     """Every check of the config; one that cannot be evaluated is an 'error' at its line."""
     outcomes = []
-    for k, entry in enumerate(models.loaded.config.checks):
-        line = models.loaded.lines.get(("checks", str(k)))
+    for k, entry in enumerate(variants.loaded.config.checks):
+        line = variants.loaded.lines.get(("checks", str(k)))
         try:
-            variants = check_variants(models.loaded, entry)
+            copies = check_variants(variants.loaded, entry)
         except ConfigError as exc:
             nan = float("nan")
-            located = models.loaded.locate(ConfigError(exc.message, field=f"checks.{k}.engaged"))
+            located = variants.loaded.locate(ConfigError(exc.message, field=f"checks.{k}.engaged"))
             label = check_label(entry)
             outcomes.append(
                 CheckOutcome(label, entry.type, "error", nan, nan, nan, "", str(located), line)
             )
             continue
-        for check in variants:
-            outcomes.append(_outcome(models, k, check, line))
+        for check in copies:
+            outcomes.append(_outcome(variants, k, check, line))
     return outcomes
 
 
-def check_report(loaded: LoadedConfig, models: Models | None = None) -> CheckReport:
+def check_report(loaded: LoadedConfig, variants: Variants | None = None) -> CheckReport:
     """The :class:`~drivetrain_cli.analysis.checks.CheckReport` of every check of ``loaded``."""
     from ..analysis.checks import CheckReport
 
-    outcomes = evaluate_checks(models or Models(loaded))
+    outcomes = evaluate_checks(variants or Variants(loaded))
     return CheckReport(loaded.path, loaded.name, tuple(outcomes))
 
 
@@ -134,17 +131,17 @@ def check_variants(loaded: LoadedConfig, check: Any) -> list[Any]:
     return [check.model_copy(update={"engaged": g}) for g in gear_names(loaded)]
 
 
-def _outcome(models: Models, k: int, check: Any, line: int | None) -> CheckOutcome:
+def _outcome(variants: Variants, k: int, check: Any, line: int | None) -> CheckOutcome:
     """The outcome of one check on one model variant."""
     label = check_label(check)
     try:
-        r = evaluate_check(models, check)
+        r = evaluate_check(variants, check)
     except DrivetrainError as exc:
         # an error that already names its file and line keeps them; others get the check's
         located = (
             exc
             if isinstance(exc, ConfigError) and exc.file and exc.line
-            else models.loaded.locate(ConfigError(_message(exc), field=f"checks.{k}"))
+            else variants.loaded.locate(ConfigError(_message(exc), field=f"checks.{k}"))
         )
         nan = float("nan")
         return CheckOutcome(label, check.type, "error", nan, nan, nan, "", str(located), line)

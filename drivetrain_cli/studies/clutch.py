@@ -8,11 +8,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..api import config_damping, solve_network
 from ..config import LoadedConfig
 from ..errors import ConfigError, OptionError
 from .engine import engine_of, firing, torque_harmonic
-from .solver import solver
+from .variant import config_damping, solve_network, solver
 
 if TYPE_CHECKING:
     from ..analysis.clutch_results import ClutchAmplitude

@@ -10,7 +10,7 @@ import numpy as np
 from ..config import LoadedConfig
 from ..errors import ConfigError, ModelError, OptionError
 from .engine import default_orders, engine_of
-from .solver import solver
+from .variant import solver
 
 if TYPE_CHECKING:
     from ..analysis import ModalResult

@@ -6,11 +6,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..api import config_damping
 from ..config import LoadedConfig
 from ..config.schema import Engine
 from ..errors import ConfigError
 from .engine import check_order, engine_or_default, firing, torque_harmonic
+from .variant import config_damping
 
 if TYPE_CHECKING:
     from ..analysis.order_rattle import OrderRattle

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..config import LoadedConfig
 from ..errors import OptionError
-from .solver import solver
+from .variant import solver
 
 if TYPE_CHECKING:
     from ..analysis.study_results import Elasticities

@@ -8,12 +8,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..api import config_damping, solve_network
 from ..config import LoadedConfig
 from ..config.simulate import Scenario, Simulate
 from ..errors import ConfigError, OptionError
 from .engine import MAX_RPM, engine_of, firing, torque_harmonic
 from .spans import check_points, parse_span
+from .variant import config_damping, solve_network
 
 if TYPE_CHECKING:
     from ..analysis.time.model import TimeModel

@@ -18,7 +18,7 @@ from ..config import LoadedConfig
 from ..config.paths import PathError, numeric_fields, parse_value, with_values
 from ..errors import ModelError, OptionError
 from .mappers import chunk_mapper
-from .solver import solver
+from .variant import solver
 
 if TYPE_CHECKING:
     from ..analysis import ModalResult
