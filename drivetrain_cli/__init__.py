@@ -9,11 +9,10 @@ analyses returning results objects.
 
 from typing import Any
 
+from ._version import __version__
 from .analysis import FrequencyResponse, ModalResult, frequency_response, solve_modes
 from .errors import ConfigError, DrivetrainError, ModelError
 from .model import GearMesh, Inertia, Network, Shaft, System, Weld, assemble
-
-__version__ = "0.1.0"
 
 
 def __getattr__(name: str) -> Any:

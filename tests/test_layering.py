@@ -113,3 +113,67 @@ def test_api_studies_run_without_the_cli(tmp_path: Path) -> None:
         "paper.gears(); paper.clutch_sweep()\n"
     )
     assert imported(statement, STUDIES_FORBIDDEN) == []
+
+
+# --- the import graph between packages (read from the source: tests/import_graph.py) ----------
+
+#: what each lower package may import from the package (besides numpy, scipy, pydantic, yaml)
+MAY_IMPORT = {
+    "model": {"errors", "units"},
+    "config": {"model", "errors", "units"},
+    "studies": {"analysis", "config", "model", "errors", "units"},
+}
+#: the one pair allowed to run back up: results objects import report/ lazily for their views
+LAZY_PAIR = ["analysis", "report"]
+
+
+def _graph() -> dict[str, set[str]]:
+    from import_graph import package_graph
+
+    return package_graph()
+
+
+@pytest.mark.parametrize("package", sorted(MAY_IMPORT))
+def test_lower_packages_import_nothing_above_them(package: str) -> None:
+    """studies/ never imports api or cli; config/ and model/ nothing above them."""
+    above = _graph()[package] - MAY_IMPORT[package]
+    assert not above, f"{package}/ imports {sorted(above)}"
+
+
+def test_no_import_circle_between_packages() -> None:
+    """No circle, except analysis <-> report (the views' lazy imports, analysis/results.py)."""
+    from import_graph import circles
+
+    assert circles(_graph()) == [LAZY_PAIR]
+
+
+def test_analysis_imports_report_only_lazily() -> None:
+    """The analysis -> report arrow runs only inside functions (plot(), save(), to_uff())."""
+    import ast
+
+    from import_graph import PACKAGE
+
+    eager = []
+    for path in sorted((PACKAGE / "analysis").rglob("*.py")):
+        for node in ast.parse(path.read_text(encoding="utf-8")).body:
+            if isinstance(node, ast.ImportFrom) and "report" in (node.module or "").split("."):
+                eager.append(f"{path.name}:{node.lineno}")
+    assert not eager, eager
+
+
+def test_the_graph_sees_a_circle(tmp_path: Path) -> None:
+    """The reader finds an arrow written as a lazy import, and the circle it closes."""
+    from import_graph import circles, package_graph
+
+    for name, body in {
+        "a/__init__.py": "",
+        "a/x.py": "def f():\n    from ..b import y\n",
+        "b/__init__.py": "",
+        "b/y.py": "from ..a.x import f\n",
+        "c.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .a import x\n",
+    }.items():
+        (tmp_path / name).parent.mkdir(exist_ok=True)
+        (tmp_path / name).write_text(body)
+    graph = package_graph(tmp_path)
+    assert graph["a"] == {"b"} and graph["b"] == {"a"} and graph["c"] == set()
+    assert circles(graph) == [["a", "b"]]

@@ -18,7 +18,9 @@ properties (``frequencies_hz``, ``mobility``); anything that takes arguments is 
 (``scaled_shapes(refer_to)``, ``response(quantity, dof)``).
 
 This module imports numpy only; pandas, matplotlib and the file writers are imported inside the
-methods that need them.
+methods that need them. These lazy imports of ``report/`` (tables, plots, writers, ``to_uff()``)
+are the one arrow of the package that runs back up, deliberately, as python-control's and
+scikit-rf's do: the views stay with their results, the drawing and writing stay in report/.
 """
 
 from __future__ import annotations

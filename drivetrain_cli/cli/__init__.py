@@ -15,7 +15,7 @@ from typing import Annotated, NoReturn
 import typer
 import typer.core
 
-from .. import __version__
+from .._version import __version__
 from .options import StrictCommand, UsageError
 
 # (command, module of drivetrain_cli.cli, function), in the order `drivetrain --help` lists

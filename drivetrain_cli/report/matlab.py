@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 
 if TYPE_CHECKING:
     from ..analysis.frf import FrequencyResponse

@@ -55,7 +55,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 from ..errors import DrivetrainError
 
 if TYPE_CHECKING:
