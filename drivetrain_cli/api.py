@@ -44,6 +44,7 @@ if TYPE_CHECKING:
     from .analysis import Damping, FrequencyResponse, ModalResult
     from .analysis.compare import DmfComparison, ReductionComparison
     from .analysis.reduction import Reduction
+    from .analysis.statespace import Quantity, StateSpace
 
 
 class _Keep:
@@ -237,6 +238,31 @@ class Driveline(StudiesMixin):
             reduced=self._settings.reduced,
             split=dmf_split(smf.network, dmf_.network),
         )
+
+    def state_space(
+        self,
+        input: str | None = None,
+        output: Sequence[str] | None = None,
+        quantity: Quantity = "speed",
+        dt: float | None = None,
+        damping: float | Damping | None = None,
+    ) -> StateSpace:
+        """The variant's linear model as a state space, x = [θ; θ̇] (``drivetrain export``).
+
+        input : the DOF or node taking the torque [N·m] (default the engine role, else the first
+        DOF). output : DOFs or nodes read (default every DOF), as ``quantity``. dt : sample time
+        [s] of a zero-order-hold discrete model as well. damping : a modal ratio [-] or a model
+        (default the config's).
+        """
+        from .analysis.statespace import state_space
+
+        system = self.system
+        name = input or system.roles.get("engine") or system.dofs[0]
+        for dof in [name, *(output or [])]:
+            system.index(dof)
+        model = self.damping if damping is None else modal_damping(damping)
+        chosen = list(output) if output else None
+        return state_space(self.modes(), name, chosen, quantity, model, dt)
 
     def _firing_hz(self) -> float:
         """Firing frequency [Hz] at the config's first operating speed (paper Sec 3.1)."""

@@ -108,12 +108,14 @@ class StudiesMixin:
         stages: tuple[str, str] | None = None,
         shares: str | None = None,
         measured: float | None = None,
+        clutch: str | None = None,
     ) -> ClutchSweep:
         """Two clutch stages combined by time shares (``drivetrain clutch-sweep``, paper Table 6).
 
         stages : two stage labels (default the last two). shares : 'a:b,...' time in the first
         : second stage (default '30:70,20:80,10:90'). measured : clutch-mode frequency [Hz] to
-        match (default transmission.clutch.measured_hz).
+        match (default transmission.clutch.measured_hz). clutch : the staged spring to sweep, a
+        coupling name (default the ``clutch`` role).
         """
         from .studies.clutch import DEFAULT_SHARES, clutch_sweep_result
 
@@ -125,6 +127,9 @@ class StudiesMixin:
             shares or DEFAULT_SHARES,
             measured,
             bool(self.settings.reduced),
+            clutch,
+            dmf=bool(self.settings.dmf),
+            engaged=self._engaged(),
         )
 
     def clutch_amplitude(
@@ -132,17 +137,23 @@ class StudiesMixin:
         amplitude: tuple[float, float] | tuple[float, float, int],
         mean_torque: float = 0.0,
         measured: float | None = None,
+        clutch: str | None = None,
     ) -> ClutchAmplitude:
         """Clutch stiffness and clutch mode against amplitude (``clutch-sweep --amplitude``).
 
-        amplitude : (lo, hi) or (lo, hi, n) 0-peak clutch angles [rad], a log grid (n = 60).
-        mean_torque : mean clutch torque [N·m]. measured : clutch-mode frequency [Hz].
+        amplitude : (lo, hi) or (lo, hi, n) 0-peak clutch angles [rad], a log grid (n = 60),
+        within 1e-6 deg to 360 deg. mean_torque : mean clutch torque [N·m], within what the
+        curve carries at 360 deg. measured : clutch-mode frequency [Hz]. clutch : the staged
+        spring, a coupling name (default the ``clutch`` role; with a DMF it must be named).
         """
         from .studies.clutch import amplitude_result, measured_frequency
 
         loaded = self._config_for("clutch_amplitude")
-        if self.settings.dmf:
-            raise DrivetrainError("the amplitude sweep is of the SMF clutch: use dmf=False")
+        if self.settings.dmf and clutch is None:
+            raise DrivetrainError(
+                "the amplitude sweep is of the SMF clutch: use dmf=False, or name a staged "
+                "spring of the DMF driveline with clutch="
+            )
         lo, hi, *n = amplitude
         grid = (float(lo), float(hi), int(n[0]) if n else 60)
         return amplitude_result(
@@ -152,6 +163,8 @@ class StudiesMixin:
             bool(self.settings.reduced),
             self._engaged(),
             measured_frequency(loaded, measured),
+            clutch,
+            bool(self.settings.dmf),
         )
 
     # --- the config's checks and its gears --------------------------------------------------
@@ -180,10 +193,12 @@ class StudiesMixin:
         sets: Mapping[str, tuple[float, float, int]] | Sequence[str],
         log: bool = False,
         track: bool = True,
+        dask: str | None = None,
     ) -> ParameterSweep:
         """Natural frequencies over a 1-D or 2-D grid of config fields (``drivetrain sweep``).
 
         sets : {path: (lo, hi, n)} in SI, or 'PATH=LO:HI:N' texts (units allowed), one or two.
+        dask : a dask.distributed scheduler address to solve the chunks on (default here).
         """
         from .studies.sweep import parameter_sweep
 
@@ -200,6 +215,7 @@ class StudiesMixin:
             dmf=bool(self.settings.dmf),
             reduced=bool(self.settings.reduced),
             track=track,
+            dask=dask,
         )
 
     def sensitivity(self, n_modes: int | None = None) -> Elasticities:
@@ -208,8 +224,11 @@ class StudiesMixin:
 
         return elasticities_of(self.network, self.system, bool(self.settings.reduced), n_modes)
 
-    def tolerance(self, samples: int = 10_000, seed: int = 0) -> ToleranceStudy:
-        """Monte Carlo spread of the natural frequencies under the config's ``tolerances:``."""
+    def tolerance(
+        self, samples: int = 10_000, seed: int = 0, dask: str | None = None
+    ) -> ToleranceStudy:
+        """Monte Carlo spread of the natural frequencies under the config's ``tolerances:``
+        (``dask``: a scheduler address to solve the chunks on)."""
         from .studies.tolerance import tolerance_study
 
         return tolerance_study(
@@ -219,6 +238,7 @@ class StudiesMixin:
             engaged=self._engaged(),
             dmf=bool(self.settings.dmf),
             reduced=bool(self.settings.reduced),
+            dask=dask,
         )
 
     def compare(self, other: StudiesMixin) -> DesignCompare:
@@ -241,40 +261,43 @@ class StudiesMixin:
     def simulate(
         self,
         scenario: str | None = None,
-        rpm: float | tuple[float, float, int] | None = None,
+        rpm: float | tuple[float, float] | tuple[float, float, int] | None = None,
         duration: float | None = None,
         compare_dmf: bool = False,
+        points: int = 6,
+        mapper: Any = None,
     ) -> Simulation | SimulationPair:
-        """Nonlinear time-domain runs and their rattle metrics (``drivetrain simulate``).
+        """Nonlinear time-domain runs and their rattle metrics (``drivetrain simulate``), of
+        this variant's model (the reduced one when ``reduced``).
 
         scenario : one of simulate.scenarios (default the first, or a plain steady run).
-        rpm : one speed, or (lo, hi, n) steady speeds [rpm] (default the scenario's).
-        duration : simulated time [s] (default simulate.duration). compare_dmf : SMF and DMF.
+        rpm : one speed, or (lo, hi) for ``points`` steady speeds [rpm] ((lo, hi, n): n of
+        them; default the scenario's). duration : simulated time [s] (default
+        simulate.duration). compare_dmf : SMF and DMF. mapper : how the speeds' runs are mapped
+        (a process pool's or Dask's map; default here, one after the other).
         """
         from .analysis.time.simulation import SimulationPair
         from .config.simulate import Simulate
         from .studies.simulate import (
             check_duration,
-            parse_speeds,
             pick_scenario,
             simulation_of,
+            speeds_of,
             time_model,
         )
 
         loaded = self._config_for("simulate")
         spec = loaded.config.simulate or Simulate()
         name, chosen = pick_scenario(loaded, spec, scenario)
-        if isinstance(rpm, tuple):
-            lo, hi, n = rpm
-            speeds = parse_speeds(f"{lo!r}:{hi!r}", loaded, chosen, int(n))
-        else:
-            speeds = parse_speeds(None if rpm is None else repr(float(rpm)), loaded, chosen, 2)
+        speeds = speeds_of(loaded, chosen, rpm, points)
         length = spec.duration if duration is None else check_duration(duration, spec.settle)
-        engaged = self._engaged()
+        engaged, reduced = self._engaged(), bool(self.settings.reduced)
         if compare_dmf and self.settings.dmf:
             raise DrivetrainError("compare_dmf runs both flywheels: use dmf=False")
         sides = []
         for dmf in (False, True) if compare_dmf else (bool(self.settings.dmf),):
-            model, notes = time_model(loaded, chosen, speeds[0], engaged, dmf)
-            sides.append(simulation_of(loaded, model, spec, name, chosen, speeds, length, notes))
+            model, notes = time_model(loaded, chosen, speeds[0], engaged, dmf, reduced)
+            sides.append(
+                simulation_of(loaded, model, spec, name, chosen, speeds, length, notes, mapper)
+            )
         return SimulationPair(loaded.name, name, *sides) if compare_dmf else sides[0]

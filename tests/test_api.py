@@ -286,3 +286,14 @@ def test_the_api_does_not_import_the_cli() -> None:
         [sys.executable, "-c", code, str(PAPER)], capture_output=True, text=True, check=True
     )
     assert out.stdout.strip() == "[]"
+
+
+def test_a_reduced_variant_simulates_the_reduced_model() -> None:
+    """Regression: Driveline.variant(reduced=True).simulate() ran the full model, silently."""
+    engine = dt.load(ROOT / "configs" / "paper_engine.yaml")
+    reduced = engine.variant(reduced=True)
+    notes = reduced.simulate(duration=0.22).notes
+    size = reduced.system.size
+    assert any(n.startswith(f"reduced model: {size} DOFs") for n in notes), notes
+    assert size < engine.system.size
+    assert not any(n.startswith("reduced model") for n in engine.simulate(duration=0.22).notes)

@@ -125,7 +125,7 @@ def test_frf_cli_json_is_the_plain_json_of_its_results(tmp_path: Path) -> None:
     result = runner.invoke(app, [*args, "--json", "--out", str(tmp_path)])
     assert result.exit_code == 0, result.output
     d = Driveline.from_yaml(RWD)
-    plain = frf_run(d.loaded, d.system, points=3000, log=True, fmin=0.5, plots=False)
+    plain = frf_run(d, points=3000, log=True, fmin=0.5, plots=False)
     assert isinstance(plain.payload["frequency_hz"], list)  # outside shared_floats: lists
     assert result.stdout == json_text(plain.payload)
     assert (tmp_path / "frf.csv").read_bytes() == plain.outputs.files["frf.csv"]

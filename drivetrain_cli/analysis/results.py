@@ -40,10 +40,21 @@ from ..errors import DrivetrainError
 SCHEMA_VERSION = 1
 #: modules that define results classes: :func:`load` imports them, so a file written by one
 #: process reads back in another that has not yet imported its class
+#: every module that defines a results kind: :func:`load` imports them all, so that a fresh
+#: process reads back any kind (tests/test_load_results.py finds them by their source)
 RESULTS_MODULES = (
-    "drivetrain_cli.analysis.modal",
-    "drivetrain_cli.analysis.frf",
+    "drivetrain_cli.analysis.checks",
+    "drivetrain_cli.analysis.clutch_results",
     "drivetrain_cli.analysis.compare",
+    "drivetrain_cli.analysis.frf",
+    "drivetrain_cli.analysis.gear_table",
+    "drivetrain_cli.analysis.modal",
+    "drivetrain_cli.analysis.order_rattle",
+    "drivetrain_cli.analysis.orders",
+    "drivetrain_cli.analysis.pairing",
+    "drivetrain_cli.analysis.study_results",
+    "drivetrain_cli.analysis.sweep",
+    "drivetrain_cli.analysis.time.simulation",
 )
 _REGISTRY: dict[str, type] = {}
 _EXTRA: list[type] = []

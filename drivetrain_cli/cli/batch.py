@@ -301,16 +301,16 @@ def check(
     as_json: JsonOpt = False,
 ) -> None:
     """Evaluate the design checks of the config's checks: section; exit 1 when one fails."""
-    from ..config import load
-    from ..studies.checks import check_report
+    from ..api import Driveline
     from .runner import ConfigReport
 
     code = 0
     with guarded():
         if junit is not None:
             junit_target(junit)
-        loaded = load(config)
-        result = check_report(loaded)
+        d = Driveline.from_yaml(config)
+        loaded = d.loaded
+        result = d.check()
         code = result.exit_code
         if junit is not None:
             report = ConfigReport(loaded.path, loaded.name, result.status, checks=result.outcomes)

@@ -6,8 +6,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from ..config import LoadedConfig
-from ..studies.campbell import campbell_result
+from ..api import Driveline
 from ..studies.engine import check_order, engine_of
 from .common import (
     ConfigArg,
@@ -19,17 +18,17 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
+    driveline,
     finish,
     guarded,
     output_folder,
-    prepare,
     variant_tags,
 )
 from .engine import RpmOpt, parse_rpm
 from .views import results_run
 
 if TYPE_CHECKING:
-    from ..model import System
+    pass
 
 OrdersOpt = Annotated[
     list[str] | None,
@@ -75,24 +74,21 @@ def campbell(
 ) -> None:
     """Campbell diagram: modes against engine orders, and the critical speeds (rpm)."""
     with guarded():
-        loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
-        engine, _ = engine_of(loaded)
+        d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced)
+        engine, _ = engine_of(d.loaded)  # type: ignore[arg-type]
         span = parse_rpm(rpm) if rpm is not None else (0.0, engine.max_rpm)
         chosen = parse_orders(orders) if orders else None
-        run = campbell_run(loaded, system, chosen, span, plots=not no_plots)
-        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
+        run = campbell_run(d, chosen, span, plots=not no_plots)
+        folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
 def campbell_run(
-    loaded: LoadedConfig,
-    system: System,
+    d: Driveline,
     orders: list[float] | None = None,
     rpm_range: tuple[float, float] | None = None,
     plots: bool = True,
 ) -> Run:
-    """``campbell.csv``/``.png``, the JSON document and the table of :func:`campbell_result`."""
-    from ..analysis import solve_modes
-
-    result = campbell_result(loaded, solve_modes(system), orders, rpm_range)
+    """``campbell.csv``/``.png``, the JSON document and the table of :meth:`Driveline.campbell`."""
+    result = d.campbell(orders, rpm_range)
     return results_run(result, "campbell.csv", "campbell.png", plots, before=[result.summary])

@@ -7,15 +7,20 @@ outputs of :func:`drivetrain_cli.studies.clutch.amplitude_result`.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
-from ..config import LoadedConfig, load
+from ..api import Driveline
 from ..report.export import csv_bytes
-from ..studies.clutch import amplitude_result, clutch_curve_of, measured_frequency
+from ..studies.clutch import (
+    MAX_AMPLITUDES,
+    amplitude_problem,
+    clutch_curve_of,
+    mean_torque_problem,
+)
 from .common import (
     OptionError,
     Run,
+    driveline,
     finish,
     output_folder,
     parse_span,
@@ -23,9 +28,6 @@ from .common import (
     variant_tags,
 )
 from .views import results_run
-
-MIN_AMPLITUDE, MAX_AMPLITUDE = math.radians(1e-6), 2.0 * math.pi  # 0-peak clutch angles [rad]
-MAX_AMPLITUDES = 10_000  # amplitudes of a sweep (two modal solutions each)
 
 
 def clutch_amplitude(
@@ -46,59 +48,41 @@ def clutch_amplitude(
     and the self-consistent amplitude at the operating point. Call inside ``guarded()``."""
     from ..units import UnitError, parse_quantity
 
-    loaded = load(config)
+    d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced, check=False)
+    loaded = d.loaded
     if dmf and clutch is None:
         raise OptionError(
             "--amplitude sweeps the multi-stage clutch of the SMF driveline; drop --dmf, or "
             "name a staged spring of the DMF driveline with --clutch (e.g. 'dmf spring')"
         )
     lo, hi, n = parse_span(amplitude, "--amplitude", "angle", max_n=MAX_AMPLITUDES)
-    if not (lo >= MIN_AMPLITUDE and hi <= MAX_AMPLITUDE):
-        raise OptionError(
-            f"--amplitude {amplitude!r}: amplitudes must lie between "
-            f"{math.degrees(MIN_AMPLITUDE):g} deg and {math.degrees(MAX_AMPLITUDE):g} deg "
-            "(the grid is logarithmic)"
-        )
+    why = amplitude_problem(lo, hi)
+    if why is not None:
+        raise OptionError(f"--amplitude {amplitude!r}: {why}")
     try:
         tm = parse_quantity(mean_torque, "torque")
     except UnitError as exc:
         raise OptionError(f"--mean-torque: {exc}") from None
-    curve = clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged)
-    limit = float(curve.torque(MAX_AMPLITUDE))
-    if not (math.isfinite(tm) and abs(tm) <= limit):
-        raise OptionError(
-            f"--mean-torque {mean_torque!r} winds the clutch beyond a full turn; the clutch "
-            f"curve allows |T| <= {limit:.6g} N*m (the torque at 360 deg)"
-        )
-    measured = measured_frequency(loaded, measured)
+    why = mean_torque_problem(clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged), tm)  # type: ignore[arg-type]
+    if why is not None:
+        raise OptionError(f"--mean-torque {mean_torque!r} {why}")
     run = clutch_amplitude_run(
-        loaded,
-        (lo, hi, n or 60),
-        tm,
-        reduced,
-        engaged,
-        measured,
-        plots=not no_plots,
-        clutch=clutch,
-        dmf=dmf,
+        d, (lo, hi, n or 60), tm, measured, plots=not no_plots, clutch=clutch
     )
-    folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced), "clutch-sweep")
+    folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced), "clutch-sweep")
     finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
 def clutch_amplitude_run(
-    loaded: LoadedConfig,
+    d: Driveline,
     grid: tuple[float, float, int],
     mean_torque: float,
-    reduced: bool = False,
-    engaged: str | None = None,
     measured: float | None = None,
     plots: bool = True,
     clutch: str | None = None,
-    dmf: bool = False,
 ) -> Run:
-    """Stage the amplitude sweep (CSV, PNG) and the self-consistent fixed points."""
-    result = amplitude_result(loaded, grid, mean_torque, reduced, engaged, measured, clutch, dmf)
+    """Stage :meth:`Driveline.clutch_amplitude` (CSV, PNG) and the self-consistent fixed points."""
+    result = d.clutch_amplitude(grid, mean_torque, measured, clutch=clutch)
 
     def extra() -> None:
         console = rich_console()

@@ -22,7 +22,7 @@ from ..model import Network, System
 from ..report.export import Outputs, csv_bytes, figure_bytes, npz_bytes, write_json
 from ..studies.spans import check_points
 from ..studies.spans import parse_span as parse_span  # re-exported: the commands' import of it
-from ..studies.variant import config_damping, solve_network
+from ..studies.variant import Variant, config_damping, gear, solve_network
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -61,10 +61,20 @@ def check_hz(value: float, option: str) -> float:
 
 
 def driveline(
-    config: Path, *, engaged: str | None = None, dmf: bool = False, reduced: bool = False
+    config: Path,
+    *,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+    check: bool = True,
 ) -> Driveline:
-    """Load ``config`` as the :class:`~drivetrain_cli.api.Driveline` variant the options ask for."""
-    return Driveline.from_yaml(config).variant(engaged=engaged, dmf=dmf, reduced=reduced)
+    """Load ``config`` as the :class:`~drivetrain_cli.api.Driveline` variant the options ask for;
+    ``check``: build its network now (a gear or DMF the config lacks fails here), else when the
+    command's method first needs it (after the method's own checks of the config)."""
+    d = Driveline.from_yaml(config)
+    if not check:
+        return Driveline(d.loaded, Variant(gear(engaged), bool(dmf), bool(reduced)))
+    return d.variant(engaged=engaged, dmf=dmf, reduced=reduced)
 
 
 def prepare(
@@ -93,6 +103,15 @@ def reduced_system(loaded: LoadedConfig, network: Network) -> System:
     a failure is explained in terms of the roles, at ``network.roles``.
     """
     return solve_network(loaded, network, True)
+
+
+def check_damping(zeta: float | None) -> float | None:
+    """``zeta`` if it is None or a modal damping ratio in [0, 1) (``--damping``)."""
+    if zeta is not None and not 0.0 <= zeta < 1.0:
+        raise OptionError(
+            f"--damping must be a damping ratio in [0, 1), got {zeta:g}", option="--damping"
+        )
+    return zeta
 
 
 def damping_model(loaded: LoadedConfig, zeta: float | None) -> Damping:

@@ -7,9 +7,6 @@ from typing import Annotated
 
 import typer
 
-from ..config import load
-from ..studies.compare import design_compare
-from ..studies.engine import engine_of, firing
 from .common import (
     DmfOpt,
     EngagedOpt,
@@ -19,13 +16,11 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
-    damping_model,
+    driveline,
     finish,
-    frf_grid,
     guarded,
     output_folder,
     safe_name,
-    variant_system,
 )
 from .views import results_run
 
@@ -42,18 +37,11 @@ def compare_run(
     plots: bool = True,
 ) -> tuple[Run, str]:
     """Both designs solved alike (the same options), compared; staged outputs and a folder name."""
-    from ..analysis import solve_modes
-
-    loaded = [load(a_path), load(b_path)]
-    systems = [variant_system(x, engaged=engaged, dmf=dmf, reduced=reduced) for x in loaded]
-    engine, _ = engine_of(loaded[0])
-    result = design_compare(
-        (loaded[0].name, loaded[1].name),
-        (solve_modes(systems[0]), solve_modes(systems[1])),
-        (damping_model(loaded[0], None), damping_model(loaded[1], None)),
-        firing(engine),
-        frf_grid(loaded[0]),
+    a, b = (
+        driveline(p, engaged=engaged, dmf=dmf, reduced=reduced, check=False)
+        for p in (a_path, b_path)
     )
+    result = a.compare(b)
     run = results_run(
         result,
         "compare.csv",
@@ -62,7 +50,7 @@ def compare_run(
         before=result.summary[:1],
         after=result.summary[1:],
     )
-    folder = f"{safe_name(loaded[0].name)}-vs-{safe_name(loaded[1].name)}"
+    folder = f"{safe_name(a.name)}-vs-{safe_name(b.name)}"
     return run, folder
 
 

@@ -7,12 +7,10 @@ from typing import TYPE_CHECKING, Annotated
 import numpy as np
 import typer
 
-from ..analysis import ModalResult, kinematic_ratios, solve_modes
+from ..analysis import ModalResult, kinematic_ratios
 from ..analysis.modal import SHAPE_PANELS
-from ..api import Driveline, system_frf
-from ..config import LoadedConfig
+from ..api import Driveline
 from ..config.network_elements import coupling_row
-from ..model import System
 from ..model.elements import Damper, GearMesh, Shaft, Weld
 from ..report.export import shared_floats
 from .common import (
@@ -25,7 +23,7 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
-    damping_model,
+    check_damping,
     driveline,
     finish,
     frf_grid,
@@ -143,10 +141,8 @@ def frf(
     """Mobility and transmissibility for a unit harmonic torque (paper Eqs 29-32, Fig 5)."""
     with guarded(), shared_floats(as_json):
         d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced)
-        loaded, system = d.loaded, d.system
         run = frf_run(
-            loaded,
-            system,
+            d,
             excite=excite,
             response=response,
             fmin=fmin,
@@ -155,19 +151,17 @@ def frf(
             log=log,
             resonances=resonances,
             damping=damping,
-            dmf=dmf,
             plots=not no_plots,
             axis="linear" if linear_axis else "log",
             table_format=table_format,
             export=export,
         )
-        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
+        folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
 def frf_run(
-    loaded: LoadedConfig,
-    system: System,
+    d: Driveline,
     *,
     excite: str | None = None,
     response: list[str] | None = None,
@@ -177,13 +171,12 @@ def frf_run(
     log: bool = False,
     resonances: bool = False,
     damping: float | None = None,
-    dmf: bool = False,
     plots: bool = True,
     axis: Scale = "log",
     table_format: str = "csv",
     export: list[str] | None = None,
 ) -> Run:
-    """Compute the FRF the config's ``frf:`` section (and the overrides) asks for; stage it.
+    """:meth:`Driveline.frf` of the config's ``frf:`` section and the overrides; stage it.
 
     ``resonances`` merges the elastic natural frequencies inside the band into the grid, so a
     lightly damped peak is not under-read between two samples (at 5 % damping and 0.25 Hz
@@ -192,16 +185,9 @@ def frf_run(
     """
     if table_format not in ("csv", "npz"):
         raise OptionError(f"--format {table_format!r} is not known; allowed: csv, npz")
-    result = system_frf(
-        system,
-        solve_modes(system),
-        loaded.config.frf,
-        damping_model(loaded, damping),
-        frf_grid(loaded, fmin, fmax, points, log),
-        excite,
-        response,
-        resonances,
-    )
+    check_damping(damping)
+    grid = frf_grid(d.loaded, fmin, fmax, points, log)  # type: ignore[arg-type]
+    result = d.frf(grid, excite, response, damping, resonances)
     figures = {"frf.png": lambda: result.plot(scale=axis)} if plots else {}
     run = results_run(result, figures, tables=table_format)
     stage_frf_exports(run.outputs, result, list(result.responses), export)

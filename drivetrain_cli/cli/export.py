@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from ..config import LoadedConfig
+from ..api import Driveline
 from ..model import System
 from ..report.export import Outputs, npz_bytes
 from .common import (
@@ -20,11 +20,11 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
-    damping_model,
+    check_damping,
+    driveline,
     finish,
     guarded,
     output_folder,
-    prepare,
     rich_console,
     variant_tags,
 )
@@ -138,15 +138,14 @@ def export(
             )
         if dt is not None and not (dt > 0.0 and dt < float("inf")):
             raise OptionError(f"--dt must be a sample time > 0 s, got {dt:g}", option="--dt")
-        loaded, system = prepare(config, engaged=engaged, dmf=dmf, reduced=reduced)
-        run = state_space_run(loaded, system, input_, output, quantity, dt, damping, file_format)
-        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
+        d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced)
+        run = state_space_run(d, input_, output, quantity, dt, damping, file_format)
+        folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
 def state_space_run(
-    loaded: LoadedConfig,
-    system: System,
+    d: Driveline,
     input_: str | None,
     output: list[str] | None,
     quantity: str,
@@ -154,15 +153,9 @@ def state_space_run(
     damping: float | None,
     file_format: str,
 ) -> Run:
-    """Build the state space of ``system`` with the config's damping; stage the file."""
-    from ..analysis import solve_modes
-    from ..analysis.statespace import state_space
-
-    name = input_ or system.roles.get("engine") or system.dofs[0]
-    for dof in [name, *(output or [])]:
-        system.index(dof)
-    model = damping_model(loaded, damping)
-    ss = state_space(solve_modes(system), name, output, quantity, model, dt)  # type: ignore[arg-type]
+    """:meth:`Driveline.state_space` (the config's damping unless ``damping``); stage the file."""
+    system = d.system
+    ss = d.state_space(input_, output, quantity, dt, check_damping(damping))  # type: ignore[arg-type]
     outputs = Outputs()
     if file_format == "mat":
         from ..report.matlab import state_space_mat

@@ -6,10 +6,9 @@ from typing import Annotated
 
 import typer
 
-from ..config import LoadedConfig, load
+from ..api import Driveline
 from ..report.export import figure_bytes
 from ..studies.gears import gear_names as gear_names  # re-exported for runner
-from ..studies.gears import gear_table
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -18,6 +17,7 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
+    driveline,
     finish,
     guarded,
     output_folder,
@@ -29,15 +29,13 @@ ModesOpt = Annotated[int, typer.Option("--modes", help="elastic modes listed per
 
 
 def gears_run(
-    loaded: LoadedConfig,
+    d: Driveline,
     *,
-    dmf: bool = False,
-    reduced: bool = False,
     n_modes: int = 4,
     plots: bool = True,
 ) -> Run:
     """Every gear's modes, staged as gears.csv/png and campbell_gears.png with JSON and table."""
-    result = gear_table(loaded, dmf=dmf, reduced=reduced, n_modes=n_modes)
+    result = d.gears(n_modes)
     run = results_run(result, "gears.csv", "gears.png", plots, before=[result.summary])
     if plots:
         run.outputs.add("campbell_gears.png", figure_bytes(result.campbell_plot()))
@@ -55,7 +53,7 @@ def gears(
 ) -> None:
     """Modes of every gear (forward, R, N): surging and clutch modes, critical speeds."""
     with guarded():
-        loaded = load(config)
-        run = gears_run(loaded, dmf=dmf, reduced=reduced, n_modes=n_modes, plots=not no_plots)
-        folder = output_folder(out, loaded.name, *variant_tags(None, dmf, reduced), "gears")
+        d = driveline(config, dmf=dmf, reduced=reduced, check=False)
+        run = gears_run(d, n_modes=n_modes, plots=not no_plots)
+        folder = output_folder(out, d.name, *variant_tags(None, dmf, reduced), "gears")
         finish(run.outputs, folder, run.payload, as_json, run.show)

@@ -6,10 +6,9 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from ..config import LoadedConfig, load
+from ..api import Driveline
 from ..report.export import csv_bytes
 from ..studies.engine import engine_of
-from ..studies.orders import order_result
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -21,10 +20,10 @@ from .common import (
     ReducedOpt,
     Run,
     check_points,
+    driveline,
     finish,
     guarded,
     output_folder,
-    prepare,
     rich_console,
     variant_tags,
 )
@@ -32,7 +31,7 @@ from .engine import RpmOpt, parse_rpm
 from .views import results_run
 
 if TYPE_CHECKING:
-    from ..model import System
+    pass
 
 
 def orders(
@@ -61,34 +60,27 @@ def orders(
             raise OptionError(
                 "--compare-dmf runs the SMF and the DMF side by side; drop --dmf", option="--dmf"
             )
-        loaded = load(config)
-        engine, _ = engine_of(loaded)
+        d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced, check=False)
+        engine, _ = engine_of(d.loaded)  # type: ignore[arg-type]
         span = (engine.idle_rpm, engine.max_rpm) if rpm is None else parse_rpm(rpm, positive=True)
         check_points(points)
-        variants = [False, True] if compare_dmf else [dmf]
-        systems = [prepare(config, engaged=engaged, dmf=d, reduced=reduced)[1] for d in variants]
-        run = orders_run(loaded, systems, variants, order, span, points, plots=not no_plots)
+        run = orders_run(d, order, span, points, compare_dmf, plots=not no_plots)
         tags = variant_tags(engaged, dmf and not compare_dmf, reduced)
-        folder = output_folder(out, loaded.name, *tags, "smf-vs-dmf" if compare_dmf else "")
+        folder = output_folder(out, d.name, *tags, "smf-vs-dmf" if compare_dmf else "")
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
 def orders_run(
-    loaded: LoadedConfig,
-    systems: list[System],
-    dmf_flags: list[bool],
+    d: Driveline,
     order: float | None,
     rpm_range: tuple[float, float],
     points: int = 400,
+    compare_dmf: bool = False,
     plots: bool = True,
 ) -> Run:
     """``orders.csv`` (``orders_smf/_dmf.csv`` side by side), ``orders.png``, the JSON document
-    and the tables of :func:`order_result`."""
-    from ..analysis import solve_modes
-
-    result = order_result(
-        loaded, [solve_modes(s) for s in systems], dmf_flags, order, rpm_range, points
-    )
+    and the tables of :meth:`Driveline.orders`."""
+    result = d.orders(order, rpm_range, compare_dmf, points)
     before = [result.summary] + [
         f"[dim]{v.name}: {line}[/dim]" for v in result.variants for line in v.notes
     ]

@@ -150,7 +150,7 @@ def analysis_runs(
 
     config = loaded.config
     d = Driveline(loaded).variant(engaged=engaged)
-    runs = {"modes": modes_run(d), "frf": frf_run(loaded, system)}
+    runs = {"modes": modes_run(d), "frf": frf_run(d)}
     skipped: dict[str, str] = {}
     optional = []
     if config.engine is None:
@@ -159,8 +159,8 @@ def analysis_runs(
         engine, _ = engine_of(loaded)
         span = (engine.idle_rpm, engine.max_rpm)
         optional += [
-            ("campbell", lambda: campbell_run(loaded, system)),
-            ("orders", lambda: orders_run(loaded, [system], [False], None, span)),
+            ("campbell", lambda: campbell_run(d)),
+            ("orders", lambda: orders_run(d, None, span)),
         ]
     lacking = analysis_lacks(config, "dmf")
     if lacking:
@@ -170,7 +170,7 @@ def analysis_runs(
         optional.append(("dmf", lambda: dmf_run(d, firing_hz(loaded), grid)))
     stages = config.transmission.clutch.stages if config.transmission is not None else None
     if stages and len(stages) >= 2:
-        optional.append(("clutch-sweep", lambda: clutch_sweep_run(loaded, engaged=engaged)))
+        optional.append(("clutch-sweep", lambda: clutch_sweep_run(d)))
     else:
         skipped["clutch stages"] = (
             "the config has no clutch stages (two or more in transmission.clutch.stages)"

@@ -36,7 +36,7 @@ def _modes(models: Driveline, plots: bool) -> Run:
 def _frf(models: Driveline, plots: bool) -> Run:
     from .core import frf_run
 
-    return frf_run(models.loaded, models.system, plots=plots)  # type: ignore[arg-type]
+    return frf_run(models, plots=plots)
 
 
 def _reduce(models: Driveline, plots: bool) -> Run:
@@ -60,13 +60,13 @@ def _clutch_sweep(models: Driveline, plots: bool) -> Run:
     """Table 6's stage and time-share sweep on the reduced model (paper Sec 3.4)."""
     from .sweep import clutch_sweep_run
 
-    return clutch_sweep_run(models.loaded, reduced=True, plots=plots)
+    return clutch_sweep_run(models.variant(reduced=True), plots=plots)
 
 
 def _campbell(models: Driveline, plots: bool) -> Run:
     from .campbell import campbell_run
 
-    return campbell_run(models.loaded, models.system, plots=plots)
+    return campbell_run(models, plots=plots)
 
 
 def _orders(models: Driveline, plots: bool) -> Run:
@@ -76,7 +76,7 @@ def _orders(models: Driveline, plots: bool) -> Run:
 
     engine, _ = engine_of(models.loaded)
     span = (engine.idle_rpm, engine.max_rpm)
-    return orders_run(models.loaded, [models.system], [False], None, span, plots=plots)
+    return orders_run(models, None, span, plots=plots)
 
 
 ANALYSES: dict[str, Callable[[Driveline, bool], Run]] = {

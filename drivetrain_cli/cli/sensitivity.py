@@ -6,8 +6,7 @@ from typing import Annotated
 
 import typer
 
-from ..config import LoadedConfig, load
-from ..studies.sensitivity import elasticities
+from ..api import Driveline
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -17,6 +16,7 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
+    driveline,
     finish,
     guarded,
     output_folder,
@@ -30,16 +30,13 @@ ModesOpt = Annotated[
 
 
 def sensitivity_run(
-    loaded: LoadedConfig,
+    d: Driveline,
     *,
-    engaged: str | None = None,
-    dmf: bool = False,
-    reduced: bool = False,
     n_modes: int | None = None,
     plots: bool = True,
 ) -> Run:
     """Elasticities of every elastic mode, staged as sensitivity.csv/png with JSON and table."""
-    result = elasticities(loaded, engaged=engaged, dmf=dmf, reduced=reduced, n_modes=n_modes)
+    result = d.sensitivity(n_modes)
     return results_run(result, "sensitivity.csv", "sensitivity.png", plots, after=result.summary)
 
 
@@ -55,11 +52,7 @@ def sensitivity(
 ) -> None:
     """Sensitivity of every natural frequency to every stiffness and inertia (elasticities)."""
     with guarded():
-        loaded = load(config)
-        run = sensitivity_run(
-            loaded, engaged=engaged, dmf=dmf, reduced=reduced, n_modes=n_modes, plots=not no_plots
-        )
-        folder = output_folder(
-            out, loaded.name, *variant_tags(engaged, dmf, reduced), "sensitivity"
-        )
+        d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced, check=False)
+        run = sensitivity_run(d, n_modes=n_modes, plots=not no_plots)
+        folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced), "sensitivity")
         finish(run.outputs, folder, run.payload, as_json, run.show)

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import numpy as np
 import typer
 
-from ..config import LoadedConfig, load
+from ..config import LoadedConfig
 from ..config.simulate import Scenario, Simulate
 from ..report.export import Outputs, csv_bytes, figure_bytes
 from ..studies.engine import MAX_RPM, engine_of, firing, torque_harmonic
@@ -20,10 +20,8 @@ from ..studies.simulate import (
     check_duration,
     excitation,
     impact_law,
-    parse_speeds,
     pick_scenario,
     resolve_method,
-    simulation_of,
     time_model,
 )
 from .common import (
@@ -36,7 +34,9 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
+    check_points,
     damping_model,
+    driveline,
     finish,
     guarded,
     output_folder,
@@ -49,7 +49,7 @@ from .views import results_run
 
 if TYPE_CHECKING:
     from ..analysis.time.model import TimeModel
-    from ..analysis.time.simulation import Simulation
+    from ..analysis.time.simulation import Simulation, SimulationPair
     from ..analysis.time.study import RattleRun, RunUp
 
 CSV_ROWS = 2000  # rows of the decimated time-history CSV
@@ -89,7 +89,8 @@ def simulate(
 ) -> None:
     """Time-domain simulation about the mean rotation, and rattle metrics per loose wheel."""
     with guarded():
-        loaded = load(config)
+        d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced, check=False)
+        loaded: LoadedConfig = d.loaded  # type: ignore[assignment]
         spec = loaded.config.simulate or Simulate()
         name, chosen = pick_scenario(loaded, spec, scenario)
         if ramp or chosen.kind == "runup":
@@ -102,53 +103,48 @@ def simulate(
             folder = output_folder(out, loaded.name, *tags, "simulate-runup")
             finish(run.outputs, folder, run.payload, as_json, run.show)
             return
-        speeds = parse_speeds(rpm, loaded, chosen, points)
-        length = spec.duration if duration is None else check_duration(duration, spec.settle)
+        speed = rpm_value(rpm, points)
+        if duration is not None:
+            check_duration(duration, spec.settle)
         if compare_dmf and dmf:
             raise OptionError("--compare-dmf runs both flywheels; drop --dmf")
-        with speed_mapper(jobs, dask, len(speeds)) as mapper:
-            if compare_dmf:
-                run = compare_run(
-                    loaded, spec, name, chosen, speeds, length, engaged, not no_plots, mapper,
-                    reduced,
-                )  # fmt: skip
-                tags = (*variant_tags(engaged, False, reduced), "simulate-smf-vs-dmf")
-            else:
-                model, notes = time_model(loaded, chosen, speeds[0], engaged, dmf, reduced)
-                run = simulate_run(
-                    loaded, model, spec, name, chosen, speeds, length, notes, not no_plots, mapper
-                )
-                tags = (*variant_tags(engaged, dmf, reduced), "simulate")
+        with speed_mapper(jobs, dask, points if isinstance(speed, tuple) else 1) as mapper:
+            result = d.simulate(scenario, speed, duration, compare_dmf, points, mapper)
+        if compare_dmf:
+            run = compare_run(result, not no_plots)  # type: ignore[arg-type]
+            tags = (*variant_tags(engaged, False, reduced), "simulate-smf-vs-dmf")
+        else:
+            run = simulate_run(result, not no_plots)  # type: ignore[arg-type]
+            tags = (*variant_tags(engaged, dmf, reduced), "simulate")
         folder = output_folder(out, loaded.name, *tags)
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
-def compare_run(
-    loaded: LoadedConfig,
-    spec: Simulate,
-    name: str,
-    scenario: Scenario,
-    speeds: list[float],
-    duration: float,
-    engaged: str | None,
-    plots: bool = True,
-    mapper: Any = None,
-    reduced: bool = False,
-) -> Run:
-    """SMF and DMF over ``speeds``: impacts per firing cycle of all wheels, CSV, figure, JSON."""
-    from ..analysis.time.simulation import SimulationPair
+def rpm_value(text: str | None, points: int) -> float | tuple[float, float] | None:
+    """``--rpm`` R → R, LO:HI → (LO, HI) (``--points`` speeds), none → None [rpm]."""
+    if text is None:
+        return None
+    if ":" in text:
+        lo, hi, _ = parse_span(text, "--rpm")
+        if lo <= 0.0 or hi > MAX_RPM:
+            raise OptionError(f"--rpm {text!r}: need 0 < LO < HI <= {MAX_RPM:g} rpm")
+        check_points(points)
+        return lo, hi
+    try:
+        value = float(text)
+    except ValueError:
+        raise OptionError(f"--rpm must be R or LO:HI in rpm, got {text!r}") from None
+    if not (math.isfinite(value) and 0.0 < value <= MAX_RPM):
+        raise OptionError(f"--rpm must be a speed > 0 and <= {MAX_RPM:g} rpm, got {text!r}")
+    return value
 
-    sides = []
-    for dmf in (False, True):
-        model, notes = time_model(loaded, scenario, speeds[0], engaged, dmf, reduced)
-        sides.append(
-            simulation_of(loaded, model, spec, name, scenario, speeds, duration, notes, mapper)
-        )
-    result = SimulationPair(loaded.name, name, *sides)
+
+def compare_run(result: SimulationPair, plots: bool = True) -> Run:
+    """SMF and DMF over the speeds: impacts per firing cycle of all wheels, CSV, figure, JSON."""
     run = results_run(result, "rattle_smf_vs_dmf.csv", "rattle_smf_vs_dmf.png", plots)
 
     def show() -> None:
-        for side in sides:
+        for side in (result.smf, result.dmf):
             _show(side)
 
     return Run(run.outputs, run.payload, show)
@@ -176,21 +172,8 @@ def speed_mapper(jobs: int | None, dask: str | None, runs: int) -> Iterator[Any]
         yield lambda task, items: pool.map(task, items, chunksize=1)
 
 
-def simulate_run(
-    loaded: LoadedConfig,
-    model: TimeModel,
-    spec: Simulate,
-    name: str,
-    scenario: Scenario,
-    speeds: list[float],
-    duration: float,
-    notes: list[str],
-    plots: bool = True,
-    mapper: Any = None,
-) -> Run:
-    """Run every speed (through ``mapper``: a process pool or Dask, :func:`speed_mapper`);
-    stage the histories (one speed), metrics, plots and the JSON."""
-    result = simulation_of(loaded, model, spec, name, scenario, speeds, duration, notes, mapper)
+def simulate_run(result: Simulation, plots: bool = True) -> Run:
+    """Stage the histories (one speed), metrics, plots and the JSON of the runs."""
     outputs = Outputs()
     if len(result.runs) == 1:
         run = result.histories[0]

@@ -10,9 +10,8 @@ from typing import Annotated
 
 import typer
 
-from ..config import LoadedConfig, load
+from ..api import Driveline
 from ..studies.mappers import chunk_mapper as chunk_mapper  # re-exported for batch
-from ..studies.sweep import parameter_sweep
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -22,6 +21,7 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
+    driveline,
     finish,
     guarded,
     output_folder,
@@ -52,21 +52,16 @@ DaskOpt = Annotated[
 
 
 def sweep_run(
-    loaded: LoadedConfig,
+    d: Driveline,
     sets: list[str],
     *,
     log: bool = False,
-    engaged: str | None = None,
-    dmf: bool = False,
-    reduced: bool = False,
     track: bool = True,
     plots: bool = True,
     dask: str | None = None,
 ) -> Run:
     """The sweep, staged as sweep.csv/png with its JSON document and table."""
-    result = parameter_sweep(
-        loaded, sets, log=log, engaged=engaged, dmf=dmf, reduced=reduced, track=track, dask=dask
-    )
+    result = d.sweep(sets, log=log, track=track, dask=dask)
     return results_run(result, "sweep.csv", "sweep.png", plots, before=result.notes)
 
 
@@ -87,17 +82,14 @@ def sweep(
 ) -> None:
     """Natural frequencies over a 1-D or 2-D grid of config fields (batched, modes tracked)."""
     with guarded():
-        loaded = load(config)
+        d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced, check=False)
         run = sweep_run(
-            loaded,
+            d,
             set_,
             log=log,
-            engaged=engaged,
-            dmf=dmf,
-            reduced=reduced,
             track=not no_track,
             plots=not no_plots,
             dask=dask,
         )
-        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced), "sweep")
+        folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced), "sweep")
         finish(run.outputs, folder, run.payload, as_json, run.show)

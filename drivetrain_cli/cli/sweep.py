@@ -10,8 +10,8 @@ from typing import Annotated
 
 import typer
 
-from ..config import LoadedConfig, load
-from ..studies.clutch import DEFAULT_SHARES, clutch_sweep_result
+from ..api import Driveline
+from ..studies.clutch import DEFAULT_SHARES
 from ..studies.clutch import clutch_stages as clutch_stages  # re-exported for reproduce
 from ..studies.clutch import sweep_results as sweep_results  # re-exported for reproduce
 from .clutch_amplitude import clutch_amplitude
@@ -26,6 +26,7 @@ from .common import (
     ReducedOpt,
     Run,
     check_hz,
+    driveline,
     finish,
     guarded,
     output_folder,
@@ -35,14 +36,11 @@ from .views import results_run
 
 
 def clutch_sweep_run(
-    loaded: LoadedConfig,
+    d: Driveline,
     *,
     stages: tuple[str, str] | None = None,
     shares: str = DEFAULT_SHARES,
     measured: float | None = None,
-    engaged: str | None = None,
-    dmf: bool = False,
-    reduced: bool = False,
     plots: bool = True,
     clutch: str | None = None,
 ) -> Run:
@@ -51,10 +49,7 @@ def clutch_sweep_run(
     measured : clutch-mode frequency [Hz] to match (default: transmission.clutch.measured_hz;
     with neither, no matching share).
     """
-    network = loaded.network(dmf=dmf, engaged=engaged)
-    result = clutch_sweep_result(
-        loaded, network, stages, shares, measured, reduced, clutch, dmf=dmf, engaged=engaged
-    )
+    result = d.clutch_sweep(stages, shares, measured, clutch=clutch)
     after = [result.summary] if result.summary else []
     return results_run(result, "clutch_sweep.csv", "clutch_sweep.png", plots, after=after)
 
@@ -130,19 +125,14 @@ def clutch_sweep(
                 "--mean-torque is the mean clutch torque of the amplitude sweep: add "
                 "--amplitude A1:A2, or drop --mean-torque"
             )
-        loaded = load(config)
+        d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced, check=False)
         run = clutch_sweep_run(
-            loaded,
+            d,
             stages=stages,
             shares=DEFAULT_SHARES if shares is None else ",".join(shares),
             measured=measured,
-            engaged=engaged,
-            dmf=dmf,
-            reduced=reduced,
             plots=not no_plots,
             clutch=clutch,
         )
-        folder = output_folder(
-            out, loaded.name, *variant_tags(engaged, dmf, reduced), "clutch-sweep"
-        )
+        folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced), "clutch-sweep")
         finish(run.outputs, folder, run.payload, as_json, run.show)

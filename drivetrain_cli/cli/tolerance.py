@@ -6,8 +6,7 @@ from typing import Annotated
 
 import typer
 
-from ..config import LoadedConfig, load
-from ..studies.tolerance import tolerance_study
+from ..api import Driveline
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -17,6 +16,7 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
+    driveline,
     finish,
     guarded,
     output_folder,
@@ -27,20 +27,15 @@ from .views import results_run
 
 
 def tolerance_run(
-    loaded: LoadedConfig,
+    d: Driveline,
     samples: int,
     seed: int,
     *,
-    engaged: str | None = None,
-    dmf: bool = False,
-    reduced: bool = False,
     plots: bool = True,
     dask: str | None = None,
 ) -> Run:
     """The Monte Carlo study, staged as tolerance.csv/png with its JSON document and table."""
-    result = tolerance_study(
-        loaded, samples, seed, engaged=engaged, dmf=dmf, reduced=reduced, dask=dask
-    )
+    result = d.tolerance(samples, seed, dask=dask)
     before = [s.text for s in result.spreads]
     return results_run(result, "tolerance.csv", "tolerance.png", plots, before=before)
 
@@ -59,16 +54,13 @@ def tolerance(
 ) -> None:
     """Monte Carlo spread of the natural frequencies under the config's tolerances."""
     with guarded():
-        loaded = load(config)
+        d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced, check=False)
         run = tolerance_run(
-            loaded,
+            d,
             samples,
             seed,
-            engaged=engaged,
-            dmf=dmf,
-            reduced=reduced,
             plots=not no_plots,
             dask=dask,
         )
-        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced), "tolerance")
+        folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced), "tolerance")
         finish(run.outputs, folder, run.payload, as_json, run.show)

@@ -17,8 +17,33 @@ if TYPE_CHECKING:
     from ..analysis.clutch_results import ClutchAmplitude
     from ..analysis.sweep import ClutchSweep, Stage
     from ..model import Network, System
+    from ..model.clutch import ClutchCurve
 
 DEFAULT_SHARES = "30:70,20:80,10:90"
+MIN_AMPLITUDE, MAX_AMPLITUDE = math.radians(1e-6), 2.0 * math.pi  # 0-peak clutch angles [rad]
+MAX_AMPLITUDES = 10_000  # amplitudes of a sweep (two modal solutions each)
+
+
+def amplitude_problem(lo: float, hi: float) -> str | None:
+    """Why the amplitudes [rad] ``lo``..``hi`` cannot be swept (a log grid), else None."""
+    if lo >= MIN_AMPLITUDE and hi <= MAX_AMPLITUDE:
+        return None
+    return (
+        f"amplitudes must lie between {math.degrees(MIN_AMPLITUDE):g} deg and "
+        f"{math.degrees(MAX_AMPLITUDE):g} deg (the grid is logarithmic)"
+    )
+
+
+def mean_torque_problem(curve: ClutchCurve, mean_torque: float) -> str | None:
+    """Why the clutch ``curve`` cannot carry ``mean_torque`` [N·m] (beyond a full turn), else
+    None."""
+    limit = float(curve.torque(MAX_AMPLITUDE))
+    if math.isfinite(mean_torque) and abs(mean_torque) <= limit:
+        return None
+    return (
+        f"winds the clutch beyond a full turn; the clutch curve allows |T| <= {limit:.6g} N*m "
+        "(the torque at 360 deg)"
+    )
 
 
 def clutch_stages(
@@ -229,7 +254,16 @@ def amplitude_result(
     from ..analysis.clutch import amplitude_sweep, self_consistent_amplitude, spring_mode
     from ..analysis.clutch_results import clutch_amplitude_result
 
+    lo, hi, n = grid
+    why = amplitude_problem(lo, hi)
+    if why is None and not 2 <= n <= MAX_AMPLITUDES:
+        why = f"the number of amplitudes must be from 2 to {MAX_AMPLITUDES}, got {n}"
+    if why is not None:
+        raise OptionError(f"amplitude ({lo:g}, {hi:g}, {n}) rad: {why}", option="amplitude")
     curve = clutch_curve_of(loaded, clutch, dmf=dmf, engaged=engaged)
+    why = mean_torque_problem(curve, mean_torque)
+    if why is not None:
+        raise OptionError(f"mean_torque {mean_torque:g} N*m {why}", option="mean_torque")
     system_for, ends = clutch_system_factory(loaded, engaged, reduced, clutch, dmf)
     selector = spring_mode(loaded.network(engaged=engaged, dmf=dmf), clutch)
     A = np.geomspace(grid[0], grid[1], grid[2])

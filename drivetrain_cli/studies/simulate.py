@@ -65,6 +65,28 @@ def parse_speeds(
     return [value]
 
 
+def speeds_of(
+    loaded: LoadedConfig,
+    scenario: Scenario,
+    rpm: float | tuple[float, float] | tuple[float, float, int] | None,
+    points: int,
+) -> list[float]:
+    """Speeds [rpm] to run: ``rpm`` one speed, (lo, hi) for ``points`` speeds from lo to hi
+    ((lo, hi, n): n of them), or None for the scenario's."""
+    if rpm is None:
+        return parse_speeds(None, loaded, scenario, points)
+    if isinstance(rpm, tuple):
+        lo, hi, *n = (float(v) for v in rpm)
+        if not (len(rpm) in (2, 3) and 0.0 < lo < hi <= MAX_RPM):
+            raise OptionError(f"rpm must be (lo, hi) with 0 < lo < hi <= {MAX_RPM:g}, got {rpm}")
+        count = int(n[0]) if n else points
+        return list(np.linspace(lo, hi, check_points(count, "points")))
+    value = float(rpm)
+    if not (math.isfinite(value) and 0.0 < value <= MAX_RPM):
+        raise OptionError(f"rpm must be a speed > 0 and <= {MAX_RPM:g} rpm, got {rpm!r}")
+    return [value]
+
+
 def check_duration(value: float, settle: float) -> float:
     """``--duration`` [s] if it is finite, at most an hour and longer than the settling time."""
     if not (math.isfinite(value) and settle < value <= 3600.0):
