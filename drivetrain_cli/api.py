@@ -210,12 +210,10 @@ class Driveline(StudiesMixin):
     ) -> ReductionComparison:
         """The variant's full model against its reduction to ``keep`` by ``method``
         (paper Eqs 20-28, Table 4, Figs 4-5), on the config's grid and damping."""
-        from .analysis.compare import compare_reduction
+        from .studies.comparisons import reduction_comparison
 
-        reduction = self.reduction(keep, method)
         grid = self.frequencies(frequencies_hz)
-        shown = kept_responses(self._frf_spec, reduction.reduced)
-        return compare_reduction(reduction, grid, self.damping, responses=shown)
+        return reduction_comparison(self._variants, self._settings, keep, method, grid)
 
     def dmf(
         self,
@@ -225,19 +223,12 @@ class Driveline(StudiesMixin):
         """Single- against dual-mass flywheel of this variant's gear and model (paper Sec 3.3,
         Table 5, Figs 7-8); ``at_hz`` defaults to the firing frequency at the config's first
         operating speed."""
-        from .analysis.compare import compare_dmf, dmf_split
+        from .studies.comparisons import dmf_comparison
 
         at = self._firing_hz() if at_hz is None else float(at_hz)
-        smf, dmf_ = self.variant(dmf=False), self.variant(dmf=True)
-        return compare_dmf(
-            smf.modes(),
-            dmf_.modes(),
-            self.frequencies(frequencies_hz),
-            at,
-            damping=self.damping,
-            reduced=self._settings.reduced,
-            split=dmf_split(smf.network, dmf_.network),
-        )
+        for dmf in (False, True):
+            self.variant(dmf=dmf)  # a DMF the config lacks fails here, before any solve
+        return dmf_comparison(self._variants, self._settings, at, self.frequencies(frequencies_hz))
 
     def state_space(
         self,

@@ -26,6 +26,7 @@ if TYPE_CHECKING:
     from .analysis.sweep import ClutchSweep
     from .analysis.time.simulation import Simulation, SimulationPair
     from .config import LoadedConfig
+    from .studies.paper import PaperRun
 
 
 class StudiesMixin:
@@ -185,6 +186,13 @@ class StudiesMixin:
             reduced=bool(self.settings.reduced),
             n_modes=n_modes,
         )
+
+    def reproduce(self) -> PaperRun:
+        """Tables 4-6 of the paper computed from this config, every printed value checked
+        (``drivetrain reproduce``; the config must be the paper's kind of driveline)."""
+        from .studies.paper import paper_run
+
+        return paper_run(self._config_for("reproduce"), self.variants)
 
     # --- studies over many variants ---------------------------------------------------------
 

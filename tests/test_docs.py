@@ -47,8 +47,8 @@ def test_the_readme_count_is_the_computed_one() -> None:
     from importlib.resources import as_file, files
 
     from drivetrain_cli.analysis.paper_tables import tally
-    from drivetrain_cli.cli.reproduce import paper_run
     from drivetrain_cli.config import load
+    from drivetrain_cli.studies.paper import paper_run
 
     with as_file(files("drivetrain_cli") / "data" / "paper.yaml") as bundled:
         count = tally(paper_run(load(bundled)).checks)

@@ -82,7 +82,9 @@ def test_a_command_imports_only_its_own_module(tmp_path: Path) -> None:
     )
     loaded = set(json.loads(proc.stdout.strip().splitlines()[-1]))
     assert "drivetrain_cli.cli.core" in loaded
-    others = {f"drivetrain_cli.cli.{m}" for m in ("simulate", "batch", "report", "study", "sweep")}
+    others = {
+        f"drivetrain_cli.cli.{m}" for m in ("simulate", "batch", "report", "sweep", "clutch_sweep")
+    }
     assert not loaded & others, loaded & others
 
 

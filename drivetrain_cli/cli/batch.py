@@ -206,7 +206,7 @@ def _reports(
     from .runner import run_config
 
     if dask:
-        from .study import chunk_mapper
+        from ..studies.mappers import chunk_mapper
 
         with guarded(), chunk_mapper(dask) as mapper:
             yield from mapper(partial(run_config, plots=plots), configs)

@@ -17,13 +17,13 @@ from ..studies.clutch import (
     clutch_curve_of,
     mean_torque_problem,
 )
+from ..studies.spans import parse_span
 from .common import (
     OptionError,
     Run,
     driveline,
     finish,
     output_folder,
-    parse_span,
     rich_console,
     variant_tags,
 )

@@ -21,7 +21,6 @@ from ..errors import ConfigError, ConfigErrors, DrivetrainError, OptionError
 from ..model import Network, System
 from ..report.export import Outputs, csv_bytes, figure_bytes, npz_bytes, write_json
 from ..studies.spans import check_points
-from ..studies.spans import parse_span as parse_span  # re-exported: the commands' import of it
 from ..studies.variant import Variant, config_damping, gear, solve_network
 
 if TYPE_CHECKING:
@@ -46,6 +45,15 @@ ReducedOpt = Annotated[
 FminOpt = Annotated[float | None, typer.Option("--fmin", help="band: lowest frequency [Hz]")]
 FmaxOpt = Annotated[float | None, typer.Option("--fmax", help="band: highest frequency [Hz]")]
 PointsOpt = Annotated[int | None, typer.Option("--points", help="frequencies in the band")]
+DaskOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--dask",
+        envvar="DRIVETRAIN_DASK",
+        help="dask.distributed scheduler address (tcp://host:8786) to solve the chunks on; "
+        "needs pip install 'drivetrain[dask]'",
+    ),
+]
 
 MIN_HZ, MAX_HZ = 1e-6, 1e6  # frequencies an option may name [Hz]; beyond, ω² under/overflows
 

@@ -10,9 +10,8 @@ import typer
 from ..analysis import ModalResult, kinematic_ratios
 from ..analysis.modal import SHAPE_PANELS
 from ..api import Driveline
-from ..config.network_elements import coupling_row
-from ..model.elements import Damper, GearMesh, Shaft, Weld
 from ..report.export import shared_floats
+from ..report.model_facts import coupling_row
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -235,20 +234,8 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
                 },
             )
         )
-        kinds, values = [], []
-        for c in network.couplings:
-            if isinstance(c, Shaft | Damper):
-                kind, value = coupling_row(c)
-                kinds.append(kind)
-                values.append(value)
-            elif isinstance(c, GearMesh):
-                kinds.append("mesh")
-                stiff = "rigid" if c.rigid else f"k = {c.stiffness:g} N/m"
-                values.append(f"R = {c.radius_a * 1e3:g}/{c.radius_b * 1e3:g} mm, {stiff}")
-            else:
-                assert isinstance(c, Weld)
-                kinds.append("weld")
-                values.append("rigid")
+        rows = [coupling_row(c) for c in network.couplings]
+        kinds, values = [r[1] for r in rows], [r[4] for r in rows]
         console.print(
             table(
                 "couplings",

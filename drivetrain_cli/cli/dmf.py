@@ -1,7 +1,6 @@
 """`dmf`: single- against dual-mass flywheel (paper Sec 3.3, Table 5, Figs 7-8).
 
-:func:`dmf_run` computes and stages everything the command writes, and `batch` runs it too;
-`reproduce` calls :func:`dmf_results`, the computation alone.
+:func:`dmf_run` stages what :meth:`Driveline.dmf` computes, for the command and `batch`.
 """
 
 from __future__ import annotations
@@ -12,7 +11,7 @@ import numpy as np
 import typer
 
 from ..api import Driveline
-from ..config import LoadedConfig
+from ..studies.engine import firing_hz
 from .common import (
     ConfigArg,
     EngagedOpt,
@@ -33,17 +32,9 @@ from .common import (
     results_run,
     variant_tags,
 )
-from .engine import firing_hz
 
 if TYPE_CHECKING:
-    from ..analysis.compare import DmfComparison
-
-
-def dmf_results(
-    loaded: LoadedConfig, engaged: str | None, reduced: bool, at_hz: float, grid: np.ndarray
-) -> DmfComparison:
-    """SMF and DMF models of the config, their named modes and TR_if (Table 5, Figs 7-8)."""
-    return Driveline(loaded).variant(engaged=engaged, reduced=reduced).dmf(at_hz, grid)
+    pass
 
 
 def dmf(

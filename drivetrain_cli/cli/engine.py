@@ -1,5 +1,5 @@
-"""``--rpm``; the engine of a config (firing order, orders, harmonics) is
-:mod:`drivetrain_cli.studies.engine`."""
+"""``--rpm`` of `campbell` and `orders`; the engine of a config (firing order, orders,
+harmonics) is :mod:`drivetrain_cli.studies.engine`."""
 
 from __future__ import annotations
 
@@ -8,9 +8,8 @@ from typing import Annotated
 import typer
 
 from ..studies.engine import MAX_RPM
-from ..studies.engine import engine_of as engine_of  # re-exported for the commands
-from ..studies.engine import firing_hz as firing_hz  # re-exported for the commands
-from .common import OptionError, parse_span
+from ..studies.spans import parse_span
+from .common import OptionError
 
 RpmOpt = Annotated[
     str | None,

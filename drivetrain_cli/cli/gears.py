@@ -8,7 +8,6 @@ import typer
 
 from ..api import Driveline
 from ..report.export import figure_bytes
-from ..studies.gears import gear_names as gear_names  # re-exported for runner
 from .common import (
     ConfigArg,
     DmfOpt,

@@ -1,7 +1,6 @@
 """`reduce`: the full model against its reduction (paper Sec 2.2, Eqs 20-28, Table 4, Figs 4-5).
 
-:func:`reduce_run` computes and stages everything the command writes, and `batch` runs it too;
-`reproduce` calls :func:`reduce_results`, the computation alone.
+:func:`reduce_run` stages what :meth:`Driveline.reduce` computes, for the command and `batch`.
 """
 
 from __future__ import annotations
@@ -11,8 +10,7 @@ from typing import TYPE_CHECKING, Annotated
 import numpy as np
 import typer
 
-from ..api import Driveline, config_damping, kept_responses
-from ..config import LoadedConfig
+from ..api import Driveline
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -34,30 +32,7 @@ from .common import (
 )
 
 if TYPE_CHECKING:
-    from ..analysis.compare import ReductionComparison
-    from ..model import Network, System
-
-
-def shown_responses(loaded: LoadedConfig, system: System) -> list[str]:
-    """Fig 5's responses: the config's FRF responses that ``system`` keeps (names resolved
-    through the variant, so the flywheel f is the DMF primary fa)."""
-    return kept_responses(loaded.config.frf, system)
-
-
-def reduce_results(
-    loaded: LoadedConfig,
-    network: Network,
-    keep: list[str] | None,
-    method: str,
-    grid: np.ndarray,
-) -> ReductionComparison:
-    """The full model ``network``, its reduction and their comparison (Table 4, Figs 4-5)."""
-    from ..analysis.compare import compare_reduction
-    from ..analysis.reduction import reduce_network
-
-    reduction = reduce_network(network, keep, method)
-    shown = kept_responses(loaded.config.frf, reduction.reduced)
-    return compare_reduction(reduction, grid, config_damping(loaded), responses=shown)
+    pass
 
 
 def reduce(

@@ -8,9 +8,8 @@ The numbers are the commands' own: each section is the ``--json`` payload and th
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
-import numpy as np
 import typer
 
 from ..config import LoadedConfig, load
@@ -30,8 +29,7 @@ from .common import (
 )
 
 if TYPE_CHECKING:
-    from ..model import Network, System
-    from ..report.model_report import ModelFacts
+    from ..model import System
 
 #: figure key of the document → file the analysis stages
 FIGURE_FILES = {
@@ -69,71 +67,6 @@ def report(
         raise typer.Exit(code)
 
 
-def model_facts(loaded: LoadedConfig, network: Network, system: System) -> ModelFacts:
-    """What `validate` prints about ``network`` (assembled as ``system``), as data."""
-    from ..analysis import kinematic_ratios
-    from ..report.model_report import ModelFacts
-
-    engine = system.roles.get("engine", system.dofs[0])
-    labels = {i.name: i.label for i in network.inertias}
-    ratios = kinematic_ratios(system, engine)
-    members: dict[str, list[str]] = {d: [] for d in system.dofs}
-    for node, row in zip(system.nodes, system.T, strict=True):
-        members[system.dofs[int(np.flatnonzero(row)[0])]].append(node)
-    dofs = tuple(
-        (
-            d,
-            labels.get(d, ""),
-            float(system.M[k, k]),
-            float(ratios[k]),
-            ", ".join(m for m in members[d] if m != d),
-        )
-        for k, d in enumerate(system.dofs)
-    )
-    notes = tuple(network.notes)
-    if not any(n.startswith("power path") for n in notes):  # a network: the schematic's row
-        from ..report.plots.schematic import power_path
-
-        notes += (f"power path (the schematic's row): {' – '.join(power_path(network))}",)
-    spec = loaded.config.engine
-    return ModelFacts(
-        name=loaded.name,
-        description=loaded.config.description or "",
-        config=str(loaded.path),
-        engaged=None,
-        reference=engine,
-        parts=len(system.components()),
-        dofs=dofs,
-        couplings=tuple(coupling_row(c) for c in network.couplings),
-        notes=notes,
-        roles=dict(network.roles),
-        warnings=tuple(str(w) for w in loaded.warnings),
-        engine={"idle_rpm": spec.idle_rpm, "max_rpm": spec.max_rpm} if spec else {},
-    )
-
-
-def coupling_row(c: Any) -> tuple[str, str, str, str, str, str]:
-    """(name, type, end a, end b, value with units, group) of one coupling, as `validate`."""
-    from ..model.elements import GearMesh, Shaft, Weld
-
-    damping = getattr(c, "damping", 0.0)
-    if isinstance(c, Shaft):
-        kind, value = "shaft", f"k = {c.stiffness:g} N·m/rad"
-        if damping:
-            value += f", c = {damping:g} N·m·s/rad"
-    elif isinstance(c, GearMesh):
-        kind = "mesh"
-        stiff = "rigid" if c.rigid else f"k = {c.stiffness:g} N/m"
-        value = f"R = {c.radius_a * 1e3:g}/{c.radius_b * 1e3:g} mm, {stiff}"
-        if damping:
-            value += f", c = {damping:g} N·s/m"
-    elif isinstance(c, Weld):
-        kind, value = "weld", "rigid"
-    else:  # an element this report does not know yet: named, not described
-        kind, value = type(c).__name__.lower(), "-"
-    return c.name, kind, c.a, c.b, value, getattr(c, "group", "")
-
-
 def analysis_runs(
     loaded: LoadedConfig, system: System, engaged: str | None
 ) -> tuple[dict[str, Run], dict[str, str]]:
@@ -141,12 +74,12 @@ def analysis_runs(
     why each other one was not run."""
     from ..api import Driveline
     from ..config.references import analysis_lacks
+    from ..studies.engine import engine_of, firing_hz
     from .campbell import campbell_run
+    from .clutch_sweep import clutch_sweep_run
     from .core import frf_run, modes_run
     from .dmf import dmf_run
-    from .engine import engine_of, firing_hz
     from .orders import orders_run
-    from .sweep import clutch_sweep_run
 
     config = loaded.config
     d = Driveline(loaded).variant(engaged=engaged)
@@ -188,6 +121,7 @@ def run_report(config: Path, out: Path | None, engaged: str | None, browser_chec
     from dataclasses import replace
 
     from ..report.html import document_html
+    from ..report.model_facts import model_facts
     from ..report.model_report import document_markdown, model_report
     from ..report.plots.schematic import schematic_figure
     from ..studies.checks import evaluate_checks

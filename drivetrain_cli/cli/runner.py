@@ -48,8 +48,8 @@ def _reduce(models: Driveline, plots: bool) -> Run:
 
 def _dmf(models: Driveline, plots: bool) -> Run:
     """``drivetrain dmf --reduced``: SMF against DMF at the firing frequency (Table 5, Figs 7-8)."""
+    from ..studies.engine import firing_hz
     from .dmf import dmf_run
-    from .engine import firing_hz
 
     loaded = models.loaded
     reduced = models.variant(reduced=True)
@@ -58,7 +58,7 @@ def _dmf(models: Driveline, plots: bool) -> Run:
 
 def _clutch_sweep(models: Driveline, plots: bool) -> Run:
     """Table 6's stage and time-share sweep on the reduced model (paper Sec 3.4)."""
-    from .sweep import clutch_sweep_run
+    from .clutch_sweep import clutch_sweep_run
 
     return clutch_sweep_run(models.variant(reduced=True), plots=plots)
 
@@ -71,7 +71,7 @@ def _campbell(models: Driveline, plots: bool) -> Run:
 
 def _orders(models: Driveline, plots: bool) -> Run:
     """Forced response to the firing order from idle to maximum speed, with rattle ranges."""
-    from .engine import engine_of
+    from ..studies.engine import engine_of
     from .orders import orders_run
 
     engine, _ = engine_of(models.loaded)

@@ -24,8 +24,10 @@ from ..studies.simulate import (
     resolve_method,
     time_model,
 )
+from ..studies.spans import parse_span
 from .common import (
     ConfigArg,
+    DaskOpt,
     DmfOpt,
     EngagedOpt,
     JsonOpt,
@@ -40,11 +42,9 @@ from .common import (
     finish,
     guarded,
     output_folder,
-    parse_span,
     rich_console,
     variant_tags,
 )
-from .study import DaskOpt
 from .views import results_run
 
 if TYPE_CHECKING:

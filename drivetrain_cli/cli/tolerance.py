@@ -9,6 +9,7 @@ import typer
 from ..api import Driveline
 from .common import (
     ConfigArg,
+    DaskOpt,
     DmfOpt,
     EngagedOpt,
     JsonOpt,
@@ -22,7 +23,6 @@ from .common import (
     output_folder,
     variant_tags,
 )
-from .study import DaskOpt
 from .views import results_run
 
 

@@ -15,9 +15,7 @@ from pydantic import Discriminator, Field, Tag, model_validator
 from ..errors import ConfigError
 from ..model.elements import (
     GROUND,
-    Coupling,
     Damper,
-    GearMesh,
     Inertia,
     Shaft,
     Tyre,
@@ -259,22 +257,3 @@ def road_load_coupling(node: NetVehicle, speed: float | None) -> Damper | None:
         return None
     c = road_load_damping(node.road_load.f1, node.road_load.f2, speed, node.wheel_radius)
     return Damper(f"road load {node.name}", node.name, GROUND, c, "road load") if c else None
-
-
-def coupling_row(c: Coupling) -> tuple[str, str]:
-    """(type, value) of a shaft, staged spring, tyre or damper for ``validate``'s table."""
-    if isinstance(c, Damper):
-        return "damper", f"c = {c.damping:g} N·m·s/rad"
-    if isinstance(c, Tyre):
-        return "tyre", (
-            f"k = {c.stiffness:g} N·m/rad, c = C_x·r²/v = {c.slip_stiffness:g}·"
-            f"{c.radius:g}²/{c.speed:g} = {c.damping:g} N·m·s/rad"
-        )
-    assert isinstance(c, Shaft | GearMesh)
-    if isinstance(c, Shaft) and c.inertia > 0.0:
-        return "shaft element", (
-            f"k = {c.stiffness:g} N·m/rad, own inertia {c.inertia:g} kg·m² ({c.mass} mass)"
-        )
-    if isinstance(c, Shaft) and c.curve is not None:
-        return "staged", f"k = {c.stiffness:g} N·m/rad (tangent; {c.curve.size} stages)"
-    return "shaft", f"k = {c.stiffness:g} N·m/rad"
