@@ -208,16 +208,17 @@ class StudiesMixin:
         sets : {path: (lo, hi, n)} in SI, or 'PATH=LO:HI:N' texts (units allowed), one or two.
         dask : a dask.distributed scheduler address to solve the chunks on (default here).
         """
-        from .studies.sweep import parameter_sweep
+        from .studies.sweep import axis_of, parameter_sweep
 
-        texts = (
-            [f"{path}={lo!r}:{hi!r}:{int(n)}" for path, (lo, hi, n) in sets.items()]
+        loaded = self._config_for("sweep")
+        axes = (
+            [axis_of(loaded, path, lo, hi, n, log) for path, (lo, hi, n) in sets.items()]
             if isinstance(sets, Mapping)
             else list(sets)
         )
         return parameter_sweep(
-            self._config_for("sweep"),
-            texts,
+            loaded,
+            axes,
             log=log,
             engaged=self._engaged(),
             dmf=bool(self.settings.dmf),

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -75,6 +75,28 @@ def parse_set(loaded: LoadedConfig, text: str, log: bool) -> Axis:
     return Axis(path, values)
 
 
+def axis_of(
+    loaded: LoadedConfig, path: str, lo: float, hi: float, n: int, log: bool = False
+) -> Axis:
+    """The axis of the numeric config field ``path`` from ``lo`` to ``hi`` (SI), ``n`` values,
+    geometric if ``log``: the typed form of one ``sets`` entry of :func:`parameter_sweep`."""
+    if path not in numeric_fields(loaded.config):
+        try:
+            parse_value(loaded.config, path, "1")
+        except PathError as exc:
+            raise OptionError(f"sets: {exc}", option="sets") from None
+        raise OptionError(f"sets: {path} is not a numeric config field", option="sets")
+    lo, hi = float(lo), float(hi)
+    if isinstance(n, bool) or int(n) != n or not 2 <= n <= MAX_VARIANTS:
+        raise OptionError(f"sets: {path}: n must be from 2 to {MAX_VARIANTS}, got {n}")
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise OptionError(f"sets: {path}: needs finite lo < hi, got ({lo:g}, {hi:g})")
+    if log and lo <= 0.0:
+        raise OptionError(f"sets: {path}: log needs lo > 0, got {lo:g}")
+    n = int(n)
+    return Axis(path, np.geomspace(lo, hi, n) if log else np.linspace(lo, hi, n))
+
+
 def mode_labels(modal: ModalResult) -> tuple[list[str], int | None]:
     """Display text of each elastic mode, and the index (among them) of the clutch mode."""
     from ..analysis.sweep import clutch_mode
@@ -90,7 +112,7 @@ def mode_labels(modal: ModalResult) -> tuple[list[str], int | None]:
 
 def parameter_sweep(
     loaded: LoadedConfig,
-    sets: list[str],
+    sets: Sequence[str | Axis],
     *,
     log: bool = False,
     engaged: str | None = None,
@@ -99,14 +121,15 @@ def parameter_sweep(
     track: bool = True,
     dask: str | None = None,
 ) -> ParameterSweep:
-    """Natural frequencies over the grid of ``sets`` ('PATH=LO:HI:N', one or two)."""
+    """Natural frequencies over the grid of ``sets`` (one or two: 'PATH=LO:HI:N' texts, or
+    :class:`Axis` of :func:`axis_of`)."""
     from ..analysis import solve_modes
     from ..analysis.batched import grid_values, linearise, solve_variants
     from ..analysis.study_results import ParameterSweep
 
     if not 1 <= len(sets) <= 2:
         raise OptionError("give one --set for a 1-D sweep or two for a 2-D grid")
-    axes = [parse_set(loaded, s, log) for s in sets]
+    axes = [s if isinstance(s, Axis) else parse_set(loaded, s, log) for s in sets]
     if len({a.path for a in axes}) != len(axes):
         raise OptionError(f"--set names {axes[0].path} twice; give two different fields")
     if math.prod(a.values.size for a in axes) > MAX_VARIANTS:
