@@ -18,10 +18,10 @@ import typer
 from ..api import Driveline
 from ..config import LoadedConfig
 from ..errors import ConfigError, ConfigErrors, DrivetrainError, OptionError
-from ..model import Network, System
+from ..model import System
 from ..report.export import Outputs, csv_bytes, figure_bytes, npz_bytes, write_json
 from ..studies.spans import check_points
-from ..studies.variant import Variant, config_damping, gear, solve_network
+from ..studies.variant import Variant, config_damping, gear
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -102,24 +102,6 @@ def variant_system(
 ) -> System:
     """The assembled system of one model variant; model errors point at the config file."""
     return Driveline(loaded).variant(engaged=engaged, dmf=dmf, reduced=reduced).system
-
-
-def reduced_system(loaded: LoadedConfig, network: Network) -> System:
-    """The default reduction of ``network``, or why ``--reduced`` cannot make it.
-
-    ``--reduced`` keeps the DOFs that the roles name (no ``--keep``/``--method`` of its own), so
-    a failure is explained in terms of the roles, at ``network.roles``.
-    """
-    return solve_network(loaded, network, True)
-
-
-def check_damping(zeta: float | None) -> float | None:
-    """``zeta`` if it is None or a modal damping ratio in [0, 1) (``--damping``)."""
-    if zeta is not None and not 0.0 <= zeta < 1.0:
-        raise OptionError(
-            f"--damping must be a damping ratio in [0, 1), got {zeta:g}", option="--damping"
-        )
-    return zeta
 
 
 def damping_model(loaded: LoadedConfig, zeta: float | None) -> Damping:
