@@ -104,6 +104,15 @@ def variant_system(
     return Driveline(loaded).variant(engaged=engaged, dmf=dmf, reduced=reduced).system
 
 
+def check_damping(zeta: float | None) -> float | None:
+    """``zeta`` if it is None or a modal damping ratio in [0, 1) (``--damping``)."""
+    if zeta is not None and not 0.0 <= zeta < 1.0:
+        raise OptionError(
+            f"--damping must be a damping ratio in [0, 1), got {zeta:g}", option="--damping"
+        )
+    return zeta
+
+
 def damping_model(loaded: LoadedConfig, zeta: float | None) -> Damping:
     """The damping of the config, or one modal ratio from the command line."""
     from ..analysis import ModalDamping

@@ -1,5 +1,7 @@
-"""The local worker pool of ``batch --jobs N``: one pool per batch, forked where the platform
-allows it, one BLAS thread per worker, the costliest configs first, the reports in order."""
+"""The CLI's worker pools: ``batch --jobs N`` (one pool per batch, forked where the platform
+allows it, one BLAS thread per worker, the costliest configs first, the reports in order) and
+the steady runs of ``simulate --rpm LO:HI`` (:func:`speed_mapper`: Dask, a forked pool, or
+here). The library takes the mapper it is given and never starts a pool itself."""
 
 from __future__ import annotations
 
@@ -8,7 +10,11 @@ import multiprocessing
 import os
 import sys
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any
+
+from ..errors import OptionError
+from ..studies.mappers import chunk_mapper
 
 #: the variables BLAS libraries read their thread count from when they load
 BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
@@ -89,3 +95,25 @@ def pool_map(
     finally:
         if fork:
             gc.unfreeze()
+
+
+@contextmanager
+def speed_mapper(jobs: int | None, dask: str | None, runs: int) -> Iterator[Any]:
+    """How the steady runs of a sweep are mapped: Dask at ``dask``, else the process pool that
+    ``batch`` uses (forked workers, results in order; ``--jobs`` as batch's), else here."""
+    if jobs is not None and jobs < 1:
+        raise OptionError(f"--jobs must be >= 1, got {jobs}")
+    if dask:
+        with chunk_mapper(dask) as mapper:
+            yield mapper
+        return
+    from .batch import default_jobs
+
+    workers = min(default_jobs(runs, jobs), runs)
+    if workers <= 1:
+        yield None
+        return
+    import multiprocessing
+
+    with multiprocessing.get_context("fork").Pool(workers) as pool:
+        yield lambda task, items: pool.map(task, items, chunksize=1)

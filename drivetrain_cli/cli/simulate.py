@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import io
 import math
-from collections.abc import Iterator
-from contextlib import contextmanager
 from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
@@ -15,7 +13,6 @@ from ..config import LoadedConfig
 from ..config.simulate import Scenario, Simulate
 from ..report.export import Outputs, csv_bytes, figure_bytes
 from ..studies.engine import MAX_RPM, engine_of, firing, torque_harmonic
-from ..studies.mappers import chunk_mapper
 from ..studies.simulate import (
     check_duration,
     excitation,
@@ -45,6 +42,7 @@ from .common import (
     rich_console,
     variant_tags,
 )
+from .pool import speed_mapper
 from .views import results_run
 
 if TYPE_CHECKING:
@@ -148,28 +146,6 @@ def compare_run(result: SimulationPair, plots: bool = True) -> Run:
             _show(side)
 
     return Run(run.outputs, run.payload, show)
-
-
-@contextmanager
-def speed_mapper(jobs: int | None, dask: str | None, runs: int) -> Iterator[Any]:
-    """How the steady runs of a sweep are mapped: Dask at ``dask``, else the process pool that
-    ``batch`` uses (forked workers, results in order; ``--jobs`` as batch's), else here."""
-    if jobs is not None and jobs < 1:
-        raise OptionError(f"--jobs must be >= 1, got {jobs}")
-    if dask:
-        with chunk_mapper(dask) as mapper:
-            yield mapper
-        return
-    from .batch import default_jobs
-
-    workers = min(default_jobs(runs, jobs), runs)
-    if workers <= 1:
-        yield None
-        return
-    import multiprocessing
-
-    with multiprocessing.get_context("fork").Pool(workers) as pool:
-        yield lambda task, items: pool.map(task, items, chunksize=1)
 
 
 def simulate_run(result: Simulation, plots: bool = True) -> Run:
