@@ -125,7 +125,7 @@ class StudiesMixin:
             loaded,
             self.network,
             stages,
-            shares or DEFAULT_SHARES,
+            DEFAULT_SHARES if shares is None else shares,
             measured,
             bool(self.settings.reduced),
             clutch,

@@ -150,7 +150,10 @@ def test_the_version_has_one_source() -> None:
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())
     assert "version" not in project["project"] and "version" in project["project"]["dynamic"]
     dynamic = project["tool"]["setuptools"]["dynamic"]["version"]
-    assert dynamic == {"attr": "drivetrain_cli.__version__"}
+    assert dynamic == {"attr": "drivetrain_cli._version.__version__"}
+    from drivetrain_cli import _version
+
+    assert __version__ is _version.__version__  # the package re-exports the one definition
     assert importlib.metadata.version("drivetrain-cli") == __version__
 
 
