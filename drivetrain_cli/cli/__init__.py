@@ -15,7 +15,7 @@ from typing import Annotated, NoReturn
 import typer
 import typer.core
 
-from .. import __version__
+from .._version import __version__
 from .options import StrictCommand, UsageError
 
 # (command, module of drivetrain_cli.cli, function), in the order `drivetrain --help` lists
@@ -27,7 +27,7 @@ COMMANDS = (
     ("validate", "core", "validate"),
     ("reduce", "reduce", "reduce"),
     ("dmf", "dmf", "dmf"),
-    ("clutch-sweep", "sweep", "clutch_sweep"),
+    ("clutch-sweep", "clutch_sweep", "clutch_sweep"),
     ("reproduce", "reproduce", "reproduce"),
     ("report", "report", "report"),
     ("batch", "batch", "batch"),
@@ -35,7 +35,7 @@ COMMANDS = (
     ("schema", "batch", "schema"),
     ("campbell", "campbell", "campbell"),
     ("orders", "orders", "orders"),
-    ("sweep", "study", "sweep"),
+    ("sweep", "sweep", "sweep"),
     ("gears", "gears", "gears"),
     ("sensitivity", "sensitivity", "sensitivity"),
     ("tolerance", "tolerance", "tolerance"),
