@@ -66,7 +66,7 @@ def test_orders_smf_rattles_at_1800_and_dmf_not_above_idle(tmp_path: Path) -> No
     smf = run_json(
         "orders", PAPER, "--reduced", "--order", "2", "--no-plots", "--out", str(tmp_path)
     )
-    assert set(smf) == {*HEAD, "order", "rpm", "acceleration", "rattle_ranges", "notes"}
+    assert set(smf) == {*HEAD, "order", "rpm", "acceleration", "rattle_ranges", "verdicts", "notes"}
     assert smf["order"] == 2.0 and len(smf["rpm"]) == 400
     assert set(smf["acceleration"]) == {"f", "h", "i", "o5", "o", "v"}
     assert all(len(v) == 400 for v in smf["acceleration"].values())
@@ -93,7 +93,7 @@ def test_orders_compare_dmf_with_drag_torques(tmp_path: Path) -> None:
     )
     assert set(payload) == {*HEAD, "smf", "dmf"}
     for part in (payload["smf"], payload["dmf"]):
-        assert set(part) == {"order", "rpm", "acceleration", "rattle_ranges", "notes"}
+        assert set(part) == {"order", "rpm", "acceleration", "rattle_ranges", "verdicts", "notes"}
     header = (tmp_path / "orders_smf.csv").read_text().splitlines()[0]
     for gear in ("o1", "o2", "o5", "or", "ri", "i4"):
         assert f"inertia_torque_{gear} [N*m]" in header

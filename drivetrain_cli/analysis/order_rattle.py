@@ -7,7 +7,7 @@ accelerations are 0-peak [rad/s²], torques [N·m], speeds [rpm].
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from types import SimpleNamespace
 from typing import Any
@@ -60,12 +60,40 @@ class OrderVariant:
             columns[f"rattle_drag_{d.gear}"] = [int(t > d.drag_torque) for t in d.inertia_torque]
         return columns
 
+    def verdicts(self) -> list[dict[str, Any]]:
+        """Every rattle verdict, one per criterion: the table's rows and the JSON's
+        ``verdicts``. ranges : [[lo, hi], ...] [rpm]."""
+        found: list[dict[str, Any]] = [
+            {
+                "criterion": f"|θ̈_{self.ratio.gearbox}| > |θ̈_{self.ratio.engine}| (paper Sec. 3.1)",
+                "kind": "ratio",
+                "dof": self.ratio.gearbox,
+                "reference": self.ratio.engine,
+                "ranges": [[lo, hi] for lo, hi in self.ratio.ranges],
+            }
+        ]
+        for d in self.drag:
+            found.append(
+                {
+                    "criterion": f"I·|θ̈_{d.gear}| > T_drag = {d.drag_torque:g} N·m",
+                    "kind": "drag",
+                    "wheel": d.gear,
+                    "inertia_kgm2": d.inertia,
+                    "drag_torque_Nm": d.drag_torque,
+                    "ranges": [[lo, hi] for lo, hi in d.ranges],
+                }
+            )
+        return found
+
     def payload(self, order: float, notes: tuple[str, ...]) -> dict[str, Any]:
+        """The JSON document: ``rattle_ranges`` is the ratio criterion's (paper Sec. 3.1);
+        ``verdicts`` holds every criterion of the table, the drag torques' included."""
         return {
             "order": float(order),
             "rpm": self.rpm,
             "acceleration": {dof: self.magnitude[dof] for dof in self.dofs},
             "rattle_ranges": [[lo, hi] for lo, hi in self.ratio.ranges],
+            "verdicts": self.verdicts(),
             "notes": [*notes, *self.notes],
         }
 
@@ -114,7 +142,8 @@ def order_variant(
     )
 
 
-def _ranges_text(ranges: tuple[tuple[float, float], ...]) -> str:
+def ranges_text(ranges: Sequence[Sequence[float]]) -> str:
+    """'lo-hi rpm, ...' of speed ranges [rpm], or 'none'."""
     return ", ".join(f"{lo:.0f}-{hi:.0f} rpm" for lo, hi in ranges) or "none"
 
 
@@ -159,15 +188,10 @@ class OrderRattle(Results):
     def table(self) -> ResultTable:
         rows: dict[str, list] = {"model": [], "criterion": [], "rattle ranges": []}
         for v in self.variants:
-            rows["model"].append(v.name)
-            rows["criterion"].append(
-                f"|θ̈_{v.ratio.gearbox}| > |θ̈_{v.ratio.engine}| (paper Sec. 3.1)"
-            )
-            rows["rattle ranges"].append(_ranges_text(v.ratio.ranges))
-            for d in v.drag:
+            for verdict in v.verdicts():
                 rows["model"].append(v.name)
-                rows["criterion"].append(f"I·|θ̈_{d.gear}| > T_drag = {d.drag_torque:g} N·m")
-                rows["rattle ranges"].append(_ranges_text(d.ranges))
+                rows["criterion"].append(verdict["criterion"])
+                rows["rattle ranges"].append(ranges_text(verdict["ranges"]))
         return ResultTable(self.title, rows)
 
     def to_dataframe(self) -> Any:

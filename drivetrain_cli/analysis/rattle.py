@@ -18,12 +18,13 @@ refined on the exact margin (regula falsi, Illinois variant).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import ModelError
+from ..model import System
 from .orders import OrderResponse, bracketed_root
 from .results import serializable
 
@@ -114,15 +115,33 @@ class DragRattle:
     ranges: tuple[Range, ...]
 
 
-def drag_rattle(
-    response: OrderResponse,
+@dataclass(frozen=True, eq=False)
+class DragSite:
+    """Where a drag torque holds a loose wheel on its flank.
+
+    gear : the wheel's name ('a+b' for loose wheels rigidly joined, which leave the flank
+    together). row : (n,) selector s, θ_site = s·θ [-]. inertia : I [kg·m²] and drag : T_d [N·m],
+    both referred to that coordinate.
+    """
+
+    gear: str
+    row: np.ndarray
+    inertia: float
+    drag: float
+
+
+def _positive_drag(gear: str, drag: float) -> float:
+    if not drag > 0.0:
+        raise ModelError(f"drag torque of {gear!r} must be > 0 N·m, got {drag}")
+    return float(drag)
+
+
+def drag_sites(
+    system: System,
     drag_torques: Mapping[str, float],
     inertias: Mapping[str, float] | None = None,
-) -> tuple[DragRattle, ...]:
-    """Speed ranges [rpm] where a loose wheel's inertia torque I·|θ̈| exceeds its drag torque.
-
-    The wheel's own inertia I and its own absolute acceleration θ̈ (0-peak) count: the mesh must
-    supply I·θ̈ to keep the wheel on its drive flank against T_d (Singh et al. 1989).
+) -> tuple[DragSite, ...]:
+    """One site per named wheel, read at the wheel's own coordinate (``system.selector``).
 
     drag_torques : DOF or node name → T_d [N·m] > 0. inertias : name → I [kg·m²]. By default I
     is the model's inertia matrix at that DOF, M[j, j], which is the wheel's own inertia when the
@@ -130,14 +149,12 @@ def drag_rattle(
     for a node folded into another DOF (M[j, j] holds every inertia welded or rigidly meshed
     there, reflected), so such a node needs its inertia in ``inertias``; and in a reduced model
     it holds only where the wheel keeps its own coordinate (scale 1; a loose wheel does, being
-    joined by its flexible mesh alone).
+    joined by its flexible mesh alone). Which wheels are loose is not judged here: see
+    :func:`loose_drag_sites`.
     """
-    system = response.problem.modal.system
-    found = []
+    sites = []
     for gear, drag in drag_torques.items():
-        if not drag > 0.0:
-            raise ModelError(f"drag torque of {gear!r} must be > 0 N·m, got {drag}")
-        s = system.selector(gear)
+        drag = _positive_drag(gear, drag)
         given = (inertias or {}).get(gear)
         if given is None and gear not in system.dofs:
             raise ModelError(
@@ -148,6 +165,72 @@ def drag_rattle(
         inertia = float(system.M[j, j]) if given is None else float(given)
         if not inertia > 0.0:
             raise ModelError(f"inertia of {gear!r} must be > 0 kg·m², got {inertia}")
+        sites.append(DragSite(gear, system.selector(gear), inertia, drag))
+    return tuple(sites)
+
+
+def loose_drag_sites(
+    system: System, drag_torques: Mapping[str, float], loose: frozenset[str]
+) -> tuple[tuple[DragSite, ...], tuple[str, ...]]:
+    """The drag torques that apply in this variant, and a note for each one that does not.
+
+    ``loose`` : the nodes off the drive torque's path (:func:`..model.topology.loose_nodes`). A
+    wheel on the path (welded by its synchro, or rigidly geared, to a loaded shaft) is held by
+    the drive torque, so its drag is not a rattle criterion; a wheel not in the model (a reduced
+    one) is skipped. Loose wheels that share one DOF (rigidly joined) leave the flank together:
+    the site is that DOF, with I = M[j, j] (their inertias referred to DOF j) and T_d = Σ |t|·T_d
+    over them (each drag referred by its speed ratio t, virtual work). A wheel alone in its DOF
+    has t = 1 and its own inertia. Nothing depends on names or declaration order.
+    """
+    rows, columns = system.T.nonzero()
+    where = {system.nodes[int(r)]: (int(c), int(r)) for r, c in zip(rows, columns, strict=True)}
+    groups: dict[int, list[str]] = {}
+    missing, loaded = [], []
+    for gear, drag in drag_torques.items():
+        _positive_drag(gear, drag)
+        if gear not in where:
+            missing.append(gear)
+        elif gear not in loose:
+            loaded.append(gear)
+        else:
+            groups.setdefault(where[gear][0], []).append(gear)
+    notes = []
+    if missing:
+        notes.append(f"drag torques of {', '.join(missing)} skipped: not in the model")
+    if loaded:
+        notes.append(
+            f"drag torques of {', '.join(loaded)} skipped: on the drive torque's path in this "
+            "variant (held by the drive torque, not by their drag)"
+        )
+    sites = []
+    for j, gears in groups.items():
+        ratio = {g: float(system.T[where[g][1], j]) for g in gears}
+        drag = sum(abs(ratio[g]) * float(drag_torques[g]) for g in gears)
+        row = np.zeros(system.size)
+        row[j] = 1.0
+        sites.append(DragSite("+".join(gears), row, float(system.M[j, j]), drag))
+    return tuple(sites), tuple(notes)
+
+
+def drag_rattle(
+    response: OrderResponse,
+    drag_torques: Mapping[str, float],
+    inertias: Mapping[str, float] | None = None,
+) -> tuple[DragRattle, ...]:
+    """:func:`site_rattle` at the named wheels (:func:`drag_sites`)."""
+    system = response.problem.modal.system
+    return site_rattle(response, drag_sites(system, drag_torques, inertias))
+
+
+def site_rattle(response: OrderResponse, sites: Sequence[DragSite]) -> tuple[DragRattle, ...]:
+    """Speed ranges [rpm] where a loose wheel's inertia torque I·|θ̈| exceeds its drag torque.
+
+    The wheel's own inertia I and its own absolute acceleration θ̈ (0-peak) count: the mesh must
+    supply I·θ̈ to keep the wheel on its drive flank against T_d (Singh et al. 1989).
+    """
+    found = []
+    for site in sites:
+        s, inertia, drag = site.row, site.inertia, site.drag
         torque = inertia * np.abs(s @ response.acceleration)
         with np.errstate(divide="ignore"):  # a wheel the torque does not reach: log 0 = −inf
             margin = np.log(torque) - np.log(drag)
@@ -159,5 +242,5 @@ def drag_rattle(
             return float(np.log(inertia * abs(s @ a)) - np.log(drag))
 
         ranges = exceedance_ranges(response.rpm, margin, exact)
-        found.append(DragRattle(gear, inertia, float(drag), torque, ranges))
+        found.append(DragRattle(site.gear, inertia, drag, torque, ranges))
     return tuple(found)

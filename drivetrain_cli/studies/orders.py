@@ -57,7 +57,7 @@ def _one_variant(
     points: int,
 ) -> tuple[OrderResponse, Any, tuple, list[str]]:
     from ..analysis.orders import OrderProblem, order_response
-    from ..analysis.rattle import drag_rattle, ratio_rattle
+    from ..analysis.rattle import loose_drag_sites, ratio_rattle, site_rattle
     from ..config.network_staged import pendulum_absorbers
 
     system = modal.system
@@ -70,10 +70,6 @@ def _one_variant(
     notes: list[str] = []
     rattle = loaded.config.rattle if loaded is not None else None
     drags = rattle.drag_torques if rattle else {}
-    usable = {g: t for g, t in drags.items() if g in system.dofs}
-    skipped = [g for g in drags if g not in system.dofs]
-    if skipped:
-        notes.append(f"drag torques of {', '.join(skipped)} skipped: not DOFs of {system.name}")
     drag: tuple = ()
     if not drags:
         notes.append("no drag torques in 'rattle:': acceleration-ratio criterion only")
@@ -82,9 +78,35 @@ def _one_variant(
             "the drag-torque criterion needs the order's torque amplitude (engine.harmonics); "
             "acceleration-ratio criterion only"
         )
-    elif usable:
-        drag = drag_rattle(response, usable)
+    else:
+        sites, skipped = loose_drag_sites(system, drags, _loose(loaded, system))
+        notes.extend(skipped)
+        drag = site_rattle(response, sites)
     return response, ratio, drag, notes
+
+
+LINEAR_DRAG_NOTE = (
+    "the drag-torque criterion is linear and per wheel: impacts of one wheel that spread to the "
+    "others through shared shafts are not in it; `simulate` counts the impacts"
+)
+
+
+def _loose(loaded: LoadedConfig | None, system: System) -> frozenset[str]:
+    """The nodes off the drive torque's path (:func:`..model.topology.loose_nodes`); a config
+    that does not say where the drive torque goes is refused at ``rattle.drag_torques``."""
+    from ..errors import ModelError
+    from ..model.topology import loose_nodes
+
+    try:
+        return loose_nodes(system)
+    except ModelError as exc:
+        raise _located(
+            loaded,
+            ConfigError(
+                f"the drag-torque criterion needs the loose wheels: {exc}",
+                field="rattle.drag_torques",
+            ),
+        ) from None
 
 
 def order_result(
@@ -126,6 +148,8 @@ def order_result(
         )
         name = "DMF" if dmf else "SMF"
         variants.append(order_variant(name, response, ratio, drag, inside, variant_notes))
+    if any(v.drag for v in variants):
+        notes.append(LINEAR_DRAG_NOTE)
     system = modals[0].system
     return OrderRattle(
         system.name,
