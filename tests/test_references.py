@@ -93,7 +93,7 @@ def test_a_loose_wheel_welded_in_the_engaged_gear_names_the_gears(tmp_path: Path
     )
     _, said = quiet_load(write(tmp_path, text))
     assert len(said) == 1
-    assert "rattle.drag_torques.i3: 'i3' is welded to its shaft" in said[0]
+    assert "rattle.drag_torques.i3: 'i3' carries the drive torque" in said[0]
     assert "gear 1, gear 2, gear 4, gear 5, reverse, neutral" in said[0]
 
 

@@ -45,7 +45,8 @@ class OrderVariant:
     notes: tuple[str, ...]
 
     def columns(self) -> dict[str, Any]:
-        """The variant's CSV: speed, frequency, torque, every DOF's |θ̈|, the criteria."""
+        """The variant's CSV: speed, frequency, torque, every DOF's |θ̈|, the criteria (each
+        flag beside the quantities it compares: the ratio with 1, I·|θ̈| with T_drag)."""
         columns: dict[str, Any] = {
             "rpm": self.rpm,
             "frequency_hz": self.frequency_hz,
@@ -57,6 +58,7 @@ class OrderVariant:
         columns["rattle_ratio"] = [int(r > 1.0) for r in self.ratio.ratio]
         for d in self.drag:
             columns[f"inertia_torque_{d.gear} [N*m]"] = d.inertia_torque
+            columns[f"drag_torque_{d.gear} [N*m]"] = np.full(self.rpm.size, d.drag_torque)
             columns[f"rattle_drag_{d.gear}"] = [int(t > d.drag_torque) for t in d.inertia_torque]
         return columns
 

@@ -15,10 +15,13 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
+import numpy as np
+
 from ..errors import ConfigError, ConfigWarning, ModelError
 from ..model import Network, assemble
 from ..model.assembly import connected_parts
 from ..model.elements import GROUND
+from ..model.topology import loose_nodes
 from .build import (
     NEUTRAL,
     engaged_gear,
@@ -89,7 +92,7 @@ class _Variants:
                 self.dmf = finish_network(sections, base, dmf=True)
             except ConfigError as exc:
                 found.errors.append(exc)
-        self._dofs: dict[str, frozenset[str]] = {}
+        self._loose: dict[str, frozenset[str]] = {}
 
     @cached_property
     def by_label(self) -> dict[str, Network]:
@@ -123,16 +126,30 @@ class _Variants:
         """Labels of the other variants in which ``name`` is a node."""
         return [label for label, net in self.by_label.items() if name in self.names(net)]
 
-    def dofs(self, label: str | None) -> frozenset[str]:
-        """DOFs of their own (not welded into another) of a variant (None: the config's own)."""
+    def loose(self, label: str | None) -> frozenset[str]:
+        """Nodes off the drive torque's path in a variant (None: the config's own), from its
+        topology (:func:`..model.topology.loose_nodes`). Where that is undecided (no load),
+        the nodes that are a DOF of their own; every node if the variant does not assemble."""
         key = label or ""
-        if key not in self._dofs:
+        if key not in self._loose:
             network = self.base if label is None else self.by_label[label]
             try:
-                self._dofs[key] = frozenset(assemble(network).dofs)
+                system = assemble(network)
             except ModelError:
-                self._dofs[key] = frozenset(network.names)
-        return self._dofs[key]
+                self._loose[key] = frozenset(network.names)
+                return self._loose[key]
+            try:
+                self._loose[key] = loose_nodes(system)
+            except ModelError:
+                rows, columns = system.T.nonzero()
+                count = np.bincount(columns, minlength=system.size)
+                alone = (
+                    system.nodes[int(r)]
+                    for r, c in zip(rows, columns, strict=True)
+                    if count[c] == 1
+                )
+                self._loose[key] = frozenset(alone)
+        return self._loose[key]
 
     def known(self) -> str:
         only = sorted(
@@ -338,20 +355,22 @@ def _frf_and_rattle(sections: Sections, variants: _Variants, found: Findings) ->
         field_ = f"rattle.drag_torques.{gear}"
         if not _name(variants, found, field_, gear, "orders"):
             continue
-        if gear in variants.dofs(None):
+        if gear in variants.loose(None):
             continue
-        loose = [label for label in variants.where(gear) if gear in variants.dofs(label)]
+        loose = [label for label in variants.where(gear) if gear in variants.loose(label)]
         if loose:
             found.warn(
                 field_,
-                f"{gear!r} is welded to its shaft in the config's own model, so orders skips its "
-                f"drag torque there; it turns on its own in: {', '.join(loose)}",
+                f"{gear!r} carries the drive torque (or is welded to a shaft that does) in the "
+                f"config's own model, so orders skips its drag torque there; it is loose in: "
+                f"{', '.join(loose)}",
             )
         else:
             found.error(
                 field_,
-                f"{gear!r} never turns on its own (it is welded to another DOF in every "
-                "variant), so a drag torque on it is never used; name a loose wheel",
+                f"{gear!r} is never loose (it carries the drive torque, or is welded to a DOF "
+                "that does, in every variant), so a drag torque on it is never used; name a "
+                "loose wheel",
             )
 
 

@@ -134,9 +134,12 @@ def load_ends(system: System) -> tuple[int, tuple[int, ...]]:
 def loose_nodes(system: System) -> frozenset[str]:
     """Nodes (network inertias) off the drive torque's path in this variant: the loose wheels
     and whatever is rigidly joined to them. A node welded (or rigidly geared) to a loaded shaft
-    shares that shaft's DOF, which is on the path, so it is not loose."""
+    shares that shaft's DOF, which is on the path, so it is not loose; nor is the excitation's
+    or a load's DOF. In neutral (no path) every other DOF is loose."""
     source, sinks = load_ends(system)
-    loaded = load_path(system, source, sinks)
+    grounded = {int(s.index[0]) for s in system.springs if s.index.size == 1}
+    # the excitation and the load are never loose wheels, even where no path joins them (neutral)
+    loaded = load_path(system, source, sinks) | {source, *sinks, *grounded}
     rows, columns = system.T.nonzero()  # one non-zero per moving node (its DOF), none if clamped
     return frozenset(
         system.nodes[int(r)] for r, c in zip(rows, columns, strict=True) if int(c) not in loaded

@@ -244,14 +244,19 @@ def campbell_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str 
 
 
 def orders_section(facts: ModelFacts, payload: Mapping[str, Any], figure: str | None) -> Section:
-    ranges = ", ".join(f"{lo:.0f}-{hi:.0f} rpm" for lo, hi in payload["rattle_ranges"]) or "none"
-    gearbox, engine = facts.roles.get("gearbox", "?"), facts.roles.get("engine", "?")
+    from ..analysis.order_rattle import ranges_text
+
     blocks: list[Block] = [
         Text(
             f"As {_command(facts, 'orders')}: forced response to engine order "
             f"{payload['order']:g} from {payload['rpm'][0]:g} to {payload['rpm'][-1]:g} rpm. "
-            f"Rattle risk where |θ̈_{gearbox}| > |θ̈_{engine}| (paper Sec 3.1): **{ranges}**."
-        )
+            "Rattle risk by each criterion (the ratio of paper Sec 3.1; a loose wheel's "
+            "inertia torque against its drag torque):"
+        ),
+        Table(
+            ("criterion", "rattle ranges"),
+            tuple((v["criterion"], ranges_text(v["ranges"])) for v in payload["verdicts"]),
+        ),
     ]
     if payload.get("notes"):
         blocks.append(Items(tuple(payload["notes"])))
