@@ -178,9 +178,11 @@ def loose_drag_sites(
     wheel on the path (welded by its synchro, or rigidly geared, to a loaded shaft) is held by
     the drive torque, so its drag is not a rattle criterion; a wheel not in the model (a reduced
     one) is skipped. Loose wheels that share one DOF (rigidly joined) leave the flank together:
-    the site is that DOF, with I = M[j, j] (their inertias referred to DOF j) and T_d = Σ |t|·T_d
-    over them (each drag referred by its speed ratio t, virtual work). A wheel alone in its DOF
-    has t = 1 and its own inertia. Nothing depends on names or declaration order.
+    the site is the coordinate of the first of them named in ``drag_torques``, θ_0 = t_0·θ_j,
+    with I = M[j, j]/t_0² (their inertias referred to it) and T_d = Σ |t/t_0|·T_d over them
+    (each drag referred by its speed ratio, virtual work; Friswell et al. 2010, §2.4). A wheel
+    alone in its DOF has t = 1 and its own inertia. Nothing depends on the network's names or
+    declaration order.
     """
     rows, columns = system.T.nonzero()
     where = {system.nodes[int(r)]: (int(c), int(r)) for r, c in zip(rows, columns, strict=True)}
@@ -205,10 +207,11 @@ def loose_drag_sites(
     sites = []
     for j, gears in groups.items():
         ratio = {g: float(system.T[where[g][1], j]) for g in gears}
-        drag = sum(abs(ratio[g]) * float(drag_torques[g]) for g in gears)
+        t0 = ratio[gears[0]]  # referred to the first named wheel's own coordinate θ_0 = t0·θ_j
+        drag = sum(abs(ratio[g] / t0) * float(drag_torques[g]) for g in gears)
         row = np.zeros(system.size)
-        row[j] = 1.0
-        sites.append(DragSite("+".join(gears), row, float(system.M[j, j]), drag))
+        row[j] = t0
+        sites.append(DragSite("+".join(gears), row, float(system.M[j, j]) / t0**2, drag))
     return tuple(sites), tuple(notes)
 
 

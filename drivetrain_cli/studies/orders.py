@@ -19,7 +19,8 @@ if TYPE_CHECKING:
 
 
 def rattle_dofs(loaded: LoadedConfig | None, system: System) -> tuple[str, str]:
-    """Engine and gearbox DOFs of the ratio criterion: ``rattle:`` or the model's roles."""
+    """Engine and gearbox DOFs of the ratio criterion: ``rattle:`` or the model's roles. Either
+    may be a node welded into another DOF (its acceleration is its row of T times θ̈)."""
     spec = loaded.config.rattle if loaded is not None else None
     chosen = {}
     for role in ("engine", "gearbox"):
@@ -32,11 +33,11 @@ def rattle_dofs(loaded: LoadedConfig | None, system: System) -> tuple[str, str]:
             raise _located(
                 loaded, ConfigError(f"no {role} DOF for the rattle criterion; set rattle.{role}")
             )
-        if name not in system.dofs:
+        if name not in system.nodes:  # a node welded into another DOF is read at its own row
             raise _located(
                 loaded,
                 ConfigError(
-                    f"{name!r} is not a DOF of {system.name}; DOFs: {', '.join(system.dofs)}",
+                    f"{name!r} is not a DOF of {system.name}; DOFs: {', '.join(system.nodes)}",
                     field=field,
                 ),
             )
