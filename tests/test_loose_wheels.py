@@ -255,14 +255,19 @@ def test_network_orders_do_not_depend_on_declaration_order_or_names(
 
 @pytest.mark.parametrize(
     ("gear", "loose", "skipped"),
-    [("3L", ["m1", "m2"], ["m3", "rl"]), ("3H", ["m1", "m2", "rl"], ["m3"])],
+    [
+        ("3L", ["m1", "m2"], ["m3", "rl"]),
+        ("3H", ["m1", "m2", "rl"], ["m3"]),
+        ("1L", ["m2", "m3"], ["m1", "rl"]),
+    ],
 )
 def test_truck_wheel_welded_to_the_main_shaft_gets_no_drag_verdict(
     gear: str, loose: list[str], skipped: list[str]
 ) -> None:
-    """m3 is declared before ms and welded to it in 3rd; rl before ro, welded in low range.
-    Before the fix, 3L printed 'I·|θ̈_m3| > T_drag = 0.5 N·m: 600-2000 rpm' on the main
-    shaft's welded group (I = 0.10 kg·m²) and the same for rl on ro's (I = 0.16 kg·m²)."""
+    """m3 is declared before ms and welded to it in 3rd; rl before ro, welded in low range; m1
+    outweighs ms, welded to it in 1st. Named by the first-declared member, 3L printed
+    'I·|θ̈_m3| > T_drag = 0.5 N·m: 600-2000 rpm' on the main shaft's welded group; named by
+    the heaviest, 1L printed 'I·|θ̈_m1| > T_drag = 0.5 N·m: 600-2000 rpm' on it."""
     config = yaml.safe_load(TRUCK.read_text())
     result = orders_of(config, gear)
     (variant,) = result.variants

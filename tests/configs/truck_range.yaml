@@ -2,7 +2,9 @@
 # two-speed range (low through a range countershaft, high direct), a propshaft and one axle.
 # Plausible magnitudes, not the data of one vehicle. Written to test that which wheels are loose
 # comes from the engaged gear's topology: m3 is declared BEFORE the main shaft ms it is welded to
-# in 3rd, and rl before the range output ro it is welded to in low range.
+# in 3rd, and rl before the range output ro it is welded to in low range; and the 1st-gear wheel
+# m1 outweighs the main shaft (0.04 against 0.03 kg*m^2), so in 1st it is the heaviest member of
+# the welded group. Neither the first-declared nor the heaviest member makes a wheel loose.
 #
 # Main box: input shaft gi -> headset -> countershaft cs, whose fixed wheels mesh with the loose
 # wheels m1, m2, m3 on the main shaft ms; a synchro weld locks the engaged one to ms.
@@ -21,7 +23,7 @@ network:
     - {name: m1, inertia: 0.040 kg*m^2, label: "1st loose wheel on the main shaft"}
     - {name: m2, inertia: 0.030 kg*m^2, label: "2nd loose wheel on the main shaft"}
     - {name: m3, inertia: 0.020 kg*m^2, label: "3rd loose wheel, declared before ms"}
-    - {name: ms, inertia: 0.08 kg*m^2, label: "main shaft with range headset pinion"}
+    - {name: ms, inertia: 0.03 kg*m^2, label: "main shaft with range headset pinion"}
     - {name: rc, inertia: 0.05 kg*m^2, label: "range countershaft"}
     - {name: rl, inertia: 0.06 kg*m^2, label: "low-range loose wheel, declared before ro"}
     - {name: ro, inertia: 0.10 kg*m^2, label: "range output shaft with flange"}
