@@ -57,6 +57,7 @@ network:
   roles:
     engine: e
     flywheel: f
+    clutch: clutch
     gearbox: gi
     output: ro
     vehicle: v
