@@ -105,3 +105,21 @@ def test_compare_dmf_carries_each_variants_verdicts(tmp_path: Path) -> None:
         for v in document[name]["verdicts"]
     ]
     assert in_json == rows
+
+
+def test_the_readme_states_the_ranges_orders_prints() -> None:
+    """README (Time domain) quotes `orders --compare-dmf` on paper_engine: every range it states
+    is one the tool computes (issue 18, item 11)."""
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    smf, dmf = Driveline.from_yaml(ENGINE).orders(compare_dmf=True).variants
+    (ratio,) = smf.ratio.ranges
+    ends = {d.gear: d.ranges[-1][1] for d in smf.drag}
+    first, last = min(ends, key=ends.get), max(ends, key=ends.get)
+    said = (
+        f"|θ̈_i| > |θ̈_f| at {ratio[0]:.0f}-{ratio[1]:.0f} rpm, and I·|θ̈| > T_drag on each "
+        f"loose wheel from idle to between {ends[first]:.0f} rpm ({first}) and "
+        f"{ends[last]:.0f} rpm ({last}); with the dual-mass flywheel no ratio range, and drag "
+        f"ranges that end by {max(d.ranges[-1][1] for d in dmf.drag):.0f} rpm"
+    )
+    assert dmf.ratio.ranges == ()
+    assert said in readme
