@@ -120,7 +120,7 @@ def load_ends(system: System) -> tuple[int, tuple[int, ...]]:
         )
     sinks = []
     vehicle = system.roles.get("vehicle")
-    if vehicle:
+    if vehicle and system.selector(system.resolve(vehicle)).any():  # clamped: ground is the load
         sinks.append(system.index(system.resolve(vehicle)))
     grounded = any(s.index.size == 1 for s in system.springs)
     if not sinks and not grounded:
