@@ -43,7 +43,7 @@ def test_truck_load_looks_at_every_gear(tmp_path: Path) -> None:
         loaded = load(with_drag(tmp_path))
     assert [w.message.field for w in caught] == ["rattle.drag_torques.m1"]
     loose = [f"gear {k}" for k in range(1, 13) if k not in (1, 2, 7, 8)] + ["neutral"]
-    assert str(caught[0].message).endswith(f"it turns on its own in: {', '.join(loose)}")
+    assert str(caught[0].message).endswith(f"it is loose in: {', '.join(loose)}")
     assert loaded.warnings[0].line is not None
 
 
