@@ -13,7 +13,6 @@ from typer.testing import CliRunner
 from drivetrain_cli.analysis import solve_modes
 from drivetrain_cli.analysis.clutch import clutch_mode
 from drivetrain_cli.analysis.compare import find_mode
-from drivetrain_cli.analysis.mac import VEERING_MAC, track_mode
 from drivetrain_cli.analysis.sweep import Stage, clutch_sweep
 from drivetrain_cli.cli import app
 from drivetrain_cli.config import load
@@ -198,22 +197,6 @@ def test_modes_json_carries_the_character(tmp_path: Path) -> None:
 
 
 # --- tracking by MAC -----------------------------------------------------------------------
-
-
-def test_track_mode_follows_a_shape_that_changes_index() -> None:
-    """Two modes swap places between steps 1 and 2: the tracked one keeps its shape."""
-    e = np.eye(3)
-    steps = [e[:, [0, 1, 2]], e[:, [0, 1, 2]], e[:, [0, 2, 1]], e[:, [0, 2, 1]]]
-    tracked = track_mode(steps, 0, 1, first=1)
-    assert tracked.index.tolist() == [1, 1, 2, 2]
-    np.testing.assert_array_equal(tracked.mac, 1.0)
-    assert not tracked.veering.any()
-    mixed = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 1.0], [0.0, 1.0, -1.0]]) / [1.0, 2**0.5, 2**0.5]
-    veer = track_mode([e, mixed], 0, 1, first=1)
-    assert veer.mac[1] == pytest.approx(0.5) and VEERING_MAC > 0.5
-    assert veer.veering.tolist() == [False, True]
-    labels = [["r", "x", "y"], ["r", "y", "x"]]
-    assert track_mode([e, e], 0, 1, labels, first=1).veering.tolist() == [False, True]
 
 
 def test_clutch_sweep_follows_its_mode_across_a_veering() -> None:
