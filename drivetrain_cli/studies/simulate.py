@@ -158,6 +158,12 @@ def time_model(
     )
     if not model.names_b:
         notes.append("no gear mesh has a backlash: no rattle metrics (give gears' backlash)")
+    elif spec.contact_damping > 0.0:
+        notes.append(
+            f"backlash meshes in contact: the linear damping plus a contact damper of ratio "
+            f"{spec.contact_damping:g} (simulate.contact_damping; 0 makes the linear limit the "
+            "linear model)"
+        )
     return model, notes
 
 

@@ -8,11 +8,14 @@ from x = D·θ and v = D·θ̇ for all elements at once; Dᵀ·f is the generali
 Friswell et al., Dynamics of Rotating Machines, 2010, §2.4). Loose wheels carry drag torques
 through their selector rows S, Sᵀ·T_drag.
 
-Damping: the modal ratios of the linear model (paper Eq 29) are applied to the modes of the
-*tangent* model in which every backlash mesh is removed, so that no viscous damping acts across a
-clearance in free flight; a backlash mesh has its own contact damping (its coupling damping if
-given, else c = 2ζ_c·√(k·m_e), m_e = 1/(d·M⁻¹·d) the mesh's effective mass, Kahraman & Singh
-1990). A staged spring's modal damping is that of its tangent stiffness at the mean torque.
+Damping: in contact the time model is the linear model. Its viscous matrix is the one the
+linear FRF and orders use, C_lin = C_couplings + M·Φ·diag(2ζ·ω)·Φᵀ·M (paper Eq 29), Φ, ω the
+modes of the *tangent* model with every backlash mesh in contact (a staged spring at its tangent
+stiffness at the mean torque). A backlash mesh's own coupling damping c is taken out of C_lin and
+given to its contact law, so that it acts only in contact (and C_lin is recovered exactly when
+every mesh is in contact). A mesh without damping of its own gets the contact damper
+c = 2ζ_c·√(k·m_e), m_e = 1/(d·M⁻¹·d) the mesh's effective mass (Kahraman & Singh 1990), *in
+addition* to the linear model's damping: ζ_c = 0 makes the linear limit the linear model.
 """
 
 from __future__ import annotations
@@ -38,7 +41,9 @@ class TimeModel:
     """Matrices and nonlinear laws of one driveline, ready for :func:`rhs`.
 
     system : the linear model (every mesh in contact), for DOF names, roles and the FRF.
-    K, C : (n, n) linear part [N·m/rad], [N·m·s/rad], nonlinear couplings taken out.
+    K : (n, n) linear stiffness [N·m/rad], nonlinear couplings taken out.
+    C : (n, n) linear damping [N·m·s/rad]: the linear model's (module docstring) less the
+        backlash meshes' own dampers, which their contact laws apply.
     backlash, D_b : the backlash meshes and their (k_b, n) deflection rows [m/rad].
     staged, D_s : the staged springs and their (k_s, n) rows [-].
     drag, S_w, ratio_w : the drag laws, (k_w, n) selector rows of the wheels, and their speed
@@ -107,14 +112,16 @@ def build_time_model(
         (with ``clutch_preload`` [N·m] and ``clutch_friction`` (N,) [N·m] per stage) instead of
         their linear stiffness; ``mean_clutch_angle`` [rad] is where its tangent is taken.
     drag : loose wheel → (T_0 [N·m], c_v [N·m·s/rad]). damping : modal ratios (default 5 %).
-    contact_damping : ζ_c [-] of a backlash mesh without damping of its own.
+    contact_damping : ζ_c [-] of the contact damper of a backlash mesh without damping of its
+        own, added to the linear model's damping in contact (0: the linear limit is exactly
+        the linear model).
     slip_speed : ω_ε [rad/s] of the drag and clutch-friction regularisation.
     system : an assembled model of ``network`` to use instead of its full assembly, e.g. a
         reduction whose springs keep the couplings' names (each spring's law is looked up by
         name in ``network``).
     """
     system = assemble(network) if system is None else system
-    K, C = system.K.copy(), system.C.copy()
+    K = system.K.copy()
     couplings = {c.name: c for c in network.couplings}
     rows_b, k_b, c_b, gap_b, names_b, ends_b = [], [], [], [], [], []
     rows_s, names_s = [], []
@@ -123,7 +130,6 @@ def build_time_model(
         d = spring.deflection
         if isinstance(c, GearMesh) and c.backlash > 0.0:
             K -= spring.stiffness * np.outer(d, d)
-            C -= spring.damping * np.outer(d, d)
             rows_b.append(d)
             k_b.append(spring.stiffness)
             c_b.append(spring.damping)
@@ -157,10 +163,12 @@ def build_time_model(
         staged = StagedSprings.plain(())
         k_tan = np.zeros(0)
     K_free = K + D_s.T @ (k_tan[:, None] * D_s)
-    kept = tuple(s for s in system.springs if s.name not in names_b)
-    tangent = replace(system, K=K_free, C=C, springs=kept)
+    K_tangent = K_free + D_b.T @ (backlash.stiffness[:, None] * D_b)
+    C_own = D_b.T @ (np.array(c_b, dtype=float)[:, None] * D_b)
+    tangent = replace(system, K=K_tangent)
     modal = solve_modes(tangent)
-    C_time = C + modal_damping_matrix(modal, damping_ratios(modal, damping or ModalDamping()))
+    C_lin = system.C + modal_damping_matrix(modal, damping_ratios(modal, damping or ModalDamping()))
+    C_time = C_lin - C_own  # the meshes' own dampers act through their contact laws
     wheels = dict(drag or {})
     S_w = np.array([system.selector(w) for w in wheels]).reshape(-1, n)
     engine = system.roles.get("engine", system.dofs[0])
@@ -171,7 +179,6 @@ def build_time_model(
         np.array([v[1] for v in wheels.values()], dtype=float),
         slip_speed,
     )
-    K_tangent = K_free + D_b.T @ (backlash.stiffness[:, None] * D_b)
     C_contact = D_b.T @ (backlash.damping[:, None] * D_b)
     return TimeModel(
         system, K, C_time, backlash, D_b, tuple(names_b), tuple(ends_b), staged, D_s,
