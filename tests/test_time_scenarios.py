@@ -67,6 +67,7 @@ def test_compiled_and_numpy_right_hand_sides_agree_under_ramp_and_step():
     )  # fmt: skip
     F = mean_forces(model, ex) - applied_drag(model, ex)
     rhs = make_rhs(model, ex, F)
+    from drivetrain_cli.analysis.time.events import initial_modes
     from drivetrain_cli.analysis.time.jit import rhs as compiled
 
     params = kernel.pack(model, ex, F)
@@ -74,7 +75,8 @@ def test_compiled_and_numpy_right_hand_sides_agree_under_ramp_and_step():
     for t in (0.0, 0.12, 0.2, 0.31, 0.5):
         y = rng.normal(0.0, 1e-3, 2 * model.n)
         out = np.empty_like(y)
-        compiled(t, y, params, out)
+        mode = initial_modes(model, y[: model.n], y[model.n :])  # the law's own contact state
+        compiled(t, y, params, mode, out)
         np.testing.assert_allclose(out, rhs(t, y), rtol=1e-12, atol=1e-9)
 
 

@@ -16,18 +16,22 @@ Below v_c the wheel sticks: the mesh stays in contact through its stiffness unti
 force k·(s·x − b) + c·s·ẋ falls to zero, when it is free again. The capture speed ends the
 accumulation of ever smaller impacts (a Zeno sequence) that a pure restitution law has.
 
-Between events the motion is integrated by scipy's ``solve_ivp`` with event location; every
-event restarts it, so this law is exact in its impacts but slower than the compiled penalty law.
+Between events the motion is integrated by scipy's ``solve_ivp``; every contact entry, exit and
+impact is located as an event (:mod:`.events`) and restarts it, so this law is exact in its
+impacts (a flight or a contact shorter than one step is not lost) but slower than the compiled
+penalty law. The impacts are counted from the event list.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ...errors import ModelError
+from .events import BOUNCE, ENTRY, EXIT, ContactEvents, integrate_pieces, through_flank
 from .integrate import (
     Excitation,
     TimeHistory,
@@ -66,30 +70,32 @@ class ImpactEvents:
     captured: np.ndarray
 
 
-def _events(model: TimeModel, state: np.ndarray) -> list:
-    """Event functions of the current contact states (0 free, ±1 in contact on that flank)."""
+def restitution_event(model: TimeModel, law: ImpactLaw) -> Callable:
+    """``on_event`` (:func:`.events.integrate_pieces`) of the restitution law: a free mesh
+    reaching flank s at v⁻ >= v_c bounces (v⁺ = −e·v⁻) and stays free; slower, it is captured
+    into contact; one in contact is released when its contact force falls to zero; a free mesh
+    past its flank (after a damped release) whose force turns positive is in contact again."""
     n = model.n
-    out = []
-    for j, s in enumerate(state):
+    Minv = np.linalg.inv(model.system.M)
+    m_inv = np.einsum("ki,ij,kj->k", model.D_b, Minv, model.D_b)
+
+    def handle(t, y, mode, j, s):
         d = model.D_b[j]
-        b = float(model.backlash.half[j])
-        if s == 0:
-            for side in (1.0, -1.0):
+        v = s * float(d @ y[n:])  # approach speed
+        if mode[j] != 0.0:
+            mode[j] = 0.0
+            return y, mode, [(t, j, s, EXIT, v, False)]
+        if not through_flank(model, j, v):
+            mode[j] = s
+            return y, mode, [(t, j, s, ENTRY, v, False)]
+        if v < law.capture_speed:
+            mode[j] = s
+            return y, mode, [(t, j, s, ENTRY, v, True)]
+        y = y.copy()
+        y[n:] -= (1.0 + law.restitution) * (s * v) * (Minv @ d) / m_inv[j]
+        return y, mode, [(t, j, s, BOUNCE, v, True)]
 
-                def hit(t, y, d=d, b=b, side=side):
-                    return side * (d @ y[:n]) - b
-
-                hit.terminal, hit.direction = True, 1.0
-                out.append((hit, ("impact", j, side)))
-        else:
-            k, c = float(model.backlash.stiffness[j]), float(model.backlash.damping[j])
-
-            def release(t, y, d=d, b=b, s=s, k=k, c=c):
-                return k * (s * (d @ y[:n]) - b) + c * s * (d @ y[n:])
-
-            release.terminal, release.direction = True, -1.0
-            out.append((release, ("release", j, s)))
-    return out
+    return handle
 
 
 def simulate_impacts(
@@ -103,9 +109,9 @@ def simulate_impacts(
     start: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> tuple[TimeHistory, ImpactEvents]:
     """Integrate ``duration`` [s] with event-driven impacts (module docstring); DOP853 between
-    events, atol as :func:`..integrate.simulate`. ``start`` overrides the linear steady start."""
-    from scipy.integrate import solve_ivp
-
+    events, atol as :func:`..integrate.simulate`. ``start`` overrides the linear steady start.
+    Every contact entry, exit and bounce is located (:mod:`.events`); the impacts are those of
+    the event list."""
     if not (duration > 0.0 and 0.0 <= settle < duration):
         raise ModelError(f"need duration > settle >= 0 s, got {duration:g} and {settle:g}")
     n = model.n
@@ -114,71 +120,28 @@ def simulate_impacts(
         th, om = linear_steady(model, ex)
         start = (static_state(model, F) + th, om)
     y = np.concatenate(start).astype(float)
-    free = replace(model, D_b=np.zeros((0, n)))  # the meshes' forces are added below
+    free = replace(model, D_b=np.zeros((0, n)))  # the meshes' forces are added per piece
     base = make_rhs(free, ex, F - applied_drag(model, ex))
-    Minv = np.linalg.inv(model.system.M)
-    B = Minv @ model.D_b.T
-    m_inv = np.einsum("ki,ij,kj->k", model.D_b, Minv, model.D_b)
-    x0 = model.D_b @ y[:n]
-    state = np.where(np.abs(x0) > model.backlash.half, np.sign(x0), 0.0)
     atol = np.concatenate([np.full(n, 1e-3 * rtol), np.full(n, rtol)])
-    ts, ys, rec = [np.array([0.0])], [y[:, None]], []
-    t, nfev = 0.0, 0
     began = time.perf_counter()
-    for _ in range(MAX_EVENTS):
-        on = state != 0.0
-
-        def rhs(tt, yy, on=on):
-            out = base(tt, yy)
-            if on.any():
-                f = model.backlash.force(model.D_b[on] @ yy[:n], model.D_b[on] @ yy[n:])
-                out[n:] -= B[:, on] @ f
-            return out
-
-        found = _events(model, state)
-        sol = solve_ivp(
-            rhs, (t, duration), y, method="DOP853", rtol=rtol, atol=atol,
-            events=[f for f, _ in found] or None,
-        )  # fmt: skip
-        nfev += int(sol.nfev)
-        if sol.status == -1:
-            raise ModelError(f"the integration failed: {sol.message}")
-        ts.append(sol.t[1:])
-        ys.append(sol.y[:, 1:])
-        if sol.status == 0:
-            break
-        k = min(
-            (i for i, te in enumerate(sol.t_events) if te.size), key=lambda i: sol.t_events[i][0]
-        )
-        kind, j, side = found[k][1]
-        t, y = float(sol.t_events[k][0]), sol.y_events[k][0].copy()
-        if kind == "release":
-            state[j] = 0.0
-        else:
-            v = side * float(model.D_b[j] @ y[n:])  # approach speed > 0
-            captured = v < law.capture_speed
-            if captured:
-                state[j] = side
-            else:
-                y[n:] -= (1.0 + law.restitution) * (side * v) * Minv @ model.D_b[j] / m_inv[j]
-            rec.append((t, j, side, v, captured))
-        ts.append(np.array([t]))
-        ys.append(y[:, None])
-    else:
-        raise ModelError(f"more than {MAX_EVENTS} impact events: raise the capture speed")
+    pieces = integrate_pieces(
+        model, base, y, duration, "DOP853", rtol, atol, restitution_event(model, law),
+        max_events=MAX_EVENTS,
+    )  # fmt: skip
     wall = time.perf_counter() - began
-    t_all, y_all = np.concatenate(ts), np.concatenate(ys, axis=1)
+    t_all, y_all = np.concatenate(pieces.ts), np.concatenate(pieces.ys, axis=1)
     text = (
         f"event-driven impacts (restitution {law.restitution:g}, capture speed "
         f"{law.capture_speed:g} m/s), scipy solve_ivp DOP853 between events, rtol {rtol:g}"
     )
+    found = ContactEvents.from_rows(pieces.rows)
     history = TimeHistory(
-        model, ex, t_all, y_all[:n], y_all[n:], settle, text, "event-driven", rtol, nfev, wall
-    )
-    cols = list(zip(*rec, strict=True)) if rec else [[]] * 5
+        model, ex, t_all, y_all[:n], y_all[n:], settle, text, "event-driven", rtol,
+        pieces.nfev, wall, found,
+    )  # fmt: skip
+    hits = found.impact
     events = ImpactEvents(
-        np.array(cols[0], dtype=float), np.array(cols[1], dtype=int),
-        np.array(cols[2], dtype=float), np.array(cols[3], dtype=float),
-        np.array(cols[4], dtype=bool),
+        found.times[hits], found.mesh[hits], found.side[hits], found.speed[hits],
+        found.kind[hits] == ENTRY,
     )  # fmt: skip
     return history, events

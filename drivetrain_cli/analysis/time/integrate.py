@@ -26,6 +26,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ...errors import ModelError
+from .events import ContactEvents, initial_modes, integrate_pieces, penalty_event
 from .model import TimeModel, rigid_modes
 
 COMPILED = "DP54-numba"  # the optional compiled integrator (analysis/time/kernel.py)
@@ -278,6 +279,7 @@ class TimeHistory:
 
     t : (s,) [s]; theta, omega : (n, s) [rad], [rad/s] about the mean rotation. settle [s]: the
     start the metrics skip. integrator : method and tolerances. wall_s : wall-clock time [s].
+    events : the located contact events (:mod:`.events`), from which impacts are counted.
     """
 
     model: TimeModel
@@ -291,6 +293,7 @@ class TimeHistory:
     rtol: float
     nfev: int
     wall_s: float
+    events: ContactEvents | None = None
 
     @property
     def duration(self) -> float:
@@ -324,8 +327,9 @@ def simulate(
     the same Dormand–Prince pair compiled (:mod:`.kernel`, needs numba).
 
     atol is rtol·1e-3 rad on angles and rtol·1 rad/s on speeds. ``start`` overrides the linear
-    steady start (θ, θ̇). Every accepted step is kept, so that contacts are resolved as finely
-    as the error control resolved them.
+    steady start (θ, θ̇). Every contact entry and exit of a backlash mesh is located as an
+    event and the integration restarted there (:mod:`.events`), so that the error follows
+    rtol; every accepted step and every event is kept.
     """
     if not (duration > 0.0 and 0.0 <= settle < duration):
         raise ModelError(f"need duration > settle >= 0 s, got {duration:g} and {settle:g}")
@@ -343,20 +347,25 @@ def simulate(
     if method == COMPILED:
         from . import kernel
 
-        t, y, nfev = kernel.integrate(kernel.pack(model, ex, F), y0, duration, rtol, atol)
+        mode = initial_modes(model, y0[:n], y0[n:])
+        t, y, nfev, rows = kernel.integrate(
+            kernel.pack(model, ex, F), y0, duration, rtol, atol, mode
+        )
         wall = time.perf_counter() - began
-        text = f"Dormand-Prince 5(4) compiled with numba, {tolerances}"
-        return TimeHistory(model, ex, t, y[:n], y[n:], settle, text, method, rtol, nfev, wall)
-    from scipy.integrate import solve_ivp
-
-    rhs = make_rhs(model, ex, F)
-    sol = solve_ivp(
-        rhs, (0.0, duration), y0, method=method, rtol=rtol, atol=atol, max_step=max_step
-    )
+        text = f"Dormand-Prince 5(4) compiled with numba, contact events located, {tolerances}"
+        return TimeHistory(
+            model, ex, t, y[:n], y[n:], settle, text, method, rtol, nfev, wall,
+            ContactEvents.from_rows(rows),
+        )  # fmt: skip
+    free = replace(model, D_b=np.zeros((0, n)))  # the meshes' forces are added per piece
+    pieces = integrate_pieces(
+        model, make_rhs(free, ex, F), y0, duration, method, rtol, atol, penalty_event(model),
+        max_step=max_step,
+    )  # fmt: skip
     wall = time.perf_counter() - began
-    if not sol.success:
-        raise ModelError(f"the integration failed: {sol.message}")
-    text = f"scipy solve_ivp {method}, {tolerances}"
+    t, y = np.concatenate(pieces.ts), np.concatenate(pieces.ys, axis=1)
+    text = f"scipy solve_ivp {method}, contact events located, {tolerances}"
     return TimeHistory(
-        model, ex, sol.t, sol.y[:n], sol.y[n:], settle, text, method, rtol, int(sol.nfev), wall
-    )
+        model, ex, t, y[:n], y[n:], settle, text, method, rtol, pieces.nfev, wall,
+        ContactEvents.from_rows(pieces.rows),
+    )  # fmt: skip

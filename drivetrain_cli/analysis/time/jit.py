@@ -52,8 +52,39 @@ def _add(rows, j, scale, out, offset):
         out[offset + idx[j, q]] += scale * val[j, q]
 
 
+@numba.njit(cache=True, inline="always")
+def _switch(j, side, y, n, Db, half, kb, cb):
+    """g_s of mesh j on flank ``side`` at state y (:mod:`.events`) [N]."""
+    a = kb[j] * (side * _dot(Db, j, y, 0) - half[j])
+    return min(a, a + cb[j] * side * _dot(Db, j, y, n))
+
+
+@numba.njit(cache=True)
+def _dense(y, h, k, p_dense, tau, out):
+    """The continuous extension of the last step at θ = tau in [0, 1] (Shampine 1986)."""
+    m = y.size
+    for q in range(m):
+        acc = 0.0
+        for i in range(7):
+            w = 0.0
+            power = tau
+            for r in range(4):
+                w += p_dense[i, r] * power
+                power *= tau
+            acc += w * k[i, q]
+        out[q] = y[q] + h * acc
+
+
+@numba.njit(cache=True)
+def _crossed(j, side, entry, y, n, Db, half, kb, cb):
+    """True if mesh j's mode is no longer consistent at y: entry on ``side`` for a free mesh,
+    exit from ``side`` for one in contact."""
+    g = _switch(j, side, y, n, Db, half, kb, cb)
+    return g > 0.0 if entry else g <= 0.0
+
+
 @numba.njit(cache=True, _nrt=False)
-def rhs(t, y, p, out):
+def rhs(t, y, p, mode, out):
     (f_mean, f_exc, orders, grid, table, half, kb, cb, trans, stiff, edge, preload, fric,
      ratio_w, t0, cv, f_step, tstep, slip, pre_angle, speed0, alpha, A, Db, Bb, Ds, Bs, Sw,
      Bw) = p  # fmt: skip
@@ -75,10 +106,8 @@ def rhs(t, y, p, out):
         f = 0.0
         if b == 0.0:
             f = kb[j] * x + cb[j] * v
-        elif x > b:
-            f = max(kb[j] * (x - b) + cb[j] * v, 0.0)
-        elif x < -b:
-            f = min(kb[j] * (x + b) + cb[j] * v, 0.0)
+        elif mode[j] != 0.0:  # frozen between located events (analysis/time/events.py)
+            f = kb[j] * (x - mode[j] * b) + cb[j] * v
         if f != 0.0:
             _add(Bb, j, -f, out, n)
     for j in range(preload.size):
@@ -101,10 +130,20 @@ def rhs(t, y, p, out):
 
 
 @numba.njit(cache=True)
-def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, b5, e_tab):
+def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, b5, e_tab, p_dense, mode):
+    """Accepted steps from t0_ to t1 with every contact switch located on the dense output:
+    a step across which a mesh's mode stops being consistent (at its end or at a quarter, half
+    or three quarters of it) is cut at the first crossing (bisection of g_s on the continuous
+    extension), the state taken there, the mode switched.
+    Returns samples, evaluation count, status (0 done, 1 a buffer full, -1 step vanished) and
+    the events (t, mesh, side, kind 1 entry / 2 exit, approach speed, impact)."""
+    half, kb, cb, Db = p[5], p[6], p[7], p[23]
+    n = y0.size // 2
     m = y0.size
     ts = np.empty(cap)
     ys = np.empty((cap, m))
+    ev = np.empty((cap, 6))
+    n_ev = 0
     k = np.empty((7, m))
     y = y0.copy()
     t = t0_
@@ -112,12 +151,13 @@ def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, b5, e_tab):
     ys[0] = y
     count = 1
     nfev = 0
-    rhs(t, y, p, k[0])
+    rhs(t, y, p, mode, k[0])
     nfev += 1
     h = h0
     stage = np.empty(m)
     y_new = np.empty(m)
-    while t < t1 and count < cap:
+    probe = np.empty(m)
+    while t < t1 and count < cap and n_ev < cap:
         if t + h > t1:
             h = t1 - t
         rejected = False
@@ -128,7 +168,7 @@ def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, b5, e_tab):
                     for j in range(i):
                         acc += h * a_tab[i, j] * k[j, q]
                     stage[q] = acc
-                rhs(t + c_nodes[i] * h, stage, p, k[i])
+                rhs(t + c_nodes[i] * h, stage, p, mode, k[i])
                 nfev += 1
             y_new[:] = stage  # row 6 of the tableau is the 5th-order solution (FSAL)
             acc = 0.0
@@ -143,6 +183,65 @@ def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, b5, e_tab):
                 factor = 10.0 if norm == 0.0 else min(10.0, 0.9 * norm**-0.2)
                 if rejected:
                     factor = min(1.0, factor)
+                # the first contact switch inside the step, if any
+                first, first_j, first_s = 2.0, -1, 0.0
+                for j in range(half.size):
+                    if half[j] == 0.0:
+                        continue
+                    for side in (1.0, -1.0):
+                        entry = mode[j] == 0.0
+                        if not entry and side != mode[j]:
+                            continue
+                        # the step's end and three interior points of its extension: a
+                        # flight or a contact shorter than the step is not stepped over
+                        lo, hi = 0.0, -1.0
+                        for quarter in range(1, 5):
+                            if quarter == 4:
+                                probe[:] = y_new
+                            else:
+                                _dense(y, h, k, p_dense, 0.25 * quarter, probe)
+                            if _crossed(j, side, entry, probe, n, Db, half, kb, cb):
+                                hi = 0.25 * quarter
+                                break
+                            lo = 0.25 * quarter
+                        if hi < 0.0:
+                            continue
+                        for _ in range(60):
+                            mid = 0.5 * (lo + hi)
+                            _dense(y, h, k, p_dense, mid, probe)
+                            if _crossed(j, side, entry, probe, n, Db, half, kb, cb):
+                                hi = mid
+                            else:
+                                lo = mid
+                            if hi - lo <= 1e-14:
+                                break
+                        if hi < first:
+                            first, first_j, first_s = hi, j, side
+                if first_j >= 0:
+                    _dense(y, h, k, p_dense, first, y_new)
+                    t += first * h
+                    for q in range(m):
+                        y[q] = y_new[q]
+                        ys[count, q] = y_new[q]
+                    ts[count] = t
+                    count += 1
+                    v = first_s * _dot(Db, first_j, y, n)
+                    ev[n_ev, 0] = t
+                    ev[n_ev, 1] = first_j
+                    ev[n_ev, 2] = first_s
+                    if mode[first_j] == 0.0:
+                        ev[n_ev, 3] = 1.0
+                        ev[n_ev, 5] = 1.0 if cb[first_j] * v >= 0.0 else 0.0
+                        mode[first_j] = first_s
+                    else:
+                        ev[n_ev, 3] = 2.0
+                        ev[n_ev, 5] = 0.0
+                        mode[first_j] = 0.0
+                    ev[n_ev, 4] = v
+                    n_ev += 1
+                    rhs(t, y, p, mode, k[0])  # no FSAL across a switch
+                    nfev += 1
+                    break
                 t += h
                 for q in range(m):
                     y[q] = y_new[q]
@@ -155,5 +254,5 @@ def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, b5, e_tab):
             h *= max(0.2, 0.9 * norm**-0.2)
             rejected = True
             if h < 1e-15 * max(1.0, abs(t)):
-                return ts[:count], ys[:count], nfev, -1
-    return ts[:count], ys[:count], nfev, 0 if t >= t1 else 1
+                return ts[:count], ys[:count], nfev, -1, ev[:n_ev]
+    return ts[:count], ys[:count], nfev, 0 if t >= t1 else 1, ev[:n_ev]

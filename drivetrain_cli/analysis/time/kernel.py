@@ -33,6 +33,18 @@ A_TAB[6, :6] = [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]
 B5 = A_TAB[6].copy()
 B4 = np.array([5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
 E_TAB = B5 - B4
+# continuous extension of order 4 (Shampine, "Some practical Runge-Kutta formulas", Math. Comp.
+# 46, 1986): y(t + θh) = y + h·Σ_i k_i·Σ_r P[i, r]·θ^(r+1), the coefficients scipy's RK45 uses
+P_DENSE = np.array([
+    [1.0, -8048581381 / 2820520608, 8663915743 / 2820520608, -12715105075 / 11282082432],
+    [0.0, 0.0, 0.0, 0.0],
+    [0.0, 131558114200 / 32700410799, -68118460800 / 10900136933, 87487479700 / 32700410799],
+    [0.0, -1754552775 / 470086768, 14199869525 / 1410260304, -10690763975 / 1880347072],
+    [0.0, 127303824393 / 49829197408, -318862633887 / 49829197408,
+     701980252875 / 199316789632],
+    [0.0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844],
+    [0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423],
+])  # fmt: skip
 
 
 def available() -> bool:
@@ -98,27 +110,37 @@ def sparse_rows(X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def integrate(
-    params: tuple, y0: np.ndarray, duration: float, rtol: float, atol: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, int]:
-    """Accepted steps t (s,), y (2n, s) and the evaluation count, from 0 to ``duration`` [s]."""
+    params: tuple,
+    y0: np.ndarray,
+    duration: float,
+    rtol: float,
+    atol: np.ndarray,
+    mode: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, int, list[tuple]]:
+    """Accepted steps t (s,), y (2n, s), the evaluation count and the located contact events
+    (:class:`.events.ContactEvents` rows) from 0 to ``duration`` [s]; ``mode`` (k,) the
+    meshes' contact modes at the start (:func:`.events.initial_modes`)."""
     if not available():
         raise ModelError("the compiled integrator needs numba: pip install numba")
     from .jit import integrate as run
 
     t, y = 0.0, np.asarray(y0, dtype=float)
-    ts, ys, total = [np.array([0.0])], [y[None, :]], 0
+    mode = np.array(mode, dtype=float)
+    ts, ys, total, rows = [np.array([0.0])], [y[None, :]], 0, []
     h = 1e-6 * duration
     while True:
-        tt, yy, nfev, status = run(
-            t, duration, y, h, rtol, atol, params, 200_000, A_TAB, C_NODES, B5, E_TAB
-        )
+        tt, yy, nfev, status, ev = run(
+            t, duration, y, h, rtol, atol, params, 200_000, A_TAB, C_NODES, B5, E_TAB,
+            P_DENSE, mode,
+        )  # fmt: skip
         total += nfev
         ts.append(tt[1:])
         ys.append(yy[1:])
+        rows += [(e[0], int(e[1]), e[2], int(e[3]), e[4], bool(e[5])) for e in ev]
         if status == -1:
             raise ModelError(f"the compiled integrator's step vanished at t = {tt[-1]:g} s")
         t, y = float(tt[-1]), yy[-1].copy()
         if status == 0:
             break
         h = max(float(tt[-1] - tt[-2]), 1e-12) if tt.size > 1 else h
-    return np.concatenate(ts), np.concatenate(ys).T, total
+    return np.concatenate(ts), np.concatenate(ys).T, total, rows

@@ -4,10 +4,11 @@ For mesh deflection x(t) [m] along the line of action and half clearance b [m]: 
 its drive flank where s·x > b, on its back (coast) flank where s·x < −b, in free flight between.
 The drive side s = ±1 is the sign of the mean mesh force over the steady part (the side the drag
 torque holds the wheel against; + when the mean force is 0). An impact is an entry into contact
-from free flight; its velocity is |ẋ| [m/s] at the entry, interpolated linearly between the two
-accepted steps that bracket it. Time fractions weight each step by its length (trapezoid rule).
-The mesh-force standard deviation [N] is the rattle measure of SAE 2023-01-1136. All are cycle
-statistics of the steady part, not exact numbers.
+(or a restitution bounce) from free flight, taken from the run's located contact events
+(:mod:`.events`) with its exact time and speed |ẋ| [m/s]; a history without events falls back
+to the entries between accepted steps, interpolated linearly. Time fractions weight each step
+by its length (trapezoid rule). The mesh-force standard deviation [N] is the rattle measure of
+SAE 2023-01-1136. All are cycle statistics of the steady part, not exact numbers.
 """
 
 from __future__ import annotations
@@ -88,6 +89,14 @@ def impacts(t: np.ndarray, sx: np.ndarray, v: np.ndarray, b: float) -> Impacts:
     return Impacts(times, speeds, state[i + 1] > 0)
 
 
+def located_impacts(history: TimeHistory, j: int, side: float) -> Impacts:
+    """The impacts of mesh j over the steady part from the run's located events: entries into
+    contact and restitution bounces from free flight (:mod:`.events`), at their exact times."""
+    ev = history.events.after(history.settle)  # type: ignore[union-attr]
+    mine = (ev.mesh == j) & ev.impact
+    return Impacts(ev.times[mine], np.abs(ev.speed[mine]), ev.side[mine] == side)
+
+
 def wheel_rattle(history: TimeHistory) -> tuple[WheelRattle, ...]:
     """Metrics of every backlash mesh of ``history``'s model over its steady part."""
     model = history.model
@@ -99,7 +108,8 @@ def wheel_rattle(history: TimeHistory) -> tuple[WheelRattle, ...]:
     for j, name in enumerate(model.names_b):
         b = float(model.backlash.half[j])
         sx = sides[j] * x_all[j]
-        hits = impacts(t, sx, v_all[j], b)
+        hits = located_impacts(history, j, sides[j]) if history.events else None
+        hits = impacts(t, sx, v_all[j], b) if hits is None else hits
         drive = int(np.count_nonzero(hits.drive))
         f = f_all[j]
         mean = float(w @ f / total)
