@@ -80,9 +80,18 @@ def test_undamped_free_vibration_conserves_energy():
     lowest = modal.omega[modal.omega > 0.0].min()
     theta0 = np.array([4 * GAP / RA, 0.0, -2.0e-3])
     duration = 1000 * 2 * np.pi / lowest
-    h = free(model, theta0, duration, method=FAST, rtol=1e-11)
+    rtol = 1e-11
+    h = free(model, theta0, duration, method=FAST, rtol=rtol)
     e = model.energy(h.theta, h.omega)
-    assert np.max(np.abs(e / e[0] - 1.0)) <= 1e-6
+    # An explicit Runge-Kutta pair is not symplectic: its energy error accumulates. Each smooth
+    # period of the motion and each located contact switch (a state taken from the order-4
+    # continuous extension) adds at most about the relative local error rtol to the state, 2·rtol
+    # to the quadratic energy. Measured: 0.57·rtol·(events + periods) at rtol 1e-9, 1e-10 and
+    # 1e-11 (DP54), 0.2-0.3 with DOP853; before the switches were located, DOP853 drifted
+    # 1.04e-6 here, over this bound (2.2e-7).
+    events = h.events.times.size
+    assert events > 1000  # the clearance is crossed about ten times a period
+    assert np.max(np.abs(e / e[0] - 1.0)) <= 2.0 * rtol * (events + 1000)
     x = model.D_b[0] @ h.theta
     assert np.any(np.abs(x) < GAP / 2) and np.any(np.abs(x) > GAP / 2)  # it does cross the gap
 
