@@ -211,13 +211,17 @@ def test_restitution_on_paper_engine_runs_and_no_wheel_passes_its_flank():
 
 
 def test_contact_damper_value_and_free_decay_in_contact():
-    """c = 2ζ_c·√(k·m_e) with m_e = 1/(Ra²/I_w + Rb²/I_g) = 0.312 kg; pressed against its flank
+    """c = 2(ζ_m + ζ_c)·√(k·m_e) with m_e = 1/(Ra²/I_w + Rb²/I_g) = 0.312 kg; against its flank
     (no separation) the mesh decays with ζ = ζ_m + ζ_c, the modal damping of the one elastic
     mode (2ζ_m·√(k·m_e) along the mesh) plus the contact damper (logarithmic decrement,
     δ = 2πζ/√(1 − ζ²))."""
     zeta_c, zeta_m = 0.05, 0.02
     model, ex = pair_model(zeta_c, zeta_m)
-    assert model.backlash.damping[0] == pytest.approx(2 * zeta_c * np.sqrt(KG * M_E), rel=1e-12)
+    # the one elastic mode is the mesh's: its modal damping is 2ζ_m·√(k·m_e) along the mesh,
+    # all of it moved into the contact law, plus the contact damper
+    critical = 2 * np.sqrt(KG * M_E)
+    assert model.backlash.damping[0] == pytest.approx((zeta_m + zeta_c) * critical, rel=1e-9)
+    assert np.abs(model.C).max() <= 1e-9 * zeta_m * critical  # none in flight
     w = np.sqrt(KG / M_E)
     x_eq = B + A_REL / w**2
     d = model.D_b[0]

@@ -135,3 +135,26 @@ def test_e_axle_contact_damper_is_added_to_the_linear_damping():
     Z_lin = Z - 1j * w * model.C_contact
     frf = np.linalg.solve(Z_lin, system.selector("rotor")) * 4.0
     assert abs(fit[1, 0]) > 1.03 * abs(frf[1])  # the damper is seen at the first pinion
+
+
+@pytest.mark.parametrize("path", ["configs/paper_engine.yaml", E_AXLE])
+def test_contact_recovers_the_linear_damping_and_flight_damping_is_passive(path):
+    """With every mesh in contact C + Σ c·d·dᵀ is the linear model's C (modes with the meshes
+    in contact, as frf uses); with any set of meshes free the damping left is positive
+    semi-definite (no mesh gives up more than C has across it)."""
+    from drivetrain_cli.analysis.damping import damping_ratios, modal_damping_matrix
+
+    loaded = load(path)
+    damping = config_damping(loaded)
+    model = build_time_model(loaded.network(), damping=damping, contact_damping=0.0)
+    system = model.system
+    modal = solve_modes(system)
+    C_lin = system.C + modal_damping_matrix(modal, damping_ratios(modal, damping))
+    np.testing.assert_allclose(model.C + model.C_contact, C_lin, atol=1e-9 * np.abs(C_lin).max())
+    L = np.linalg.inv(np.linalg.cholesky(system.M))
+    c, D = model.backlash.damping, model.D_b
+    assert np.all(c > 0.0)
+    for free in range(2 ** len(c)):  # every subset of free meshes
+        on = np.array([(free >> j) & 1 == 0 for j in range(len(c))])
+        C = model.C + D[on].T @ (c[on][:, None] * D[on])
+        assert np.linalg.eigvalsh(L @ C @ L.T).min() >= -1e-9 * np.abs(C_lin).max()

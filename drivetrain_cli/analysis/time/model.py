@@ -11,11 +11,13 @@ through their selector rows S, Sᵀ·T_drag.
 Damping: in contact the time model is the linear model. Its viscous matrix is the one the
 linear FRF and orders use, C_lin = C_couplings + M·Φ·diag(2ζ·ω)·Φᵀ·M (paper Eq 29), Φ, ω the
 modes of the *tangent* model with every backlash mesh in contact (a staged spring at its tangent
-stiffness at the mean torque). A backlash mesh's own coupling damping c is taken out of C_lin and
-given to its contact law, so that it acts only in contact (and C_lin is recovered exactly when
-every mesh is in contact). A mesh without damping of its own gets the contact damper
-c = 2ζ_c·√(k·m_e), m_e = 1/(d·M⁻¹·d) the mesh's effective mass (Kahraman & Singh 1990), *in
-addition* to the linear model's damping: ζ_c = 0 makes the linear limit the linear model.
+stiffness at the mean torque). The part of C_lin that acts across each backlash mesh, a damper
+c_j along its row d_j (its own coupling damping, plus the largest share of the rest that all
+meshes can give up together, :func:`mesh_shares`), is taken out and given to the mesh's contact
+law: it acts only in contact, no viscous damping acts across a clearance in free flight, and
+C_lin is recovered exactly when every mesh is in contact. A mesh without damping of its own
+gets a contact damper 2ζ_c·√(k·m_e) *in addition*, m_e = 1/(d·M⁻¹·d) the mesh's effective mass
+(Kahraman & Singh 1990): ζ_c = 0 makes the linear limit exactly the linear model.
 """
 
 from __future__ import annotations
@@ -91,6 +93,29 @@ def effective_masses(system: System, D: np.ndarray) -> np.ndarray:
     return 1.0 / np.einsum("ki,ij,kj->k", D, np.linalg.inv(system.M), D)
 
 
+def mesh_shares(C: np.ndarray, D: np.ndarray) -> np.ndarray:
+    """(k,) dampers c_j [N·s/m] along the rows d_j [m/rad] of D that can be taken out of the
+    damping matrix C (n, n) [N·m·s/rad] together, C − Σ_j c_j·d_j·d_jᵀ staying positive
+    semi-definite for every subset of them: c_j = 1/(λ·P_jj), P = D·C⁺·Dᵀ, λ the largest
+    eigenvalue of P's correlation matrix (C − c·d·dᵀ ⪰ 0 iff d ∈ range C and c ≤ 1/(dᵀC⁺d):
+    Horn & Johnson, Matrix Analysis, 2nd ed., 2013, §7.3; the scaling by λ makes it joint).
+    0 for a row along which C has no damping."""
+    if not D.shape[0]:
+        return np.zeros(0)
+    Cp = np.linalg.pinv(C, rcond=1e-12, hermitian=True)
+    residual = D - D @ C @ Cp  # the part of each row outside range C
+    inside = np.linalg.norm(residual, axis=1) <= 1e-8 * np.linalg.norm(D, axis=1)
+    P = D @ Cp @ D.T
+    diag = np.diag(P)
+    inside &= diag > 0.0
+    out = np.zeros(D.shape[0])
+    if inside.any():
+        scale = 1.0 / np.sqrt(diag[inside])
+        R = scale[:, None] * P[np.ix_(inside, inside)] * scale[None, :]
+        out[inside] = 1.0 / (np.linalg.eigvalsh(R)[-1] * diag[inside])
+    return out
+
+
 def build_time_model(
     network: Network,
     *,
@@ -148,11 +173,11 @@ def build_time_model(
     n = system.size
     D_b = np.array(rows_b).reshape(-1, n)
     D_s = np.array(rows_s).reshape(-1, n)
-    c_b_arr = np.array(c_b, dtype=float)
+    c_own = np.array(c_b, dtype=float)
+    c_add = np.zeros_like(c_own)
     if D_b.shape[0]:
         critical = 2.0 * np.sqrt(np.array(k_b) * effective_masses(system, D_b))
-        c_b_arr = np.where(c_b_arr > 0.0, c_b_arr, contact_damping * critical)
-    backlash = BacklashMeshes(np.array(gap_b), np.array(k_b), c_b_arr)
+        c_add = np.where(c_own > 0.0, 0.0, contact_damping * critical)
     if clutch_curve is not None:
         friction = np.zeros(clutch_curve.size) if clutch_friction is None else clutch_friction
         staged = StagedSprings(
@@ -163,12 +188,13 @@ def build_time_model(
         staged = StagedSprings.plain(())
         k_tan = np.zeros(0)
     K_free = K + D_s.T @ (k_tan[:, None] * D_s)
-    K_tangent = K_free + D_b.T @ (backlash.stiffness[:, None] * D_b)
-    C_own = D_b.T @ (np.array(c_b, dtype=float)[:, None] * D_b)
-    tangent = replace(system, K=K_tangent)
-    modal = solve_modes(tangent)
+    K_tangent = K_free + D_b.T @ (np.array(k_b)[:, None] * D_b)
+    modal = solve_modes(replace(system, K=K_tangent))
     C_lin = system.C + modal_damping_matrix(modal, damping_ratios(modal, damping or ModalDamping()))
-    C_time = C_lin - C_own  # the meshes' own dampers act through their contact laws
+    C_rest = C_lin - D_b.T @ (c_own[:, None] * D_b)  # the meshes' own dampers taken out
+    c_lin = mesh_shares(C_rest, D_b)
+    C_time = C_rest - D_b.T @ (c_lin[:, None] * D_b)
+    backlash = BacklashMeshes(np.array(gap_b), np.array(k_b), c_own + c_lin + c_add)
     wheels = dict(drag or {})
     S_w = np.array([system.selector(w) for w in wheels]).reshape(-1, n)
     engine = system.roles.get("engine", system.dofs[0])
