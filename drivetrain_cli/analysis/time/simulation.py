@@ -136,7 +136,7 @@ def simulation(model: str, notes: list[str], settle: float, runs: list[RattleRun
 def run_figures(run: RattleRun) -> list[tuple[str, Any]]:
     """The four figures of one run (steady part)."""
     from ...report.plots.time import backlash_figure, impact_figure, phase_figure, spectrum_figure
-    from .metrics import impacts, mesh_states, order_spectrum
+    from .metrics import impacts, located_impacts, mesh_states, order_spectrum
 
     model = run.history.model
     t, x, v, _, side = mesh_states(run.history)
@@ -148,7 +148,11 @@ def run_figures(run: RattleRun) -> list[tuple[str, Any]]:
     last = t >= t[-1] - 4.0 * cycle
     hits = []
     for j in range(len(names)):
-        found = impacts(t, ratio[j] * b[j], side[j] * v[j], float(b[j, 0]))
+        found = (
+            located_impacts(run.history, j, side[j])
+            if run.history.events
+            else impacts(t, ratio[j] * b[j], side[j] * v[j], float(b[j, 0]))
+        )
         hits.append((360.0 * ((found.times / cycle) % 1.0), found.speeds, found.drive))
     orders, amps = order_spectrum(run.history, model.D_b)
     return [
