@@ -8,11 +8,16 @@ from x = D·θ and v = D·θ̇ for all elements at once; Dᵀ·f is the generali
 Friswell et al., Dynamics of Rotating Machines, 2010, §2.4). Loose wheels carry drag torques
 through their selector rows S, Sᵀ·T_drag.
 
-Damping: the modal ratios of the linear model (paper Eq 29) are applied to the modes of the
-*tangent* model in which every backlash mesh is removed, so that no viscous damping acts across a
-clearance in free flight; a backlash mesh has its own contact damping (its coupling damping if
-given, else c = 2ζ_c·√(k·m_e), m_e = 1/(d·M⁻¹·d) the mesh's effective mass, Kahraman & Singh
-1990). A staged spring's modal damping is that of its tangent stiffness at the mean torque.
+Damping: in contact the time model is the linear model. Its viscous matrix is the one the
+linear FRF and orders use, C_lin = C_couplings + M·Φ·diag(2ζ·ω)·Φᵀ·M (paper Eq 29), Φ, ω the
+modes of the *tangent* model with every backlash mesh in contact (a staged spring at its tangent
+stiffness at the mean torque). The part of C_lin that acts across each backlash mesh, a damper
+c_j along its row d_j (its own coupling damping, plus the largest share of the rest that all
+meshes can give up together, :func:`mesh_shares`), is taken out and given to the mesh's contact
+law: it acts only in contact, no viscous damping acts across a clearance in free flight, and
+C_lin is recovered exactly when every mesh is in contact. A mesh without damping of its own
+gets a contact damper 2ζ_c·√(k·m_e) *in addition*, m_e = 1/(d·M⁻¹·d) the mesh's effective mass
+(Kahraman & Singh 1990): ζ_c = 0 makes the linear limit exactly the linear model.
 """
 
 from __future__ import annotations
@@ -38,7 +43,9 @@ class TimeModel:
     """Matrices and nonlinear laws of one driveline, ready for :func:`rhs`.
 
     system : the linear model (every mesh in contact), for DOF names, roles and the FRF.
-    K, C : (n, n) linear part [N·m/rad], [N·m·s/rad], nonlinear couplings taken out.
+    K : (n, n) linear stiffness [N·m/rad], nonlinear couplings taken out.
+    C : (n, n) linear damping [N·m·s/rad]: the linear model's (module docstring) less the
+        backlash meshes' own dampers, which their contact laws apply.
     backlash, D_b : the backlash meshes and their (k_b, n) deflection rows [m/rad].
     staged, D_s : the staged springs and their (k_s, n) rows [-].
     drag, S_w, ratio_w : the drag laws, (k_w, n) selector rows of the wheels, and their speed
@@ -86,6 +93,29 @@ def effective_masses(system: System, D: np.ndarray) -> np.ndarray:
     return 1.0 / np.einsum("ki,ij,kj->k", D, np.linalg.inv(system.M), D)
 
 
+def mesh_shares(C: np.ndarray, D: np.ndarray) -> np.ndarray:
+    """(k,) dampers c_j [N·s/m] along the rows d_j [m/rad] of D that can be taken out of the
+    damping matrix C (n, n) [N·m·s/rad] together, C − Σ_j c_j·d_j·d_jᵀ staying positive
+    semi-definite for every subset of them: c_j = 1/(λ·P_jj), P = D·C⁺·Dᵀ, λ the largest
+    eigenvalue of P's correlation matrix (C − c·d·dᵀ ⪰ 0 iff d ∈ range C and c ≤ 1/(dᵀC⁺d):
+    Horn & Johnson, Matrix Analysis, 2nd ed., 2013, §7.3; the scaling by λ makes it joint).
+    0 for a row along which C has no damping."""
+    if not D.shape[0]:
+        return np.zeros(0)
+    Cp = np.linalg.pinv(C, rcond=1e-12, hermitian=True)
+    residual = D - D @ C @ Cp  # the part of each row outside range C
+    inside = np.linalg.norm(residual, axis=1) <= 1e-8 * np.linalg.norm(D, axis=1)
+    P = D @ Cp @ D.T
+    diag = np.diag(P)
+    inside &= diag > 0.0
+    out = np.zeros(D.shape[0])
+    if inside.any():
+        scale = 1.0 / np.sqrt(diag[inside])
+        R = scale[:, None] * P[np.ix_(inside, inside)] * scale[None, :]
+        out[inside] = 1.0 / (np.linalg.eigvalsh(R)[-1] * diag[inside])
+    return out
+
+
 def build_time_model(
     network: Network,
     *,
@@ -107,14 +137,16 @@ def build_time_model(
         (with ``clutch_preload`` [N·m] and ``clutch_friction`` (N,) [N·m] per stage) instead of
         their linear stiffness; ``mean_clutch_angle`` [rad] is where its tangent is taken.
     drag : loose wheel → (T_0 [N·m], c_v [N·m·s/rad]). damping : modal ratios (default 5 %).
-    contact_damping : ζ_c [-] of a backlash mesh without damping of its own.
+    contact_damping : ζ_c [-] of the contact damper of a backlash mesh without damping of its
+        own, added to the linear model's damping in contact (0: the linear limit is exactly
+        the linear model).
     slip_speed : ω_ε [rad/s] of the drag and clutch-friction regularisation.
     system : an assembled model of ``network`` to use instead of its full assembly, e.g. a
         reduction whose springs keep the couplings' names (each spring's law is looked up by
         name in ``network``).
     """
     system = assemble(network) if system is None else system
-    K, C = system.K.copy(), system.C.copy()
+    K = system.K.copy()
     couplings = {c.name: c for c in network.couplings}
     rows_b, k_b, c_b, gap_b, names_b, ends_b = [], [], [], [], [], []
     rows_s, names_s = [], []
@@ -123,7 +155,6 @@ def build_time_model(
         d = spring.deflection
         if isinstance(c, GearMesh) and c.backlash > 0.0:
             K -= spring.stiffness * np.outer(d, d)
-            C -= spring.damping * np.outer(d, d)
             rows_b.append(d)
             k_b.append(spring.stiffness)
             c_b.append(spring.damping)
@@ -142,11 +173,11 @@ def build_time_model(
     n = system.size
     D_b = np.array(rows_b).reshape(-1, n)
     D_s = np.array(rows_s).reshape(-1, n)
-    c_b_arr = np.array(c_b, dtype=float)
+    c_own = np.array(c_b, dtype=float)
+    c_add = np.zeros_like(c_own)
     if D_b.shape[0]:
         critical = 2.0 * np.sqrt(np.array(k_b) * effective_masses(system, D_b))
-        c_b_arr = np.where(c_b_arr > 0.0, c_b_arr, contact_damping * critical)
-    backlash = BacklashMeshes(np.array(gap_b), np.array(k_b), c_b_arr)
+        c_add = np.where(c_own > 0.0, 0.0, contact_damping * critical)
     if clutch_curve is not None:
         friction = np.zeros(clutch_curve.size) if clutch_friction is None else clutch_friction
         staged = StagedSprings(
@@ -157,10 +188,13 @@ def build_time_model(
         staged = StagedSprings.plain(())
         k_tan = np.zeros(0)
     K_free = K + D_s.T @ (k_tan[:, None] * D_s)
-    kept = tuple(s for s in system.springs if s.name not in names_b)
-    tangent = replace(system, K=K_free, C=C, springs=kept)
-    modal = solve_modes(tangent)
-    C_time = C + modal_damping_matrix(modal, damping_ratios(modal, damping or ModalDamping()))
+    K_tangent = K_free + D_b.T @ (np.array(k_b)[:, None] * D_b)
+    modal = solve_modes(replace(system, K=K_tangent))
+    C_lin = system.C + modal_damping_matrix(modal, damping_ratios(modal, damping or ModalDamping()))
+    C_rest = C_lin - D_b.T @ (c_own[:, None] * D_b)  # the meshes' own dampers taken out
+    c_lin = mesh_shares(C_rest, D_b)
+    C_time = C_rest - D_b.T @ (c_lin[:, None] * D_b)
+    backlash = BacklashMeshes(np.array(gap_b), np.array(k_b), c_own + c_lin + c_add)
     wheels = dict(drag or {})
     S_w = np.array([system.selector(w) for w in wheels]).reshape(-1, n)
     engine = system.roles.get("engine", system.dofs[0])
@@ -171,7 +205,6 @@ def build_time_model(
         np.array([v[1] for v in wheels.values()], dtype=float),
         slip_speed,
     )
-    K_tangent = K_free + D_b.T @ (backlash.stiffness[:, None] * D_b)
     C_contact = D_b.T @ (backlash.damping[:, None] * D_b)
     return TimeModel(
         system, K, C_time, backlash, D_b, tuple(names_b), tuple(ends_b), staged, D_s,
