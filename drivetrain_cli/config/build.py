@@ -17,8 +17,9 @@ from typing import Protocol
 from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
 from ..model.absorbers import tuned_absorber, tuned_frequency_hz
-from ..model.elements import GROUND, Coupling, Damper
+from ..model.elements import GROUND, Coupling, Damper, ends_of
 from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, split_flywheel
+from .gearset_build import gearset_elements
 from .network_elements import NetVehicle, road_load_coupling, vehicle_model
 from .network_staged import NEUTRAL_GEARS, stage_curve, staged_note
 from .schema import DMF, NetworkSpec, Transmission
@@ -406,10 +407,13 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
                     c.damping,
                     c.group or label,
                     backlash=c.backlash or 0.0,
+                    internal=c.internal,
                 )
             )
         else:
             couplings.append(Weld(label, a, b))
+    inertias, couplings, set_notes = gearset_elements(spec, inertias, couplings, used)
+    notes += set_notes
     absent, gear_notes = _gear_couplings(spec, [c.name for c in couplings])
     couplings = [c for c in couplings if c.name not in absent]
     notes = gear_notes + notes
@@ -438,7 +442,7 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
                 "orders and campbell apply it order by order; the other linear analyses "
                 "leave it out"
             )
-    connected = {n for c in couplings for n in (c.a, c.b)}
+    connected = {n for c in couplings for n in ends_of(c)}
     if len(names) > 1:
         for k, n in enumerate(names):
             if n not in connected:

@@ -286,6 +286,8 @@ def _network_names(spec: NetworkSpec, found: Findings) -> None:
         if label in used:
             found.error(f"network.couplings.{k}.name", f"duplicate coupling name {label!r}")
         used.add(label)
+    for g in spec.gearsets:  # a gear set's members are connected through it
+        connected.update(g.members().values())
     if len(names) > 1:
         for k, n in enumerate(names):
             if n not in connected:

@@ -22,6 +22,7 @@ from .checks import Check
 from .deferred import DEFERRED, untitled
 from .engine import Rattle
 from .gear_size import GearRatio, Teeth, pair_radii
+from .gearsets import NetGearSet
 from .network_elements import (
     NetDamper,
     NetNode,
@@ -290,6 +291,9 @@ TransmissionSpec = Annotated[
 
 
 class NetMesh(Strict):
+    """A gear pair: external (counter-rotating) by default, ``internal: true`` when the second
+    gear is an internal (ring) gear that turns the same way as the first."""
+
     type: Literal["mesh"]
     name: str | None = None
     between: tuple[str, str]
@@ -299,6 +303,9 @@ class NetMesh(Strict):
     damping: LinearDamping = 0.0
     group: str | None = None
     backlash: Backlash = None
+    internal: bool = Field(
+        False, description="the second gear is internal (a ring): the pair co-rotates"
+    )
 
     @model_validator(mode="after")
     def _stiff_or_rigid(self) -> NetMesh:
@@ -346,6 +353,9 @@ class NetworkSpec(Strict):
     engaged: GearText | None = Field(None, description="the engaged gear, or 'N' for neutral")
     absorbers: list[Absorber] = Field(
         default_factory=list, description="tuned and centrifugal pendulum vibration absorbers"
+    )
+    gearsets: list[NetGearSet] = Field(
+        default_factory=list, description="planetary sets and differentials (three shafts each)"
     )
 
     @field_validator("engaged", mode="before")

@@ -21,6 +21,7 @@ from itertools import pairwise
 import numpy as np
 
 from ..errors import ModelError
+from .constraint_space import general_matrices, needs_general
 from .elements import GROUND, Coupling, Damper, GearMesh, Shaft, is_rigid, ratio_b_over_a
 from .network import Network
 
@@ -441,6 +442,9 @@ def connected_parts(network: Network) -> list[tuple[str, ...]]:
     Two DOFs are connected by a flexible coupling whose ends move in each (a damper does not
     connect: it does not hold a rigid-body motion); rigid couplings make one DOF of their nodes.
     """
+    if needs_general(network):
+        system = assemble(network)
+        return [tuple(system.dofs[i] for i in part) for part in system.parts]
     dofs, column_array, _ = _dof_columns(network)
     column = dict(zip(network.names, column_array.tolist(), strict=True))
     parent = list(range(len(dofs)))
@@ -471,8 +475,12 @@ def assemble(network: Network) -> System:
     shaft element's own mass matrix M_e (:meth:`Shaft.mass_matrix`), which is not diagonal for the
     consistent mass. K = Σ k·d·dᵀ and C = Σ c·d·dᵀ are scattered from the entries of each d (an
     end at ground or clamped contributes nothing); C also takes the dampers and each disk's
-    absolute damping c·t² (C only if some damping is non-zero).
+    absolute damping c·t² (C only if some damping is non-zero). A network with a coupling of
+    more than two ends (a planetary set, a differential) takes the general constraint path,
+    :func:`_assemble_general`.
     """
+    if needs_general(network):
+        return _assemble_general(network)
     T, dofs, column, ratio = _constraint_matrix(network)
     n = len(dofs)
     if n == 0:
@@ -530,7 +538,7 @@ def assemble(network: Network) -> System:
             continue
         assert isinstance(c, Shaft | GearMesh) and c.stiffness is not None
         mesh = isinstance(c, GearMesh)
-        idx, val, entry = ends(c, c.radius_a, c.radius_b) if mesh else ends(c, 1.0, -1.0)
+        idx, val, entry = ends(c, c.radius_a, c.sign_b * c.radius_b) if mesh else ends(c, 1.0, -1.0)
         spring_entries.append(entry)
         element = "mesh" if mesh else "shaft"
         springs.append(
@@ -595,6 +603,32 @@ def assemble(network: Network) -> System:
         roles=dict(network.roles),
         renamed=dict(network.renamed),
         known=_Known(diagonal_mass=not off, dampers=dampers),
+    )
+
+
+def _assemble_general(network: Network) -> System:
+    """The system of a network on the general constraint path
+    (:func:`~drivetrain_cli.model.constraint_space.general_matrices`), dense."""
+    T, dofs, M, K, C, specs = general_matrices(network)
+    n = len(dofs)
+    springs = tuple(
+        Spring(name, group, k, c, index, values, n, element)
+        for name, group, k, c, index, values, element in specs
+    )
+    return System(
+        name=network.name,
+        dofs=tuple(dofs),
+        M=M,
+        K=K,
+        C=C,
+        T=T,
+        nodes=network.names,
+        springs=springs,
+        roles=dict(network.roles),
+        renamed=dict(network.renamed),
+        known=_Known(
+            diagonal_mass=not np.any(M - np.diag(np.diag(M))), dampers=bool(np.any(C != 0.0))
+        ),
     )
 
 

@@ -114,11 +114,14 @@ def road_load_damping(f1: float, f2: float, speed: float, radius: float) -> floa
 class GearMesh:
     """Gear pair with radii ``radius_a``, ``radius_b`` [m] (base or pitch radii).
 
-    Meshing gears counter-rotate, so the mesh deflection is Ra·θa + Rb·θb and the stiffness terms
-    are kg·[Ra², Ra·Rb; Ra·Rb, Rb²] (paper Eqs 13-19). ``stiffness`` is the linear mesh stiffness
-    [N/m]; ``None`` makes the mesh rigid: θb = -(Ra/Rb)·θa. ``damping`` [N·s/m] along the line of
-    action. ``backlash`` [m] is the total clearance between the flanks along the line of action;
-    the linear analyses ignore it, the time domain (``analysis/time``) uses it.
+    Meshing external gears counter-rotate, so the mesh deflection is Ra·θa + Rb·θb and the
+    stiffness terms are kg·[Ra², Ra·Rb; Ra·Rb, Rb²] (paper Eqs 13-19). ``stiffness`` is the linear
+    mesh stiffness [N/m]; ``None`` makes the mesh rigid: θb = -(Ra/Rb)·θa. ``damping`` [N·s/m]
+    along the line of action. ``backlash`` [m] is the total clearance between the flanks along the
+    line of action; the linear analyses ignore it, the time domain (``analysis/time``) uses it.
+    ``internal``: b is an internal (ring) gear, which turns the same way as a: the contact points
+    move at Ra·θ̇a and Rb·θ̇b in the same sense, the deflection is Ra·θa − Rb·θb and the rigid
+    mesh θb = +(Ra/Rb)·θa (Litvin & Fuentes, Gear Geometry and Applied Theory, 2004, §10.1).
     """
 
     name: str
@@ -130,10 +133,16 @@ class GearMesh:
     damping: float = 0.0
     group: str = ""
     backlash: float = 0.0
+    internal: bool = False
 
     @property
     def rigid(self) -> bool:
         return self.stiffness is None
+
+    @property
+    def sign_b(self) -> float:
+        """The sign of θb in the mesh deflection: +1 external, −1 internal (co-rotating)."""
+        return -1.0 if self.internal else 1.0
 
 
 @dataclass(frozen=True)
@@ -146,16 +155,80 @@ class Weld:
     group: str = ""
 
 
-Coupling = Shaft | GearMesh | Weld | Damper
+@dataclass(frozen=True)
+class Linkage:
+    """A general linear kinematic constraint Σ aᵢ·θᵢ = 0 over ``nodes`` (any number; an entry
+    :data:`GROUND` is θ = 0): one mesh of a rigid planetary set or differential, whose contact
+    points move with ``coefficients`` aᵢ [m] times the nodes' speeds (see
+    :mod:`~drivetrain_cli.model.planetary`). ``a`` and ``b`` are the first two nodes, for views
+    that draw two-ended couplings; ``nodes`` holds them all.
+    """
+
+    name: str
+    nodes: tuple[str, ...]
+    coefficients: tuple[float, ...]
+    group: str = ""
+
+    @property
+    def a(self) -> str:
+        return self.nodes[0]
+
+    @property
+    def b(self) -> str:
+        return self.nodes[1]
+
+
+@dataclass(frozen=True)
+class LinearMesh:
+    """A flexible mesh whose deflection is Σ cᵢ·θᵢ [m] over ``nodes`` (three for a planet mesh:
+    sun or ring, planet, carrier): strain energy ½·k·(Σ cᵢ·θᵢ)², ``stiffness`` k [N/m] and
+    ``damping`` [N·s/m] along the line of action (Lin & Parker, J. Sound Vib. 225(1), 1999,
+    Eq 1, the torsional part). ``backlash`` [m] as for :class:`GearMesh`. ``a`` and ``b`` are
+    the first two nodes, for views that draw two-ended couplings; ``nodes`` holds them all.
+    """
+
+    name: str
+    nodes: tuple[str, ...]
+    coefficients: tuple[float, ...]
+    stiffness: float
+    damping: float = 0.0
+    group: str = ""
+    backlash: float = 0.0
+
+    @property
+    def a(self) -> str:
+        return self.nodes[0]
+
+    @property
+    def b(self) -> str:
+        return self.nodes[1]
+
+
+Coupling = Shaft | GearMesh | Weld | Damper | Linkage | LinearMesh
 
 
 def is_rigid(coupling: Coupling) -> bool:
     """True for couplings that are kinematic constraints rather than springs or dampers."""
-    return isinstance(coupling, Weld) or (isinstance(coupling, GearMesh) and coupling.rigid)
+    return isinstance(coupling, Weld | Linkage) or (
+        isinstance(coupling, GearMesh) and coupling.rigid
+    )
+
+
+def multi_node(coupling: Coupling) -> bool:
+    """True for the couplings with more than two ends (planet meshes, differential meshes)."""
+    return isinstance(coupling, Linkage | LinearMesh)
+
+
+def ends_of(coupling: Coupling) -> tuple[str, ...]:
+    """Every node a coupling joins (its two ends, or all nodes of a multi-node coupling)."""
+    if isinstance(coupling, Linkage | LinearMesh):
+        return coupling.nodes
+    return (coupling.a, coupling.b)
 
 
 def ratio_b_over_a(coupling: Coupling) -> float:
-    """Kinematic ratio θb/θa of a coupling taken as rigid (−Ra/Rb for a mesh, 1 otherwise)."""
+    """Kinematic ratio θb/θa of a coupling taken as rigid (∓Ra/Rb for an external/internal
+    mesh, 1 otherwise)."""
     if isinstance(coupling, GearMesh):
-        return -coupling.radius_a / coupling.radius_b
+        return -coupling.sign_b * coupling.radius_a / coupling.radius_b
     return 1.0

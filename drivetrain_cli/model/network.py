@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 from ..errors import ModelError
-from .elements import GROUND, Coupling, Damper, GearMesh, Inertia, Shaft
+from .elements import GROUND, Coupling, Damper, GearMesh, Inertia, Shaft, ends_of, multi_node
 
 
 def tagged(name: str, tag: str) -> str:
@@ -62,18 +62,20 @@ class Network:
             if c.name in coupling_names:
                 raise ModelError(f"duplicate coupling name {c.name!r}")
             coupling_names.add(c.name)
-            a, b = c.a, c.b
-            for end in (a, b):
+            ends = ends_of(c)
+            for end in ends:
                 if end not in seen and end != GROUND:
                     raise ModelError(
                         f"coupling {c.name!r} refers to unknown DOF {end!r}; "
                         f"known DOFs: {', '.join(names)}"
                     )
-            if a == b:
-                raise ModelError(f"coupling {c.name!r} joins {a!r} to itself")
-            _check_values(c)
-            connected.add(a)
-            connected.add(b)
+            if len(set(ends)) < len(ends):
+                raise ModelError(f"coupling {c.name!r} joins {ends[0]!r} to itself")
+            if multi_node(c):
+                _check_multi(c)
+            else:
+                _check_values(c)
+            connected.update(ends)
         if len(self.inertias) > 1:
             lonely = [n for n in names if n not in connected]
             if lonely:
@@ -122,6 +124,21 @@ def _check_values(c: Coupling) -> None:
         raise ModelError(f"coupling {c.name!r}: damping must be finite and >= 0, got {damping}")
     if isinstance(c, Damper) and not damping > 0.0:
         raise ModelError(f"damper {c.name!r}: damping must be > 0 N·m·s/rad, got {damping}")
+
+
+def _check_multi(c: Coupling) -> None:
+    """A multi-node coupling: one finite, non-zero coefficient per node; a stiffness > 0."""
+    coefficients = c.coefficients  # type: ignore[union-attr]
+    if len(coefficients) != len(c.nodes) or len(c.nodes) < 2:  # type: ignore[union-attr]
+        raise ModelError(f"coupling {c.name!r}: needs one coefficient per node, two nodes or more")
+    if not all(math.isfinite(v) and v != 0.0 for v in coefficients):
+        raise ModelError(f"coupling {c.name!r}: coefficients must be finite and non-zero")
+    k = getattr(c, "stiffness", None)
+    if k is not None and not (math.isfinite(k) and k > 0.0):
+        raise _not_positive(c, "stiffness [N/m]", k)
+    damping = getattr(c, "damping", 0.0)
+    if not (math.isfinite(damping) and damping >= 0.0):
+        raise ModelError(f"coupling {c.name!r}: damping must be finite and >= 0, got {damping}")
 
 
 def _not_positive(c: Coupling, what: str, value: float | None) -> ModelError:
