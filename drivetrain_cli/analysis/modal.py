@@ -270,14 +270,56 @@ def rigid_body_modes(system: System) -> np.ndarray:
 
 
 def kinematic_ratios(system: System, reference: str) -> np.ndarray:
-    """θ_dof/θ_ref of every DOF in rigid-body motion (1 for DOFs not connected to ``reference``)."""
+    """θ_dof/θ_ref of every DOF in rigid-body motion (1 for DOFs not connected to ``reference``).
+
+    A part with several rigid-body motions (a power split) has no single ratio: it gets the
+    first motion of :func:`motion_basis`, the one with ``reference`` at 1 and the other basis
+    DOFs at rest.
+    """
     ref = system.index(reference)
     ratios = np.ones(system.size)
-    for mode in system.free_motion.T:  # a grounded part's ratios too (ground released)
-        if abs(mode[ref]) > 1e-12:
-            support = np.abs(mode) > 1e-12
-            ratios[support] = mode[support] / mode[ref]
+    touching = [m for m in system.free_motion.T if abs(m[ref]) > 1e-12]
+    if len(touching) > 1:
+        touching = [motion_basis(system, reference)[:, 0]]
+    for mode in touching:  # a grounded part's ratios too (ground released)
+        support = np.abs(mode) > 1e-12
+        ratios[support] = mode[support] / mode[ref]
     return ratios
+
+
+def motion_basis(system: System, reference: str) -> np.ndarray:
+    """(n, r) speed ratios of the r rigid-body motions of ``reference``'s part, in reduced
+    echelon form: motion j has its basis DOF at 1 and the other basis DOFs at rest. The basis
+    DOFs are picked greedily, ``reference`` first, then by inertia M_ii (largest first), then
+    name: from the topology and the inertias, never the declaration order (Strang, Linear
+    Algebra and Its Applications, 4th ed., 2006, §2.2, reduced row echelon form)."""
+    ref = system.index(reference)
+    motions = np.array([m for m in system.free_motion.T if abs(m[ref]) > 1e-12]).T
+    if motions.size == 0:
+        return np.zeros((system.size, 0))
+    mass = np.diag(system.M) if hasattr(system.M, "shape") else system.M.diagonal()
+    order = [ref] + sorted(
+        (i for i in range(system.size) if i != ref), key=lambda i: (-mass[i], system.dofs[i])
+    )
+    basis = motions.copy()
+    pivots: list[int] = []
+    for i in order:
+        if len(pivots) == basis.shape[1]:
+            break
+        rest = [j for j in range(basis.shape[1]) if j not in pivots]
+        scale = np.abs(basis).max()
+        j = max(rest, key=lambda j: abs(basis[i, j]))
+        if abs(basis[i, j]) <= 1e-9 * scale:
+            continue
+        basis[:, j] /= basis[i, j]
+        for k in range(basis.shape[1]):
+            if k != j:
+                basis[:, k] -= basis[i, k] * basis[:, j]
+        pivots.append(j)
+        basis[:, [len(pivots) - 1, j]] = basis[:, [j, len(pivots) - 1]]
+        pivots[-1] = len(pivots) - 1
+    basis[np.abs(basis) <= 1e-12 * np.abs(basis).max()] = 0.0
+    return basis
 
 
 PRECISION_LIMIT = 1e-6

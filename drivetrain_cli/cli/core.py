@@ -8,12 +8,12 @@ import numpy as np
 import typer
 
 from ..analysis import ModalResult, kinematic_ratios, solve_modes
-from ..analysis.modal import SHAPE_PANELS
+from ..analysis.modal import SHAPE_PANELS, motion_basis
 from ..api import Driveline, system_frf
 from ..config import LoadedConfig
 from ..config.network_elements import coupling_row
 from ..model import System
-from ..model.elements import Damper, GearMesh, Shaft, Weld
+from ..model.elements import Damper, GearMesh, LinearMesh, Linkage, Shaft, Weld, ends_of
 from ..report.export import shared_floats
 from .common import (
     ConfigArg,
@@ -251,12 +251,12 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
         )
         kinds, values = [], []
         for c in network.couplings:
-            if isinstance(c, Shaft | Damper):
+            if isinstance(c, Shaft | Damper | Linkage | LinearMesh):
                 kind, value = coupling_row(c)
                 kinds.append(kind)
                 values.append(value)
             elif isinstance(c, GearMesh):
-                kinds.append("mesh")
+                kinds.append("internal mesh" if c.internal else "mesh")
                 stiff = "rigid" if c.rigid else f"k = {c.stiffness:g} N/m"
                 values.append(f"R = {c.radius_a * 1e3:g}/{c.radius_b * 1e3:g} mm, {stiff}")
             else:
@@ -269,7 +269,7 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
                 {
                     "name": [c.name for c in network.couplings],
                     "type": kinds,
-                    "between": [f"{c.a} - {c.b}" for c in network.couplings],
+                    "between": [" - ".join(ends_of(c)) for c in network.couplings],
                     "value": values,
                 },
             )
@@ -278,5 +278,11 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
         ground = [f"clamped to ground: {', '.join(clamped)}"] if clamped else []
         drag = [f"{i.name}: c = {i.damping:g} N·m·s/rad" for i in network.inertias if i.damping]
         ground += [f"absolute damping (to ground): {'; '.join(drag)}"] if drag else []
+        basis = motion_basis(system, engine)
+        if basis.shape[1] > 1:  # a power split: the ratio column shows motion 1
+            ground.append(f"{basis.shape[1]} rigid-body motions of {engine}'s part, speed ratios:")
+            for j, col in enumerate(basis.T, start=1):
+                ratios = ", ".join(f"{d} {v:.6g}" for d, v in zip(system.dofs, col, strict=True))
+                ground.append(f"  motion {j}: {ratios}")
         for note in (*network.notes, *ground, f"roles: {roles}"):
             console.print(note)

@@ -19,6 +19,8 @@ from ..model.elements import (
     Damper,
     GearMesh,
     Inertia,
+    LinearMesh,
+    Linkage,
     Shaft,
     Tyre,
     road_load_damping,
@@ -262,9 +264,15 @@ def road_load_coupling(node: NetVehicle, speed: float | None) -> Damper | None:
 
 
 def coupling_row(c: Coupling) -> tuple[str, str]:
-    """(type, value) of a shaft, staged spring, tyre or damper for ``validate``'s table."""
+    """(type, value) of a shaft, staged spring, tyre, damper or multi-node coupling (its
+    constraint or deflection Σ aᵢ·θᵢ) for ``validate``'s table."""
     if isinstance(c, Damper):
         return "damper", f"c = {c.damping:g} N·m·s/rad"
+    if isinstance(c, Linkage | LinearMesh):
+        terms = " ".join(f"{v:+.6g}·θ_{n}" for n, v in zip(c.nodes, c.coefficients, strict=True))
+        if isinstance(c, Linkage):
+            return "constraint", f"{terms} = 0"
+        return "planet mesh", f"k = {c.stiffness:g} N/m on δ = {terms}"
     if isinstance(c, Tyre):
         return "tyre", (
             f"k = {c.stiffness:g} N·m/rad, c = C_x·r²/v = {c.slip_stiffness:g}·"

@@ -110,11 +110,11 @@ def general_constraints(network: Network) -> tuple[np.ndarray, list[str]]:
     """θ_node = T·θ_dof for every rigid coupling, T (n_nodes, n) the exact null space of the
     constraint rows; the DOFs (free columns) in the nodes' declaration order.
 
-    A node that the constraints hold at rest is clamped (a zero row of T) if ground holds it
-    through a chain of constraints that each leave it alone (a brake, a braked ring with the
-    carrier braked too), or if it is inside a gear set (a planet, a spider: every coupling on it
-    has more than two ends, e.g. the spiders of a locked differential). Any other node held at
-    rest is a lock: a ModelError names it and the rigid couplings of its loop.
+    A node that the constraints hold at rest is clamped (a zero row of T) if welds or rigid
+    meshes tie it to ground (a brake), or if it is inside a gear set (a planet, a spider: every
+    coupling on it has more than two ends, e.g. the spiders of a locked differential). Any other
+    node held at rest is a lock: ratios around a loop that contradict each other, or a gear set
+    tied up by two brakes. A ModelError names the node and the rigid couplings of its loop.
     """
     names = network.names
     rigid = [c for c in network.couplings if is_rigid(c)]
@@ -156,14 +156,13 @@ def _check_locks(
     constrained: list[str],
 ) -> None:
     """ModelError for a node held at rest by constraints that contradict each other."""
-    clamped: set[str] = set()
+    clamped = {GROUND}
     changed = True
-    while changed:  # a constraint with one node left that moves clamps it
+    while changed:  # welds and rigid meshes to ground (or to what they clamp) clamp
         changed = False
-        for row in rows:
-            left = {n for n, _ in row} - clamped
-            if len(left) == 1:
-                clamped |= left
+        for c in rigid:
+            if not multi_node(c) and ({c.a, c.b} & clamped) and not {c.a, c.b} <= clamped:
+                clamped |= {c.a, c.b}
                 changed = True
     two_ended = {n for c in network.couplings if not multi_node(c) for n in ends_of(c)}
     for n in constrained:
