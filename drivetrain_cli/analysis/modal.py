@@ -297,27 +297,24 @@ def motion_basis(system: System, reference: str) -> np.ndarray:
     motions = np.array([m for m in system.free_motion.T if abs(m[ref]) > 1e-12]).T
     if motions.size == 0:
         return np.zeros((system.size, 0))
-    mass = np.diag(system.M) if hasattr(system.M, "shape") else system.M.diagonal()
-    order = [ref] + sorted(
+    mass = system.M.diagonal()  # dense or scipy.sparse
+    others = sorted(
         (i for i in range(system.size) if i != ref), key=lambda i: (-mass[i], system.dofs[i])
     )
     basis = motions.copy()
-    pivots: list[int] = []
-    for i in order:
-        if len(pivots) == basis.shape[1]:
+    k = 0  # motions 0..k-1 are done: 1 at their basis DOF, 0 at the others
+    for i in (ref, *others):
+        if k == basis.shape[1]:
             break
-        rest = [j for j in range(basis.shape[1]) if j not in pivots]
-        scale = np.abs(basis).max()
-        j = max(rest, key=lambda j: abs(basis[i, j]))
-        if abs(basis[i, j]) <= 1e-9 * scale:
+        j = k + int(np.argmax(np.abs(basis[i, k:])))
+        if abs(basis[i, j]) <= 1e-9 * np.abs(basis).max():
             continue
-        basis[:, j] /= basis[i, j]
-        for k in range(basis.shape[1]):
-            if k != j:
-                basis[:, k] -= basis[i, k] * basis[:, j]
-        pivots.append(j)
-        basis[:, [len(pivots) - 1, j]] = basis[:, [j, len(pivots) - 1]]
-        pivots[-1] = len(pivots) - 1
+        basis[:, [k, j]] = basis[:, [j, k]]
+        basis[:, k] /= basis[i, k]
+        for m in range(basis.shape[1]):
+            if m != k:
+                basis[:, m] -= basis[i, m] * basis[:, k]
+        k += 1
     basis[np.abs(basis) <= 1e-12 * np.abs(basis).max()] = 0.0
     return basis
 
