@@ -30,5 +30,6 @@ network:
       locked: true                # the differential lock: both sides turn with the case
   roles:
     engine: motor
+    gearbox: case
     output: case
     vehicle: vehicle

@@ -33,5 +33,6 @@ network:
       locked: false
   roles:
     engine: motor
+    gearbox: case
     output: case
     vehicle: vehicle

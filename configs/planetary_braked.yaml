@@ -28,4 +28,5 @@ network:
       rigid: true
   roles:
     engine: input
+    gearbox: carrier             # the gear set's DOF (the sun is rigidly tied to it)
     output: output

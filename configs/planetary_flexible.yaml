@@ -29,4 +29,5 @@ network:
       pressure_angle: 0 deg
   roles:
     engine: input
+    gearbox: sun
     output: output
