@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.assembly import System
+from ..model.subspace import canonical_basis, ranking
 from .describe import (
     KINDS,
     SECOND_GROUP_SHARE,
@@ -346,6 +347,31 @@ def _rayleigh_quotients(system: System, shapes: np.ndarray) -> np.ndarray:
     return energy / np.einsum("ij,ij->j", shapes, system.mass_times(shapes))
 
 
+def _canonical_clusters(system: System, shapes: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """``shapes`` with the modes of each repeated eigenvalue (relative gap of ω² below 1e-8,
+    e.g. the planet modes of equally spaced planets) in the canonical basis of their eigenspace
+    (:func:`~drivetrain_cli.model.subspace.canonical_basis`): any basis of it is as valid, and
+    this one does not depend on the declaration order. Entries below 1e-12 of a mode's peak
+    are the solver's round-off on DOFs the mode leaves at rest, and are set to 0."""
+    repeated = np.flatnonzero(np.diff(lam) <= 1e-8 * lam[1:]) if lam.size > 1 else []
+    if not len(repeated) or (hasattr(system.M, "tocsr") and not system.diagonal_mass):
+        return shapes
+    mass = np.asarray(system.M.diagonal()) if system.diagonal_mass else np.asarray(system.M)
+    order = ranking(mass, system.dofs)
+    shapes = shapes.copy()
+    start = 0
+    while start < lam.size:
+        end = start + 1
+        while end < lam.size and lam[end] - lam[end - 1] <= 1e-8 * lam[end]:
+            end += 1
+        if end - start > 1:
+            block = canonical_basis(shapes[:, start:end], mass, order)
+            block[np.abs(block) <= 1e-12 * np.abs(block).max(axis=0)] = 0.0  # round-off at rest
+            shapes[:, start:end] = block
+        start = end
+    return shapes
+
+
 def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
     """Natural frequencies and mass-normalised mode shapes of ``system``.
 
@@ -382,7 +408,7 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
         elastic = elastic / np.sqrt(np.einsum("ij,ij->j", elastic, system.mass_times(elastic)))
     refined = _rayleigh_quotients(system, elastic)
     order = np.argsort(refined, kind="stable")  # repeated roots may swap by an ulp
-    elastic = elastic[:, order]
+    elastic = _canonical_clusters(system, elastic[:, order], refined[order])
     omega = np.concatenate([np.zeros(r), np.sqrt(refined[order])])
     shapes = np.hstack([rigid, elastic])
     shapes = shapes * np.sign(peak_entries(shapes))

@@ -24,6 +24,7 @@ from ..errors import ModelError
 from .constraint_space import general_matrices, needs_general
 from .elements import GROUND, Coupling, Damper, GearMesh, Shaft, is_rigid, ratio_b_over_a
 from .network import Network
+from .subspace import canonical_basis, ranking
 
 DENSE_LIMIT = 2000
 """Models up to this many DOFs hold dense M, K, C, T; larger ones scipy.sparse CSR matrices
@@ -126,7 +127,7 @@ class System:
         object.__setattr__(self, "diagonal_mass", known.diagonal_mass)
         object.__setattr__(self, "dampers", known.dampers)
         mass = _diagonal(self.M) if known.diagonal_mass else self.M
-        parts, modes, free = rigid_kinematics(self.springs, self.size, mass)
+        parts, modes, free = rigid_kinematics(self.springs, self.size, mass, self.dofs)
         object.__setattr__(self, "parts", parts)
         object.__setattr__(self, "rigid_modes", modes)
         object.__setattr__(self, "free_motion", free)
@@ -216,7 +217,7 @@ class System:
 
 
 def rigid_kinematics(
-    springs: Sequence[Spring], n: int, mass: np.ndarray
+    springs: Sequence[Spring], n: int, mass: np.ndarray, names: Sequence[str] | None = None
 ) -> tuple[tuple[tuple[int, ...], ...], np.ndarray, np.ndarray]:
     """Connected parts of the DOF graph, their mass-normalised rigid-body modes, and each
     part's free motion (its rigid motion with the springs to ground released: the speed ratios).
@@ -228,7 +229,9 @@ def rigid_kinematics(
     has no rigid-body mode. A part with a spring on more than two DOFs (a condensed model), or
     with ratios that disagree around a loop, gets the null space of its deflection vectors from
     an SVD. Modes are scaled to φᵀ·M·φ = 1 [1/√(kg·m²)] with the largest entry
-    positive. ``mass`` is M's diagonal (n,) when M is diagonal, else M (n, n).
+    positive. ``mass`` is M's diagonal (n,) when M is diagonal, else M (n, n). A part with
+    several rigid-body motions (a power split) gets the canonical M-orthonormal basis of
+    :func:`~drivetrain_cli.model.subspace.canonical_basis`, ranked by inertia and ``names``.
     """
     neighbours: list[list[tuple[int, float]]] = [[] for _ in range(n)]
     special = np.zeros(n, dtype=bool)  # DOFs of springs the closed form does not cover
@@ -284,6 +287,10 @@ def rigid_kinematics(
             local = values[index][:, None]
         else:
             local = _null_space(springs, index)
+        if local.shape[1] > 1:
+            part_mass = mass[index] if mass.ndim == 1 else mass[np.ix_(index, index)]
+            labels = [names[i] for i in index] if names is not None else [str(i) for i in index]
+            local = canonical_basis(local, part_mass, ranking(part_mass, labels))
         for column in local.T:
             mode = np.zeros(n)
             mode[index] = column
