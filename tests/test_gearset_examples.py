@@ -89,3 +89,27 @@ def test_commands_run_on_the_examples(tmp_path: Path, path: str, command: list[s
         args += ["--out", str(tmp_path / "out")]
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
+
+
+def test_a_tie_up_gear_is_refused_naming_the_smallest_loop(tmp_path: Path) -> None:
+    """B2 (sun held) with B3 (rear carrier held) stops the output through the rear set and then
+    the front ring through the front set: exit 2, naming those brakes and one planet's meshes of
+    each set, not every constraint of the train."""
+    text = Path(SIMPSON).read_text()
+    text = text.replace(
+        "    R: {couplings: [C0, C2, B3], label: reverse}\n",
+        "    R: {couplings: [C0, C2, B3], label: reverse}\n"
+        "    X: {couplings: [C0, C1, B2, B3], label: tie-up}\n",
+    )
+    path = tmp_path / "tie_up.yaml"
+    path.write_text(text)
+    result = runner.invoke(
+        app, ["modes", str(path), "--engaged", "X", "--out", str(tmp_path / "o")]
+    )
+    assert result.exit_code == 2, result.output
+    assert "Traceback" not in result.output
+    assert (
+        "the constraints of 'B2', 'B3', 'front ring-planet 1', 'front sun-planet 1', "
+        "'rear ring-planet 1', 'rear sun-planet 1' hold it at rest"
+    ) in result.output
+    assert not (tmp_path / "o").exists()

@@ -177,17 +177,39 @@ def _check_locks(
 
 
 def _loop(node: str, rigid: list[Coupling], rows: list[list[tuple[str, float]]]) -> list[str]:
-    """Names of the rigid couplings joined to ``node`` through shared nodes (its loop)."""
-    reach, names, grown = {node}, [], True
+    """Names of a smallest set of rigid couplings that holds ``node`` at rest: those joined to
+    it through shared nodes, then each dropped in turn while the rest still hold it (a greedy
+    minimal subset; ``node`` is held while its unit row lies in the constraints' row space)."""
+    reach, keep, grown = {node}, [], True
     while grown:
         grown = False
-        for c, row in zip(rigid, rows, strict=True):
+        for k, row in enumerate(rows):
             nodes = {n for n, _ in row}
-            if c.name not in names and nodes & reach:
-                names.append(c.name)
+            if k not in keep and nodes & reach:
+                keep.append(k)
                 reach |= nodes
                 grown = True
-    return names
+    for k in sorted(keep, key=lambda k: rigid[k].name, reverse=True):  # never the order given
+        rest = [r for r in keep if r != k]
+        if _holds(node, [rows[r] for r in rest]):
+            keep = rest
+    return sorted(rigid[k].name for k in keep)
+
+
+def _holds(node: str, rows: list[list[tuple[str, float]]]) -> bool:
+    """Whether the constraints ``rows`` hold ``node`` at rest: e_node in their row space."""
+    columns = sorted({n for row in rows for n, _ in row} | {node})
+    position = {n: k for k, n in enumerate(columns)}
+
+    def dense(row: list[tuple[str, float]]) -> list[Fraction]:
+        out = [Fraction(0)] * len(columns)
+        for n, v in row:
+            out[position[n]] += _exact(v)
+        return out
+
+    matrix = [dense(r) for r in rows]
+    unit = dense([(node, 1.0)])
+    return len(_rref(matrix, len(columns))[1]) == len(_rref([*matrix, unit], len(columns))[1])
 
 
 def general_matrices(

@@ -182,8 +182,8 @@ class Linkage:
 class LinearMesh:
     """A flexible mesh whose deflection is Σ cᵢ·θᵢ [m] over ``nodes`` (three for a planet mesh:
     sun or ring, planet, carrier): strain energy ½·k·(Σ cᵢ·θᵢ)², ``stiffness`` k [N/m] and
-    ``damping`` [N·s/m] along the line of action (Lin & Parker, J. Sound Vib. 225(1), 1999,
-    Eq 1, the torsional part). ``backlash`` [m] as for :class:`GearMesh`. ``a`` and ``b`` are
+    ``damping`` [N·s/m] along the line of action (Lin & Parker, J. Vib. Acoust. 121(3), 1999,
+    Eq 1, the torsional part). ``a`` and ``b`` are
     the first two nodes, for views that draw two-ended couplings; ``nodes`` holds them all.
     """
 
@@ -193,7 +193,6 @@ class LinearMesh:
     stiffness: float
     damping: float = 0.0
     group: str = ""
-    backlash: float = 0.0
 
     @property
     def a(self) -> str:
