@@ -3,7 +3,8 @@
 # planetary has Z_s = 30 and Z_r = 78 teeth and four planets, as described for the second-
 # generation Prius (Liu & Peng, Modeling and control of a power-split hybrid vehicle, IEEE Trans.
 # Control Syst. Technol. 16(6), 2008, Table I, which quotes the same ratio 78/30). The inertias,
-# stiffnesses and the final drive are plausible magnitudes of the class, not one vehicle's data.
+# stiffnesses and the final drive are plausible magnitudes of the class, not one vehicle's data;
+# the drive shafts differ (9000 and 12500 N·m/rad), as unequal-length front shafts do.
 # Willis: (30 + 78)·ω_engine = 30·ω_MG1 + 78·ω_ring. Nothing is grounded and MG1 turns freely,
 # so the driveline has two rigid-body motions: engine speed is free of vehicle speed.
 name: power_split_hybrid
@@ -29,7 +30,7 @@ network:
       radii: [20 mm, 82.26 mm]
       stiffness: 4e8 N/m
     - {type: shaft, name: left drive shaft, between: [side_l, wheel_l], stiffness: 9000 N*m/rad, group: drive shafts}
-    - {type: shaft, name: right drive shaft, between: [side_r, wheel_r], stiffness: 9000 N*m/rad, group: drive shafts}
+    - {type: shaft, name: right drive shaft, between: [side_r, wheel_r], stiffness: 12500 N*m/rad, group: drive shafts}
     - {type: shaft, name: left tyre, between: [wheel_l, vehicle], stiffness: 3.5e4 N*m/rad, group: tyres}
     - {type: shaft, name: right tyre, between: [wheel_r, vehicle], stiffness: 3.5e4 N*m/rad, group: tyres}
   gearsets:

@@ -183,3 +183,31 @@ def test_eaxle_locked_differential() -> None:
     )
     hand = hand_frequencies(M, K)
     assert_same(program_frequencies("configs/eaxle_locked_diff.yaml"), hand, rigid=1)
+
+
+def test_eaxle_flexible_differential(tmp_path: Path) -> None:
+    """Flexible side-spider meshes (k at the side gears' mean radius r): every node a
+    coordinate (motor, case, L, R, s1, s2, wheel_l, wheel_r, vehicle); each spider's meshes
+    deflect by r·(θ_L − θ_case) − (r/ρ)·ψ and r·(θ_R − θ_case) + (r/ρ)·ψ [m]."""
+    k_mesh, r = 2e8, 0.04
+    text = Path("configs/eaxle_open_diff.yaml").read_text()
+    text = text.replace(
+        "      locked: false\n",
+        f"      locked: false\n      mesh_stiffness: {k_mesh} N/m\n      side_radius: {r} m\n",
+    )
+    path = tmp_path / "flexible_diff.yaml"
+    path.write_text(text)
+    e = np.eye(9)
+    inertias = [J_MOTOR, J_CASE, J_SIDE, J_SIDE, J_SPIDER, J_SPIDER, J_WHEEL, J_WHEEL, J_VEHICLE]
+    M = energy_matrix(list(zip(inertias, e, strict=True)))
+    meshes = [(k_mesh, r * (e[2] - e[1]) - r / RHO * e[4 + s]) for s in range(2)]
+    meshes += [(k_mesh, r * (e[3] - e[1]) + r / RHO * e[4 + s]) for s in range(2)]
+    shafts = [
+        (K_MOTOR, e[0] - e[1]),
+        (K_LEFT, e[2] - e[6]),
+        (K_RIGHT, e[3] - e[7]),
+        (K_TYRE, e[6] - e[8]),
+        (K_TYRE, e[7] - e[8]),
+    ]
+    K = energy_matrix([*shafts, *meshes])
+    assert_same(program_frequencies(str(path)), hand_frequencies(M, K), rigid=1)

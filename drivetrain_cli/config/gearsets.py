@@ -143,9 +143,17 @@ class NetDifferential(Strict):
     right: str
     spiders: Spiders
     locked: bool = Field(False, description="the differential lock: both sides turn with the case")
+    mesh_stiffness: LinearStiffness | None = Field(
+        None, description="side-spider mesh stiffness [N/m] at the mean radius (none: rigid)"
+    )
+    side_radius: Length | None = Field(
+        None, description="mean cone radius of the side gears [m], for flexible meshes"
+    )
 
     @model_validator(mode="after")
     def _distinct(self) -> NetDifferential:
+        if (self.mesh_stiffness is None) != (self.side_radius is None):
+            raise ValueError("flexible meshes need both 'mesh_stiffness' and 'side_radius'")
         members = [self.case, self.left, self.right]
         if GROUND in members:
             raise ValueError("a differential's case and side gears are DOFs, not 'ground'")
@@ -159,7 +167,16 @@ class NetDifferential(Strict):
     def model(self) -> Differential:
         s = self.spiders
         return Differential(
-            self.name, self.case, self.left, self.right, s.count, s.inertia, s.ratio, self.locked
+            self.name,
+            self.case,
+            self.left,
+            self.right,
+            s.count,
+            s.inertia,
+            s.ratio,
+            self.locked,
+            self.mesh_stiffness,
+            self.side_radius,
         )
 
 

@@ -93,15 +93,19 @@ def _rref(rows: list[list[Fraction]], width: int) -> tuple[list[list[Fraction]],
 
 def _preference(network: Network) -> dict[str, tuple]:
     """Sort key of each node as a DOF, least preferred first: inertia J [kg·m²], then the
-    number of flexible couplings on it, then the reverse of its name's sort order."""
+    number of flexible couplings on it, then the stiffness they hold it with, Σ k·aᵢ² (its
+    diagonal of K in node space [N·m/rad]), then the reverse of its name's sort order (a
+    mirror-symmetric driveline has nothing else that tells its halves apart)."""
     degree = dict.fromkeys(network.names, 0)
+    held = dict.fromkeys(network.names, 0.0)
     for c in network.couplings:
-        if not is_rigid(c):
-            for end in ends_of(c):
-                if end in degree:
-                    degree[end] += 1
+        if is_rigid(c) or isinstance(c, Damper):
+            continue
+        for end, v in node_coefficients(c):
+            degree[end] += 1
+            held[end] += c.stiffness * v * v  # type: ignore[union-attr]
     return {
-        i.name: (i.inertia, degree[i.name], (*(-ord(ch) for ch in i.name), 0))
+        i.name: (i.inertia, degree[i.name], held[i.name], (*(-ord(ch) for ch in i.name), 0))
         for i in network.inertias
     }
 

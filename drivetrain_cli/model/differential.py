@@ -10,20 +10,27 @@ the two meshes of each spider are the constraints ρ·θ_L − ρ·θ_case − �
 ρ·θ_R − ρ·θ_case + ψ = 0 (2N constraints, rank N + 1). The spider keeps its spin inertia
 (kinetic energy ½·J_spider·ψ̇²); its motion about the axle belongs to the case's inertia. Locked,
 a weld holds the left side gear to the case: both sides then turn with it and the spiders rest.
+
+Flexible, each mesh is a spring along the tangent of the mean cone radius r_side of the side gear
+(r_spider = r_side/ρ on the spider): the flanks' relative displacement is
+δ = r_side·(θ_side − θ_case) ∓ r_spider·ψ [m], the rigid constraint times r_spider (the
+torsional model of a bevel mesh at its mean radius; Niemann & Winter, Maschinenelemente III,
+1983, §24.2, the bevel pair's equivalent spur gear at the mean cone distance).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .elements import Coupling, Inertia, Linkage, Weld
+from .elements import Coupling, Inertia, LinearMesh, Linkage, Weld
 
 
 @dataclass(frozen=True)
 class Differential:
     """``case``, ``left``, ``right``: DOF names. ``spiders`` N of spin inertia
     ``spider_inertia`` [kg·m²] each; ``ratio`` ρ = r_side/r_spider [-]; ``locked``: a weld
-    between the left side gear and the case."""
+    between the left side gear and the case. ``mesh_stiffness`` [N/m] at the side gears' mean
+    radius ``side_radius`` [m] makes the meshes flexible (None: rigid)."""
 
     name: str
     case: str
@@ -33,6 +40,8 @@ class Differential:
     spider_inertia: float
     ratio: float
     locked: bool = False
+    mesh_stiffness: float | None = None
+    side_radius: float | None = None
 
     def spider_names(self) -> tuple[str, ...]:
         """The spiders' nodes ``<name>.s1 … <name>.sN``."""
@@ -46,14 +55,15 @@ class Differential:
             inertias.append(Inertia(spider, self.spider_inertia, f"{self.name} spider {k}"))
             group = f"{self.name}: side-spider meshes"
             for side, node, sign in (("left", self.left, -1.0), ("right", self.right, 1.0)):
-                couplings.append(
-                    Linkage(
-                        f"{self.name} {side}-spider {k}",
-                        (node, self.case, spider),
-                        (rho, -rho, sign),
-                        group,
+                name, nodes = f"{self.name} {side}-spider {k}", (node, self.case, spider)
+                if self.mesh_stiffness is None or self.side_radius is None:
+                    couplings.append(Linkage(name, nodes, (rho, -rho, sign), group))
+                else:
+                    r = self.side_radius
+                    values = (r, -r, sign * r / rho)
+                    couplings.append(
+                        LinearMesh(name, nodes, values, self.mesh_stiffness, 0.0, group)
                     )
-                )
         if self.locked:
             couplings.append(Weld(f"{self.name} lock", self.left, self.case, f"{self.name} lock"))
         return tuple(inertias), tuple(couplings)
@@ -65,8 +75,9 @@ class Differential:
                 f"differential {self.name!r} locked: ω_{self.left} = ω_{self.right} = "
                 f"ω_{self.case}; the spiders rest",
             )
+        kind = "rigid" if self.mesh_stiffness is None else "flexible"
         return (
-            f"differential {self.name!r} open: ω_{self.left} + ω_{self.right} = "
+            f"differential {self.name!r} open ({kind} meshes): ω_{self.left} + ω_{self.right} = "
             f"2·ω_{self.case}; {self.spiders} spiders spin ψ̇ = {self.ratio / 2:.6g}·"
             f"(ω_{self.left} − ω_{self.right})",
         )
