@@ -211,3 +211,19 @@ def test_eaxle_flexible_differential(tmp_path: Path) -> None:
     ]
     K = energy_matrix([*shafts, *meshes])
     assert_same(program_frequencies(str(path)), hand_frequencies(M, K), rigid=1)
+
+
+def test_pressure_angle_leaves_rigid_kinematics(tmp_path: Path) -> None:
+    """Rigid meshes are kinematics: Willis holds for any pressure angle, so α = 20° changes no
+    frequency of the rigid set (the base radii scale all three terms of a constraint alike)."""
+    text = Path("configs/planetary_braked.yaml").read_text()
+    path = tmp_path / "alpha.yaml"
+    path.write_text(
+        text.replace("      rigid: true\n", "      rigid: true\n      pressure_angle: 20 deg\n")
+    )
+    np.testing.assert_allclose(
+        program_frequencies(str(path)),
+        program_frequencies("configs/planetary_braked.yaml"),
+        rtol=1e-12,
+        atol=1e-9,
+    )

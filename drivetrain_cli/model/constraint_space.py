@@ -135,7 +135,8 @@ def general_constraints(network: Network) -> tuple[np.ndarray, list[str]]:
             dense[position[n]] += _exact(v)
         rows.append(dense)
     R, pivots = _rref(rows, width)
-    free = [k for k in range(width) if k not in set(pivots)]
+    pivot_set = set(pivots)
+    free = [k for k in range(width) if k not in pivot_set]
     dof_nodes = [n for n in names if n not in position] + [order[k] for k in free]
     dofs = [n for n in names if n in set(dof_nodes)]
     column = {n: j for j, n in enumerate(dofs)}

@@ -73,16 +73,19 @@ class PlanetarySet:
 
     def elements(self) -> tuple[tuple[Inertia, ...], tuple[Coupling, ...]]:
         """The planets' nodes and the 2N meshes (constraints or springs)."""
+        pitch = (self.sun_radius, self.ring_radius, self.planet_radius, self.carrier_radius)
         cos = math.cos(self.pressure_angle)
-        rs, rr = self.sun_radius * cos, self.ring_radius * cos
-        rp, rc = self.planet_radius * cos, self.carrier_radius * cos
         inertias, couplings = [], []
         for k, planet in enumerate(self.planet_names(), start=1):
             inertias.append(Inertia(planet, self.planet_inertia, f"{self.name} planet {k}"))
-            for which, member, r, sign, stiffness in (
-                ("sun", self.sun, rs, 1.0, self.sun_mesh),
-                ("ring", self.ring, rr, -1.0, self.ring_mesh),
+            for which, member, sign, stiffness in (
+                ("sun", self.sun, 1.0, self.sun_mesh),
+                ("ring", self.ring, -1.0, self.ring_mesh),
             ):
+                # a rigid mesh is kinematics (pitch radii, exact ratios); a spring acts on r·cos α
+                scale = 1.0 if stiffness is None else cos
+                rs, rr, rp, rc = (r * scale for r in pitch)
+                r = rs if which == "sun" else rr
                 terms = [(member, r), (planet, sign * rp), (self.carrier, -rc)]
                 nodes = tuple(n for n, _ in terms if n != GROUND)
                 values = tuple(v for n, v in terms if n != GROUND)
