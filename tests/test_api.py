@@ -265,10 +265,12 @@ def test_driveline_needs_one_source() -> None:
         dt.Driveline(dt.load(PAPER).loaded, network=chain())
 
 
-def test_models_is_the_driveline() -> None:
-    from drivetrain_cli.studies.checks import Models
-
-    assert Models is dt.Driveline
+def test_checks_run_on_the_drivelines_variants(rwd) -> None:
+    """The checks of a Driveline use its own variant cache: a variant solved before is reused."""
+    modal = rwd.modes()
+    report = rwd.check()
+    assert report.outcomes
+    assert rwd.variants.modes(rwd.settings) is modal
 
 
 def test_the_api_does_not_import_the_cli() -> None:
@@ -284,3 +286,14 @@ def test_the_api_does_not_import_the_cli() -> None:
         [sys.executable, "-c", code, str(PAPER)], capture_output=True, text=True, check=True
     )
     assert out.stdout.strip() == "[]"
+
+
+def test_a_reduced_variant_simulates_the_reduced_model() -> None:
+    """Regression: Driveline.variant(reduced=True).simulate() ran the full model, silently."""
+    engine = dt.load(ROOT / "configs" / "paper_engine.yaml")
+    reduced = engine.variant(reduced=True)
+    notes = reduced.simulate(duration=0.22).notes
+    size = reduced.system.size
+    assert any(n.startswith(f"reduced model: {size} DOFs") for n in notes), notes
+    assert size < engine.system.size
+    assert not any(n.startswith("reduced model") for n in engine.simulate(duration=0.22).notes)

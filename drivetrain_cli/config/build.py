@@ -18,6 +18,7 @@ from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
 from ..model.absorbers import tuned_absorber, tuned_frequency_hz
 from ..model.elements import GROUND, Coupling, Damper, ends_of
+from ..model.loops import contradictory_loop
 from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, split_flywheel
 from .gearset_build import gearset_elements
 from .network_elements import NetVehicle, road_load_coupling, vehicle_model
@@ -103,6 +104,13 @@ def _dmf_plan(network: Network, spec: DMF) -> DmfPlan:
         return plan_dmf(network, replaced, spec.clutch)
     except ModelError as exc:
         raise ConfigError(str(exc), field="dmf") from None
+
+
+def gear_label(gear: str) -> str:
+    """How a variant is named in messages: 'gear 2', 'reverse' or 'neutral'."""
+    if gear in NEUTRAL:
+        return "neutral"
+    return "reverse" if gear in REVERSE else f"gear {gear}"
 
 
 def engaged_gear(tm: Transmission | RwdTransmission, engaged: str | None = None) -> str:
@@ -295,6 +303,13 @@ def transmission_network(
     return Network(name, tuple(inertias + fixed), tuple(couplings), roles, notes)
 
 
+def coupling_field(origin: dict[str, int], names: tuple[str, ...]) -> str:
+    """The field of the last of ``names`` that ``origin`` (coupling name -> index in
+    ``network.couplings``) knows; ``network.couplings`` if none."""
+    known = [origin[n] for n in names if n in origin]
+    return f"network.couplings.{known[-1]}" if known else "network.couplings"
+
+
 def network_gear(spec: NetworkSpec) -> str | None:
     """The engaged gear of a network with ``gears:``: a key of ``gears`` or ``'N'``; None
     without gears. Never a guess: gears without ``engaged`` are refused, naming them."""
@@ -359,7 +374,9 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
         else:
             inertias.append(Inertia(item.name, item.inertia, item.label, item.damping))
     used: set[str] = set()
+    origin: dict[str, int] = {}  # coupling name -> its index in network.couplings
     for k, c in enumerate(spec.couplings):
+        start = len(couplings)
         for end, node in enumerate(c.between):
             if node not in seen and node != GROUND:
                 raise ConfigError(
@@ -412,10 +429,32 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
             )
         else:
             couplings.append(Weld(label, a, b))
+        origin.update({x.name: k for x in couplings[start:]})
     inertias, couplings, set_notes = gearset_elements(spec, inertias, couplings, used)
     notes += set_notes
     absent, gear_notes = _gear_couplings(spec, [c.name for c in couplings])
+    gear = network_gear(spec)
+    variant = "" if gear is None else f"{gear_label(gear)}: "
+    written = {n for c in couplings for n in ends_of(c)}  # every gear's couplings
     couplings = [c for c in couplings if c.name not in absent]
+    joined = {n for c in couplings for n in ends_of(c)}
+    isolated = tuple(n for n in names if n in written and n not in joined)
+    own = {i.name: i.inertia for i in inertias}
+    for n in isolated:
+        k = names.index(n)
+        if not own[n] > 0.0:
+            raise ConfigError(
+                f"{variant}DOF {n!r} turns on its own in this gear (its only couplings are "
+                "those of other gears) and has no inertia, so "
+                "nothing sets its motion; give it an inertia, or a coupling that stays in "
+                "every gear",
+                field=f"network.inertias.{k}.inertia",
+            )
+    if isolated:
+        gear_notes.append(
+            f"{', '.join(isolated)} turn(s) on their own in this gear: their only couplings "
+            "are those of other gears (a rigid-body mode each)"
+        )
     notes = gear_notes + notes
     for k, ab in enumerate(spec.absorbers):
         if ab.host not in seen:
@@ -442,10 +481,9 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
                 "orders and campbell apply it order by order; the other linear analyses "
                 "leave it out"
             )
-    connected = {n for c in couplings for n in ends_of(c)}
     if len(names) > 1:
         for k, n in enumerate(names):
-            if n not in connected:
+            if n not in written:
                 raise ConfigError(
                     f"DOF {n!r} is not connected to anything; add a coupling or remove it",
                     field=f"network.inertias.{k}",
@@ -467,9 +505,19 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
     roles["watch"] = ",".join(roles_spec.watch)
     roles.setdefault("engine", names[0])
     try:
-        network = Network(name, tuple(inertias), tuple(couplings), roles, tuple(notes))
+        network = Network(
+            name, tuple(inertias), tuple(couplings), roles, tuple(notes), isolated=isolated
+        )
     except ModelError as exc:
         raise ConfigError(str(exc), field="network") from None
+    loop = contradictory_loop(network, rigid_only=True)
+    if loop is not None:
+        raise ConfigError(
+            f"{variant}the rigid couplings around the loop {loop.text()} give contradictory "
+            f"speed ratios (they multiply to {loop.gain:.6g}, not 1), so the loop cannot turn; "
+            "make one of its meshes flexible, correct a radius or remove a weld",
+            field=coupling_field(origin, loop.couplings),
+        )
     if roles_spec.clutch is None:
         return network
     try:  # the role holds the coupling's name, whether a name or a group was written

@@ -8,12 +8,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..api import config_damping, solve_network
 from ..config import LoadedConfig
 from ..config.simulate import Scenario, Simulate
 from ..errors import ConfigError, OptionError
 from .engine import MAX_RPM, engine_of, firing, torque_harmonic
 from .spans import check_points, parse_span
+from .variant import config_damping, solve_network
 
 if TYPE_CHECKING:
     from ..analysis.time.model import TimeModel
@@ -62,6 +62,28 @@ def parse_speeds(
         raise OptionError(f"--rpm must be R or LO:HI in rpm, got {text!r}") from None
     if not (math.isfinite(value) and 0.0 < value <= MAX_RPM):
         raise OptionError(f"--rpm must be a speed > 0 and <= {MAX_RPM:g} rpm, got {text!r}")
+    return [value]
+
+
+def speeds_of(
+    loaded: LoadedConfig,
+    scenario: Scenario,
+    rpm: float | tuple[float, float] | tuple[float, float, int] | None,
+    points: int,
+) -> list[float]:
+    """Speeds [rpm] to run: ``rpm`` one speed, (lo, hi) for ``points`` speeds from lo to hi
+    ((lo, hi, n): n of them), or None for the scenario's."""
+    if rpm is None:
+        return parse_speeds(None, loaded, scenario, points)
+    if isinstance(rpm, tuple):
+        lo, hi, *n = (float(v) for v in rpm)
+        if not (len(rpm) in (2, 3) and 0.0 < lo < hi <= MAX_RPM):
+            raise OptionError(f"rpm must be (lo, hi) with 0 < lo < hi <= {MAX_RPM:g}, got {rpm}")
+        count = int(n[0]) if n else points
+        return list(np.linspace(lo, hi, check_points(count, "points")))
+    value = float(rpm)
+    if not (math.isfinite(value) and 0.0 < value <= MAX_RPM):
+        raise OptionError(f"rpm must be a speed > 0 and <= {MAX_RPM:g} rpm, got {rpm!r}")
     return [value]
 
 
