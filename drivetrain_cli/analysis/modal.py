@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.assembly import System
+from ..model.subspace import canonical_basis, ranking
 from .describe import (
     KINDS,
     SECOND_GROUP_SHARE,
@@ -276,14 +277,53 @@ def rigid_body_modes(system: System) -> np.ndarray:
 
 
 def kinematic_ratios(system: System, reference: str) -> np.ndarray:
-    """θ_dof/θ_ref of every DOF in rigid-body motion (1 for DOFs not connected to ``reference``)."""
+    """θ_dof/θ_ref of every DOF in rigid-body motion (1 for DOFs not connected to ``reference``).
+
+    A part with several rigid-body motions (a power split) has no single ratio: it gets the
+    first motion of :func:`motion_basis`, the one with ``reference`` at 1 and the other basis
+    DOFs at rest.
+    """
     ref = system.index(reference)
     ratios = np.ones(system.size)
-    for mode in system.free_motion.T:  # a grounded part's ratios too (ground released)
-        if abs(mode[ref]) > 1e-12:
-            support = np.abs(mode) > 1e-12
-            ratios[support] = mode[support] / mode[ref]
+    touching = [m for m in system.free_motion.T if abs(m[ref]) > 1e-12]
+    if len(touching) > 1:
+        touching = [motion_basis(system, reference)[:, 0]]
+    for mode in touching:  # a grounded part's ratios too (ground released)
+        support = np.abs(mode) > 1e-12
+        ratios[support] = mode[support] / mode[ref]
     return ratios
+
+
+def motion_basis(system: System, reference: str) -> np.ndarray:
+    """(n, r) speed ratios of the r rigid-body motions of ``reference``'s part, in reduced
+    echelon form: motion j has its basis DOF at 1 and the other basis DOFs at rest. The basis
+    DOFs are picked greedily, ``reference`` first, then by inertia M_ii (largest first), then
+    name: from the topology and the inertias, never the declaration order (Strang, Linear
+    Algebra and Its Applications, 4th ed., 2006, §2.2, reduced row echelon form)."""
+    ref = system.index(reference)
+    motions = np.array([m for m in system.free_motion.T if abs(m[ref]) > 1e-12]).T
+    if motions.size == 0:
+        return np.zeros((system.size, 0))
+    mass = system.M.diagonal()  # dense or scipy.sparse
+    others = sorted(
+        (i for i in range(system.size) if i != ref), key=lambda i: (-mass[i], system.dofs[i])
+    )
+    basis = motions.copy()
+    k = 0  # motions 0..k-1 are done: 1 at their basis DOF, 0 at the others
+    for i in (ref, *others):
+        if k == basis.shape[1]:
+            break
+        j = k + int(np.argmax(np.abs(basis[i, k:])))
+        if abs(basis[i, j]) <= 1e-9 * np.abs(basis).max():
+            continue
+        basis[:, [k, j]] = basis[:, [j, k]]
+        basis[:, k] /= basis[i, k]
+        for m in range(basis.shape[1]):
+            if m != k:
+                basis[:, m] -= basis[i, m] * basis[:, k]
+        k += 1
+    basis[np.abs(basis) <= 1e-12 * np.abs(basis).max()] = 0.0
+    return basis
 
 
 PRECISION_LIMIT = 1e-6
@@ -311,6 +351,31 @@ def _rayleigh_quotients(system: System, shapes: np.ndarray) -> np.ndarray:
     k = np.array([s.stiffness for s in system.springs])
     energy = k @ system.deflect(shapes) ** 2
     return energy / np.einsum("ij,ij->j", shapes, system.mass_times(shapes))
+
+
+def _canonical_clusters(system: System, shapes: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """``shapes`` with the modes of each repeated eigenvalue (relative gap of ω² below 1e-8,
+    e.g. the planet modes of equally spaced planets) in the canonical basis of their eigenspace
+    (:func:`~drivetrain_cli.model.subspace.canonical_basis`): any basis of it is as valid, and
+    this one does not depend on the declaration order. Entries below 1e-12 of a mode's peak
+    are the solver's round-off on DOFs the mode leaves at rest, and are set to 0."""
+    repeated = np.flatnonzero(np.diff(lam) <= 1e-8 * lam[1:]) if lam.size > 1 else []
+    if not len(repeated) or (hasattr(system.M, "tocsr") and not system.diagonal_mass):
+        return shapes
+    mass = np.asarray(system.M.diagonal()) if system.diagonal_mass else np.asarray(system.M)
+    order = ranking(mass, system.dofs)
+    shapes = shapes.copy()
+    start = 0
+    while start < lam.size:
+        end = start + 1
+        while end < lam.size and lam[end] - lam[end - 1] <= 1e-8 * lam[end]:
+            end += 1
+        if end - start > 1:
+            block = canonical_basis(shapes[:, start:end], mass, order)
+            block[np.abs(block) <= 1e-12 * np.abs(block).max(axis=0)] = 0.0  # round-off at rest
+            shapes[:, start:end] = block
+        start = end
+    return shapes
 
 
 def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
@@ -349,7 +414,7 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
         elastic = elastic / np.sqrt(np.einsum("ij,ij->j", elastic, system.mass_times(elastic)))
     refined = _rayleigh_quotients(system, elastic)
     order = np.argsort(refined, kind="stable")  # repeated roots may swap by an ulp
-    elastic = elastic[:, order]
+    elastic = _canonical_clusters(system, elastic[:, order], refined[order])
     omega = np.concatenate([np.zeros(r), np.sqrt(refined[order])])
     shapes = np.hstack([rigid, elastic])
     shapes = shapes * np.sign(peak_entries(shapes))

@@ -8,7 +8,7 @@ import numpy as np
 import typer
 
 from ..analysis import ModalResult, kinematic_ratios
-from ..analysis.modal import SHAPE_PANELS
+from ..analysis.modal import SHAPE_PANELS, motion_basis
 from ..api import Driveline
 from ..report.export import shared_floats
 from ..report.model_facts import coupling_row
@@ -243,7 +243,7 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
                 {
                     "name": [c.name for c in network.couplings],
                     "type": kinds,
-                    "between": [f"{c.a} - {c.b}" for c in network.couplings],
+                    "between": [f"{r[2]} - {r[3]}" for r in rows],
                     "value": values,
                 },
             )
@@ -252,5 +252,11 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
         ground = [f"clamped to ground: {', '.join(clamped)}"] if clamped else []
         drag = [f"{i.name}: c = {i.damping:g} N·m·s/rad" for i in network.inertias if i.damping]
         ground += [f"absolute damping (to ground): {'; '.join(drag)}"] if drag else []
+        basis = motion_basis(system, engine)
+        if basis.shape[1] > 1:  # a power split: the ratio column shows motion 1
+            ground.append(f"{basis.shape[1]} rigid-body motions of {engine}'s part, speed ratios:")
+            for j, col in enumerate(basis.T, start=1):
+                ratios = ", ".join(f"{d} {v:.6g}" for d, v in zip(system.dofs, col, strict=True))
+                ground.append(f"  motion {j}: {ratios}")
         for note in (*network.notes, *ground, f"roles: {roles}"):
             console.print(note)

@@ -17,9 +17,10 @@ from typing import Protocol
 from ..errors import ConfigError, ModelError
 from ..model import GearMesh, Inertia, Network, Shaft, Weld
 from ..model.absorbers import tuned_absorber, tuned_frequency_hz
-from ..model.elements import GROUND, Coupling, Damper
+from ..model.elements import GROUND, Coupling, Damper, ends_of
 from ..model.loops import contradictory_loop
 from ..model.variants import DmfPlan, clutch_of, flywheel_of, plan_dmf, split_flywheel
+from .gearset_build import gearset_elements
 from .network_elements import NetVehicle, road_load_coupling, vehicle_model
 from .network_staged import NEUTRAL_GEARS, stage_curve, staged_note
 from .schema import DMF, NetworkSpec, Transmission
@@ -423,17 +424,20 @@ def general_network(spec: NetworkSpec, name: str) -> Network:
                     c.damping,
                     c.group or label,
                     backlash=c.backlash or 0.0,
+                    internal=c.internal,
                 )
             )
         else:
             couplings.append(Weld(label, a, b))
         origin.update({x.name: k for x in couplings[start:]})
+    inertias, couplings, set_notes = gearset_elements(spec, inertias, couplings, used)
+    notes += set_notes
     absent, gear_notes = _gear_couplings(spec, [c.name for c in couplings])
     gear = network_gear(spec)
     variant = "" if gear is None else f"{gear_label(gear)}: "
-    written = {n for c in couplings for n in (c.a, c.b)}  # every gear's couplings
+    written = {n for c in couplings for n in ends_of(c)}  # every gear's couplings
     couplings = [c for c in couplings if c.name not in absent]
-    joined = {n for c in couplings for n in (c.a, c.b)}
+    joined = {n for c in couplings for n in ends_of(c)}
     isolated = tuple(n for n in names if n in written and n not in joined)
     own = {i.name: i.inertia for i in inertias}
     for n in isolated:

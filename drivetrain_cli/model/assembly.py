@@ -21,9 +21,11 @@ from itertools import pairwise
 import numpy as np
 
 from ..errors import ModelError
+from .constraint_space import general_matrices, needs_general
 from .elements import GROUND, Coupling, Damper, GearMesh, Shaft, is_rigid, ratio_b_over_a
 from .loops import RATIO_RTOL, contradictory_loop
 from .network import Network
+from .subspace import canonical_basis, ranking
 
 DENSE_LIMIT = 2000
 """Models up to this many DOFs hold dense M, K, C, T; larger ones scipy.sparse CSR matrices
@@ -123,7 +125,7 @@ class System:
         object.__setattr__(self, "diagonal_mass", known.diagonal_mass)
         object.__setattr__(self, "dampers", known.dampers)
         mass = _diagonal(self.M) if known.diagonal_mass else self.M
-        parts, modes, free = rigid_kinematics(self.springs, self.size, mass)
+        parts, modes, free = rigid_kinematics(self.springs, self.size, mass, self.dofs)
         object.__setattr__(self, "parts", parts)
         object.__setattr__(self, "rigid_modes", modes)
         object.__setattr__(self, "free_motion", free)
@@ -213,7 +215,7 @@ class System:
 
 
 def rigid_kinematics(
-    springs: Sequence[Spring], n: int, mass: np.ndarray
+    springs: Sequence[Spring], n: int, mass: np.ndarray, names: Sequence[str] | None = None
 ) -> tuple[tuple[tuple[int, ...], ...], np.ndarray, np.ndarray]:
     """Connected parts of the DOF graph, their mass-normalised rigid-body modes, and each
     part's free motion (its rigid motion with the springs to ground released: the speed ratios).
@@ -225,7 +227,9 @@ def rigid_kinematics(
     has no rigid-body mode. A part with a spring on more than two DOFs (a condensed model), or
     with ratios that disagree around a loop, gets the null space of its deflection vectors from
     an SVD. Modes are scaled to φᵀ·M·φ = 1 [1/√(kg·m²)] with the largest entry
-    positive. ``mass`` is M's diagonal (n,) when M is diagonal, else M (n, n).
+    positive. ``mass`` is M's diagonal (n,) when M is diagonal, else M (n, n). A part with
+    several rigid-body motions (a power split) gets the canonical M-orthonormal basis of
+    :func:`~drivetrain_cli.model.subspace.canonical_basis`, ranked by inertia and ``names``.
     """
     neighbours: list[list[tuple[int, float]]] = [[] for _ in range(n)]
     special = np.zeros(n, dtype=bool)  # DOFs of springs the closed form does not cover
@@ -281,6 +285,10 @@ def rigid_kinematics(
             local = values[index][:, None]
         else:
             local = _null_space(springs, index)
+        if local.shape[1] > 1:
+            part_mass = mass[index] if mass.ndim == 1 else mass[np.ix_(index, index)]
+            labels = [names[i] for i in index] if names is not None else [str(i) for i in index]
+            local = canonical_basis(local, part_mass, ranking(part_mass, labels))
         for column in local.T:
             mode = np.zeros(n)
             mode[index] = column
@@ -450,6 +458,9 @@ def connected_parts(network: Network) -> list[tuple[str, ...]]:
     Two DOFs are connected by a flexible coupling whose ends move in each (a damper does not
     connect: it does not hold a rigid-body motion); rigid couplings make one DOF of their nodes.
     """
+    if needs_general(network):
+        system = assemble(network)
+        return [tuple(system.dofs[i] for i in part) for part in system.parts]
     dofs, column_array, _ = _dof_columns(network)
     column = dict(zip(network.names, column_array.tolist(), strict=True))
     parent = list(range(len(dofs)))
@@ -480,8 +491,12 @@ def assemble(network: Network) -> System:
     shaft element's own mass matrix M_e (:meth:`Shaft.mass_matrix`), which is not diagonal for the
     consistent mass. K = Σ k·d·dᵀ and C = Σ c·d·dᵀ are scattered from the entries of each d (an
     end at ground or clamped contributes nothing); C also takes the dampers and each disk's
-    absolute damping c·t² (C only if some damping is non-zero).
+    absolute damping c·t² (C only if some damping is non-zero). A network with a coupling of
+    more than two ends (a planetary set, a differential) takes the general constraint path,
+    :func:`_assemble_general`.
     """
+    if needs_general(network):
+        return _assemble_general(network)
     T, dofs, column, ratio = _constraint_matrix(network)
     n = len(dofs)
     if n == 0:
@@ -539,7 +554,7 @@ def assemble(network: Network) -> System:
             continue
         assert isinstance(c, Shaft | GearMesh) and c.stiffness is not None
         mesh = isinstance(c, GearMesh)
-        idx, val, entry = ends(c, c.radius_a, c.radius_b) if mesh else ends(c, 1.0, -1.0)
+        idx, val, entry = ends(c, c.radius_a, c.sign_b * c.radius_b) if mesh else ends(c, 1.0, -1.0)
         spring_entries.append(entry)
         element = "mesh" if mesh else "shaft"
         springs.append(
@@ -604,6 +619,32 @@ def assemble(network: Network) -> System:
         roles=dict(network.roles),
         renamed=dict(network.renamed),
         known=_Known(diagonal_mass=not off, dampers=dampers),
+    )
+
+
+def _assemble_general(network: Network) -> System:
+    """The system of a network on the general constraint path
+    (:func:`~drivetrain_cli.model.constraint_space.general_matrices`), dense."""
+    T, dofs, M, K, C, specs = general_matrices(network)
+    n = len(dofs)
+    springs = tuple(
+        Spring(name, group, k, c, index, values, n, element)
+        for name, group, k, c, index, values, element in specs
+    )
+    return System(
+        name=network.name,
+        dofs=tuple(dofs),
+        M=M,
+        K=K,
+        C=C,
+        T=T,
+        nodes=network.names,
+        springs=springs,
+        roles=dict(network.roles),
+        renamed=dict(network.renamed),
+        known=_Known(
+            diagonal_mass=not np.any(M - np.diag(np.diag(M))), dampers=bool(np.any(C != 0.0))
+        ),
     )
 
 

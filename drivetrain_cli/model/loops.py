@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-from .elements import GROUND, Coupling, Damper, is_rigid, ratio_b_over_a
+from .elements import GROUND, Coupling, Damper, is_rigid, multi_node, ratio_b_over_a
 from .network import Network
 
 RATIO_RTOL = 1e-9
@@ -47,7 +47,9 @@ class Loop:
 def _links(network: Network, rigid_only: bool) -> list[tuple[str, str, float, Coupling]]:
     """(a, b, θb/θa, coupling) of every coupling that fixes a speed ratio between two DOFs."""
     keep = is_rigid if rigid_only else (lambda c: not isinstance(c, Damper))
-    return [(c.a, c.b, ratio_b_over_a(c), c) for c in network.couplings if keep(c)]
+    return [  # a gear set's three-node meshes fix no ratio between two DOFs (constraint_space)
+        (c.a, c.b, ratio_b_over_a(c), c) for c in network.couplings if keep(c) and not multi_node(c)
+    ]
 
 
 def contradictory_loop(network: Network, *, rigid_only: bool) -> Loop | None:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..model.elements import Damper, GearMesh, Shaft, Tyre, Weld
+from ..model.elements import Damper, GearMesh, LinearMesh, Linkage, Shaft, Tyre, Weld
 
 if TYPE_CHECKING:
     from ..config import LoadedConfig
@@ -83,13 +83,19 @@ def coupling_row(c: Any) -> tuple[str, str, str, str, str, str]:
         if damping:
             value += f", c = {damping:g} N·m·s/rad"
     elif isinstance(c, GearMesh):
-        kind = "mesh"
+        kind = "internal mesh" if c.internal else "mesh"
         stiff = "rigid" if c.rigid else f"k = {c.stiffness:g} N/m"
         value = f"R = {c.radius_a * 1e3:g}/{c.radius_b * 1e3:g} mm, {stiff}"
         if damping:
             value += f", c = {damping:g} N·s/m"
     elif isinstance(c, Weld):
         kind, value = "weld", "rigid"
+    elif isinstance(c, Linkage | LinearMesh):  # a gear set's mesh on three nodes: Σ aᵢ·θᵢ
+        terms = " ".join(f"{v:+.6g}·θ_{n}" for n, v in zip(c.nodes, c.coefficients, strict=True))
+        rigid = isinstance(c, Linkage)
+        kind = "constraint" if rigid else "planet mesh"
+        value = f"{terms} = 0" if rigid else f"k = {c.stiffness:g} N/m on δ = {terms}"
+        return c.name, kind, c.a, " - ".join(c.nodes[1:]), value, c.group
     else:  # an element this report does not know yet: named, not described
         kind, value = type(c).__name__.lower(), "-"
     return c.name, kind, c.a, c.b, value, getattr(c, "group", "")
