@@ -78,7 +78,9 @@ def test_bad_input_keeps_its_message_and_code_2(tmp_path: Path) -> None:
     [
         "sys.setprofile(lambda *a: None)",  # python -m cProfile writes its stats after main
         "sys.settrace(lambda *a: None)",  # a debugger or a line tracer
-        "import threading, time; threading.Thread(target=time.sleep, args=(2.0,)).start()",
+        # a thread alive for the whole run, whatever the machine's load (a timed sleep could end
+        # before a slow run does): a daemon waiting on an event that is never set
+        "import threading; threading.Thread(target=threading.Event().wait, daemon=True).start()",
     ],
 )
 def test_profiled_traced_or_threaded_runs_exit_the_usual_way(tmp_path: Path, before: str) -> None:
