@@ -219,8 +219,12 @@ class Driveline(StudiesMixin):
         """A network built in code; ``damping`` is a modal ratio [-] for every mode, or a model.
 
         It has no config: the grid is the schema's default ``frf:`` band, and there is no gear
-        to engage nor DMF to fit.
+        to engage nor DMF to fit. Its model and DOF names must be ones a config may hold
+        (:mod:`drivetrain_cli.model.names`), else a :class:`ModelError` names the first.
         """
+        from .model.names import check_names
+
+        check_names(network)
         return cls(network=network, damping=damping)
 
     def variant(
@@ -345,7 +349,12 @@ class Driveline(StudiesMixin):
             n_modes = None  # every mode: the cached full solution
         key = (self._settings, n_modes)
         if key not in self._cache.modes:
-            self._cache.modes[key] = solve_modes(system, n_modes)
+            try:
+                self._cache.modes[key] = solve_modes(system, n_modes)
+            except ModelError as exc:  # a badly scaled model: point at the stiffness
+                if self._loaded is None:
+                    raise
+                raise locate_model_error(self._loaded, exc) from None
         modal = self._cache.modes[key]
         if refer_to is not None:
             system.index(refer_to)

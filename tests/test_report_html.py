@@ -15,6 +15,7 @@ from drivetrain_cli.cli import app
 from drivetrain_cli.cli.browser import check_page, find_browser
 from drivetrain_cli.report.html import document_html
 from drivetrain_cli.report.model_report import Document, Figure, Section, Table, Text
+from drivetrain_cli.report.text import md_escape
 
 ROOT = Path(__file__).resolve().parents[1]
 RWD = ROOT / "configs" / "rwd_propshaft.yaml"
@@ -93,13 +94,12 @@ def test_numbers_are_the_commands_numbers(rwd_report: Path, tmp_path: Path) -> N
     markdown = (rwd_report / "report.md").read_text()
     modes = json.loads(run("modes", RWD, "--json", "--no-plots", "--out", tmp_path / "m").stdout)
     for mode in modes["modes"]:
-        assert f"| {mode['index']} | {mode['frequency_hz']:.3f} | {mode['description']} |" in (
-            markdown
-        )
+        description = md_escape(mode["description"])  # a cell shows its text literally
+        assert f"| {mode['index']} | {mode['frequency_hz']:.3f} | {description} |" in markdown
     checks = json.loads((rwd_report / "checks.json").read_text())
     assert [c["status"] for c in checks] == ["passed"] * 5
     for c in checks:
-        name = c["name"].replace("|", "\\|")  # a Markdown cell escapes its bars
+        name = md_escape(c["name"])  # a Markdown cell escapes its bars (and * _ < [ ...)
         assert f"| {name} | passed | {c['value']:.4g} |" in markdown
     campbell = json.loads(
         run("campbell", RWD, "--json", "--no-plots", "--out", tmp_path / "c").stdout

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ModelError
-from ..model.assembly import System
+from ..model.assembly import System, stiffest
 from .describe import (
     KINDS,
     SECOND_GROUP_SHARE,
@@ -307,6 +307,16 @@ def _rayleigh_quotients(system: System, shapes: np.ndarray) -> np.ndarray:
     return energy / np.einsum("ij,ij->j", shapes, system.mass_times(shapes))
 
 
+def _too_stiff(system: System, what: str) -> ModelError:
+    """The error of a model too badly scaled to solve: it names the stiffest coupling."""
+    name, k, _ = stiffest(system)
+    return ModelError(
+        f"coupling {name!r}: its stiffness {k:.3g} {what}; double precision resolves natural "
+        "frequencies that span less than a factor of about 10^6 (a coupling this stiff is "
+        "rigid: make it a weld)"
+    )
+
+
 def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
     """Natural frequencies and mass-normalised mode shapes of ``system``.
 
@@ -314,7 +324,10 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
     """
     rigid = rigid_body_modes(system)
     r = rigid.shape[1]
-    lam, X, scale = eigenpairs(system, n_modes)
+    with np.errstate(over="ignore", invalid="ignore"):
+        lam, X, scale = eigenpairs(system, n_modes)
+    if not (np.isfinite(scale) and np.isfinite(lam).all() and np.isfinite(X).all()):
+        raise _too_stiff(system, "overflows double precision in the eigenvalue problem")
     if r and lam[r - 1] > 1e-8 * scale:
         warnings.warn(
             f"{system.name}: rigid-body eigenvalue {lam[r - 1]:.3g} is not small against "
@@ -323,11 +336,10 @@ def solve_modes(system: System, n_modes: int | None = None) -> ModalResult:
             stacklevel=2,
         )
     if r < lam.size and lam[r] < 1e-12 * scale:
-        warnings.warn(
-            f"{system.name}: the lowest elastic eigenvalue {lam[r]:.3g} is within round-off of "
-            f"zero (largest {scale:.3g}); the model is too badly scaled to resolve it",
-            PrecisionWarning,
-            stacklevel=2,
+        raise _too_stiff(
+            system,
+            f"puts the largest eigenvalue at {scale:.3g} rad²/s², so the lowest elastic one, "
+            f"{lam[r]:.3g}, is within round-off of zero and cannot be resolved",
         )
     elif r < lam.size and eigenvalue_error_bound(lam[r], scale) > PRECISION_LIMIT:
         warnings.warn(

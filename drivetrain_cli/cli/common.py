@@ -137,8 +137,11 @@ def variant_tags(engaged: str | None, dmf: bool, reduced: bool = False) -> tuple
 
 
 def fail(message: str, code: int = 2) -> None:
-    """Print ``message`` on stderr and exit with ``code``."""
-    sys.stderr.write(message.rstrip() + "\n")
+    """Print ``message`` on stderr (control characters of the config's text removed) and exit
+    with ``code``."""
+    from ..report.text import printable
+
+    sys.stderr.write(printable(message, newlines=True).rstrip() + "\n")
     raise typer.Exit(code)
 
 
@@ -167,6 +170,7 @@ def guarded(as_json: bool | None = None) -> Iterator[None]:
     problems are also printed on stdout as ``{"error": {file, line, field, message}}`` (the
     first), with ``"errors": [...]`` listing them all.
     """
+    from ..report.text import printable
     from .options import error_document, json_requested
 
     with warnings.catch_warnings(record=True) as caught:
@@ -184,7 +188,7 @@ def guarded(as_json: bool | None = None) -> Iterator[None]:
                 text = f"warning: {w.message}"
                 if text not in seen:
                     seen.add(text)
-                    sys.stderr.write(text + "\n")
+                    sys.stderr.write(printable(text, newlines=True) + "\n")
 
 
 def output_folder(out: Path | None, name: str, *tags: str) -> Path:
@@ -265,10 +269,11 @@ def commit(outputs: Outputs, folder: Path) -> list[Path]:
 
 
 def rich_console() -> Console:
-    """The terminal the human views print on (rich is imported only when one is shown)."""
-    from rich.console import Console
+    """The terminal the human views print on (rich is imported only when one is shown); it
+    removes control characters from every text it prints (report/text.py)."""
+    from ..report.text import safe_console
 
-    return Console()
+    return safe_console()
 
 
 def finish(

@@ -595,6 +595,12 @@ def locate_model_error(loaded: LoadedConfig, exc: DrivetrainError) -> ConfigErro
         for field, name in _references(config):
             if name == named.group(1):
                 return loaded.locate(ConfigError(message, field=field))
+    coupling = re.match(r"coupling '([^']+)': its stiffness", message)
+    if coupling and config.network is not None:
+        for k, c in enumerate(config.network.couplings):
+            if (c.name or f"{c.type} {c.between[0]}-{c.between[1]}") == coupling.group(1):
+                field = f"network.couplings.{k}.stiffness"
+                return loaded.locate(ConfigError(message, field=field))
     if config.network is not None:
         inertias = config.network.inertias
         names = [i.name for i in inertias]

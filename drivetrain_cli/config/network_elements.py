@@ -24,6 +24,7 @@ from ..model.elements import (
     road_load_damping,
     tyre_slip_damping,
 )
+from ..model.names import DOF_NAME
 from ..model.shaft import distributed_shaft, polar_moment, shaft_stiffness
 from .quantities import (
     InertiaOrZero,
@@ -34,8 +35,6 @@ from .quantities import (
     TorsionalStiffness,
     _quantity,
 )
-
-DOF_NAME = r"^[A-Za-z_][A-Za-z0-9_.-]*$"
 
 Force = _quantity("force", positive=True)
 Mass = _quantity("mass", positive=True)

@@ -18,6 +18,7 @@ from pydantic import (
     model_validator,
 )
 
+from ..model.names import MODEL_NAME
 from .checks import Check
 from .deferred import DEFERRED, untitled
 from .engine import Rattle
@@ -484,7 +485,7 @@ class DrivetrainConfig(Strict):
     name: str | None = Field(
         None,
         description="model name and output folder; defaults to the file name",
-        pattern=r"^[A-Za-z0-9_][A-Za-z0-9_ .+-]{0,79}$",
+        pattern=MODEL_NAME,
     )
     description: str = ""
     transmission: TransmissionSpec | None = None

@@ -540,7 +540,7 @@ def assemble(network: Network) -> System:
             C = C + _matrix(n, n, column[where], column[where], absolute[where] * ratio[where] ** 2)
     else:
         C = _matrix(n, n, _EMPTY_I, _EMPTY_I, _EMPTY_F)
-    return System(
+    system = System(
         name=network.name,
         dofs=tuple(dofs),
         M=M,
@@ -553,6 +553,30 @@ def assemble(network: Network) -> System:
         renamed=dict(network.renamed),
         known=_Known(diagonal_mass=not off, dampers=dampers),
     )
+    name, k, scale = stiffest(system)
+    if not np.isfinite(scale):
+        raise ModelError(
+            f"coupling {name!r}: its stiffness {k:.3g} overflows double precision: k/J, the "
+            "square of its natural frequency [rad²/s²], exceeds 1.8e308 (a coupling this stiff "
+            "is rigid: make it a weld)"
+        )
+    return system
+
+
+def stiffest(system: System) -> tuple[str, float, float]:
+    """(name, stiffness, ω² [rad²/s²]) of the spring of largest k·Σ d_j²/m_jj, the natural
+    frequency squared of that spring alone between its DOFs' diagonal masses (a massless DOF
+    left out; inf where that overflows); ("", 0, 0) without springs."""
+    m = system.M.diagonal() if hasattr(system.M, "toarray") else np.diagonal(system.M)
+    best = ("", 0.0, 0.0)
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        for spring in system.springs:
+            mass = m[spring.index]
+            share = np.where(mass > 0.0, spring.values**2 / np.where(mass > 0.0, mass, 1.0), 0.0)
+            scale = float(spring.stiffness * np.sum(share))
+            if not scale <= best[2]:
+                best = (spring.name, spring.stiffness, scale)
+    return best
 
 
 _EMPTY_I = np.zeros(0, dtype=int)

@@ -22,6 +22,7 @@ from typing import TextIO
 import numpy as np
 
 from ..errors import DrivetrainError
+from .text import csv_cell, printable, xml_text
 
 
 def fmt(value: float) -> str:
@@ -57,7 +58,7 @@ def csv_bytes(columns: Mapping[str, Sequence[float] | np.ndarray | Sequence[str]
         raise ValueError("CSV columns differ in length")
     kept = {j: ["["] for j, d in enumerate(data) if _SHARED is not None and _shareable(d)}
     buffer = io.BytesIO()  # getvalue() hands over its buffer: the CSV is held once
-    buffer.write((",".join(_quote(n) for n in names) + "\n").encode())
+    buffer.write((",".join(csv_cell(n) for n in names) + "\n").encode())
     for start in range(0, rows, CSV_CHUNK):
         cells = [_texts(d[start : start + CSV_CHUNK]) for d in data]
         buffer.write(("\n".join(map(",".join, zip(*cells, strict=True))) + "\n").encode())
@@ -149,14 +150,10 @@ def _texts(values: np.ndarray | list) -> list[str]:
 
 def _cell(value: object) -> str:
     if isinstance(value, str):
-        return _quote(value)
+        return csv_cell(value)
     if isinstance(value, int | np.integer) and not isinstance(value, bool):
         return str(int(value))
     return fmt(float(value))  # type: ignore[arg-type]
-
-
-def _quote(text: str) -> str:
-    return '"' + text.replace('"', '""') + '"' if any(c in text for c in ',"\n') else text
 
 
 def to_jsonable(value: object) -> object:
@@ -276,9 +273,24 @@ def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
     return buffer.getvalue()
 
 
+_CONTROL_OR_TAB = re.compile("[\x00-\x09\x0b-\x1f\x7f-\x9f]")
+"""Characters no font has a glyph for (LF is a line break to matplotlib, and is kept)."""
+
+
 def figure_bytes(figure: object, fmt_: str = "png") -> bytes:
-    """Render a matplotlib figure with fixed metadata, so the bytes repeat from run to run."""
+    """Render a matplotlib figure with fixed metadata, so the bytes repeat from run to run.
+
+    Every text of the figure is drawn literally: control characters removed (a tab or line
+    break of a label becomes a space; a title's own line breaks are kept), math parsing off.
+    """
     import matplotlib
+    from matplotlib.text import Text
+
+    for text in figure.findobj(Text):  # type: ignore[attr-defined]
+        text.set_parse_math(False)
+        shown = text.get_text()
+        if _CONTROL_OR_TAB.search(shown):
+            text.set_text(printable(shown, newlines=True))
 
     buffer = io.BytesIO()
     metadata = {"Software": None} if fmt_ == "png" else {"Date": None, "Creator": None}
@@ -345,11 +357,15 @@ def junit_xml(suites: Sequence[tuple[str, Sequence[tuple[str, str, str]]]]) -> b
 
     ``suites`` holds (suite name, cases), each case (name, status, message) with status
     'passed', 'failed' (a ``<failure>``) or anything else (an ``<error>``). No timestamps, so
-    the bytes repeat from run to run.
+    the bytes repeat from run to run; characters XML 1.0 forbids (control characters of a name)
+    are replaced by U+FFFD, so every XML parser reads the file.
     """
     import xml.etree.ElementTree as ET
 
     root = ET.Element("testsuites", name="drivetrain")
+    suites = [
+        (xml_text(s), [(xml_text(n), st, xml_text(m)) for n, st, m in cases]) for s, cases in suites
+    ]
     totals = {"tests": 0, "failures": 0, "errors": 0}
     for suite_name, cases in suites:
         failures = sum(status == "failed" for _, status, _ in cases)

@@ -3,8 +3,11 @@ difference, the figures, and the traced differences. Pure text building; the CLI
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
+
+from .text import md_code, md_escape, md_inline
 
 if TYPE_CHECKING:
     from ..analysis.compare import DmfComparison, ReductionComparison
@@ -14,11 +17,15 @@ if TYPE_CHECKING:
 STATUS = {"match": "ok", "traced": "traced (see below)", "unexplained": "FAIL", "stale": "FAIL"}
 
 
-def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
-    """A GitHub-flavoured Markdown table; cells are shown with ``str``."""
+def table(headers: Sequence[str], rows: Sequence[Sequence[object]], marks: bool = True) -> str:
+    """A GitHub-flavoured Markdown table; cells are shown with ``str``, as literal text on one
+    line (with ``marks``, their `code` and **bold** marks are kept)."""
+
+    def cell(value: object) -> str:
+        return md_inline(str(value), cell=True) if marks else md_escape(str(value))
 
     def cells(values: Sequence[object]) -> str:
-        return "| " + " | ".join(str(c).replace("|", "\\|") for c in values) + " |"
+        return "| " + " | ".join(map(cell, values)) + " |"
 
     lines = [cells(headers), "|" + "|".join(" --- " for _ in headers) + "|"]
     lines += [cells(row) for row in rows]
@@ -26,8 +33,16 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
 
 
 def figure(caption: str, file: str) -> str:
-    """An embedded image with its caption below it."""
-    return f"![{caption}]({file})\n\n*{caption}*\n"
+    """An embedded image with its caption below it; ``file`` is a plain file name beside the
+    report (never a URL or a path), the caption literal text."""
+    if not _FILE.fullmatch(file):
+        raise ValueError(f"figure file {file!r} must be a plain file name")
+    shown = md_escape(caption)
+    return f"![{shown}]({file})\n\n*{shown}*\n"
+
+
+_FILE = re.compile(r"[A-Za-z0-9_+-][A-Za-z0-9_.+-]*")
+"""A figure's file name: the output folder's own names (no URL, path or space)."""
 
 
 def _hz(value: float | None, digits: int = 3) -> str:
@@ -100,7 +115,7 @@ def reproduce_report(
         "# Yoon & Lee (2013), reproduced\n",
         "Study on the Dynamic Characteristics of a Manual Transmission Using Linear Models, "
         "KSNVE 2013. Every computed value below comes from the model built from "
-        f"`{config}`; the paper's printed values are only compared with.\n",
+        f"{md_code(config)}; the paper's printed values are only compared with.\n",
         verdict + "\n",
         "## Table 4: natural frequencies of the 6- and 14-DOF models (Sec 3.2)\n",
         table(CHECK_HEADERS, _check_rows(checks, "Table 4")),
@@ -109,7 +124,8 @@ def reproduce_report(
     out += [
         "\nEvery mode of the reduced model against the full-model mode it matches best (modal "
         "assurance criterion on the kept DOFs "
-        f"{', '.join(reduction.kept)}, reduction method `{reduction.reduction.method}`):\n",
+        f"{', '.join(map(md_escape, reduction.kept))}, reduction method "
+        f"{md_code(reduction.reduction.method)}):\n",
         table(
             ("reduced mode", "description", "reduced [Hz]", "full [Hz]", "rel. error [%]", "MAC"),
             [
@@ -125,7 +141,7 @@ def reproduce_report(
             ],
         ),
         f"\nLargest difference of the mobilities |Y_kf| at the kept DOFs, unit torque at "
-        f"{reduction.excitation}, the config's damping, {reduction.frequencies_hz[0]:g}-"
+        f"{md_escape(reduction.excitation)}, the config's damping, {reduction.frequencies_hz[0]:g}-"
         f"{reduction.frequencies_hz[-1]:g} Hz:\n",
         table(
             ("DOF", "max |dB difference|"),
@@ -140,11 +156,12 @@ def reproduce_report(
         table(CHECK_HEADERS, _check_rows(checks, "Table 5")),
     ]
     smf_at, dmf_at = abs(dmf.at("smf")), abs(dmf.at("dmf"))
+    response = md_escape(dmf.response)
     out += [
-        f"\nMotion transmissibility TR_{dmf.response}f = θ̇_{dmf.response}/θ̇_f (Eq 32) at the "
+        f"\nMotion transmissibility TR_{response}f = θ̇_{response}/θ̇_f (Eq 32) at the "
         f"firing frequency {dmf.at_hz:g} Hz: SMF |TR| = {smf_at:.3f} "
-        f"(relative to {dmf.reference_smf}), DMF |TR| = {dmf_at:.3f} (relative to "
-        f"{dmf.reference_dmf}), a change of {20.0 * _log10(dmf_at / smf_at):+.1f} dB.\n",
+        f"(relative to {md_escape(dmf.reference_smf)}), DMF |TR| = {dmf_at:.3f} (relative to "
+        f"{md_escape(dmf.reference_dmf)}), a change of {20.0 * _log10(dmf_at / smf_at):+.1f} dB.\n",
         "\n" + figure("Fig 7: mode shapes of the reduced model, SMF vs DMF", figures["fig7"]),
         figure(f"Fig 8: motion transmissibility TR_{dmf.response}f, SMF vs DMF", figures["fig8"]),
         "## Table 6: two-stage clutch, time shares (Sec 3.4)\n",
@@ -171,7 +188,7 @@ def reproduce_report(
         else:
             match = (
                 f"the share that reproduces it is {100 * sweep.matching_share:.2f} % in "
-                f"{sweep.soft.symbol} (k_eff = {sweep.matching_stiffness:.1f} N·m/rad)."
+                f"{md_escape(sweep.soft.symbol)} (k_eff = {sweep.matching_stiffness:.1f} N·m/rad)."
             )
         out.append(f"\nMeasured clutch mode: {sweep.measured_hz:g} Hz; {match}\n")
     out += [

@@ -15,6 +15,7 @@ from typing import Any
 
 from .markdown import figure as md_figure
 from .markdown import table as md_table
+from .text import md_escape, md_inline
 
 #: elastic modes whose shapes the shape table lists (the mode-shape figure draws as many)
 SHAPE_COLUMNS = 4
@@ -410,18 +411,20 @@ def model_report(
 
 def _block_markdown(block: Block) -> str:
     if isinstance(block, Table):
-        return md_table(block.headers, block.rows)
+        return md_table(block.headers, block.rows, marks=False)  # data only, shown literally
     if isinstance(block, Figure):
         return md_figure(block.caption, block.file)
     if isinstance(block, Items):
-        return "\n".join(f"- {item}" for item in block.items) + "\n"
-    return block.text + "\n"
+        return "\n".join(f"- {md_inline(item)}" for item in block.items) + "\n"
+    return md_inline(block.text) + "\n"
 
 
 def document_markdown(doc: Document) -> str:
-    """report.md: the document as GitHub-flavoured Markdown, figures linked beside it."""
-    parts = [f"# {doc.title}\n", *(_block_markdown(b) for b in doc.intro)]
+    """report.md: the document as GitHub-flavoured Markdown, figures linked beside it. Every
+    text is shown literally (names and descriptions are data: no HTML, link or image of theirs
+    is rendered, and a line break in one does not break its table row)."""
+    parts = [f"# {md_escape(doc.title)}\n", *(_block_markdown(b) for b in doc.intro)]
     for section in doc.sections:
-        parts.append(f"## {section.title}\n")
+        parts.append(f"## {md_escape(section.title)}\n")
         parts += [_block_markdown(b) for b in section.blocks]
     return "\n".join(p.rstrip("\n") + "\n" for p in parts)

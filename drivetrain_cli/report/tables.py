@@ -7,17 +7,24 @@ from collections.abc import Mapping, Sequence
 from rich.markup import escape
 from rich.table import Table
 
+from .text import printable
+
 
 def table(title: str, columns: Mapping[str, Sequence[object]], *, digits: int = 4) -> Table:
-    """A rich table from named columns; floats shown with ``digits`` significant digits."""
-    out = Table(title=escape(title), title_justify="left", header_style="bold")
+    """A rich table from named columns; floats shown with ``digits`` significant digits. Texts
+    are shown literally: rich markup escaped, control characters (ESC, OSC 8 links) removed."""
+    out = Table(title=_literal(title), title_justify="left", header_style="bold")
     names = list(columns)
     for n in names:
-        out.add_column(escape(n), justify="left" if _is_text(columns[n]) else "right")
+        out.add_column(_literal(n), justify="left" if _is_text(columns[n]) else "right")
     rows = len(next(iter(columns.values()))) if columns else 0
     for r in range(rows):
-        out.add_row(*(escape(_show(columns[n][r], digits)) for n in names))
+        out.add_row(*(_literal(_show(columns[n][r], digits)) for n in names))
     return out
+
+
+def _literal(text: str) -> str:
+    return escape(printable(text, newlines=True))
 
 
 def _is_text(values: Sequence[object]) -> bool:

@@ -8,7 +8,9 @@ One dataset per response × excitation, in the fields of dataset 58 (SDRL UFF re
   which is not itself a DOF, is n + 1 + its index in ``System.nodes``); direction +6 (+Z
   rotation) for both: every DOF turns about its own shaft axis in the sense the model defines
   (meshing gears counter-rotate, so there is no common axis that a −6 could refer to). The
-  entity names hold the first 10 characters of the names; ID line 2 holds them whole.
+  entity names hold the first 10 characters of the names; ID line 2 holds them whole where both
+  fit in its 80 columns, else each shortened around a ``~`` (start and end kept) as far as the
+  other leaves room, so both names and node numbers survive.
 - ID lines: 1 the function (``Y_hf mobility``), 2 the response and reference names and node
   numbers, 3 NONE (no creation date, so the bytes repeat), 4 the model, 5 the program.
 - record 7: complex double precision (ordinate type 6), uneven abscissa. Uneven because the
@@ -99,9 +101,33 @@ def node_number(frf: FrequencyResponse, name: str) -> int:
 
 
 def _text(value: str, width: int) -> str:
-    """``value`` as printable ASCII of at most ``width`` characters (non-ASCII → '?')."""
-    cleaned = value.encode("ascii", "replace").decode().replace("\n", " ")
+    """``value`` as printable ASCII of at most ``width`` characters (non-ASCII → '?', every
+    control character, CR and LF among them, → a space: a record is one line of 80)."""
+    cleaned = value.encode("ascii", "replace").decode()
+    cleaned = "".join(c if " " <= c <= "~" else " " for c in cleaned)
     return cleaned[:width] or "NONE"
+
+
+def _short(name: str, width: int) -> str:
+    """``name`` in at most ``width`` characters: whole if it fits, else its start and end
+    around a ``~`` (the node number beside it identifies the DOF)."""
+    if len(name) <= width:
+        return name
+    head = (width - 1) // 2
+    return name[:head] + "~" + name[len(name) - (width - 1 - head) :]
+
+
+def fit_names(template: str, response: str, reference: str) -> str:
+    """An 80-column ID line of ``template`` (fields ``{0}`` response, ``{1}`` reference) with
+    both DOF names whole where they fit, else each shortened (:func:`_short`) only as far as
+    the other leaves no room, so neither name is lost."""
+    names = [_text(n, max(len(n), 1)) for n in (response, reference)]
+    room = 80 - len(template.format("", ""))
+    if len(names[0]) + len(names[1]) > room:
+        small = min(len(names[0]), len(names[1]), room // 2)
+        widths = [room - small, small] if len(names[0]) > len(names[1]) else [small, room - small]
+        names = [_short(n, w) for n, w in zip(names, widths, strict=True)]
+    return template.format(*names)
 
 
 def datasets(
@@ -124,8 +150,10 @@ def datasets(
         out.append(
             pyuff.prepare_58(  # type: ignore[attr-defined]
                 binary=int(binary),
-                id1=_text(f"Y_{name}{ref} {quantity} [{unit}/(N*m)]", 80),
-                id2=_text(f"response {name} (node {node}) / reference {ref} (node {ref_node})", 80),
+                id1=fit_names(f"Y_{{0}}{{1}} {quantity} [{unit}/(N*m)]", name, ref),
+                id2=fit_names(
+                    f"response {{0}} (node {node}) / reference {{1}} (node {ref_node})", name, ref
+                ),
                 id3="NONE",
                 id4=_text(f"model {frf.system.name}", 80),
                 id5=_text(f"drivetrain {__version__}, {frf.method}", 80),

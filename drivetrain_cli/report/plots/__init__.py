@@ -18,7 +18,10 @@ LINESTYLES: tuple[Any, ...] = ("-", "--", "-.", ":", (0, (6, 1.5, 1, 1.5, 1, 1.5
 
 
 def pyplot() -> Any:
-    """matplotlib.pyplot on the non-interactive Agg backend, with drivetrain's house style."""
+    """matplotlib.pyplot on the non-interactive Agg backend, with drivetrain's house style.
+
+    Math parsing is off (``text.parse_math``): every text is drawn as given, so a name holding
+    ``$`` (``$\\sqrt[$``) is shown, not parsed as mathtext (which fails on it)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -37,9 +40,16 @@ def pyplot() -> Any:
             "legend.framealpha": 0.85,
             "legend.edgecolor": "none",
             "font.size": 9,
+            "text.parse_math": False,
         }
     )
     return plt
+
+
+_SUPERSCRIPT = str.maketrans(
+    "-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079"
+)
+"""Digits and minus as Unicode superscripts: a power of ten without mathtext."""
 
 
 def plain_log_ticks(axis: Any) -> None:
@@ -59,7 +69,7 @@ def plain_log_ticks(axis: Any) -> None:
     def major(value: float, _pos: int) -> str:
         if plain():
             return f"{value:.10g}"
-        return f"$10^{{{round(np.log10(value))}}}$"
+        return "10" + str(round(np.log10(value))).translate(_SUPERSCRIPT)
 
     def minor(value: float, _pos: int) -> str:
         lo, hi = view()
