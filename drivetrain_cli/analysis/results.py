@@ -25,7 +25,12 @@ from __future__ import annotations
 
 import dataclasses
 import html
+import io
 import json
+import math
+import os
+import stat
+import zipfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -212,33 +217,118 @@ class Results:
         return self.table()._repr_html_()
 
 
+MAX_LOAD_BYTES = 1 << 30
+"""The most bytes a results file may hold or declare (its arrays as loaded) [B]: 1 GiB."""
+
+ARRAY_KINDS = "biufcU"
+"""numpy dtype kinds a results file may hold: numbers, booleans and text (no object, void)."""
+
+
 def load(path: str | Path) -> Results:
-    """Read a results object written by :meth:`Results.save`."""
+    """Read a results object written by :meth:`Results.save`.
+
+    Anything else is a :class:`ResultsError` that names the file: a file that is not regular,
+    larger than :data:`MAX_LOAD_BYTES` (or, in an .npz, arrays that declare more, checked from
+    their headers before any is read), a dtype outside :data:`ARRAY_KINDS`, a shape that does
+    not hold its data, fields the class does not take, or nesting too deep to decode.
+    """
     path = Path(path)
     try:
-        if path.suffix == ".npz":
-            with np.load(path, allow_pickle=False) as data:
-                state = json.loads(str(data["__state__"]))
-                state["state"] = _join_arrays(state["state"], data)
-        elif path.suffix == ".json":
-            state = json.loads(path.read_text())
-        else:
+        if path.suffix not in (".npz", ".json"):
             raise ResultsError(f"cannot load {path.name!r}: use a .json or .npz file")
-    except (OSError, ValueError, KeyError) as exc:
-        raise ResultsError(f"cannot read {path}: {exc}") from None
-    import importlib
+        raw = _read_capped(path)
+        if path.suffix == ".npz":
+            _check_npz(raw, path)
+            with np.load(io.BytesIO(raw), allow_pickle=False) as data:
+                state = json.loads(str(data["__state__"]))
+                _expect(state, dict, "the document")
+                state["state"] = _join_arrays(state["state"], data)
+        else:
+            state = json.loads(raw.decode("utf-8"))
+        _expect(state, dict, "the document")
+        import importlib
 
-    for module in RESULTS_MODULES:
-        importlib.import_module(module)
-    kind = state.get("kind")
-    if kind not in _REGISTRY:
-        raise ResultsError(f"{path}: unknown results kind {kind!r}; known: {sorted(_REGISTRY)}")
-    if state.get("schema_version") != SCHEMA_VERSION:
+        for module in RESULTS_MODULES:
+            importlib.import_module(module)
+        kind = state.get("kind")
+        if not isinstance(kind, str) or kind not in _REGISTRY:
+            raise ResultsError(
+                f"{path}: unknown results kind {_short(kind)}; known: {sorted(_REGISTRY)}"
+            )
+        if state.get("schema_version") != SCHEMA_VERSION:
+            raise ResultsError(
+                f"{path}: schema_version {_short(state.get('schema_version'))}; this drivetrain "
+                f"reads {SCHEMA_VERSION}"
+            )
+        result = decode(state.get("state"))
+        _expect(result, _REGISTRY[kind], f"its state (a {kind} results object)")
+        return result
+    except ResultsError as exc:
+        text = str(exc)
+        raise ResultsError(text if text.startswith(str(path)) else f"{path}: {text}") from None
+    except RecursionError:
+        raise ResultsError(f"{path}: nested too deeply to be a drivetrain results file") from None
+    except (OSError, EOFError, zipfile.BadZipFile) as exc:
+        raise ResultsError(f"cannot read {path}: {exc}") from None
+    except (DrivetrainError, ValueError, TypeError, KeyError, AttributeError, IndexError) as exc:
         raise ResultsError(
-            f"{path}: schema_version {state.get('schema_version')!r}; this drivetrain reads "
-            f"{SCHEMA_VERSION}"
-        )
-    return decode(state["state"])
+            f"{path}: not a drivetrain results file ({type(exc).__name__}: {_short(str(exc))})"
+        ) from None
+
+
+def _short(value: object, limit: int = 200) -> str:
+    """``value``'s repr (a str as it is) cut to ``limit`` characters, for a message."""
+    text = value if isinstance(value, str) else repr(value)
+    return text if len(text) <= limit else text[:limit] + "…"
+
+
+def _expect(value: object, kind: type, what: str) -> None:
+    if not isinstance(value, kind):
+        raise ResultsError(f"{what} is a {type(value).__name__}, not a {kind.__name__}")
+
+
+def _read_capped(path: Path) -> bytes:
+    """A regular file's bytes, at most :data:`MAX_LOAD_BYTES` (a FIFO is opened without
+    blocking and refused, as is a device)."""
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    with os.fdopen(fd, "rb") as handle:
+        if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):
+            raise ResultsError("not a regular file")
+        raw = handle.read(MAX_LOAD_BYTES + 1)
+    if len(raw) > MAX_LOAD_BYTES:
+        raise ResultsError(f"larger than {MAX_LOAD_BYTES} bytes, the most a results file may be")
+    return raw
+
+
+def _check_npz(raw: bytes, path: Path) -> None:
+    """Every array of an .npz: a number or text dtype, and its declared size (shape × item
+    size, read from the .npy header, NEP 1) what its member holds; all within the cap."""
+    total = 0
+    with zipfile.ZipFile(io.BytesIO(raw)) as archive:
+        for info in archive.infolist():
+            with archive.open(info) as member:
+                version = np.lib.format.read_magic(member)
+                read = (
+                    np.lib.format.read_array_header_1_0
+                    if version == (1, 0)
+                    else np.lib.format.read_array_header_2_0
+                )
+                shape, _, dtype = read(member)
+                start = member.tell()
+            if dtype.hasobject or dtype.kind not in ARRAY_KINDS:
+                raise ResultsError(f"array {info.filename!r} has dtype {dtype}, not a number")
+            size = dtype.itemsize * math.prod(shape)
+            total += size
+            if total > MAX_LOAD_BYTES:
+                raise ResultsError(
+                    f"array {info.filename!r} declares shape {shape} of {dtype} ({size} bytes); "
+                    f"a results file may hold at most {MAX_LOAD_BYTES} bytes"
+                )
+            if start + size != info.file_size:
+                raise ResultsError(
+                    f"array {info.filename!r} declares shape {shape} of {dtype} ({size} bytes) "
+                    f"but holds {info.file_size - start}"
+                )
 
 
 def serializable(cls: type) -> type:
@@ -307,12 +397,15 @@ def decode(value: Any, classes: dict[str, type] | None = None) -> Any:
         fields = {k: decode(v, classes) for k, v in value["fields"].items()}
         return classes[name](**fields)
     if "__array__" in value:
-        shape = tuple(value["shape"])
+        shape = _shape(value["shape"])
         if value["__array__"] == "complex":
             re = np.asarray(value["re"], dtype=float)
             im = np.asarray(value["im"], dtype=float)
             return (re + 1j * im).reshape(shape)
-        return np.asarray(value["data"], dtype=value["__array__"]).reshape(shape)
+        dtype = np.dtype(value["__array__"])
+        if dtype.hasobject or dtype.kind not in ARRAY_KINDS or dtype.itemsize > 1 << 16:
+            raise ResultsError(f"array dtype {_short(value['__array__'])} is not a number or text")
+        return np.asarray(value["data"], dtype=dtype).reshape(shape)
     if "__tuple__" in value:
         return tuple(decode(v, classes) for v in value["__tuple__"])
     if "__dict__" in value:
@@ -323,6 +416,15 @@ def decode(value: Any, classes: dict[str, type] | None = None) -> Any:
         re, im = (decode(v, classes) for v in value["__complex__"])
         return complex(re, im)
     raise ResultsError(f"cannot decode {sorted(value)}")
+
+
+def _shape(value: object) -> tuple[int, ...]:
+    """An array's shape from a results file: a list of at most 32 integers >= 0."""
+    if not (isinstance(value, list) and len(value) <= 32):
+        raise ResultsError(f"array shape {_short(value)} is not a list of sizes")
+    if not all(type(n) is int and n >= 0 for n in value):
+        raise ResultsError(f"array shape {_short(value)} is not a list of sizes")
+    return tuple(value)
 
 
 def _split_arrays(value: Any, arrays: dict[str, np.ndarray]) -> Any:

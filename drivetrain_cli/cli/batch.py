@@ -111,7 +111,8 @@ def batch(
                 where = "" if line.startswith(f"{report.path}:") else f"{report.path}: "
                 sys.stderr.write(f"warning: {where}{line}\n")
             if report.files:
-                folder = _unique(safe_name(report.name), folders.values())
+                taken = [*folders.values(), *_reserved(out, junit)]
+                folder = _unique(safe_name(report.name), taken)
                 folders[report.path] = folder
                 staged = Outputs()
                 for name, content in report.files.items():
@@ -171,6 +172,11 @@ def junit_target(junit: Path) -> Path:
     """``--junit``: a file name whose folder is, or can be made, a folder."""
     if junit.is_dir():
         raise OptionError(f"--junit {junit} names a folder, not a file")
+    if junit.name.startswith("."):
+        raise OptionError(
+            f"--junit {junit}: a hidden file name (a leading '.') is not allowed; drivetrain "
+            "stages its files under such names. Name a visible file, e.g. junit.xml"
+        )
     check_parents(junit, f"--junit {junit}")
     return junit
 
@@ -259,6 +265,14 @@ def _progress(reports: Iterator, total: int, quiet: bool) -> Iterator:
     for k, report in enumerate(reports, start=1):
         sys.stderr.write(f"[{k}/{total}] {report.status}: {report.path}\n")
         yield report
+
+
+def _reserved(out: Path, junit: Path | None) -> list[str]:
+    """Names in ``out`` that batch writes itself: no config's folder may take them."""
+    names = ["summary.json"]
+    if junit is not None and junit.parent.resolve() == out.resolve():
+        names.append(junit.name)
+    return names
 
 
 def _unique(name: str, taken: object) -> str:

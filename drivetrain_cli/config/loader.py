@@ -11,6 +11,7 @@ import difflib
 import functools
 import os
 import re
+import stat
 import types
 import typing
 from dataclasses import dataclass
@@ -347,18 +348,37 @@ def _yaml_error(exc: yaml.YAMLError, file: str, text: str = "") -> ConfigError:
 
 
 def read_text(path: Path) -> str:
-    """The file's text, or a ConfigError that says why it cannot be read."""
+    """The file's text, or a ConfigError that says why it cannot be read.
+
+    Only a regular file is read, and at most :data:`MAX_BYTES` + 1 bytes of it: a device
+    (``/dev/zero``), a FIFO (opened without blocking, so one with no writer does not hang) or a
+    socket is refused from its ``fstat``, and a file that grows past the cap while it is read
+    is refused too.
+    """
     file = str(path)
     if not path.exists():
         raise ConfigError("no such file", file=file)
     if path.is_dir():
         raise ConfigError("is a directory, not a config file", file=file)
-    size = os.path.getsize(path)
-    if size > MAX_BYTES:
-        raise ConfigError(
-            f"file is {size} bytes; a config may be at most {MAX_BYTES} bytes", file=file
-        )
-    raw = path.read_bytes()
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    except OSError as exc:
+        raise ConfigError(f"cannot read: {exc.strerror or exc}", file=file) from None
+    with os.fdopen(fd, "rb") as handle:
+        info = os.fstat(handle.fileno())
+        if not stat.S_ISREG(info.st_mode):
+            raise ConfigError(
+                f"is a {_file_kind(info.st_mode)}, not a regular file; a config is a YAML file",
+                file=file,
+            )
+        if info.st_size > MAX_BYTES:
+            raise ConfigError(
+                f"file is {info.st_size} bytes; a config may be at most {MAX_BYTES} bytes",
+                file=file,
+            )
+        raw = handle.read(MAX_BYTES + 1)
+    if len(raw) > MAX_BYTES:
+        raise ConfigError(f"file is over {MAX_BYTES} bytes, the most a config may be", file=file)
     if b"\x00" in raw:
         raise ConfigError("binary file (NUL bytes); a config is UTF-8 YAML text", file=file)
     try:
@@ -370,6 +390,13 @@ def read_text(path: Path) -> str:
             file=file,
             line=line,
         ) from None
+
+
+def _file_kind(mode: int) -> str:
+    """What a non-regular file is, in words."""
+    kinds = ((stat.S_ISCHR, "character device"), (stat.S_ISBLK, "block device"))
+    kinds += ((stat.S_ISFIFO, "FIFO (named pipe)"), (stat.S_ISSOCK, "socket"))
+    return next((word for test, word in kinds if test(mode)), "special file")
 
 
 def parse_yaml(text: str, file: str) -> tuple[object, dict[Path_, int]]:

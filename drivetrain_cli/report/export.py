@@ -22,7 +22,7 @@ from typing import TextIO
 import numpy as np
 
 from ..errors import DrivetrainError
-from .text import csv_cell, printable, xml_text
+from .text import csv_cell, xml_text
 
 
 def fmt(value: float) -> str:
@@ -273,10 +273,6 @@ def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
     return buffer.getvalue()
 
 
-_CONTROL_OR_TAB = re.compile("[\x00-\x09\x0b-\x1f\x7f-\x9f]")
-"""Characters no font has a glyph for (LF is a line break to matplotlib, and is kept)."""
-
-
 def figure_bytes(figure: object, fmt_: str = "png") -> bytes:
     """Render a matplotlib figure with fixed metadata, so the bytes repeat from run to run.
 
@@ -286,11 +282,10 @@ def figure_bytes(figure: object, fmt_: str = "png") -> bytes:
     import matplotlib
     from matplotlib.text import Text
 
-    for text in figure.findobj(Text):  # type: ignore[attr-defined]
+    from .plots import literal_texts
+
+    for text in literal_texts(figure).findobj(Text):  # type: ignore[attr-defined]
         text.set_parse_math(False)
-        shown = text.get_text()
-        if _CONTROL_OR_TAB.search(shown):
-            text.set_text(printable(shown, newlines=True))
 
     buffer = io.BytesIO()
     metadata = {"Software": None} if fmt_ == "png" else {"Date": None, "Creator": None}

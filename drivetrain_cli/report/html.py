@@ -2,7 +2,8 @@
 
 Figures are embedded as base64 PNG data URIs, the style sheet is inline, there is no script and
 no external resource (the page reads the same offline, attached to a mail, or archived). Every
-text is escaped. Pure: the document and the figure bytes in, the page's text out.
+text is escaped, its control characters removed. Pure: the document and the figure bytes in,
+the page's text out.
 """
 
 from __future__ import annotations
@@ -10,9 +11,17 @@ from __future__ import annotations
 import base64
 import re
 from collections.abc import Mapping
-from html import escape
+from html import escape as _escape
 
 from .model_report import Block, Document, Figure, Items, Table, Text
+from .text import printable
+
+
+def escape(text: str) -> str:
+    """``text`` as HTML text or attribute value: markup escaped, control characters removed
+    (HTML 5 section 13.2.5: they are parse errors)."""
+    return _escape(printable(text))
+
 
 STYLE = """
 body{font:15px/1.45 system-ui,-apple-system,"Segoe UI",sans-serif;color:#1b1f24;margin:0;

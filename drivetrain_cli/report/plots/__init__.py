@@ -52,6 +52,21 @@ _SUPERSCRIPT = str.maketrans(
 """Digits and minus as Unicode superscripts: a power of ten without mathtext."""
 
 
+def literal_texts(fig: Any) -> Any:
+    """``fig`` with the control characters of every text removed (a tab or CR of a label
+    becomes a space, a line break stays one): no font has glyphs for them. Called before a
+    layout measures the texts; returns ``fig``."""
+    from matplotlib.text import Text
+
+    from ..text import printable
+
+    for text in fig.findobj(Text):
+        shown = text.get_text()
+        if not shown.isprintable() and printable(shown, newlines=True) != shown:
+            text.set_text(printable(shown, newlines=True))
+    return fig
+
+
 def plain_log_ticks(axis: Any) -> None:
     """Label a log ``axis`` with plain numbers (0.01, 1, 100) while its view lies within
     [1e-3, 1e5], powers of ten beyond; when it spans less than two decades the 2 and 5 minor

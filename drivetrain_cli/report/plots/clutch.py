@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import LINESTYLES, plain_log_ticks, pyplot
+from . import LINESTYLES, literal_texts, plain_log_ticks, pyplot
 
 if TYPE_CHECKING:
     from ...analysis.sweep import ClutchSweep
@@ -85,6 +85,7 @@ def amplitude_figure(
     bottom.legend(fontsize=7, loc="lower left")
     if title:
         fig.suptitle(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 

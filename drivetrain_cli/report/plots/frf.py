@@ -8,7 +8,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from . import LINESTYLES, legend_outside, plain_log_ticks, pyplot, wrapped
+from . import LINESTYLES, legend_outside, literal_texts, plain_log_ticks, pyplot, wrapped
 
 #: a frequency axis: logarithmic or linear
 Scale = Literal["log", "linear"]
@@ -96,6 +96,7 @@ def magnitude_figure(
     if title:
         ax.set_title(wrapped(title, fig))
     if not into:
+        literal_texts(fig)
         fig.tight_layout()
     return fig
 
@@ -164,6 +165,7 @@ def frf_figure(
         return fig  # the caller's figure: no figure-wide title or layout
     if title:
         fig.suptitle(wrapped(title, fig))
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from . import pyplot
+from . import literal_texts, pyplot
 
 
 @dataclass(frozen=True)
@@ -85,6 +85,7 @@ def mode_shapes_figure(
     fig.supylabel("mode shape [-], max |φ| = 1", fontsize=9)
     if title:
         fig.suptitle(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 

@@ -12,6 +12,7 @@ from . import (
     AROUND,
     LINESTYLES,
     legend_outside,
+    literal_texts,
     place_labels,
     plain_log_ticks,
     pyplot,
@@ -98,6 +99,7 @@ def campbell_figure(
     if title:
         # two rows of operating-point names fit between the frame and the title
         ax.set_title(title, pad=24.0 if operating_points else 6.0)
+    literal_texts(fig)
     fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
     box = ax.get_window_extent()
     hz_per_px, rpm_per_px = ymax / box.height, (hi - lo) / box.width
@@ -171,6 +173,7 @@ def campbell_figure(
         )
     stagger = [(0.0, 2.0, "center", "bottom"), (0.0, 11.0, "center", "bottom")]
     stagger += [(3.0, 2.0, "left", "bottom"), (-3.0, 2.0, "right", "bottom")]
+    literal_texts(fig)
     place_labels(fig, [(t, stagger) for t in points], avoid=[ax.title])
     fixed = [t for t in ax.texts if t not in marks and t not in points]
     box = ax.get_window_extent()
@@ -180,6 +183,7 @@ def campbell_figure(
         Bbox.from_bounds(x - 4.0, y - 4.0, 8.0, 8.0)
         for x, y in ax.transData.transform([(c.rpm, c.frequency_hz) for c in inside] or [(0, 0)])
     ]
+    literal_texts(fig)
     crowded = place_labels(
         fig, [(t, AROUND) for t in marks], within=box, avoid=[*fixed, *circles[: len(inside)]]
     )
@@ -339,7 +343,9 @@ def order_response_figure(
     stagger = [(0.0, 2.0, "center", "bottom"), (0.0, 11.0, "center", "bottom")]
     stagger += [(3.0, 2.0, "left", "bottom"), (-3.0, 2.0, "right", "bottom")]
     for _ in range(2):  # the layout makes room for the names, the names follow the layout
+        literal_texts(fig)
         place_labels(fig, [(t, stagger) for t in names])
+        literal_texts(fig)
         fig.tight_layout()
     return fig
 

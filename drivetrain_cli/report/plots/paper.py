@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import pyplot, wrapped
+from . import literal_texts, pyplot, wrapped
 
 if TYPE_CHECKING:
     from ...analysis.compare import DmfComparison, ReductionComparison
@@ -80,6 +80,7 @@ def overlay_shapes_figure(
     axes[-1, 0].set_xlabel(label)
     if title:
         fig.suptitle(wrapped(title, fig))
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -156,6 +157,7 @@ def clutch_sweep_figure(
     ax.legend(loc="lower left", fontsize=8)
     if title:
         ax.set_title(wrapped(title, fig))
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 

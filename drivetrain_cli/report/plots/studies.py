@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from . import LINESTYLES, pyplot
+from . import LINESTYLES, literal_texts, pyplot
 
 
 def sweep_lines(
@@ -38,6 +38,7 @@ def sweep_lines(
     ax.set_ylabel("natural frequency [Hz]")
     ax.set_title(title)
     ax.legend(fontsize=7, loc="best")
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -70,6 +71,7 @@ def sweep_contours(
         ax.set_xlabel(f"{paths[0]} [SI]", fontsize=7)
         ax.set_ylabel(f"{paths[1]} [SI]", fontsize=7)
     fig.suptitle(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -91,6 +93,7 @@ def gears_figure(gears: Sequence[str], freqs: Sequence[Sequence[float]], title: 
     ax.set_ylabel("natural frequency [Hz]")
     ax.set_title(title)
     ax.legend(fontsize=7, ncol=2)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -140,6 +143,7 @@ def campbell_multiples(
         ax.set_ylabel("frequency [Hz]", fontsize=7)
     axes.flat[0].legend(fontsize=6)
     fig.suptitle(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -169,6 +173,7 @@ def elasticity_bars(
         ax.set_xlabel("(p/f)·∂f/∂p [-]", fontsize=7)
         ax.set_title(modes[k], fontsize=8)
     fig.suptitle(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -190,5 +195,6 @@ def histograms(
         ax.set_xlabel("natural frequency [Hz]", fontsize=7)
         ax.set_ylabel("samples", fontsize=7)
     fig.suptitle(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from . import LINESTYLES, pyplot
+from . import LINESTYLES, literal_texts, pyplot
 
 
 def _grid(count: int) -> tuple[Any, np.ndarray]:
@@ -30,6 +30,7 @@ def backlash_figure(t: np.ndarray, ratio: np.ndarray, names: Sequence[str], titl
         ax.set_xlabel("time [s]")
         ax.set_ylabel("deflection / half backlash [-]")
     fig.suptitle(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -47,6 +48,7 @@ def phase_figure(
         ax.set_xlabel("deflection / half backlash [-]")
         ax.set_ylabel("mesh speed along line of action [m/s]")
     fig.suptitle(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -68,6 +70,7 @@ def impact_figure(
         if angle.size:
             ax.legend(fontsize=7)
     fig.suptitle(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -86,6 +89,7 @@ def spectrum_figure(
     ax.set_ylabel("mesh deflection [m, 0-peak]")
     ax.legend(fontsize=7, ncol=2)
     ax.set_title(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -100,6 +104,7 @@ def contrast_figure(rpm: np.ndarray, rates: dict[str, np.ndarray], title: str = 
     ax.set_ylabel("impacts per firing cycle, all wheels [-]")
     ax.legend()
     ax.set_title(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
 
@@ -138,5 +143,6 @@ def order_map_figure(
         ax_line.set_title(f"{dof}: order {firing_order:g}")
         ax_line.legend(fontsize=7)
     fig.suptitle(title)
+    literal_texts(fig)
     fig.tight_layout()
     return fig
