@@ -27,7 +27,7 @@ import pytest
 from typer.testing import CliRunner
 
 from drivetrain_cli import load as load_config
-from drivetrain_cli.analysis.results import MAX_LOAD_BYTES, ResultsError, load
+from drivetrain_cli.analysis.results import ResultsError, load
 from drivetrain_cli.cli import app
 
 HERE = Path(__file__).parent / "hostile"
@@ -323,7 +323,7 @@ def test_npz_of_4_gb_of_zeros_is_refused_unread(saved: dict, tmp_path: Path) -> 
     path.write_bytes(_zip(members))
     assert path.stat().st_size < 8_000_000
     with zipfile.ZipFile(path) as archive:
-        assert archive.getinfo("a0.npy").file_size > MAX_LOAD_BYTES
+        assert archive.getinfo("a0.npy").file_size > 2**31
         assert archive.read("__state__.npy") == _state(saved)
     with pytest.raises(ResultsError, match="declares shape"):
         load(path)
@@ -351,3 +351,17 @@ def test_a_config_named_like_batch_outputs_gets_another_folder(tmp_path: Path) -
     assert result.exit_code == 0, result.output
     assert (out / "summary.json").is_file() and (out / "junit.xml").is_file()
     assert (out / "summary.json-2").is_dir() and (out / "junit.xml-2").is_dir()
+
+
+@pytest.mark.parametrize("command", ["modes", "batch"])
+def test_empty_out_is_refused(
+    command: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``--out ""`` read as '.' would replace ./modes.csv: refused, the file kept."""
+    monkeypatch.chdir(tmp_path)
+    Path("modes.csv").write_text("mine\n")
+    result = runner.invoke(app, [command, str(RIG.resolve()), "--out", "", "--no-plots"])
+    assert result.exit_code == 2, result.output
+    assert "an empty name is not a folder" in result.output
+    assert Path("modes.csv").read_text() == "mine\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["modes.csv"]

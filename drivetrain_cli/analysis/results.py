@@ -81,9 +81,10 @@ class ResultTable:
         from rich.markup import escape
 
         from ..report.tables import table
+        from ..report.text import printable
 
         parts = [table(self.title, self.columns, digits=self.digits)]
-        parts += [escape(n) for n in self.notes]
+        parts += [escape(printable(n, newlines=True)) for n in self.notes]
         return Group(*parts, *self.more) if len(parts) > 1 or self.more else parts[0]
 
     def __str__(self) -> str:

@@ -23,6 +23,7 @@ from .common import (
     OptionError,
     check_parents,
     commit,
+    folder_name,
     guarded,
     rich_console,
     safe_name,
@@ -60,7 +61,13 @@ def batch(
         list[str], typer.Argument(help="config files, folders and globs", show_default=False)
     ],
     out: Annotated[
-        Path, typer.Option("--out", help="output folder; one sub-folder per config")
+        Path,
+        typer.Option(
+            "--out",
+            help="output folder; one sub-folder per config",
+            parser=folder_name,
+            metavar="<path>",
+        ),
     ] = Path("outputs/batch"),
     jobs: Annotated[
         int | None,

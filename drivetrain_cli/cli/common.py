@@ -31,8 +31,24 @@ if TYPE_CHECKING:
     from ..analysis.results import Results
 
 ConfigArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
+
+
+def folder_name(value: str) -> Path:
+    """``--out``'s text as a folder; an empty text (which Path reads as '.', the working
+    directory, where the run would replace files) is refused."""
+    if not value.strip():
+        raise typer.BadParameter("an empty name is not a folder; name one, e.g. --out results")
+    return Path(value)
+
+
 OutOpt = Annotated[
-    Path | None, typer.Option("--out", help="output folder (default: outputs/<config name>/)")
+    Path | None,
+    typer.Option(
+        "--out",
+        help="output folder (default: outputs/<config name>/)",
+        parser=folder_name,
+        metavar="<path>",
+    ),
 ]
 JsonOpt = Annotated[bool, typer.Option("--json", help="print JSON results on stdout, nothing else")]
 NoPlotsOpt = Annotated[bool, typer.Option("--no-plots", help="skip the PNG figures")]
