@@ -147,8 +147,9 @@ def test_check_junit_is_well_formed(tmp_path: Path) -> None:
     junit = tmp_path / "junit.xml"
     result = run("batch", TEXT, "--out", tmp_path / "b", "--junit", junit, "--no-plots")
     assert result.exit_code in (0, 1), result.output
-    root = ET.parse(junit).getroot()
-    assert int(root.get("tests", "0")) >= 1
+    root = ET.parse(junit).getroot()  # the check named "clearance \e[31m\x01\x0c\x7f check"
+    names = [case.get("name") for case in root.iter("testcase")]
+    assert "clearance \ufffd[31m\ufffd\ufffd\x7f check" in names, names
 
 
 # --- UFF and the Python API --------------------------------------------------------------

@@ -55,3 +55,7 @@ checks:
   - type: mode-frequency
     mode: "$\\sqrt[$"
     above: 1 Hz
+  - type: mode-frequency
+    name: "clearance \e[31m\x01\x0c\x7f check"
+    mode: "-2+3 \e]8;;http://127.0.0.1:9/\e\\osc\e]8;;\e\\"
+    below: 100 kHz
