@@ -567,16 +567,20 @@ def stiffest(system: System) -> tuple[str, float, float]:
     """(name, stiffness, ω² [rad²/s²]) of the spring of largest k·Σ d_j²/m_jj, the natural
     frequency squared of that spring alone between its DOFs' diagonal masses (a massless DOF
     left out; inf where that overflows); ("", 0, 0) without springs."""
+    springs = system.springs
+    if not springs:
+        return ("", 0.0, 0.0)
     m = system.M.diagonal() if hasattr(system.M, "toarray") else np.diagonal(system.M)
-    best = ("", 0.0, 0.0)
-    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        for spring in system.springs:
-            mass = m[spring.index]
-            share = np.where(mass > 0.0, spring.values**2 / np.where(mass > 0.0, mass, 1.0), 0.0)
-            scale = float(spring.stiffness * np.sum(share))
-            if not scale <= best[2]:
-                best = (spring.name, spring.stiffness, scale)
-    return best
+    index = np.concatenate([s.index for s in springs])
+    values = np.concatenate([s.values for s in springs])
+    owner = np.repeat(np.arange(len(springs)), [s.index.size for s in springs])
+    stiffness = np.array([s.stiffness for s in springs], dtype=float)
+    with np.errstate(over="ignore", invalid="ignore"):
+        mass = m[index]
+        share = np.where(mass > 0.0, values**2 / np.where(mass > 0.0, mass, 1.0), 0.0)
+        scale = stiffness * np.bincount(owner, weights=share, minlength=len(springs))
+    j = int(np.argmax(np.where(np.isnan(scale), np.inf, scale)))
+    return springs[j].name, float(stiffness[j]), float(scale[j])
 
 
 _EMPTY_I = np.zeros(0, dtype=int)
