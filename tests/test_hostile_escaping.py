@@ -61,12 +61,14 @@ def test_csv_reads_back_with_csv_and_pandas() -> None:
 
 
 def test_markdown_escaping() -> None:
-    assert md_escape("<script>x</script>") == "\\<script\\>x\\</script\\>"
+    assert md_escape("<script>x</script>") == "\\<script>x\\</script>"
+    assert md_escape("60.747 -> 60.75") == "60.747 -> 60.75"
     assert md_escape("![i](http://h/t.png)") == "!\\[i\\](http://h/t.png)"
     assert md_escape("k_i and _x_") == "k_i and \\_x\\_"
     assert md_escape("a\nb\rc\x1b[31m") == "a b c\\[31m"
+    assert md_inline("> quote") == "\\> quote"
     assert md_inline("- item") == "\\- item" and md_inline("3. item") == "3\\. item"
-    assert md_inline("`a|b` **<b>**", cell=True) == "`a\\|b` **\\<b\\>**"
+    assert md_inline("`a|b` **<b>**", cell=True) == "`a\\|b` **\\<b>**"
     assert md_inline("`x` y") == "`x` y"
 
 

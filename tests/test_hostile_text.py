@@ -108,7 +108,7 @@ def test_report_md_shows_text_literally(text_outputs: dict[str, Path]) -> None:
         assert raw not in markdown, raw
     for pattern in MARKUP:
         assert not re.search(pattern, markdown), pattern
-    assert "\\<script\\>" in markdown and "!\\[img\\](http" in markdown
+    assert "\\<script>" in markdown and "!\\[img\\](http" in markdown
     images = re.findall(r"!\[[^\]]*\]\(([^)]*)\)", markdown.replace("\\]", "").replace("\\[", ""))
     assert images and all(re.fullmatch(r"[\w.+-]+\.png", i) for i in images), images
     lines = markdown.splitlines()

@@ -273,13 +273,16 @@ def load(path: str | Path) -> Results:
         raise ResultsError(f"cannot read {path}: {exc}") from None
     except (DrivetrainError, ValueError, TypeError, KeyError, AttributeError, IndexError) as exc:
         raise ResultsError(
-            f"{path}: not a drivetrain results file ({type(exc).__name__}: {_short(str(exc))})"
+            f"{path}: not a drivetrain results file ({type(exc).__name__}: {_cut(str(exc))})"
         ) from None
 
 
 def _short(value: object, limit: int = 200) -> str:
-    """``value``'s repr (a str as it is) cut to ``limit`` characters, for a message."""
-    text = value if isinstance(value, str) else repr(value)
+    """``value``'s repr cut to ``limit`` characters, for a message."""
+    return _cut(repr(value), limit)
+
+
+def _cut(text: str, limit: int = 200) -> str:
     return text if len(text) <= limit else text[:limit] + "…"
 
 

@@ -53,14 +53,16 @@ def csv_cell(text: str) -> str:
 
 # --- Markdown -------------------------------------------------------------------------------
 
-_MD_SPECIAL = re.compile(r"([\\`*\[\]<>#|~&$]|(?<![^\W_])_|_(?![^\W_]))")
+_MD_SPECIAL = re.compile(r"([\\`*\[\]<#|~&$]|(?<![^\W_])_|_(?![^\W_]))")
 """ASCII punctuation that opens a mark in GitHub-flavoured Markdown inline text: emphasis,
-code, links and images (``[``), raw HTML and autolinks (``<``), entities, tables, strikethrough
+code, links and images (``[``), raw HTML and autolinks (``<``; a ``>`` then closes nothing and
+is kept), entities, tables, strikethrough
 and math (CommonMark 0.31 section 2.4: any ASCII punctuation may be backslash-escaped). An
 underscore between two letters or digits (``k_i``) cannot open emphasis and is kept."""
 
-_MD_BLOCK_START = re.compile(r"([-+])|(\d+)([.)])")
-"""What would open a list (``-``, ``+``, ``1.``, ``1)``) at the start of a paragraph or item."""
+_MD_BLOCK_START = re.compile(r"([-+>])|(\d+)([.)])")
+"""What would open a list (``-``, ``+``, ``1.``, ``1)``) or a quote (``>``) at the start of a
+paragraph or item."""
 
 _MARKS = re.compile(r"(`[^`]+`|\*\*[^*]+\*\*)")
 """The document's own marks, `code` and **bold** (the same ones :mod:`.html` renders)."""
