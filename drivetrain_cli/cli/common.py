@@ -15,14 +15,13 @@ from typing import TYPE_CHECKING, Annotated, Any
 import numpy as np
 import typer
 
-from ..api import Driveline, config_damping, solve_network
+from ..api import Driveline
 from ..config import LoadedConfig
 from ..errors import ConfigError, ConfigErrors, DrivetrainError, OptionError
-from ..model import Network, System
+from ..model import System
 from ..report.export import Outputs, csv_bytes, figure_bytes, npz_bytes, write_json
-from ..studies.solver import solver as solver  # re-exported: the commands' import of it
 from ..studies.spans import check_points
-from ..studies.spans import parse_span as parse_span  # re-exported: the commands' import of it
+from ..studies.variant import Variant, config_damping, gear
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -62,6 +61,15 @@ ReducedOpt = Annotated[
 FminOpt = Annotated[float | None, typer.Option("--fmin", help="band: lowest frequency [Hz]")]
 FmaxOpt = Annotated[float | None, typer.Option("--fmax", help="band: highest frequency [Hz]")]
 PointsOpt = Annotated[int | None, typer.Option("--points", help="frequencies in the band")]
+DaskOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--dask",
+        envvar="DRIVETRAIN_DASK",
+        help="dask.distributed scheduler address (tcp://host:8786) to solve the chunks on; "
+        "needs pip install 'drivetrain[dask]'",
+    ),
+]
 
 MIN_HZ, MAX_HZ = 1e-6, 1e6  # frequencies an option may name [Hz]; beyond, ω² under/overflows
 
@@ -77,10 +85,20 @@ def check_hz(value: float, option: str) -> float:
 
 
 def driveline(
-    config: Path, *, engaged: str | None = None, dmf: bool = False, reduced: bool = False
+    config: Path,
+    *,
+    engaged: str | None = None,
+    dmf: bool = False,
+    reduced: bool = False,
+    check: bool = True,
 ) -> Driveline:
-    """Load ``config`` as the :class:`~drivetrain_cli.api.Driveline` variant the options ask for."""
-    return Driveline.from_yaml(config).variant(engaged=engaged, dmf=dmf, reduced=reduced)
+    """Load ``config`` as the :class:`~drivetrain_cli.api.Driveline` variant the options ask for;
+    ``check``: build its network now (a gear or DMF the config lacks fails here), else when the
+    command's method first needs it (after the method's own checks of the config)."""
+    d = Driveline.from_yaml(config)
+    if not check:
+        return Driveline(d.loaded, Variant(gear(engaged), bool(dmf), bool(reduced)))
+    return d.variant(engaged=engaged, dmf=dmf, reduced=reduced)
 
 
 def prepare(
@@ -102,13 +120,13 @@ def variant_system(
     return Driveline(loaded).variant(engaged=engaged, dmf=dmf, reduced=reduced).system
 
 
-def reduced_system(loaded: LoadedConfig, network: Network) -> System:
-    """The default reduction of ``network``, or why ``--reduced`` cannot make it.
-
-    ``--reduced`` keeps the DOFs that the roles name (no ``--keep``/``--method`` of its own), so
-    a failure is explained in terms of the roles, at ``network.roles``.
-    """
-    return solve_network(loaded, network, True)
+def check_damping(zeta: float | None) -> float | None:
+    """``zeta`` if it is None or a modal damping ratio in [0, 1) (``--damping``)."""
+    if zeta is not None and not 0.0 <= zeta < 1.0:
+        raise OptionError(
+            f"--damping must be a damping ratio in [0, 1), got {zeta:g}", option="--damping"
+        )
+    return zeta
 
 
 def damping_model(loaded: LoadedConfig, zeta: float | None) -> Damping:

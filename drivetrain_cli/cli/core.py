@@ -7,14 +7,11 @@ from typing import TYPE_CHECKING, Annotated
 import numpy as np
 import typer
 
-from ..analysis import ModalResult, kinematic_ratios, solve_modes
+from ..analysis import ModalResult, kinematic_ratios
 from ..analysis.modal import SHAPE_PANELS
-from ..api import Driveline, system_frf
-from ..config import LoadedConfig
-from ..config.network_elements import coupling_row
-from ..model import System
-from ..model.elements import Damper, GearMesh, Shaft, Weld
+from ..api import Driveline
 from ..report.export import shared_floats
+from ..report.model_facts import coupling_row
 from .common import (
     ConfigArg,
     DmfOpt,
@@ -25,7 +22,7 @@ from .common import (
     OutOpt,
     ReducedOpt,
     Run,
-    damping_model,
+    check_damping,
     driveline,
     finish,
     frf_grid,
@@ -143,10 +140,8 @@ def frf(
     """Mobility and transmissibility for a unit harmonic torque (paper Eqs 29-32, Fig 5)."""
     with guarded(), shared_floats(as_json):
         d = driveline(config, engaged=engaged, dmf=dmf, reduced=reduced)
-        loaded, system = d.loaded, d.system
         run = frf_run(
-            loaded,
-            system,
+            d,
             excite=excite,
             response=response,
             fmin=fmin,
@@ -155,19 +150,17 @@ def frf(
             log=log,
             resonances=resonances,
             damping=damping,
-            dmf=dmf,
             plots=not no_plots,
             axis="linear" if linear_axis else "log",
             table_format=table_format,
             export=export,
         )
-        folder = output_folder(out, loaded.name, *variant_tags(engaged, dmf, reduced))
+        folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced))
         finish(run.outputs, folder, run.payload, as_json, run.show)
 
 
 def frf_run(
-    loaded: LoadedConfig,
-    system: System,
+    d: Driveline,
     *,
     excite: str | None = None,
     response: list[str] | None = None,
@@ -177,13 +170,12 @@ def frf_run(
     log: bool = False,
     resonances: bool = False,
     damping: float | None = None,
-    dmf: bool = False,
     plots: bool = True,
     axis: Scale = "log",
     table_format: str = "csv",
     export: list[str] | None = None,
 ) -> Run:
-    """Compute the FRF the config's ``frf:`` section (and the overrides) asks for; stage it.
+    """:meth:`Driveline.frf` of the config's ``frf:`` section and the overrides; stage it.
 
     ``resonances`` merges the elastic natural frequencies inside the band into the grid, so a
     lightly damped peak is not under-read between two samples (at 5 % damping and 0.25 Hz
@@ -192,16 +184,9 @@ def frf_run(
     """
     if table_format not in ("csv", "npz"):
         raise OptionError(f"--format {table_format!r} is not known; allowed: csv, npz")
-    result = system_frf(
-        system,
-        solve_modes(system),
-        loaded.config.frf,
-        damping_model(loaded, damping),
-        frf_grid(loaded, fmin, fmax, points, log),
-        excite,
-        response,
-        resonances,
-    )
+    check_damping(damping)
+    grid = frf_grid(d.loaded, fmin, fmax, points, log)  # type: ignore[arg-type]
+    result = d.frf(grid, excite, response, damping, resonances)
     figures = {"frf.png": lambda: result.plot(scale=axis)} if plots else {}
     run = results_run(result, figures, tables=table_format)
     stage_frf_exports(run.outputs, result, list(result.responses), export)
@@ -213,6 +198,7 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
     with guarded():
         loaded, system = prepare(config, engaged=engaged, dmf=dmf)
         network = loaded.network(dmf=dmf, engaged=engaged)
+        from ..model.loops import what_holds
         from ..report.tables import table
 
         console = rich_console()
@@ -228,7 +214,7 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
         engine = system.roles.get("engine", system.dofs[0])
         parts = len(system.components())
         rigid = system.rigid_modes.shape[1]
-        held = " (held by ground)" if rigid < parts else ""
+        held = f" ({what_holds(network)})" if rigid < parts else ""
         grounded = f", {rigid} rigid-body mode(s){held}"
         count = len(loaded.warnings)
         warned = f", with {count} warning(s) on stderr" if count else ""
@@ -249,20 +235,8 @@ def validate(config: ConfigArg, engaged: EngagedOpt = None, dmf: DmfOpt = False)
                 },
             )
         )
-        kinds, values = [], []
-        for c in network.couplings:
-            if isinstance(c, Shaft | Damper):
-                kind, value = coupling_row(c)
-                kinds.append(kind)
-                values.append(value)
-            elif isinstance(c, GearMesh):
-                kinds.append("mesh")
-                stiff = "rigid" if c.rigid else f"k = {c.stiffness:g} N/m"
-                values.append(f"R = {c.radius_a * 1e3:g}/{c.radius_b * 1e3:g} mm, {stiff}")
-            else:
-                assert isinstance(c, Weld)
-                kinds.append("weld")
-                values.append("rigid")
+        rows = [coupling_row(c) for c in network.couplings]
+        kinds, values = [r[1] for r in rows], [r[4] for r in rows]
         console.print(
             table(
                 "couplings",

@@ -22,14 +22,12 @@ import numpy as np
 
 from ..errors import ModelError
 from .elements import GROUND, Coupling, Damper, GearMesh, Shaft, is_rigid, ratio_b_over_a
+from .loops import RATIO_RTOL, contradictory_loop
 from .network import Network
 
 DENSE_LIMIT = 2000
 """Models up to this many DOFs hold dense M, K, C, T; larger ones scipy.sparse CSR matrices
 (a dense 10,000-DOF matrix is 800 MB that the kernel must zero before use)."""
-
-RATIO_RTOL = 1e-9
-"""Relative tolerance of two speed ratios that rigid paths (or rigid-body motion) give a DOF."""
 
 
 @dataclass(frozen=True)
@@ -314,7 +312,7 @@ def _null_space(springs: Sequence[Spring], index: np.ndarray) -> np.ndarray:
 
 
 def _constraint_matrix(network: Network) -> tuple[np.ndarray, list[str], np.ndarray, np.ndarray]:
-    """θ_node = T·θ_dof for the rigid couplings; DOF names are each group's first node.
+    """θ_node = T·θ_dof for the rigid couplings; DOF names are each group's carrier.
 
     Returns T (n_nodes, n), the DOF names, and per node its DOF column and speed ratio (the one
     non-zero of its row of T), as :func:`_dof_columns` finds them.
@@ -331,9 +329,9 @@ def _close(x: float, y: float) -> bool:
 
 
 def _dof_columns(network: Network) -> tuple[list[str], np.ndarray, np.ndarray]:
-    """The DOF names (each rigid group's first node), and per node its DOF column and speed
-    ratio. A node tied rigidly to :data:`GROUND` is clamped: column −1, ratio 0. Every rigid
-    link between free nodes is checked against the ratios found.
+    """The DOF names (each rigid group's carrier, :func:`_carriers`), and per node its DOF
+    column and speed ratio. A node tied rigidly to :data:`GROUND` is clamped: column −1, ratio
+    0. Every rigid link between free nodes is checked against the ratios found.
 
     Scalar work on plain lists (a walk over the links): numpy's per-call overhead would be most
     of it for the tens of nodes of a driveline.
@@ -382,13 +380,67 @@ def _dof_columns(network: Network) -> tuple[list[str], np.ndarray, np.ndarray]:
         forward = _close(value[b], value[a] * r)
         if not (forward and _close(value[a], value[b] / r)):
             node = names[b if not forward else a]
-            raise ModelError(
-                f"rigid links lock {node!r}: two rigid paths give it different speed "
-                "ratios; make one of the meshes flexible or remove a weld"
-            )
+            raise ModelError(rigid_lock_message(network, node))
+    masters = _carriers(network, masters, column, value)
     ratio = np.array(value[:n])
     ratio[np.array(clamped[:n], dtype=bool)] = 0.0
     return [names[m] for m in masters], np.array(column[:n]), ratio
+
+
+def _carriers(
+    network: Network, masters: list[int], column: list[int], value: list[float]
+) -> list[int]:
+    """The node that names and measures each rigid group: the one of largest inertia reflected
+    to the group's coordinate, J_i·r_i² (the shaft that carries its gears, never a loose wheel
+    locked to it), then the one with most flexible couplings, then the first name in sort order.
+    It never depends on the declaration order. ``value`` is re-based in place so that the carrier's
+    speed ratio is 1 (θ_node = value·θ_carrier).
+    """
+    members: dict[int, list[int]] = {}
+    for i, c in enumerate(column[: len(network.names)]):
+        if c >= 0:
+            members.setdefault(c, []).append(i)
+    if all(len(m) == 1 for m in members.values()):
+        return masters
+    names = network.names
+    inertia = [x.inertia for x in network.inertias]
+    degree = dict.fromkeys(names, 0)
+    for c in network.couplings:
+        if not is_rigid(c):
+            for end in (c.a, c.b):
+                if end in degree:
+                    degree[end] += 1
+    out = list(masters)
+    for c, group in members.items():
+        if len(group) == 1:
+            continue
+        best = max(
+            group, key=lambda i: (inertia[i] * value[i] ** 2, degree[names[i]], _neg(names[i]))
+        )
+        scale = value[best]
+        for i in group:
+            value[i] /= scale
+        out[c] = best
+    return out
+
+
+def _neg(name: str) -> tuple[int, ...]:
+    """A key under which ``max`` picks the first name in sort order."""
+    return (*(-ord(ch) for ch in name), 0)
+
+
+def rigid_lock_message(network: Network, node: str) -> str:
+    """Why the rigid couplings of ``network`` lock ``node``: the loop whose ratios disagree."""
+    loop = contradictory_loop(network, rigid_only=True)
+    where = (
+        f" (around the loop {loop.text()} they multiply to {loop.gain:.6g}, not 1)"
+        if loop is not None
+        else ""
+    )
+    return (
+        f"rigid links lock {node!r}: two rigid paths give it different speed ratios{where}; "
+        "make one of the meshes flexible or remove a weld"
+    )
 
 
 def connected_parts(network: Network) -> list[tuple[str, ...]]:
