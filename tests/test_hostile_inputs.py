@@ -72,8 +72,7 @@ def test_too_stiff_is_refused_at_its_field(
     args: list[object] = [command, HERE / f"{case}.yaml", "--out", out, "--no-plots"]
     text = refused(args, says)
     assert "coupling 'output shaft'" in text
-    if command == "modes" or case == "stiffness_overflow":
-        assert f"{case}.yaml:28: network.couplings.2.stiffness:" in text
+    assert f"{case}.yaml:28: network.couplings.2.stiffness:" in text
     assert snapshot(out) == before
 
 
