@@ -93,8 +93,12 @@ class Driveline(StudiesMixin):
         """A network built in code; ``damping`` is a modal ratio [-] for every mode, or a model.
 
         It has no config: the grid is the schema's default ``frf:`` band, and there is no gear
-        to engage nor DMF to fit.
+        to engage nor DMF to fit. Its model and DOF names must be ones a config may hold
+        (:mod:`drivetrain_cli.model.names`), else a :class:`ModelError` names the first.
         """
+        from .model.names import check_names
+
+        check_names(network)
         return cls(network=network, damping=damping)
 
     def variant(

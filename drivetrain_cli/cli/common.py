@@ -30,8 +30,24 @@ if TYPE_CHECKING:
     from ..analysis.results import Results
 
 ConfigArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
+
+
+def folder_name(value: str) -> Path:
+    """``--out``'s text as a folder; an empty text (which Path reads as '.', the working
+    directory, where the run would replace files) is refused."""
+    if not value.strip():
+        raise typer.BadParameter("an empty name is not a folder; name one, e.g. --out results")
+    return Path(value)
+
+
 OutOpt = Annotated[
-    Path | None, typer.Option("--out", help="output folder (default: outputs/<config name>/)")
+    Path | None,
+    typer.Option(
+        "--out",
+        help="output folder (default: outputs/<config name>/)",
+        parser=folder_name,
+        metavar="<path>",
+    ),
 ]
 JsonOpt = Annotated[bool, typer.Option("--json", help="print JSON results on stdout, nothing else")]
 NoPlotsOpt = Annotated[bool, typer.Option("--no-plots", help="skip the PNG figures")]
@@ -155,8 +171,11 @@ def variant_tags(engaged: str | None, dmf: bool, reduced: bool = False) -> tuple
 
 
 def fail(message: str, code: int = 2) -> None:
-    """Print ``message`` on stderr and exit with ``code``."""
-    sys.stderr.write(message.rstrip() + "\n")
+    """Print ``message`` on stderr (control characters of the config's text removed) and exit
+    with ``code``."""
+    from ..report.text import printable
+
+    sys.stderr.write(printable(message, newlines=True).rstrip() + "\n")
     raise typer.Exit(code)
 
 
@@ -185,6 +204,7 @@ def guarded(as_json: bool | None = None) -> Iterator[None]:
     problems are also printed on stdout as ``{"error": {file, line, field, message}}`` (the
     first), with ``"errors": [...]`` listing them all.
     """
+    from ..report.text import printable
     from .options import error_document, json_requested
 
     with warnings.catch_warnings(record=True) as caught:
@@ -202,7 +222,7 @@ def guarded(as_json: bool | None = None) -> Iterator[None]:
                 text = f"warning: {w.message}"
                 if text not in seen:
                     seen.add(text)
-                    sys.stderr.write(text + "\n")
+                    sys.stderr.write(printable(text, newlines=True) + "\n")
 
 
 def output_folder(out: Path | None, name: str, *tags: str) -> Path:
@@ -283,10 +303,11 @@ def commit(outputs: Outputs, folder: Path) -> list[Path]:
 
 
 def rich_console() -> Console:
-    """The terminal the human views print on (rich is imported only when one is shown)."""
-    from rich.console import Console
+    """The terminal the human views print on (rich is imported only when one is shown); it
+    removes control characters from every text it prints (report/text.py)."""
+    from ..report.text import safe_console
 
-    return Console()
+    return safe_console()
 
 
 def finish(

@@ -607,7 +607,7 @@ def assemble(network: Network) -> System:
             C = C + _matrix(n, n, column[where], column[where], absolute[where] * ratio[where] ** 2)
     else:
         C = _matrix(n, n, _EMPTY_I, _EMPTY_I, _EMPTY_F)
-    return System(
+    system = System(
         name=network.name,
         dofs=tuple(dofs),
         M=M,
@@ -620,6 +620,34 @@ def assemble(network: Network) -> System:
         renamed=dict(network.renamed),
         known=_Known(diagonal_mass=not off, dampers=dampers),
     )
+    name, k, scale = stiffest(system)
+    if not np.isfinite(scale):
+        raise ModelError(
+            f"coupling {name!r}: its stiffness {k:.3g} overflows double precision: k/J, the "
+            "square of its natural frequency [rad²/s²], exceeds 1.8e308 (a coupling this stiff "
+            "is rigid: make it a weld)"
+        )
+    return system
+
+
+def stiffest(system: System) -> tuple[str, float, float]:
+    """(name, stiffness, ω² [rad²/s²]) of the spring of largest k·Σ d_j²/m_jj, the natural
+    frequency squared of that spring alone between its DOFs' diagonal masses (a massless DOF
+    left out; inf where that overflows); ("", 0, 0) without springs."""
+    springs = system.springs
+    if not springs:
+        return ("", 0.0, 0.0)
+    m = system.M.diagonal() if hasattr(system.M, "toarray") else np.diagonal(system.M)
+    index = np.concatenate([s.index for s in springs])
+    values = np.concatenate([s.values for s in springs])
+    owner = np.repeat(np.arange(len(springs)), [s.index.size for s in springs])
+    stiffness = np.array([s.stiffness for s in springs], dtype=float)
+    with np.errstate(over="ignore", invalid="ignore"):
+        mass = m[index]
+        share = np.where(mass > 0.0, values**2 / np.where(mass > 0.0, mass, 1.0), 0.0)
+        scale = stiffness * np.bincount(owner, weights=share, minlength=len(springs))
+    j = int(np.argmax(np.where(np.isnan(scale), np.inf, scale)))
+    return springs[j].name, float(stiffness[j]), float(scale[j])
 
 
 def _assemble_general(network: Network) -> System:

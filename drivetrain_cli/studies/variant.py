@@ -234,8 +234,14 @@ class Variants:
             n_modes = None  # every mode: the cached full solution
         key = (variant, n_modes)
         if key not in self._modes:
+            try:
+                modal = solve_modes(system, n_modes)
+            except ModelError as exc:  # a badly scaled model: point at the stiffness
+                if self.loaded is None:
+                    raise
+                raise locate_model_error(self.loaded, exc) from None
             # the damped-modes view takes the FRF's damping (the config's damping: section)
-            self._modes[key] = replace(solve_modes(system, n_modes), damping=self.damping)
+            self._modes[key] = replace(modal, damping=self.damping)
         return self._modes[key]
 
     def reduction(
