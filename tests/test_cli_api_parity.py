@@ -1,0 +1,51 @@
+"""CLI ``--json`` equals the API's ``to_dict()`` for every command that has a results object, on
+every bundled config: the CLI calls the Driveline method and prints its result, so the two are
+one path (a command the config cannot run fails alike in both)."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+from typer.testing import CliRunner
+
+import drivetrain_cli as dt
+from drivetrain_cli.cli import app
+from drivetrain_cli.errors import DrivetrainError
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = sorted((ROOT / "configs").glob("*.yaml"))
+runner = CliRunner()
+
+# command -> the Driveline method that the command's options call with their defaults
+COMMANDS: dict[str, Callable[[Any], Any]] = {
+    "modes": lambda d: d.modes(),
+    "frf": lambda d: d.frf(),
+    "orders": lambda d: d.orders(),
+    "campbell": lambda d: d.campbell(),
+    "gears": lambda d: d.gears(),
+    "sensitivity": lambda d: d.sensitivity(),
+    "clutch-sweep": lambda d: d.clutch_sweep(),
+    "reduce": lambda d: d.reduce(),
+    "dmf": lambda d: d.dmf(),
+    "check": lambda d: d.check(),
+}
+
+
+@pytest.mark.parametrize("command", sorted(COMMANDS))
+@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.stem)
+def test_cli_json_is_the_api_result(path: Path, command: str, tmp_path: Path) -> None:
+    args = [command, str(path), "--json"]
+    if command != "check":
+        args += ["--no-plots", "--out", str(tmp_path)]
+    result = runner.invoke(app, args)
+    try:
+        api = json.loads(json.dumps(COMMANDS[command](dt.load(path)).to_dict()))
+    except DrivetrainError:
+        assert result.exit_code == 2, f"the API refuses {command} on {path.name}, the CLI ran it"
+        return
+    assert result.exit_code in (0, 1), result.stderr
+    assert json.loads(result.stdout) == api
