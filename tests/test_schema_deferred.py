@@ -189,6 +189,50 @@ def test_values_are_the_real_models(path: Path) -> None:
         config.description = "changed"  # type: ignore[misc]
 
 
+DUMPS = [
+    {},
+    {"mode": "json"},
+    {"exclude_defaults": True},
+    {"exclude_none": True, "by_alias": True},
+    {"exclude_unset": True, "round_trip": True},
+    {"include": {"transmission": {"clutch", "flywheel"}, "damping": True}},
+    {"exclude": {"transmission": {"gears"}, "dmf": {"secondary_fraction"}}},
+]
+
+
+@pytest.mark.parametrize("options", DUMPS, ids=lambda o: ",".join(o) or "plain")
+def test_dump_options_reach_the_sections(options: dict) -> None:
+    """Every option of ``model_dump`` acts inside a deferred section as in one schema."""
+    data = _data(ROOT / "configs" / "paper.yaml")
+    config, twin = DrivetrainConfig.model_validate(data), TWIN.model_validate(data)
+    assert config.model_dump(**options) == twin.model_dump(**options)
+    json_options = {k: v for k, v in options.items() if k != "mode"}
+    assert config.model_dump_json(**json_options) == twin.model_dump_json(**json_options)
+
+
+def test_a_dump_builds_no_second_serializer() -> None:
+    """In a fresh process, dumping a loaded config serializes each section with its adapter,
+    never with the section class's own serializer (still the ``defer_build`` placeholder: on
+    pydantic 2.6-2.13 a dump through it raised "'MockValSer' object cannot be converted to
+    'SchemaSerializer'", on 2.14 it built each section a second time)."""
+    code = """
+from drivetrain_cli.config import load
+from drivetrain_cli.config.schema import DMF, DampingSpec, FrfSpec, Transmission
+config = load('configs/paper.yaml').config
+config.model_dump(), config.model_dump(mode='json'), config.model_dump_json()
+print(*(type(t.__dict__['__pydantic_serializer__']).__name__ for t in
+        (Transmission, DMF, DampingSpec, FrfSpec)))
+"""
+    out = subprocess.run(
+        [sys.executable, "-W", "ignore", "-c", code],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert out.stdout.split() == ["MockValSer"] * 4
+
+
 def test_sections_are_the_model_classes() -> None:
     config = load(ROOT / "configs" / "checks_example.yaml").config
     assert isinstance(config.network, NetworkSpec) and isinstance(config.dmf, DMF)

@@ -11,6 +11,12 @@ for the sections it has: the top-level schema costs 3.5 ms instead of 26-30, and
 ``load`` of configs/paper.yaml 28 ms instead of 44 (two_gear_network.yaml 26 instead of 49;
 fresh processes, medians).
 
+A value is dumped by the same adapter's serializer. Without that, pydantic-core infers the
+serializer from the value's class, whose own ``__pydantic_serializer__`` is still the
+placeholder of ``defer_build`` (the adapter built a schema of its own, not the class's):
+pydantic 2.6-2.13 raise "'MockValSer' object cannot be converted to 'SchemaSerializer'" at
+``model_dump`` (2.14 builds the class's serializer there, a second build of the section).
+
 The adapter's ``ValidationError`` propagates with its locations under the field's, so every
 message keeps its field path; values are the section models themselves; the JSON Schema is
 generated from the real type by the same generator (one shared ``$defs``), byte for byte as
@@ -46,7 +52,26 @@ class Deferred:
         def validate(value: object) -> object:
             return adapter(source).validate_python(value)
 
-        return core_schema.no_info_plain_validator_function(validate, metadata={_SOURCE: source})
+        def serialize(value: object, info: core_schema.SerializationInfo) -> object:
+            return adapter(source).dump_python(
+                value,
+                mode=info.mode,
+                include=info.include,
+                exclude=info.exclude,
+                by_alias=bool(info.by_alias),
+                exclude_unset=info.exclude_unset,
+                exclude_defaults=info.exclude_defaults,
+                exclude_none=info.exclude_none,
+                round_trip=info.round_trip,
+            )
+
+        return core_schema.no_info_plain_validator_function(
+            validate,
+            serialization=core_schema.plain_serializer_function_ser_schema(
+                serialize, info_arg=True
+            ),
+            metadata={_SOURCE: source},
+        )
 
     def __get_pydantic_json_schema__(
         self, schema: CoreSchema, handler: GetJsonSchemaHandler
