@@ -195,7 +195,6 @@ DUMPS = [
     {"exclude_defaults": True},
     {"exclude_none": True, "by_alias": True},
     {"exclude_unset": True, "round_trip": True},
-    {"include": {"transmission": {"clutch", "flywheel"}, "damping": True}},
     {"exclude": {"transmission": {"gears"}, "dmf": {"secondary_fraction"}}},
 ]
 
@@ -210,18 +209,33 @@ def test_dump_options_reach_the_sections(options: dict) -> None:
     assert config.model_dump_json(**json_options) == twin.model_dump_json(**json_options)
 
 
-def test_a_dump_builds_no_second_serializer() -> None:
-    """In a fresh process, dumping a loaded config serializes each section with its adapter,
-    never with the section class's own serializer (still the ``defer_build`` placeholder: on
-    pydantic 2.6-2.13 a dump through it raised "'MockValSer' object cannot be converted to
-    'SchemaSerializer'", on 2.14 it built each section a second time)."""
+def test_include_reaches_into_a_section() -> None:
+    """``include`` of a section's fields (against the full dump: pydantic before 2.13 cannot
+    dump the one-piece twin so, its tagged union of deferred-build classes)."""
+    config = load(ROOT / "configs" / "paper.yaml").config
+    full = config.model_dump()
+    picked = {"transmission": {k: full["transmission"][k] for k in ("clutch", "flywheel")}}
+    picked["damping"] = full["damping"]
+    include = {"transmission": {"clutch", "flywheel"}, "damping": True}
+    assert config.model_dump(include=include) == picked
+    assert json.loads(config.model_dump_json(include=include)) == json.loads(json.dumps(picked))
+
+
+def test_a_dump_builds_nothing() -> None:
+    """In a fresh process, dumping a loaded config serializes each section with its adapter and
+    builds no section class's own serializer (through the class's ``defer_build``
+    placeholder, pydantic 2.6-2.13 raised "'MockValSer' object cannot be converted to
+    'SchemaSerializer'", and 2.14 built each section a second time)."""
     code = """
 from drivetrain_cli.config import load
 from drivetrain_cli.config.schema import DMF, DampingSpec, FrfSpec, Transmission
+def built():
+    return [type(t.__dict__['__pydantic_serializer__']).__name__ for t in
+            (Transmission, DMF, DampingSpec, FrfSpec)]
 config = load('configs/paper.yaml').config
+before = built()
 config.model_dump(), config.model_dump(mode='json'), config.model_dump_json()
-print(*(type(t.__dict__['__pydantic_serializer__']).__name__ for t in
-        (Transmission, DMF, DampingSpec, FrfSpec)))
+print(before == built(), 'MockValSer' in before)
 """
     out = subprocess.run(
         [sys.executable, "-W", "ignore", "-c", code],
@@ -230,7 +244,8 @@ print(*(type(t.__dict__['__pydantic_serializer__']).__name__ for t in
         text=True,
         check=True,
     )
-    assert out.stdout.split() == ["MockValSer"] * 4
+    # the second: the load left a placeholder to test (pydantic 2.9 builds some, not all)
+    assert out.stdout.split() == ["True", "True"]
 
 
 def test_sections_are_the_model_classes() -> None:
