@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import pyplot, wrapped
+from .dof_order import path_order
 
 if TYPE_CHECKING:
     from ...analysis.compare import DmfComparison, ReductionComparison
@@ -52,7 +53,7 @@ def overlay_shapes_figure(
     """Mode shapes of two models, one panel per named mode, on a common DOF axis.
 
     ticks : label of each x position. position : x position of every DOF name (two models may
-    put different DOFs at one position, e.g. the SMF flywheel f and the DMF secondary fb).
+    put different DOFs at one position, e.g. a kept DOF and the full model's DOF of that name).
     split : positions from ``split`` on are DOFs only one model has; a dotted line marks them.
     """
     plt = pyplot()
@@ -229,21 +230,40 @@ def reduction_mobility_figure(
     )
 
 
+def dmf_axis(cmp: DmfComparison) -> list[str]:
+    """The DOF names along the DMF figure's axis, one DOF a tick: the SMF's DOFs along its
+    power path (:func:`~.dof_order.path_order`), the DOF the DMF replaces between the DMF's
+    primary (engine side) and secondary (clutch side); a DOF that only the DMF has otherwise
+    follows its predecessor on the DMF's power path."""
+    smf, dmf_ = cmp.smf.system, cmp.dmf.system
+    split = cmp.split or {}
+    primary = split.get("primary") or dmf_.roles.get("primary")
+    secondary = split.get("secondary") or dmf_.roles.get("secondary")
+    renamed_to = {new: old for old, new in dmf_.renamed.items()}
+    replaced = split.get("replaces") or renamed_to.get(primary or "")
+    ticks: list[str] = []
+    for d in path_order(smf):
+        group = [primary, d, secondary] if d == replaced else [d]
+        ticks += [g for g in group if g and (g == d or g in dmf_.dofs) and g not in ticks]
+    dmf_path = path_order(dmf_)
+    for k, d in enumerate(dmf_path):
+        if d not in ticks:
+            ticks.insert(ticks.index(dmf_path[k - 1]) + 1 if k else 0, d)
+    return ticks
+
+
 def dmf_shapes_figure(cmp: DmfComparison, figure: str = "") -> Any:
     """The named modes, SMF vs DMF, referred to the engine shaft, max |φ| = 1 (as the paper's
-    Fig 7)."""
+    Fig 7), on the axis of :func:`dmf_axis`: each tick is one DOF, and each model's point there
+    is its value in that model's mode shapes (``scaled_shapes`` referred to its engine DOF, as
+    ``modes --refer-to`` writes them)."""
     smf, dmf_ = cmp.smf, cmp.dmf
     shapes = {
         "smf": smf.scaled_shapes(cmp.reference_smf),
         "dmf": dmf_.scaled_shapes(cmp.reference_dmf),
     }
-    secondary = dmf_.system.roles.get("secondary") or f"{cmp.reference_smf}b"
-    ticks = [cmp.reference_dmf, f"{cmp.reference_smf} / {secondary}"]
-    position = {cmp.reference_dmf: 0, cmp.reference_smf: 1, secondary: 1}
-    for d in (*dmf_.dofs, *smf.dofs):
-        if d not in position:
-            position[d] = len(ticks)
-            ticks.append(d)
+    ticks = dmf_axis(cmp)
+    position = {d: k for k, d in enumerate(ticks)}
     names = {"SMF": f"SMF ({smf.system.size}-DOF)", "DMF": f"DMF ({dmf_.system.size}-DOF)"}
     panels = []
     for named in cmp.named:
