@@ -189,6 +189,65 @@ def test_values_are_the_real_models(path: Path) -> None:
         config.description = "changed"  # type: ignore[misc]
 
 
+DUMPS = [
+    {},
+    {"mode": "json"},
+    {"exclude_defaults": True},
+    {"exclude_none": True, "by_alias": True},
+    {"exclude_unset": True, "round_trip": True},
+    {"exclude": {"transmission": {"gears"}, "dmf": {"secondary_fraction"}}},
+]
+
+
+@pytest.mark.parametrize("options", DUMPS, ids=lambda o: ",".join(o) or "plain")
+def test_dump_options_reach_the_sections(options: dict) -> None:
+    """Every option of ``model_dump`` acts inside a deferred section as in one schema."""
+    data = _data(ROOT / "configs" / "paper.yaml")
+    config, twin = DrivetrainConfig.model_validate(data), TWIN.model_validate(data)
+    assert config.model_dump(**options) == twin.model_dump(**options)
+    json_options = {k: v for k, v in options.items() if k != "mode"}
+    assert config.model_dump_json(**json_options) == twin.model_dump_json(**json_options)
+
+
+def test_include_reaches_into_a_section() -> None:
+    """``include`` of a section's fields (against the full dump: pydantic before 2.13 cannot
+    dump the one-piece twin so, its tagged union of deferred-build classes)."""
+    config = load(ROOT / "configs" / "paper.yaml").config
+    full = config.model_dump()
+    picked = {"transmission": {k: full["transmission"][k] for k in ("clutch", "flywheel")}}
+    picked["damping"] = full["damping"]
+    include = {"transmission": {"clutch", "flywheel"}, "damping": True}
+    assert config.model_dump(include=include) == picked
+    assert json.loads(config.model_dump_json(include=include)) == json.loads(json.dumps(picked))
+
+
+def test_a_dump_builds_nothing() -> None:
+    """In a fresh process, dumping a loaded config serializes each section with its adapter and
+    builds no section class's own serializer (through the class's ``defer_build``
+    placeholder, pydantic 2.6-2.13 raised "'MockValSer' object cannot be converted to
+    'SchemaSerializer'", and 2.14 built each section a second time)."""
+    code = """
+from drivetrain_cli.config import load
+from drivetrain_cli.config.schema import DMF, DampingSpec, FrfSpec, Transmission
+def built():
+    return [type(t.__dict__['__pydantic_serializer__']).__name__ for t in
+            (Transmission, DMF, DampingSpec, FrfSpec)]
+config = load('configs/paper.yaml').config
+before = built()
+config.model_dump(), config.model_dump(mode='json'), config.model_dump_json()
+print(before == built(), 'MockValSer' in before)
+"""
+    out = subprocess.run(
+        [sys.executable, "-W", "ignore", "-c", code],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    # the second: the load left a placeholder to test (pydantic 2.9 builds some, not all)
+    assert out.stdout.split() == ["True", "True"]
+
+
 def test_sections_are_the_model_classes() -> None:
     config = load(ROOT / "configs" / "checks_example.yaml").config
     assert isinstance(config.network, NetworkSpec) and isinstance(config.dmf, DMF)
