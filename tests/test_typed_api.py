@@ -48,7 +48,10 @@ def test_sweep_errors_name_the_argument_not_the_option(rwd, sets, words: str) ->
 
 def test_simulate_speeds_are_typed() -> None:
     loaded = dt.load(CONFIGS / "paper_engine.yaml").loaded
-    with mock.patch.object(simulate_study, "parse_speeds", side_effect=AssertionError("text")):
+    # given speeds never fall back to the scenario's
+    with mock.patch.object(
+        simulate_study, "scenario_speeds", side_effect=AssertionError("default")
+    ):
         span = simulate_study.speeds_of(loaded, Scenario(), (1000.0, 2000.0), 3)
         one = simulate_study.speeds_of(loaded, Scenario(), 1500, 3)
         legacy = simulate_study.speeds_of(loaded, Scenario(), (1000.0, 2000.0, 5), 3)

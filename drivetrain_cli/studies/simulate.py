@@ -12,7 +12,7 @@ from ..config import LoadedConfig
 from ..config.simulate import Scenario, Simulate
 from ..errors import ConfigError, OptionError
 from .engine import MAX_RPM, engine_of, firing, torque_harmonic
-from .spans import check_points, parse_span
+from .spans import check_points
 from .variant import config_damping, solve_network
 
 if TYPE_CHECKING:
@@ -38,31 +38,17 @@ def pick_scenario(loaded: LoadedConfig, spec: Simulate, name: str | None) -> tup
     return name, spec.scenarios[name]
 
 
-def parse_speeds(
-    text: str | None, loaded: LoadedConfig, scenario: Scenario, points: int
-) -> list[float]:
-    """Speeds [rpm] to run: --rpm R, --rpm LO:HI (``points`` of them), or the scenario's."""
+def scenario_speeds(loaded: LoadedConfig, scenario: Scenario) -> list[float]:
+    """The speed [rpm] a run takes when none is given: the idle speed for an idle scenario, else
+    the scenario's ``rpm``, else the engine's first operating speed."""
     engine, _ = engine_of(loaded)
-    if text is None:
-        if scenario.kind == "idle":
-            return [engine.idle_rpm]
-        if scenario.rpm is not None:
-            return [scenario.rpm]
-        if not engine.operating_rpm:
-            raise OptionError("no speed: give --rpm, a scenario rpm or engine.operating_rpm")
-        return [engine.operating_rpm[0]]
-    if ":" in text:
-        lo, hi, _ = parse_span(text, "--rpm")
-        if lo <= 0.0 or hi > MAX_RPM:
-            raise OptionError(f"--rpm {text!r}: need 0 < LO < HI <= {MAX_RPM:g} rpm")
-        return list(np.linspace(lo, hi, check_points(points)))
-    try:
-        value = float(text)
-    except ValueError:
-        raise OptionError(f"--rpm must be R or LO:HI in rpm, got {text!r}") from None
-    if not (math.isfinite(value) and 0.0 < value <= MAX_RPM):
-        raise OptionError(f"--rpm must be a speed > 0 and <= {MAX_RPM:g} rpm, got {text!r}")
-    return [value]
+    if scenario.kind == "idle":
+        return [engine.idle_rpm]
+    if scenario.rpm is not None:
+        return [scenario.rpm]
+    if not engine.operating_rpm:
+        raise OptionError("no speed: give rpm, a scenario rpm or engine.operating_rpm")
+    return [engine.operating_rpm[0]]
 
 
 def speeds_of(
@@ -74,7 +60,7 @@ def speeds_of(
     """Speeds [rpm] to run: ``rpm`` one speed, (lo, hi) for ``points`` speeds from lo to hi
     ((lo, hi, n): n of them), or None for the scenario's."""
     if rpm is None:
-        return parse_speeds(None, loaded, scenario, points)
+        return scenario_speeds(loaded, scenario)
     if isinstance(rpm, tuple):
         lo, hi, *n = (float(v) for v in rpm)
         if not (len(rpm) in (2, 3) and 0.0 < lo < hi <= MAX_RPM):
