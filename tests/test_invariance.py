@@ -57,7 +57,7 @@ def _commands(data: dict[str, Any]) -> list[list[str]]:
     return out
 
 
-def _run(data: dict[str, Any], command: list[str], tmp: Path) -> str:
+def _run(data: dict[str, Any], command: list[str], tmp: Path) -> str | None:
     tmp.mkdir(parents=True, exist_ok=True)
     path = tmp / f"{data.get('name', 'config')}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
@@ -65,14 +65,23 @@ def _run(data: dict[str, Any], command: list[str], tmp: Path) -> str:
     if command[0] != "check":
         args += ["--no-plots", "--out", str(tmp / "out")]
     result = runner.invoke(app, args, catch_exceptions=False)
-    assert result.exit_code in (0, 1), f"{' '.join(args)}: {result.stderr}"
-    return result.stdout
+    assert result.exit_code in (0, 1, 2), f"{' '.join(args)}: {result.stderr}"
+    # a command the config cannot run (exit 2, e.g. orders without a gearbox DOF) must be
+    # refused alike after the transformation: its document is then None
+    return result.stdout if result.exit_code != 2 else None
 
 
-def _assert_same(base: str, other: str, what: str, rel: float = 1e-8) -> None:
+def _assert_same(base: str | None, other: str | None, what: str, rel: float = 1e-8) -> None:
+    if base is None or other is None:
+        assert base is None and other is None, f"{what}: refused in only one of the two"
+        return
     a, b = normalised(json.loads(base)), normalised(json.loads(other))
     found = differences(a, b, rel=rel, atol=1e-9)
     assert not found, f"{what}: {len(found)} differences, first: " + "; ".join(found[:6])
+
+
+def _mapped(text: str | None, back: dict[str, str]) -> str | None:
+    return None if text is None else mapped_back(text, back)
 
 
 @pytest.fixture(scope="module")
@@ -109,7 +118,7 @@ def test_names_change_nothing(path: Path, baselines: dict, tmp_path: Path) -> No
     for command in _commands(data):
         _assert_same(
             baselines[path.name, command[0]],
-            mapped_back(_run(other, command, tmp_path), back),
+            _mapped(_run(other, command, tmp_path), back),
             f"{path.name} {command[0]} renamed",
         )
 
@@ -135,8 +144,12 @@ def test_scaling_keeps_frequencies(path: Path, baselines: dict, tmp_path: Path) 
     """ω² = k/J: every inertia, stiffness and damper times 7.3 leaves every natural frequency,
     mode kind and spring share as it was (and the damping ratios with it)."""
     data = yaml.safe_load(path.read_text())
-    base = json.loads(baselines[path.name, "modes"])
-    other = json.loads(_run(scaled(data, 7.3), ["modes"], tmp_path))
+    base = json.loads(baselines[path.name, "modes"] or "null")
+    scaled_run = _run(scaled(data, 7.3), ["modes"], tmp_path)
+    if base is None:
+        assert scaled_run is None
+        return
+    other = json.loads(scaled_run or "null")
     a = [m["frequency_hz"] for m in base["modes"]]
     b = [m["frequency_hz"] for m in other["modes"]]
     assert differences(a, b, rel=1e-8, atol=1e-6) == []
@@ -171,6 +184,6 @@ def test_any_order_of_a_geared_network(seed: int, tmp_path: Path) -> None:
     for command in (["modes"], ["orders", "--points", "40"]):
         _assert_same(
             base[command[0]],
-            mapped_back(_run(other, command, tmp_path), back),
+            _mapped(_run(other, command, tmp_path), back),
             f"two_gear_network {command[0]}, seed {seed}",
         )
