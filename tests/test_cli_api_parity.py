@@ -49,3 +49,22 @@ def test_cli_json_is_the_api_result(path: Path, command: str, tmp_path: Path) ->
         return
     assert result.exit_code in (0, 1), result.stderr
     assert json.loads(result.stdout) == api
+
+
+def test_sweep_and_compare_json_are_the_api_results(tmp_path: Path) -> None:
+    """The two commands that take more than a config: a clutch stiffness sweep of the RWD car,
+    and that car compared with the two-gear network."""
+    rwd, two = ROOT / "configs" / "rwd_propshaft.yaml", ROOT / "configs" / "two_gear_network.yaml"
+    out = ["--json", "--no-plots", "--out", str(tmp_path)]
+    path = "network.couplings.clutch.stiffness"
+    cases = [
+        (
+            ["sweep", str(rwd), "--set", f"{path}=500:3000:5"],
+            dt.load(rwd).sweep({path: (500.0, 3000.0, 5)}),
+        ),
+        (["compare", str(rwd), str(two)], dt.load(rwd).compare(dt.load(two))),
+    ]
+    for args, result in cases:
+        done = runner.invoke(app, [*args, *out])
+        assert done.exit_code == 0, done.stderr
+        assert json.loads(done.stdout) == json.loads(json.dumps(result.to_dict())), args[0]
