@@ -207,14 +207,22 @@ class StudiesMixin:
         samples: int | None = None,
         seed: int | None = None,
         all_gears: bool | None = None,
+        objective: Any = None,
+        mapper: Any = None,
     ) -> DesignTuning:
         """The design within bounds that passes every check with the most margin (``drivetrain
         tune``): vary {path: (low, high)} (SI or text with units; default the ``tune:``
         section), ``samples`` Latin-hypercube candidates, ``seed``, and ``all_gears`` (hold a
-        check without ``engaged`` in every driving gear); defaults from ``tune:``."""
+        check without ``engaged`` in every driving gear); defaults from ``tune:``.
+        objective : a ``config.tune.TuneObjective`` to optimise (the checks its constraints),
+        or two for their Pareto front (default ``tune.objective`` / ``tune.objectives``).
+        mapper : how the candidates of a global search or a front are mapped (a process
+        pool's or Dask's map; default here, one after the other)."""
         from .studies.tune import tune_study
 
-        return tune_study(self._config_for("tune"), vary, samples, seed, all_gears)
+        return tune_study(
+            self._config_for("tune"), vary, samples, seed, all_gears, objective, mapper
+        )
 
     def gears(self, n_modes: int = 4) -> GearTable:
         """The modes of every gear, forward, R and N (``drivetrain gears``)."""

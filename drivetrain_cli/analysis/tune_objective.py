@@ -63,7 +63,7 @@ def epigraph_minimum(
         z0,
         jac=lambda z: np.eye(p + 1)[p],
         method="SLSQP",
-        bounds=[(0.0, 1.0)] * p + [(0.0, None)],
+        bounds=[(0.0, 1.0)] * p + [(None, None)],
         constraints=cons,
         options={"maxiter": 200, "ftol": 1e-12},
     )
@@ -109,7 +109,9 @@ class ObjectiveTuning(Results):
     derivatives of the objective at the optimum, by a step down and up [objective unit per SI
     unit] (they differ at a kink of a min-max). active : the active constraints (checks within
     0.1 % of their limit, parameters at a bound). outcomes : the checks at the optimum.
-    frequencies_hz, magnitude : (f,) the response at the optimum over the band. notes.
+    frequencies_hz, magnitude : (f,) the response at the optimum over the band (empty for a
+    metric without a band). notes. aggregate : over the cases; cases, case_values : each
+    case's label and value at the optimum [unit]; unit : the metric's; method : the search.
     """
 
     kind = "tune-objective"
@@ -136,6 +138,11 @@ class ObjectiveTuning(Results):
     frequencies_hz: np.ndarray
     magnitude: np.ndarray
     notes: tuple[str, ...] = ()
+    aggregate: str = "worst"
+    cases: tuple[str, ...] = ()
+    case_values: tuple[float, ...] = ()
+    unit: str = ""
+    method: str = "SLSQP on the epigraph form"
 
     @property
     def optimum(self) -> dict[str, float]:
@@ -154,11 +161,14 @@ class ObjectiveTuning(Results):
 
     @property
     def title(self) -> str:
-        return (
-            f"{self.name}: {self.goal} {self.quantity} of {self.response} over "
-            f"{self.band_hz[0]:.4g}-{self.band_hz[1]:.4g} Hz: {self.objective:.6g} at "
-            f"{self.peak_hz:.4g} Hz"
-        )
+        over = f" ({self.aggregate} of {len(self.cases)} cases)" if len(self.cases) > 1 else ""
+        if self.band_hz.size:
+            return (
+                f"{self.name}: {self.goal} {self.quantity} of {self.response} over "
+                f"{self.band_hz[0]:.4g}-{self.band_hz[1]:.4g} Hz{over}: {self.objective:.6g} at "
+                f"{self.peak_hz:.4g} Hz"
+            )
+        return f"{self.name}: {self.goal} {self.quantity}{over}: {self.objective:.6g} {self.unit}"
 
     def columns(self) -> dict[str, Any]:
         """One row per parameter: bounds, optimum, sensitivities."""
@@ -196,7 +206,7 @@ class ObjectiveTuning(Results):
             "excite": self.excite,
             "goal": self.goal,
             "band_hz": [float(v) for v in self.band_hz],
-            "peak_hz": self.peak_hz,
+            "peak_hz": _finite(self.peak_hz),
             "active_peaks_hz": list(self.active_peaks_hz),
             "active_constraints": list(self.active),
             "sensitivity": dict(zip(self.paths, map(float, self.sensitivity), strict=True)),
@@ -205,11 +215,20 @@ class ObjectiveTuning(Results):
             ),
             **search_payload(self),
             "notes": list(self.notes),
+            "aggregate": self.aggregate,
+            "unit": self.unit,
+            "method": self.method,
+            "cases": [
+                {"case": c, "value": _finite(v)}
+                for c, v in zip(self.cases, self.case_values, strict=True)
+            ],
         }
 
     def _figure(self) -> Any:
-        from ..report.plots.tune import objective_figure
+        from ..report.plots.tune import cases_figure, objective_figure
 
+        if not self.magnitude.size:
+            return cases_figure(self.cases, self.case_values, self.unit, self.title)
         return objective_figure(
             self.frequencies_hz, self.magnitude, self.peak_hz, self.objective, self.title
         )

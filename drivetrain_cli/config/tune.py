@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import BeforeValidator, Field, WithJsonSchema, field_validator
+from pydantic import BeforeValidator, Field, WithJsonSchema, field_validator, model_validator
 
 from ..units import UnitError, parse_quantity
 from .quantities import Strict, _schema
@@ -60,28 +60,84 @@ BandEdge = Annotated[
 ]
 
 
-class TuneObjective(Strict):
-    """A linear quantity to minimise or maximise: the peak over ``band`` of |H(ω)| of the
-    ``response`` DOF to a unit torque at ``excite`` (receptance θ/T, mobility ω·θ/T or
-    accelerance ω²·θ/T)."""
+def _metric(value: object) -> object:
+    """A metric name as :func:`..analysis.tune_metrics.resolve_metric` resolves it (an unknown
+    or ambiguous name is refused with the candidates)."""
+    if not isinstance(value, str):
+        return value
+    from .tune_metrics import MetricError, resolve_metric
 
-    quantity: Literal["peak_receptance", "peak_mobility", "peak_accelerance"] = Field(
-        description="the peak of |θ/T|, |ωθ/T| or |ω²θ/T| over the band"
-    )
-    response: str = Field(description="the DOF whose response is read")
+    try:
+        return resolve_metric(value).name
+    except MetricError as exc:
+        raise ValueError(str(exc)) from None
+
+
+MetricName = Annotated[
+    str,
+    BeforeValidator(_metric),
+    WithJsonSchema({"type": "string", "description": "a metric of analysis/tune_metrics.py"}),
+]
+
+
+def _gears(value: object) -> object:
+    if isinstance(value, list):
+        return [str(v) if isinstance(v, int) and not isinstance(v, bool) else v for v in value]
+    return value
+
+
+class TuneObjective(Strict):
+    """A quantity to minimise or maximise (:mod:`..analysis.tune_metrics`), over ``gears`` and
+    ``speeds``, aggregated by ``aggregate``.
+
+    Frequency responses (``peak_*``, ``rms_*``, ``peak_transmissibility``) read the
+    ``response`` DOF to a unit torque at ``excite`` over ``band``; ``natural_frequency`` the
+    mode ``mode`` names (a kind, group or spring, as ``modes`` labels it, or an index);
+    ``orders.drag_ratio`` the linear drag criterion at ``speeds``; ``check_margin`` the
+    normalised margin of the check named ``check``; ``simulate.*`` a time-domain severity
+    metric of ``scenario`` at ``speeds``."""
+
+    quantity: MetricName = Field(description="the metric (analysis/tune_metrics.py)")
+    response: str | None = Field(None, description="the DOF whose response is read (FRF)")
     excite: str | None = Field(None, description="where the unit torque acts (default response)")
-    band: tuple[BandEdge, BandEdge] = Field(description="[low, high], Hz or rad/s")
+    band: tuple[BandEdge, BandEdge] | None = Field(None, description="[low, high], Hz or rad/s")
     goal: Literal["minimise", "maximise"] = Field("minimise", description="minimise or maximise")
     points: Annotated[int, Field(ge=51, le=20001)] = Field(
         801, description="frequencies of the dense band grid (the peak is refined between them)"
     )
+    mode: Annotated[int, Field(ge=0)] | str | None = Field(
+        None, description="natural_frequency: a mode kind, group or spring, or an index"
+    )
+    check: str | None = Field(None, description="check_margin: the name of a check")
+    scenario: str | None = Field(None, description="simulate.*: a scenario of simulate")
+    gears: Annotated[Literal["all"] | list[str] | None, BeforeValidator(_gears)] = Field(
+        None, description="gears to hold it in ('all': every driving gear; default the config's)"
+    )
+    speeds: list[Annotated[float, Field(gt=0.0, allow_inf_nan=False)]] | None = Field(
+        None, description="engine speeds [rpm] (orders.drag_ratio, simulate.*)"
+    )
+    aggregate: Literal["worst", "max", "min", "mean"] = Field(
+        "worst", description="over the cases: the worst (max when minimising), max, min, mean"
+    )
 
     @field_validator("band")
     @classmethod
-    def _ordered(cls, band: tuple[float, float]) -> tuple[float, float]:
-        if not band[0] < band[1]:
+    def _ordered(cls, band: tuple[float, float] | None) -> tuple[float, float] | None:
+        if band is not None and not band[0] < band[1]:
             raise ValueError(f"band must be [low, high] with low < high, got {list(band)} Hz")
         return band
+
+    @model_validator(mode="after")
+    def _needs(self) -> TuneObjective:
+        from .tune_metrics import METRICS
+
+        kind = METRICS[self.quantity].kind
+        needs = {"frf": ("response", "band"), "modal": ("mode",), "check": ("check",),
+                 "orders": ("speeds",), "time": ("speeds",)}[kind]  # fmt: skip
+        missing = [n for n in needs if getattr(self, n) is None]
+        if missing:
+            raise ValueError(f"{self.quantity} needs {' and '.join(missing)}")
+        return self
 
 
 class TuneSpec(Strict):
@@ -98,3 +154,19 @@ class TuneSpec(Strict):
     objective: TuneObjective | None = Field(
         None, description="a quantity to optimise, the checks its constraints"
     )
+    objectives: list[TuneObjective] | None = Field(
+        None, min_length=2, max_length=2, description="two objectives: their Pareto front"
+    )
+    search: Literal["auto", "slsqp", "differential-evolution"] = Field(
+        "auto",
+        description="auto: SLSQP for linear objectives, differential evolution for simulate.*",
+    )
+    generations: Annotated[int, Field(ge=1, le=1000)] = Field(
+        10, description="differential evolution: generations (population 8 per parameter)"
+    )
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> TuneSpec:
+        if self.objective is not None and self.objectives is not None:
+            raise ValueError("give 'objective' (one) or 'objectives' (two, a Pareto front)")
+        return self

@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Mapping
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -87,6 +87,8 @@ def tune_study(
     samples: int | None = None,
     seed: int | None = None,
     all_gears: bool | None = None,
+    objective: Any = None,
+    mapper: Any = None,
 ) -> DesignTuning:
     """The best design within the bounds and every candidate considered (module docstring):
     the config's own design (when inside the bounds), ``samples`` Latin-hypercube designs, and
@@ -94,16 +96,27 @@ def tune_study(
     checks (``rattle``) run only on the :data:`FINALISTS` best of those, and only a candidate
     with every check evaluated can be the best.
 
+    ``objective``: a :class:`~..config.tune.TuneObjective` (default ``tune.objective``) to
+    optimise instead, the checks its constraints (:mod:`.tune_objective`), or two of them (default
+    ``tune.objectives``) for their Pareto front (:mod:`.tune_pareto`); ``mapper`` maps the
+    candidates of a global search or a front (a process pool's or Dask's map; default here).
+
     Raises :class:`InfeasibleDesign`, naming the checks that fail at the best candidate, when
     no candidate passes every check.
     """
     from ..analysis.tune import DesignTuning, hypercube, normalised_margin, shrunk_box
 
     spec = loaded.config.tune
-    if spec is not None and spec.objective is not None:  # an objective, the checks constraints
+    if objective is None and spec is not None:
+        objective = spec.objective or spec.objectives
+    if isinstance(objective, list | tuple):
+        from .tune_pareto import pareto_study
+
+        return pareto_study(loaded, vary, samples, seed, all_gears, tuple(objective), mapper)  # type: ignore[return-value]
+    if objective is not None:  # an objective, the checks its constraints
         from .tune_objective import objective_study
 
-        return objective_study(loaded, vary, samples, seed, all_gears)  # type: ignore[return-value]
+        return objective_study(loaded, vary, samples, seed, all_gears, objective, mapper)  # type: ignore[return-value]
     samples = samples if samples is not None else (spec.samples if spec else 32)
     seed = seed if seed is not None else (spec.seed if spec else 0)
     every = all_gears if all_gears is not None else (spec.all_gears if spec else True)

@@ -46,3 +46,45 @@ def objective_figure(
     literal_texts(fig)
     fig.tight_layout()
     return fig
+
+
+def cases_figure(cases: Sequence[str], values: Sequence[float], unit: str, title: str = "") -> Any:
+    """The optimum's metric in each case (gear, speed) [unit], one bar each."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(max(4.0, 0.6 * len(cases) + 2.0), 3.6))
+    ax.bar(range(len(cases)), values, color="C0")
+    ax.set_xticks(range(len(cases)), cases, rotation=60, ha="right", fontsize="small")
+    ax.set_ylabel(f"metric at the optimum [{unit}]")
+    ax.set_title(title, fontsize="small")
+    literal_texts(fig)
+    fig.tight_layout()
+    return fig
+
+
+def pareto_figure(
+    objectives: np.ndarray,
+    feasible: np.ndarray,
+    front: np.ndarray,
+    chosen: int,
+    labels: Sequence[str],
+    title: str = "",
+) -> Any:
+    """(c, 2) every candidate's two objectives: those failing a check grey, the Pareto front
+    joined in the order of the first objective, the chosen design starred."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    F = np.asarray(objectives, dtype=float)
+    ax.plot(F[~feasible, 0], F[~feasible, 1], "x", ms=4, color="0.6", label="fails a check")
+    ax.plot(F[feasible & ~front, 0], F[feasible & ~front, 1], "o", ms=4, color="C0",
+            label="dominated")  # fmt: skip
+    on = np.flatnonzero(front)
+    on = on[np.argsort(F[on, 0], kind="stable")]
+    ax.plot(F[on, 0], F[on, 1], "o-", ms=5, color="C1", label="Pareto front")
+    ax.plot(F[chosen, 0], F[chosen, 1], "*", ms=14, color="C3", label="chosen")
+    ax.set_xlabel(labels[0])
+    ax.set_ylabel(labels[1])
+    ax.legend(fontsize="small")
+    ax.set_title(title, fontsize="small")
+    literal_texts(fig)
+    fig.tight_layout()
+    return fig
