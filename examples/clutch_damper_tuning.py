@@ -1,11 +1,12 @@
 """Tune paper_engine's clutch damper against the drag criterion, and compare with its DMF.
 
 Singh, Xie & Comparin (J. Sound Vib. 131, 1989): a loose wheel of inertia I held on its flank
-by a drag torque T_d rattles where I·|θ̈| > T_d at the firing order. This script searches the
-clutch spring k_C [N·m/rad] (log scale, 300-5000: below 300 the spring winds more than 0.5 rad,
-29°, under the 150 N·m WOT torque, beyond a disc damper's travel) for the least worst ratio
-I·|θ̈|/T_d over every loose wheel, every forward gear and both idle and 1800 rpm (a min-max: a
-grid, then a bounded Brent search around its best), and sets the DMF beside it.
+by a drag torque T_d rattles where I·|θ̈| > T_d at the firing order. This script asks ``tune``
+for the clutch spring k_C [N·m/rad] (300-5000: below 300 the spring winds more than 0.5 rad,
+29°, under the 150 N·m WOT torque, beyond a disc damper's travel) with the least worst ratio
+I·|θ̈|/T_d (the objective ``orders.drag_ratio``) over every loose wheel, every driving gear and
+both idle and 1800 rpm (a min-max, by SLSQP in epigraph form), recomputes that worst ratio
+through ``orders`` in each gear, and sets the DMF beside it.
 
     python examples/clutch_damper_tuning.py [OUT]     # writes OUT/clutch_damper_tuning.json
 """
@@ -15,13 +16,14 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 import drivetrain_cli as dt
+from drivetrain_cli.config.tune import TuneObjective
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "paper_engine.yaml"
 LINE = "    stiffness: 1838 N*m/rad        # Table 1"
 SPEEDS = (800.0, 1800.0)  # idle and 1800 rpm
+CLUTCH = "transmission.clutch.stiffness"
 
 
 def worst_ratios(driveline):
@@ -48,17 +50,16 @@ def worst(stiffness, folder):
 
 def main(out):
     out.mkdir(parents=True, exist_ok=True)
-    grid = np.geomspace(300.0, 5000.0, 13)
-    values = [worst(k, out) for k in grid]
-    k = int(np.argmin(values))
-    lo, hi = np.log(grid[max(k - 1, 0)]), np.log(grid[min(k + 1, grid.size - 1)])
-    found = minimize_scalar(lambda x: worst(float(np.exp(x)), out), bounds=(lo, hi),
-                            method="bounded", options={"xatol": 1e-3})  # fmt: skip
-    best = float(np.exp(found.x))
+    objective = TuneObjective(quantity="orders.drag_ratio", gears="all", speeds=list(SPEEDS))
+    tuned = dt.load(CONFIG).tune({CLUTCH: (300.0, 5000.0)}, objective=objective)
+    best = tuned.optimum[CLUTCH]
     smf = worst_ratios(with_clutch(best, out))
     dmf = worst_ratios(dt.load(CONFIG).variant(dmf=True))
     result = {
         "clutch_stiffness_n_m_rad": best,
+        "tune_objective": tuned.objective,
+        "tune_sensitivity": float(tuned.sensitivity[0]),
+        "tune_active": list(tuned.active),
         "smf_worst_ratio": max(max(v) for v in smf.values()),
         "smf_passes": all(max(v) < 1.0 for v in smf.values()),
         "smf": smf,
@@ -72,6 +73,8 @@ def main(out):
     print(f"clutch spring {best:.0f} N·m/rad: worst I·|θ̈|/T_d {result['smf_worst_ratio']:.2f} "
           f"(1838 N·m/rad: {result['original_worst_ratio']:.2f}); DMF: "
           f"{result['dmf_worst_ratio']:.2f}")  # fmt: skip
+    print(f"tune's objective {tuned.objective:.4f}, d(ratio)/dk_C {tuned.sensitivity[0]:.3g} "
+          f"per N·m/rad (finite differences at a min-max kink), {tuned.method}")  # fmt: skip
     for gear in smf:
         print(f"  gear {gear}: SMF idle {smf[gear][0]:.2f}, 1800 rpm {smf[gear][1]:.2f}; "
               f"DMF idle {dmf[gear][0]:.2f}, 1800 rpm {dmf[gear][1]:.2f}")  # fmt: skip

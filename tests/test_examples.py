@@ -58,6 +58,7 @@ def test_clutch_damper_tuning(tmp_path: Path) -> None:
         sys.path.remove(str(EXAMPLES))
     k = got["clutch_stiffness_n_m_rad"]
     assert ex.worst(k, tmp_path) == pytest.approx(got["smf_worst_ratio"], rel=1e-12)
+    assert got["tune_objective"] == pytest.approx(got["smf_worst_ratio"], rel=1e-9)
     assert ex.worst(1.05 * k, tmp_path) > got["smf_worst_ratio"]
     assert ex.worst(k / 1.05, tmp_path) > got["smf_worst_ratio"]
     assert got["smf_worst_ratio"] < got["original_worst_ratio"]

@@ -3,13 +3,14 @@ margin, in every gear."""
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
 from ..errors import OptionError
 from .common import (
     ConfigArg,
+    DaskOpt,
     JsonOpt,
     NoPlotsOpt,
     OutOpt,
@@ -37,6 +38,53 @@ def parse_vary(texts: list[str] | None) -> dict[str, tuple[str, str]] | None:
     return out
 
 
+LISTS = ("band", "gears", "speeds")  # --objective fields that take a comma-separated list
+
+
+def parse_objectives(texts: list[str] | None, spec: Any) -> list[Any] | None:
+    """``--objective 'NAME;key=value;...'`` (once, or twice for a Pareto front) → typed
+    objectives: the metric NAME (resolved as ``tune.objective.quantity``: an unknown or
+    ambiguous name is refused with the candidates) with the fields given, the others taken
+    from the config's ``tune.objective`` (the k-th of ``tune.objectives``) when it has one."""
+    if not texts:
+        return None
+    from pydantic import ValidationError
+
+    from ..config.tune import TuneObjective
+
+    if len(texts) > 2:
+        raise OptionError("--objective is given once, or twice for a Pareto front")
+    given = [] if spec is None else (spec.objectives or [spec.objective] * 2)
+    out = []
+    for k, text in enumerate(texts):
+        name, *items = [part.strip() for part in text.split(";")]
+        fields: dict[str, Any] = {}
+        if k < len(given) and given[k] is not None:
+            fields = given[k].model_dump(exclude_unset=True)
+        for item in filter(None, items):
+            key, sep, value = (s.strip() for s in item.partition("="))
+            if not (sep and key and value):
+                raise OptionError(
+                    f"--objective {text!r}: each field is KEY=VALUE, got {item!r}",
+                    option="--objective",
+                )
+            if key in LISTS:
+                fields[key] = [v.strip() for v in value.split(",")]
+            else:
+                fields[key] = int(value) if key == "mode" and value.isdigit() else value
+        fields["quantity"] = name
+        try:
+            out.append(TuneObjective.model_validate(fields))
+        except ValidationError as exc:
+            problems = "; ".join(
+                f"{'.'.join(map(str, e['loc'])) or 'objective'}: "
+                f"{e['msg'].removeprefix('Value error, ')}"
+                for e in exc.errors()
+            )
+            raise OptionError(f"--objective {text!r}: {problems}", option="--objective") from None
+    return out if len(out) == 2 else out[:1]
+
+
 def tune(
     config: ConfigArg,
     vary: Annotated[
@@ -49,14 +97,35 @@ def tune(
     seed: Annotated[
         int | None, typer.Option("--seed", help="random seed (same seed, same result)")
     ] = None,
+    objective: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--objective",
+            help="NAME;KEY=VALUE;... a metric to optimise (fields of tune.objective; once, or "
+            "twice for a Pareto front), e.g. 'orders.drag_ratio;gears=all;speeds=800,1800'",
+        ),
+    ] = None,
+    jobs: Annotated[
+        int | None,
+        typer.Option("--jobs", help="processes for the candidates of a global search or front"),
+    ] = None,
+    dask: DaskOpt = None,
     out: OutOpt = None,
     as_json: JsonOpt = False,
     no_plots: NoPlotsOpt = False,
 ) -> None:
-    """The design within bounds that passes every check with the most margin, in every gear."""
+    """The design within bounds that passes every check with the most margin, in every gear,
+    or that optimises an objective (two: their Pareto front)."""
+    from ..studies.mappers import speed_mapper
+
     with guarded():
+        if jobs is not None and jobs < 1:
+            raise OptionError(f"--jobs must be >= 1, got {jobs}", option="--jobs")
         d = driveline(config, check=False)
-        result = d.tune(parse_vary(vary), samples, seed)
+        objectives = parse_objectives(objective, d.config.tune)
+        chosen = objectives if objectives is None or len(objectives) == 2 else objectives[0]
+        with speed_mapper(jobs or 1, dask, 2**31) as mapper:
+            result = d.tune(parse_vary(vary), samples, seed, None, chosen, mapper)
         run = results_run(result, "tune.csv", "tune.png", not no_plots, after=result.notes)
         folder = output_folder(out, d.name, "tune")
         finish(run.outputs, folder, run.payload, as_json, run.show)

@@ -23,17 +23,23 @@ from ..config import LoadedConfig
 from ..config.paths import with_values
 from ..config.tune import TuneObjective
 from ..config.tune_metrics import METRICS, Metric
-from ..errors import ConfigError, DrivetrainError, ModelError
+from ..errors import Arg, ConfigError, DrivetrainError, ModelError, OptionError
 from .variant import Variant, Variants, assemble_at, config_damping
 
 FIELD = "tune.objective"
 
 
-def _located(loaded: LoadedConfig, field: str, message: str) -> ConfigError:
-    return loaded.locate(ConfigError(f"{FIELD}.{field}: {message}", field=f"{FIELD}.{field}"))
+def _located(loaded: LoadedConfig, field: str, message: str, given: bool = False):
+    """The error of the objective's ``field``: at its line of the config, or, for an objective
+    given as an argument, an :class:`OptionError` of ``objective``."""
+    if given:
+        return OptionError(Arg("objective"), f": {field}: {message}", argument="objective")
+    return loaded.locate(ConfigError(message, field=f"{FIELD}.{field}"))
 
 
-def objective_gears(loaded: LoadedConfig, obj: TuneObjective) -> tuple[str | None, ...]:
+def objective_gears(
+    loaded: LoadedConfig, obj: TuneObjective, given: bool = False
+) -> tuple[str | None, ...]:
     """The gears of ``obj``: the config's own (None), every driving gear for ``all`` (forward
     and R, not N, as ``check``'s ``engaged: all``), or the ones listed."""
     if obj.gears is None:
@@ -43,13 +49,16 @@ def objective_gears(loaded: LoadedConfig, obj: TuneObjective) -> tuple[str | Non
 
     known = [g for g in gear_names(loaded) if split_engaged(g)[0] != "N"]
     if not known:
-        raise _located(loaded, "gears", "the driveline has no gears to engage")
+        raise _located(loaded, "gears", "the driveline has no gears to engage", given)
     if obj.gears == "all":
         return tuple(known)
     unknown = [g for g in obj.gears if g not in gear_names(loaded)]
     if unknown:
         raise _located(
-            loaded, "gears", f"no gear {', '.join(unknown)}; the gears are {', '.join(known)}"
+            loaded,
+            "gears",
+            f"no gear {', '.join(unknown)}; the gears are {', '.join(known)}",
+            given,
         )
     return tuple(obj.gears)
 
@@ -70,6 +79,7 @@ class DesignMetric:
     paths: tuple[str, ...]
     low: np.ndarray
     high: np.ndarray
+    given: bool = False  # the objective is an argument, not the config's tune.objective
 
     @property
     def metric(self) -> Metric:
@@ -79,7 +89,7 @@ class DesignMetric:
     def cases(self) -> tuple[tuple[str | None, float | None], ...]:
         """(gear, rpm) of each case; rpm None for metrics that read no speed."""
         speeds = self.objective.speeds if self.metric.kind in ("orders", "time") else None
-        gears = objective_gears(self.loaded, self.objective)
+        gears = objective_gears(self.loaded, self.objective, self.given)
         return tuple((g, s) for g in gears for s in (speeds or [None]))
 
     @property
@@ -154,7 +164,7 @@ class DesignMetric:
             except ModelError:
                 raise _located(
                     self.loaded, field, f"no DOF {name!r}; the model's DOFs are "
-                    f"{', '.join(system.dofs)}"
+                    f"{', '.join(system.dofs)}", self.given,
                 ) from None  # fmt: skip
         modal = solve_modes(system)
         H = direct_response(modal, omega / (2 * np.pi), names[1], config_damping(design))
@@ -168,7 +178,7 @@ class DesignMetric:
         try:
             return float(modal.frequencies_hz[modal.select(self.objective.mode)])  # type: ignore[arg-type]
         except ModelError as exc:
-            raise _located(self.loaded, "mode", str(exc)) from None
+            raise _located(self.loaded, "mode", str(exc), self.given) from None
 
     def _drag(self, design: LoadedConfig, variants: Variants, gear: str | None, rpm) -> float:
         """max over the loose wheels of I·|θ̈|/T_d at ``rpm``, as ``orders`` computes it."""
@@ -184,7 +194,7 @@ class DesignMetric:
         if not found.drag:
             raise _located(
                 self.loaded, "quantity", "orders.drag_ratio needs loose wheels with drag "
-                "torques (rattle.drag_torques) in the model"
+                "torques (rattle.drag_torques) in the model", self.given,
             )  # fmt: skip
         return max(float(w.inertia_torque[0] / w.drag_torque) for w in found.drag)
 
@@ -198,7 +208,10 @@ class DesignMetric:
         if self.objective.check not in checks:
             listed = ", ".join(repr(n) for n in checks) or "none"
             raise _located(
-                self.loaded, "check", f"no check {self.objective.check!r}; the checks are {listed}"
+                self.loaded,
+                "check",
+                f"no check {self.objective.check!r}; the checks are {listed}",
+                self.given,
             )
         check = checks[self.objective.check]
         if gear is not None:

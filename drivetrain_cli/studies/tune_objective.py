@@ -46,7 +46,8 @@ def _setup(loaded: LoadedConfig, vary, samples, seed, all_gears, obj):
     high = np.array([bounds[p][1] for p in paths])
     target = _all_gears(loaded) if every else loaded
     linear = _linear_only(target) if target.config.checks else None
-    metric = DesignMetric(loaded, obj, paths, low, high)
+    given = spec is None or all(obj is not o for o in (spec.objective, *(spec.objectives or ())))
+    metric = DesignMetric(loaded, obj, paths, low, high, given)
     _ = metric.cases  # unknown gears refused before any work
     return samples, seed, paths, low, high, target, linear, metric
 

@@ -57,7 +57,7 @@ def pareto_study(
     samples, seed, paths, low, high, target, linear, first = _setup(
         loaded, vary, samples, seed, all_gears, objectives[0]
     )
-    second = DesignMetric(loaded, objectives[1], paths, low, high)
+    second = DesignMetric(loaded, objectives[1], paths, low, high, first.given)
     _ = second.cases  # unknown gears refused before any work
     starts = _starts(loaded, paths, low, high, samples, seed)
     pair = Pair(first, second)

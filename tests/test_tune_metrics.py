@@ -1,0 +1,194 @@
+"""``tune`` objectives over gears and speeds, metric names, the Pareto front of two objectives
+and the parallel global search (issue 23), against closed forms and independent computations."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import drivetrain_cli as dt
+from drivetrain_cli.analysis.tune_metrics import aggregate, compromise, pareto_mask
+from drivetrain_cli.cli import app
+from drivetrain_cli.config.tune import TuneObjective
+from drivetrain_cli.config.tune_metrics import MetricError, resolve_metric
+from drivetrain_cli.studies.tune_metrics import DesignMetric
+
+ROOT = Path(__file__).resolve().parents[1]
+WHEEL = ROOT / "tests" / "configs" / "tune_loose_wheel.yaml"
+SIX = ROOT / "configs" / "six_speed.yaml"
+INPUT = "network.couplings.input.stiffness"
+runner = CliRunner()
+
+ONE_DOF = """name: one_dof
+description: one inertia on a shaft to ground
+network:
+  inertias:
+    - {name: disc, inertia: 2 kg*m^2}
+  couplings:
+    - {type: shaft, name: spring, between: [disc, ground], stiffness: 200 N*m/rad}
+  roles:
+    engine: disc
+damping:
+  modal: 0.02
+"""
+
+
+def test_pareto_front_of_two_quadratics_is_the_segment_between_their_minima() -> None:
+    """f1 = (x − a)², f2 = (x − b)² over x ∈ [0, 1]: the front is exactly a ≤ x ≤ b; a design
+    equal to a front one in f1 but worse in f2 (a repeat, shifted) is dominated; the
+    compromise, by symmetry of the scaled objectives, is x = (a + b)/2."""
+    a, b = 0.3, 0.7
+    x = np.linspace(0.0, 1.0, 101)
+    F = np.c_[(x - a) ** 2, (x - b) ** 2]
+    mask = pareto_mask(F)
+    assert np.array_equal(mask, (x >= a - 1e-12) & (x <= b + 1e-12))
+    G = np.vstack([F, F[40] + [0.0, 0.01], [np.inf, 0.0]])
+    got = pareto_mask(G)
+    assert got[40] and not got[101] and not got[102]  # weakly dominated, non-finite
+    assert x[compromise(F, mask)] == pytest.approx(0.5, abs=1e-12)
+    assert aggregate(np.array([1.0, 3.0]), "worst", "maximise") == 1.0
+    assert aggregate(np.array([1.0, 3.0]), "worst", "minimise") == 3.0
+    assert aggregate(np.array([1.0, 3.0]), "mean", "minimise") == 2.0
+
+
+@pytest.mark.parametrize(
+    ("name", "candidates"),
+    [
+        ("drag_ratio", ("orders.drag_ratio", "simulate.drag_ratio")),
+        ("peak", ("peak_receptance", "peak_mobility", "peak_accelerance", "peak_transmissibility")),
+        ("bogus", None),
+    ],
+)
+def test_ambiguous_and_unknown_metric_names_are_refused_with_the_candidates(
+    name: str, candidates: tuple[str, ...] | None, tmp_path: Path
+) -> None:
+    with pytest.raises(MetricError) as info:
+        resolve_metric(name)
+    if candidates is not None:
+        assert info.value.candidates == candidates
+    for c in info.value.candidates:
+        assert c in str(info.value)
+    assert resolve_metric("energy_rate_w").name == "simulate.energy_rate_w"
+    # the config: file, line and field, exit 2
+    path = tmp_path / "bad.yaml"
+    path.write_text(
+        WHEEL.read_text()
+        + f"tune:\n  vary:\n    - {{path: {INPUT}, low: 1000, high: 20000}}\n"
+        + f"  objective:\n    quantity: {name}\n    speeds: [1500]\n"
+    )
+    done = runner.invoke(app, ["tune", str(path), "--no-plots", "--out", str(tmp_path)])
+    assert done.exit_code == 2
+    line = len(WHEEL.read_text().splitlines()) + 5
+    assert f"bad.yaml:{line}" in done.stderr and "tune.objective.quantity" in done.stderr
+    assert "Traceback" not in done.stderr
+    done = runner.invoke(
+        app, ["tune", str(WHEEL), "--vary", f"{INPUT}=1000:20000", "--objective", name,
+              "--no-plots", "--out", str(tmp_path)],
+    )  # fmt: skip
+    assert done.exit_code == 2 and "--objective" in done.stderr
+    assert all(c in done.stderr for c in info.value.candidates)
+
+
+def test_natural_frequency_objective_with_a_check_is_the_closed_form(tmp_path: Path) -> None:
+    """Minimise f_n = √(k/J)/2π of J = 2 kg·m² on k ∈ [100, 400] N·m/rad, with the check
+    f_n ≥ 2 Hz: the optimum is k = J·(2π·2 Hz)², the check active, and the sensitivity
+    ∂f_n/∂k = 1/(4π·√(k·J)) (finite differences, stated)."""
+    path = tmp_path / "one_dof.yaml"
+    path.write_text(
+        ONE_DOF + "checks:\n  - {type: mode-frequency, mode: spring, above: 2 Hz, name: low}\n"
+    )
+    obj = TuneObjective(quantity="natural_frequency", mode="spring")
+    got = dt.load(path).tune({"network.couplings.spring.stiffness": (100.0, 400.0)}, objective=obj)
+    k = 2.0 * (2 * math.pi * 2.0) ** 2
+    assert got.optimum["network.couplings.spring.stiffness"] == pytest.approx(k, rel=1e-6)
+    assert got.objective == pytest.approx(2.0, rel=1e-6)
+    assert any("low" in a for a in got.active)
+    assert got.sensitivity[0] == pytest.approx(1 / (4 * math.pi * math.sqrt(k * 2.0)), rel=1e-3)
+    assert any("finite differences" in n for n in got.notes)
+
+
+def test_cases_over_gears_are_each_gears_own_value() -> None:
+    """peak_receptance of the engine over 5-40 Hz in every gear of six_speed: each case is the
+    single-gear objective of that gear, and worst/mean aggregate them."""
+    d = dt.load(SIX)
+    paths = ("transmission.clutch.stiffness",)
+    lo, hi = np.array([800.0]), np.array([2500.0])
+    engine = d.system.roles["engine"]
+    base = {"quantity": "peak_receptance", "response": engine, "band": (5.0, 40.0)}
+    every = DesignMetric(d.loaded, TuneObjective(**base, gears="all"), paths, lo, hi)
+    x = {paths[0]: 1300.0}
+    values = every.case_values(x)
+    gears = [g.removeprefix("gear ") for g in every.labels]
+    assert len(gears) == len(values) > 2 and "N" not in gears
+    for g, v in zip(gears, values, strict=True):
+        one = DesignMetric(d.loaded, TuneObjective(**base, gears=[g]), paths, lo, hi)
+        assert one.case_values(x)[0] == pytest.approx(v, rel=1e-12)
+    assert every(np.array([0.5 / 1.7])) == pytest.approx(values.max(), rel=1e-12)
+    mean = DesignMetric(
+        d.loaded, TuneObjective(**base, gears="all", aggregate="mean"), paths, lo, hi
+    )
+    assert mean(np.array([0.5 / 1.7])) == pytest.approx(values.mean(), rel=1e-12)
+
+
+def _cli(args: list[str], out: Path) -> dict:
+    done = runner.invoke(app, ["tune", *args, "--json", "--no-plots", "--out", str(out)])
+    assert done.exit_code == 0, done.stderr
+    return json.loads(done.stdout)
+
+
+def test_differential_evolution_is_the_same_on_one_and_two_processes(tmp_path: Path) -> None:
+    """A time-domain objective (simulate.drag_ratio at two speeds): --jobs 1 and --jobs 2 give
+    the same JSON, which is the API's; the optimum's cases are the rattle check's values."""
+    args = [str(WHEEL), "--vary", f"{INPUT}=1000:20000", "--samples", "4",
+            "--objective", "simulate.drag_ratio;speeds=1500,2500"]  # fmt: skip
+    one = _cli([*args, "--jobs", "1"], tmp_path / "one")
+    two = _cli([*args, "--jobs", "2"], tmp_path / "two")
+    assert one == two
+    assert one["method"].startswith("differential evolution")
+    obj = TuneObjective(quantity="simulate.drag_ratio", speeds=[1500, 2500])
+    api = dt.load(WHEEL).tune({INPUT: (1000.0, 20000.0)}, samples=4, objective=obj)
+    assert one == json.loads(json.dumps(api.to_dict()))
+    k = one["optimum"][INPUT]
+    from drivetrain_cli.config.checks import RattleLimit
+    from drivetrain_cli.config.paths import with_values
+    from drivetrain_cli.studies.rattle_check import rattle_limit
+    from drivetrain_cli.studies.variant import Variant
+
+    loaded = dt.load(WHEEL).loaded
+    design = type(loaded)(**{**loaded.__dict__, "config": with_values(loaded.config, {INPUT: k})})
+    for case, rpm in zip(one["cases"], (1500.0, 2500.0), strict=True):
+        check = RattleLimit(type="rattle", metric="drag_ratio", below=1.0, rpm=rpm)
+        assert case["value"] == pytest.approx(rattle_limit(design, check, Variant()).value)
+    assert one["objective"] == max(c["value"] for c in one["cases"])
+
+
+def test_pareto_front_of_conflicting_and_aligned_objectives(tmp_path: Path) -> None:
+    """On the loose wheel, the drag ratio at 1500 rpm and the input mode's frequency both rise
+    with the input shaft's stiffness: minimising the first and maximising the second conflict
+    (every candidate is on the front), minimising both agree (the front is the softest design
+    alone). The plot is written and --json equals the API's."""
+    base = [str(WHEEL), "--vary", f"{INPUT}=1000:20000", "--samples", "8"]
+    drag = "simulate.drag_ratio;speeds=1500"
+    stiff = "natural_frequency;mode=input;goal=maximise"
+    out = _cli([*base, "--objective", drag, "--objective", stiff], tmp_path / "a")
+    ks = [c["values"][INPUT] for c in out["candidates"]]
+    assert all(c["on_front"] for c in out["candidates"]) and len(out["front"]) == len(ks)
+    assert out["optimum"] in [f["values"] for f in out["front"]]
+    aligned = _cli([*base, "--objective", drag, "--objective", "natural_frequency;mode=input"],
+                   tmp_path / "b")  # fmt: skip
+    assert [f["values"][INPUT] for f in aligned["front"]] == [min(ks)]
+    assert aligned["optimum"][INPUT] == min(ks)
+    objs = [TuneObjective(quantity="simulate.drag_ratio", speeds=[1500]),
+            TuneObjective(quantity="natural_frequency", mode="input")]  # fmt: skip
+    api = dt.load(WHEEL).tune({INPUT: (1000.0, 20000.0)}, samples=8, objective=objs)
+    assert aligned == json.loads(json.dumps(api.to_dict()))
+    soft = "natural_frequency;mode=input"
+    args = ["tune", *base, "--objective", drag, "--objective", soft, "--out", str(tmp_path / "c")]
+    done = runner.invoke(app, args)
+    assert done.exit_code == 0, done.stderr
+    assert any(p.suffix == ".png" for p in (tmp_path / "c").rglob("*"))
