@@ -260,3 +260,17 @@ def test_nlfrf_json_is_the_api_result(tmp_path: Path) -> None:
     assert done.exit_code == 0, done.stderr
     api = dt.load(path).nlfrf(harmonics=3).to_dict()
     assert json.loads(done.stdout) == json.loads(json.dumps(api))
+
+
+def test_tune_objective_json_is_the_api_result(tmp_path: Path) -> None:
+    """``tune --objective rms_receptance`` on the absorber (the other fields from the config's
+    tune.objective) equals ``Driveline.tune(objective=...)``."""
+    tva = ROOT / "configs" / "tva_den_hartog.yaml"
+    d = dt.load(tva)
+    args = ["tune", str(tva), "--samples", "4", "--objective", "rms_receptance"]
+    done = runner.invoke(app, [*args, "--json", "--no-plots", "--out", str(tmp_path)])
+    assert done.exit_code == 0, done.stderr
+    obj = d.config.tune.objective.model_copy(update={"quantity": "rms_receptance"})
+    api = d.tune(samples=4, objective=obj)
+    assert json.loads(done.stdout) == json.loads(json.dumps(api.to_dict()))
+    assert api.quantity == "rms_receptance"

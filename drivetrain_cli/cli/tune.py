@@ -68,7 +68,7 @@ def parse_objectives(texts: list[str] | None, spec: Any) -> list[Any] | None:
                     f"--objective {text!r}: each field is KEY=VALUE, got {item!r}",
                     option="--objective",
                 )
-            if key in LISTS:
+            if key in LISTS and not (key == "gears" and value == "all"):
                 fields[key] = [v.strip() for v in value.split(",")]
             else:
                 fields[key] = int(value) if key == "mode" and value.isdigit() else value
