@@ -192,3 +192,39 @@ def test_pareto_front_of_conflicting_and_aligned_objectives(tmp_path: Path) -> N
     done = runner.invoke(app, args)
     assert done.exit_code == 0, done.stderr
     assert any(p.suffix == ".png" for p in (tmp_path / "c").rglob("*"))
+
+
+def test_absorber_front_of_host_peak_and_stroke_against_the_closed_form(tmp_path: Path) -> None:
+    """Den Hartog's absorber with c_a free: the host's peak receptance and the absorber's
+    stroke |θ_a − θ_h|/T = ω²·J_a/|D| (Den Hartog 1956, §3.3) conflict. Every candidate's
+    objectives are the closed form's; the front is the candidates no other beats in both, by
+    a direct pairwise comparison; and the chosen design is on it."""
+    from test_tune_objective import J_A, TVA, J, K, host_receptance
+
+    def stroke(k_a: float, c_a: float) -> float:
+        w = np.linspace(0.5, 1.5, 801)
+        z = k_a + 1j * w * c_a
+        D = (K - w**2 * J + z) * (z - w**2 * J_A) - z**2
+        return float(np.max(w**2 * J_A / np.abs(D)))
+
+    k_path = "network.couplings.absorber spring.stiffness"
+    c_path = "network.couplings.absorber damper.damping"
+    host = "peak_receptance;response=host;band=0.5 rad/s,1.5 rad/s;points=801"
+    relative = "peak_receptance;response=absorber;relative_to=host;excite=host;"
+    args = [str(TVA), "--samples", "24", "--objective", host,
+            "--objective", relative + "band=0.5 rad/s,1.5 rad/s;points=801"]  # fmt: skip
+    out = _cli(args, tmp_path)
+    rows = out["candidates"]
+    F = []
+    for row in rows:
+        k_a, c_a = row["values"][k_path], row["values"][c_path]
+        got = row["objectives"]
+        assert got[1] == pytest.approx(stroke(k_a, c_a), rel=1e-9)
+        grid = np.linspace(0.5, 1.5, 801)  # the front is of the objectives on the band grid
+        assert got[0] == pytest.approx(np.max(host_receptance(grid, k_a, c_a)), rel=1e-9)
+        F.append(got)
+    F = np.array(F)
+    beaten = [any(np.all(f >= G) and np.any(f > G) for G in F) for f in F]
+    assert [r["on_front"] for r in rows] == [not b for b in beaten]
+    assert 2 <= sum(not b for b in beaten) < len(rows)
+    assert out["optimum"] in [f["values"] for f in out["front"]]

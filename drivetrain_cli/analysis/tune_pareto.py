@@ -19,7 +19,8 @@ class ParetoTuning(Results):
     """The candidates of a two-objective tuning run and their Pareto front.
 
     name : the model. paths, low, high : the parameters and their bounds (SI). seed, samples :
-    of the hypercube. quantities, goals, units : (2,) each objective's metric, goal and unit.
+    of the hypercube. quantities, goals, units : (2,) each objective's metric (with what it
+    reads: 'peak_receptance of absorber − host'), goal and unit.
     values : (c, p) each candidate [SI]. objectives : (c, 2) its objectives [their units].
     feasible : (c,) whether it passes the linear checks. front : (c,) whether it is on the
     Pareto front. chosen : the index of the compromise design. outcomes : the checks at it.
@@ -90,9 +91,7 @@ class ParetoTuning(Results):
         def design(k: int) -> dict[str, Any]:
             return {
                 "values": dict(zip(self.paths, map(float, self.values[k]), strict=True)),
-                "objectives": dict(
-                    zip(self.quantities, map(_finite, self.objectives[k]), strict=True)
-                ),
+                "objectives": [_finite(v) for v in self.objectives[k]],
             }
 
         return {

@@ -19,6 +19,7 @@ OPTIONS: dict[str, str] = {
     "log": "--log",
     "method": "--method",
     "n_modes": "--modes",
+    "objective": "--objective",
     "order": "--order",
     "orders": "--orders",
     "points": "--points",

@@ -91,7 +91,8 @@ class TuneObjective(Strict):
     ``speeds``, aggregated by ``aggregate``.
 
     Frequency responses (``peak_*``, ``rms_*``, ``peak_transmissibility``) read the
-    ``response`` DOF to a unit torque at ``excite`` over ``band``; ``natural_frequency`` the
+    ``response`` DOF (less ``relative_to``'s, for a twist or stroke) to a unit torque at
+    ``excite`` over ``band``; ``natural_frequency`` the
     mode ``mode`` names (a kind, group or spring, as ``modes`` labels it, or an index);
     ``orders.drag_ratio`` the linear drag criterion at ``speeds``; ``check_margin`` the
     normalised margin of the check named ``check``; ``simulate.*`` a time-domain severity
@@ -100,6 +101,9 @@ class TuneObjective(Strict):
     quantity: MetricName = Field(description="the metric (analysis/tune_metrics.py)")
     response: str | None = Field(None, description="the DOF whose response is read (FRF)")
     excite: str | None = Field(None, description="where the unit torque acts (default response)")
+    relative_to: str | None = Field(
+        None, description="read θ_response − θ_relative_to (an absorber's stroke, a twist)"
+    )
     band: tuple[BandEdge, BandEdge] | None = Field(None, description="[low, high], Hz or rad/s")
     goal: Literal["minimise", "maximise"] = Field("minimise", description="minimise or maximise")
     points: Annotated[int, Field(ge=51, le=20001)] = Field(

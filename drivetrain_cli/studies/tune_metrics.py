@@ -93,6 +93,18 @@ class DesignMetric:
         return tuple((g, s) for g in gears for s in (speeds or [None]))
 
     @property
+    def label(self) -> str:
+        """The metric with what it reads: 'peak_receptance of absorber − host', 'natural_frequency
+        of mode clutch', 'check_margin of low'."""
+        obj = self.objective
+        kind = self.metric.kind
+        if kind == "frf":
+            what = obj.response + (f" − {obj.relative_to}" if obj.relative_to else "")
+        else:
+            what = {"modal": f"mode {obj.mode}", "check": obj.check}.get(kind, obj.scenario)
+        return f"{obj.quantity} of {what}" if what is not None else obj.quantity
+
+    @property
     def labels(self) -> tuple[str, ...]:
         return tuple(case_label(g, s) for g, s in self.cases)
 
@@ -157,7 +169,8 @@ class DesignMetric:
         obj = self.objective
         system = assemble_at(design, design.network(engaged=gear))
         names = []
-        for field, name in (("response", obj.response), ("excite", obj.excite or obj.response)):
+        fields = [("response", obj.response), ("excite", obj.excite or obj.response)]
+        for field, name in fields + ([("relative_to", obj.relative_to)] if obj.relative_to else []):
             try:
                 names.append(system.resolve(name))
                 system.index(names[-1])
@@ -168,7 +181,8 @@ class DesignMetric:
                 ) from None  # fmt: skip
         modal = solve_modes(system)
         H = direct_response(modal, omega / (2 * np.pi), names[1], config_damping(design))
-        response = np.abs(system.selector(names[0]) @ H)
+        read = system.selector(names[0]) - (system.selector(names[2]) if len(names) > 2 else 0.0)
+        response = np.abs(read @ H)
         if self.objective.quantity == "peak_transmissibility":  # θ̇α/θ̇j = θα/θj (paper Eq 32)
             return response / np.abs(system.selector(names[1]) @ H)
         return response * omega**self.metric.power

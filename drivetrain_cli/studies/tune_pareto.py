@@ -78,7 +78,7 @@ def pareto_study(
     U = np.array(starts)
     return ParetoTuning(
         loaded.name, paths, low, high, int(seed), int(samples),
-        (objectives[0].quantity, objectives[1].quantity),
+        (first.label, second.label),
         (objectives[0].goal, objectives[1].goal), (first.metric.unit, second.metric.unit),
         low + U * (high - low), F, feasible, front, chosen, outcomes, tuple(notes),
     )  # fmt: skip
