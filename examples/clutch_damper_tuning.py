@@ -36,6 +36,20 @@ def worst_ratios(driveline):
     return out
 
 
+def time_ratios(driveline):
+    """{gear: [worst time-domain I·max|θ̈|/T_d in the idle scenario, in the WOT one at
+    1800 rpm]} over the loose wheels: ``simulate``'s severity (the idle scenario's own, lower
+    torque and cold-oil drag; WOT at 150 N·m)."""
+    out = {}
+    for gear in driveline.config.transmission.gears:
+        ratios = []
+        for scenario in ("idle", "wot"):
+            run = driveline.variant(engaged=gear).simulate(scenario).runs[0]
+            ratios.append(max(s.drag_ratio for s in run.severity if s.drag_ratio is not None))
+        out[gear] = [float(r) for r in ratios]
+    return out
+
+
 def with_clutch(stiffness, folder):
     """paper_engine with the clutch spring k_C [N·m/rad] (its text rewritten)."""
     path = folder / "paper_engine_tuned.yaml"
@@ -68,6 +82,8 @@ def main(out):
         "dmf_passes": all(max(v) < 1.0 for v in dmf.values()),
         "dmf": dmf,
         "speeds_rpm": list(SPEEDS),
+        "smf_time": time_ratios(with_clutch(best, out)),
+        "dmf_time": time_ratios(dt.load(CONFIG).variant(dmf=True)),
     }
     (out / "clutch_damper_tuning.json").write_text(json.dumps(result, indent=2))
     print(f"clutch spring {best:.0f} N·m/rad: worst I·|θ̈|/T_d {result['smf_worst_ratio']:.2f} "
@@ -78,6 +94,10 @@ def main(out):
     for gear in smf:
         print(f"  gear {gear}: SMF idle {smf[gear][0]:.2f}, 1800 rpm {smf[gear][1]:.2f}; "
               f"DMF idle {dmf[gear][0]:.2f}, 1800 rpm {dmf[gear][1]:.2f}")  # fmt: skip
+    print("time domain (simulate, idle scenario and WOT at 1800 rpm):")
+    for gear, (a, b) in result["smf_time"].items():
+        c, d = result["dmf_time"][gear]
+        print(f"  gear {gear}: SMF idle {a:.2f}, WOT {b:.1f}; DMF idle {c:.2f}, WOT {d:.1f}")
 
 
 if __name__ == "__main__":

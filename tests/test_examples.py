@@ -64,6 +64,10 @@ def test_clutch_damper_tuning(tmp_path: Path) -> None:
     assert got["smf_worst_ratio"] < got["original_worst_ratio"]
     dmf = ex.worst_ratios(dt.load(ex.CONFIG).variant(dmf=True))
     assert got["dmf"] == dmf and not got["smf_passes"] and not got["dmf_passes"]
+    run = ex.with_clutch(k, tmp_path).variant(engaged="3").simulate("idle").runs[0]
+    idle = max(s.drag_ratio for s in run.severity if s.drag_ratio is not None)
+    assert got["smf_time"]["3"][0] == pytest.approx(idle, rel=1e-12)
+    assert set(got["smf_time"]) == set(got["dmf_time"]) == set(got["smf"])
 
 
 def test_paper_in_20_lines(tmp_path: Path) -> None:
