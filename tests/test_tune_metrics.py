@@ -228,3 +228,81 @@ def test_absorber_front_of_host_peak_and_stroke_against_the_closed_form(tmp_path
     assert [r["on_front"] for r in rows] == [not b for b in beaten]
     assert 2 <= sum(not b for b in beaten) < len(rows)
     assert out["optimum"] in [f["values"] for f in out["front"]]
+
+
+def test_check_margin_objective_is_the_closed_form_mode_margin(tmp_path: Path) -> None:
+    """Maximise the margin of 'f₁ above 0.14 Hz' on the absorber: the undamped lower mode
+    rises with k_a, so the optimum is k_a's high bound, the objective (f₁ − 0.14)/0.14 by the
+    closed form ω² = a/2 − √(a²/4 − k·k_a/(J·J_a)), and c_a, which the undamped mode does not
+    read, has no sensitivity."""
+    from test_tune_objective import J_A, K_A, TVA, J, K
+
+    path = tmp_path / "tva_margin.yaml"
+    path.write_text(
+        TVA.read_text() + "\nchecks:\n  - {type: mode-frequency, mode: 0, above: 0.14 Hz, "
+        "name: low mode}\n"
+    )
+    obj = TuneObjective(quantity="check_margin", check="low mode", goal="maximise")
+    got = dt.load(path).tune(objective=obj)
+    k_a = 0.08
+    a = (K + k_a) / J + k_a / J_A
+    f1 = math.sqrt(a / 2 - math.sqrt(a * a / 4 - K * k_a / (J * J_A))) / (2 * math.pi)
+    assert got.optimum[K_A] == pytest.approx(k_a, rel=1e-9)
+    assert got.objective == pytest.approx((f1 - 0.14) / 0.14, rel=1e-6)
+    assert got.sensitivity[1] == 0.0 and got.sensitivity[0] > 0.0
+    assert any("high bound" in a for a in got.active)
+
+
+def test_band_rms_and_relative_response_are_the_closed_forms() -> None:
+    """rms_receptance of the host over its band, and the absorber's stroke |θ_a − θ_h|/T =
+    ω²·J_a/|D|, at the config's design, by Den Hartog's two-DOF receptance on the same grid."""
+    from test_tune_objective import C_A, J_A, K_A, TVA, J, K, host_receptance
+
+    d = dt.load(TVA)
+    paths = (K_A, C_A)
+    lo, hi = np.array([0.02, 0.001]), np.array([0.08, 0.05])
+    x = {K_A: 0.05, C_A: 0.01}
+    w = 2 * np.pi * np.linspace(0.5, 1.5, 801) / (2 * np.pi)
+    band = {"band": (0.5 / (2 * np.pi), 1.5 / (2 * np.pi)), "points": 801}
+    rms = DesignMetric(d.loaded, TuneObjective(quantity="rms_receptance", response="host", **band),
+                       paths, lo, hi)  # fmt: skip
+    h = host_receptance(w, 0.05, 0.01)
+    expected = math.sqrt(np.trapezoid(h**2, w) / (w[-1] - w[0]))
+    assert rms.case_values(x)[0] == pytest.approx(expected, rel=1e-9)
+    stroke = DesignMetric(
+        d.loaded,
+        TuneObjective(quantity="peak_receptance", response="absorber", relative_to="host",
+                      excite="host", **band),
+        paths, lo, hi,
+    )  # fmt: skip
+    z = 0.05 + 1j * w * 0.01
+    D = (K - w**2 * J + z) * (z - w**2 * J_A) - z**2
+    assert stroke.case_values(x)[0] == pytest.approx(np.max(w**2 * J_A / np.abs(D)), rel=1e-9)
+
+
+def test_linear_drag_objective_is_invariant_under_renaming_and_reordering(tmp_path: Path) -> None:
+    """orders.drag_ratio of the loose wheel at two speeds, tuned over the input shaft: rename
+    every DOF and coupling and declare the inertias the other way round; the same optimum,
+    objective and cases."""
+    obj = TuneObjective(quantity="orders.drag_ratio", speeds=[1500, 2500])
+    base = dt.load(WHEEL).tune({INPUT: (1000.0, 20000.0)}, samples=6, objective=obj)
+    text = WHEEL.read_text()
+    for a, b in [("loose mesh", "lm"), ("input", "quill"), ("output", "prop"),
+                 ("{name: e,", "{name: E1,"), ("{name: g,", "{name: G1,"),
+                 ("{name: w,", "{name: W1,"), ("{name: v,", "{name: V1,"),
+                 ("[e, g]", "[E1, G1]"), ("[g, w]", "[G1, W1]"), ("[g, v]", "[G1, V1]"),
+                 ("engine: e", "engine: E1"), ("gearbox: g", "gearbox: G1"),
+                 ("vehicle: v", "vehicle: V1"), ("    w: 2 N*m", "    W1: 2 N*m")]:  # fmt: skip
+        assert a in text, a
+        text = text.replace(a, b)
+    lines = text.splitlines(keepends=True)
+    first = next(k for k, line in enumerate(lines) if "{name: E1," in line)
+    lines[first : first + 4] = lines[first : first + 4][::-1]
+    path = tmp_path / "renamed.yaml"
+    path.write_text("".join(lines))
+    other = dt.load(path).tune({"network.couplings.quill.stiffness": (1000.0, 20000.0)},
+                               samples=6, objective=obj)  # fmt: skip
+    assert other.values == pytest.approx(base.values, rel=1e-6)
+    assert other.objective == pytest.approx(base.objective, rel=1e-9)
+    assert other.case_values == pytest.approx(base.case_values, rel=1e-9)
+    assert base.objective == max(base.case_values) and len(base.cases) == 2

@@ -9,12 +9,17 @@
       samples: 32        # Latin-hypercube candidates of the first round
       seed: 0            # same seed, same candidates
       all_gears: true    # a check without 'engaged' is held in every driving gear
-      objective:         # optional: minimise (or maximise) a linear quantity instead
-        quantity: peak_receptance   # or peak_mobility, peak_accelerance
+      objective:         # optional: minimise (or maximise) a metric instead
+        quantity: peak_receptance   # a metric of config/tune_metrics.py
         response: host              # the DOF whose response is read
         excite: host                # where the unit torque acts (default: response)
         band: [0.5 rad/s, 1.5 rad/s]  # Hz or rad/s (a bare number is Hz)
         goal: minimise
+        gears: all                  # optional: in every driving gear (or a list)
+        aggregate: worst            # over the cases: worst, max, min, mean
+      # objectives: [A, B]          # two objectives instead: their Pareto front
+      search: auto                  # SLSQP; differential evolution for simulate.* metrics
+      generations: 10               # of differential evolution
 
 Each ``path`` is a numeric model field as ``drivetrain sweep --set`` takes it; ``low`` and
 ``high`` are read with that field's units (checked when the study runs). The config's

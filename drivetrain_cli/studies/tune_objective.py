@@ -75,7 +75,8 @@ def objective_study(
 ) -> ObjectiveTuning:
     """The design within the bounds that minimises (or maximises) the objective (default
     ``tune.objective``) with every check passing (module docstring). A time-domain metric
-    (``simulate.*``), or ``tune.search: differential-evolution``, is searched globally
+    (``simulate.*``) with ``tune.search: auto``, or any with ``differential-evolution``, is
+    searched globally
     (:func:`.tune_global.global_study`, its candidates on ``mapper``). Raises
     :class:`InfeasibleDesign` when no start passes the linear checks, or the optimum fails a
     time-domain one."""
@@ -89,7 +90,7 @@ def objective_study(
         loaded, vary, samples, seed, all_gears, obj
     )
     search = spec.search if spec is not None else "auto"
-    if metric.metric.kind == "time" or search == "differential-evolution":
+    if search == "differential-evolution" or (search == "auto" and metric.metric.kind == "time"):
         from .tune_global import global_study
 
         return global_study(loaded, obj, samples, seed, paths, low, high, target, linear,
