@@ -41,6 +41,7 @@ ACCUMULATE = {
     ("orders", "--response-coupling"),
     ("simulate", "--response-coupling"),
     ("tune", "--vary"),
+    ("tune", "--objective"),
 }
 
 

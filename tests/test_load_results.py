@@ -11,6 +11,7 @@ from pathlib import Path
 
 import drivetrain_cli as dt
 from drivetrain_cli.analysis.results import RESULTS_MODULES
+from drivetrain_cli.config.tune import TuneObjective
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ROOT / "configs"
@@ -54,6 +55,9 @@ def test_every_kind_loads_in_a_fresh_process(tmp_path: Path) -> None:
         engine.simulate(duration=0.22, compare_dmf=True),
         rwd.tune({"network.couplings.clutch.stiffness": (500.0, 3000.0)}, samples=4),
         dt.load(CONFIGS / "tva_den_hartog.yaml").tune(),
+        dt.load(CONFIGS / "tva_den_hartog.yaml").tune(
+            samples=4, objective=[TuneObjective(quantity="natural_frequency", mode=0)] * 2
+        ),
         dt.load(CONFIGS / "inline4_inertia.yaml").excitation(3000.0),
         engine.run_up(rpm=(1000.0, 1400.0)),
         rwd.state_space(dt=1e-3),

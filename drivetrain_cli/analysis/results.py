@@ -67,6 +67,7 @@ RESULTS_MODULES = (
     "drivetrain_cli.analysis.time.simulation",
     "drivetrain_cli.analysis.tune",
     "drivetrain_cli.analysis.tune_objective",
+    "drivetrain_cli.analysis.tune_pareto",
     "drivetrain_cli.analysis.time.runup",
     "drivetrain_cli.analysis.validation",
 )

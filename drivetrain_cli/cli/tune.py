@@ -101,8 +101,8 @@ def tune(
         list[str] | None,
         typer.Option(
             "--objective",
-            help="NAME;KEY=VALUE;... a metric to optimise (fields of tune.objective; once, or "
-            "twice for a Pareto front), e.g. 'orders.drag_ratio;gears=all;speeds=800,1800'",
+            help="NAME;KEY=VALUE;... a metric to optimise (fields of tune.objective); repeat "
+            "it for a Pareto front of two, e.g. 'orders.drag_ratio;gears=all;speeds=800,1800'",
         ),
     ] = None,
     jobs: Annotated[
