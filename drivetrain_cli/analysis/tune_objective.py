@@ -184,13 +184,18 @@ class ObjectiveTuning(Results):
         }
 
     def table(self) -> ResultTable:
-        """The optimum, its sensitivities, then the checks at it."""
+        """The optimum, its sensitivities, each case's value (more than one), then the checks
+        at it."""
+        cases = self.cases if len(self.cases) > 1 else ()
+        blank = [""] * (len(cases) + len(self.outcomes))
         view = {
-            "parameter": [*self.paths, *(o.name for o in self.outcomes)],
+            "parameter": [*self.paths, *cases, *(o.name for o in self.outcomes)],
             "value / margin": [f"{v:.6g}" for v in self.values]
+            + [f"{v:.4g} {self.unit}" for v in self.case_values[: len(cases)]]
             + [f"{o.margin:.4g} {o.unit}" for o in self.outcomes],
-            "d objective / d x": [f"{v:.4g}" for v in self.sensitivity] + [""] * len(self.outcomes),
+            "d objective / d x": [f"{v:.4g}" for v in self.sensitivity] + blank,  # per SI unit
             "(x/f)·df/dx": [f"{v:.4g}" for v in self.normalised_sensitivity]
+            + [""] * len(cases)
             + [f"{100 * normalised_margin(o):.1f} % of limit" for o in self.outcomes],
         }
         shown = ", ".join(self.active) or "none"
