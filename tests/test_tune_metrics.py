@@ -306,3 +306,24 @@ def test_linear_drag_objective_is_invariant_under_renaming_and_reordering(tmp_pa
     assert other.objective == pytest.approx(base.objective, rel=1e-9)
     assert other.case_values == pytest.approx(base.case_values, rel=1e-9)
     assert base.objective == max(base.case_values) and len(base.cases) == 2
+
+
+def test_time_metric_errors_name_the_objective_field(tmp_path: Path) -> None:
+    """The e-axle has backlash but no loose wheel with drag: simulate.drag_ratio is refused
+    (exit 2), as is a scenario simulate does not have, at the objective's field and line."""
+    e_axle = ROOT / "tests" / "configs" / "e_axle.yaml"
+    vary = ["--vary", "network.couplings.left half-shaft.stiffness=5000:9000", "--samples", "4"]
+    out = ["--no-plots", "--out", str(tmp_path)]
+    done = runner.invoke(app, ["tune", str(e_axle), *vary, *out, "--objective",
+                               "simulate.drag_ratio;speeds=1681;scenario=drive"])  # fmt: skip
+    assert done.exit_code == 2 and "rattle.drag_torques" in done.stderr
+    path = tmp_path / "e.yaml"
+    path.write_text(
+        e_axle.read_text() + "tune:\n  vary:\n    - {path: network.couplings.left half-shaft."
+        "stiffness, low: 5000, high: 9000}\n  objective:\n    quantity: simulate.energy_rate_w\n"
+        "    speeds: [1681]\n    scenario: nosuch\n"
+    )
+    done = runner.invoke(app, ["tune", str(path), *out])
+    line = len(e_axle.read_text().splitlines()) + 7
+    assert done.exit_code == 2, done.stderr
+    assert f"e.yaml:{line}: tune.objective.scenario" in done.stderr and "drive" in done.stderr

@@ -71,6 +71,7 @@ def global_study(
     generations = spec.generations if spec is not None else 10
     p = len(paths)
     start = _starts(loaded, paths, low, high, 1, seed)[0]
+    metric(start)  # here first: a bad scenario or metric is refused before the pool starts
     constraints = ()
     if linear is not None:
 

@@ -246,7 +246,16 @@ class DesignMetric:
             type="rattle", metric=self.metric.field, below=1.0,  # type: ignore[arg-type]
             scenario=self.objective.scenario, rpm=rpm,
         )  # fmt: skip
-        value = float(rattle_limit(design, check, Variant(gear)).value)
+        try:
+            value = float(rattle_limit(design, check, Variant(gear)).value)
+        except OptionError as exc:  # the scenario or speed of the objective, not an option
+            raise _located(self.loaded, "scenario", str(exc), self.given) from None
+        if np.isnan(value):  # drag_ratio without a drag torque on any backlash mesh
+            raise _located(
+                self.loaded, "quantity", f"{self.objective.quantity} is not defined on this "
+                "model's backlash meshes (drag_ratio needs rattle.drag_torques on a loose "
+                "wheel)", self.given,
+            )  # fmt: skip
         return value if np.isfinite(value) else float("inf")
 
 
