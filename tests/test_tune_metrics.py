@@ -327,3 +327,14 @@ def test_time_metric_errors_name_the_objective_field(tmp_path: Path) -> None:
     line = len(e_axle.read_text().splitlines()) + 7
     assert done.exit_code == 2, done.stderr
     assert f"e.yaml:{line}: tune.objective.scenario" in done.stderr and "drive" in done.stderr
+
+
+def test_a_field_the_metric_does_not_read_is_refused() -> None:
+    """speeds on a natural frequency (no speed changes a linear mode here) is ambiguous: the
+    objective refuses it and names what the metric reads."""
+    from pydantic import ValidationError
+
+    with pytest.raises(ValidationError, match="does not read speeds; it reads mode"):
+        TuneObjective(quantity="natural_frequency", mode=0, speeds=[1000.0])
+    with pytest.raises(ValidationError, match="does not read mode"):
+        TuneObjective(quantity="peak_receptance", response="a", band=(1.0, 2.0), mode=0)

@@ -41,6 +41,17 @@ def parse_vary(texts: list[str] | None) -> dict[str, tuple[str, str]] | None:
 LISTS = ("band", "gears", "speeds")  # --objective fields that take a comma-separated list
 
 
+def reads(name: str) -> tuple[str, ...]:
+    """The objective fields the metric ``name`` reads (none for a name that resolves to none:
+    validating it then names the candidates)."""
+    from ..config.tune_metrics import COMMON, READS, MetricError, resolve_metric
+
+    try:
+        return (*COMMON, *READS[resolve_metric(name).kind])
+    except MetricError:
+        return ()
+
+
 def parse_objectives(texts: list[str] | None, spec: Any) -> list[Any] | None:
     """``--objective 'NAME;key=value;...'`` (once, or twice for a Pareto front) → typed
     objectives: the metric NAME (resolved as ``tune.objective.quantity``: an unknown or
@@ -59,8 +70,8 @@ def parse_objectives(texts: list[str] | None, spec: Any) -> list[Any] | None:
     for k, text in enumerate(texts):
         name, *items = [part.strip() for part in text.split(";")]
         fields: dict[str, Any] = {}
-        if k < len(given) and given[k] is not None:
-            fields = given[k].model_dump(exclude_unset=True)
+        if k < len(given) and given[k] is not None:  # the fields the new metric reads
+            fields = given[k].model_dump(exclude_unset=True, include=set(reads(name)))
         for item in filter(None, items):
             key, sep, value = (s.strip() for s in item.partition("="))
             if not (sep and key and value):

@@ -138,7 +138,7 @@ class TuneObjective(Strict):
 
     @model_validator(mode="after")
     def _needs(self) -> TuneObjective:
-        from .tune_metrics import METRICS
+        from .tune_metrics import COMMON, METRICS, READS
 
         kind = METRICS[self.quantity].kind
         needs = {"frf": ("response", "band"), "modal": ("mode",), "check": ("check",),
@@ -146,6 +146,16 @@ class TuneObjective(Strict):
         missing = [n for n in needs if getattr(self, n) is None]
         if missing:
             raise ValueError(f"{self.quantity} needs {' and '.join(missing)}")
+        unread = [
+            n
+            for n, f in type(self).model_fields.items()
+            if n not in COMMON + READS[kind] and getattr(self, n) != f.default
+        ]
+        if unread:
+            raise ValueError(
+                f"{self.quantity} does not read {', '.join(unread)}; it reads "
+                f"{', '.join(READS[kind])}"
+            )
         return self
 
 

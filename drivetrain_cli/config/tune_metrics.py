@@ -68,6 +68,17 @@ METRICS: dict[str, Metric] = {
 }  # fmt: skip
 
 
+COMMON = ("quantity", "goal", "gears", "aggregate")
+READS: dict[str, tuple[str, ...]] = {
+    "frf": ("response", "excite", "relative_to", "band", "points"),
+    "modal": ("mode",),
+    "orders": ("speeds",),
+    "check": ("check",),
+    "time": ("speeds", "scenario"),
+}
+"""The fields of an objective each kind of metric reads, besides :data:`COMMON`."""
+
+
 class MetricError(DrivetrainError):
     """A metric name that names no metric, or more than one; ``candidates`` are the names."""
 
