@@ -30,6 +30,8 @@ damping:
 simulate:
   contact_damping: 0
   rtol: 1.0e-9
+  duration: 300      # [s] about 30 forcing periods: the transient decays as e^(-ζ·t) = e^(-15) at 300 s
+  settle: 220        # [s] the steady part, ~10 periods, is where the metrics and amplitudes are taken
 
 nlfrf:
   harmonics: 15

@@ -27,6 +27,7 @@ if TYPE_CHECKING:
     from .analysis.study_results import Elasticities, ParameterSweep, ToleranceStudy
     from .analysis.sweep import ClutchSweep
     from .analysis.time.simulation import Simulation, SimulationPair
+    from .analysis.time.steady_states import SteadyStates
     from .analysis.tune import DesignTuning
     from .config import LoadedConfig
     from .studies.paper import PaperRun
@@ -356,6 +357,40 @@ class StudiesMixin:
                 )
             )
         return SimulationPair(loaded.name, name, *sides) if compare_dmf else sides[0]
+
+    def steady_states(
+        self,
+        rpm: float | tuple[float, float] | None = None,
+        frequency: float | tuple[float, float] | None = None,
+        sweep: str = "both",
+        starts: int = 0,
+        seed: int = 0,
+        points: int = 6,
+        scenario: str | None = None,
+        duration: float | None = None,
+        tolerance: float = 0.01,
+    ) -> SteadyStates:
+        """Every distinct steady state the time integration finds at each speed
+        (``drivetrain simulate --sweep``/``--starts``), on this variant's time model: the other
+        branches a steady ``simulate`` (one run from the linear steady state) misses.
+
+        rpm : one speed or (lo, hi) for ``points`` speeds [rpm], the forcing of ``simulate``
+        (default the scenario's). frequency : one or (lo, hi) [Hz], the harmonic torque of
+        ``nlfrf``'s frequency sweep (nlfrf.amplitude at nlfrf.excite). sweep : ``up``,
+        ``down``, ``both`` (each speed started from the previous one's end state) or ``none``.
+        starts : fresh runs per speed (the first from the linear steady state, the others
+        random, seeded by ``seed``). duration : per run [s] (default simulate.duration;
+        duration and simulate.settle are rounded up to whole base periods). tolerance : the
+        relative amplitude difference that makes two states distinct [-]
+        (:mod:`~drivetrain_cli.analysis.time.branches`).
+        """
+        from .studies.steady_states import steady_states_result
+
+        loaded = self._config_for("simulate")
+        return steady_states_result(
+            loaded, self._engaged(), bool(self.settings.dmf), bool(self.settings.reduced),
+            scenario, rpm, frequency, points, duration, sweep, starts, seed, tolerance,
+        )  # fmt: skip
 
     # --- excitation sources -----------------------------------------------------------------
 

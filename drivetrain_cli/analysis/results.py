@@ -65,6 +65,7 @@ RESULTS_MODULES = (
     "drivetrain_cli.analysis.study_results",
     "drivetrain_cli.analysis.sweep",
     "drivetrain_cli.analysis.time.simulation",
+    "drivetrain_cli.analysis.time.steady_states",
     "drivetrain_cli.analysis.tune",
     "drivetrain_cli.analysis.tune_objective",
     "drivetrain_cli.analysis.time.runup",
