@@ -260,3 +260,16 @@ def test_nlfrf_json_is_the_api_result(tmp_path: Path) -> None:
     assert done.exit_code == 0, done.stderr
     api = dt.load(path).nlfrf(harmonics=3).to_dict()
     assert json.loads(done.stdout) == json.loads(json.dumps(api))
+
+
+def test_simulate_steady_states_json_is_the_api_result(tmp_path: Path) -> None:
+    """``simulate --frequency LO:HI --sweep both --starts 1`` on the rattle pair prints
+    ``Driveline.steady_states(...).to_dict()``."""
+    path = ROOT / "tests" / "configs" / "rattle_pair.yaml"
+    args = ["simulate", str(path), "--frequency", "40:46", "--points", "3", "--starts", "1"]
+    done = runner.invoke(
+        app, [*args, "--sweep", "both", "--json", "--no-plots", "--out", str(tmp_path)]
+    )
+    assert done.exit_code == 0, done.stderr
+    api = dt.load(path).steady_states(frequency=(40.0, 46.0), points=3, sweep="both", starts=1)
+    assert json.loads(done.stdout) == json.loads(json.dumps(api.to_dict()))

@@ -66,6 +66,12 @@ CASES = [
     ("report", [SIX, "--engaged", "2", "--no-browser-check"], "report", ("2", False, False)),
     ("reproduce", [PAPER], "reproduce", (None, False, False)),
     ("nlfrf", [PAIR, "--harmonics", "3"], "nlfrf", (None, False, False)),
+    (
+        "simulate",
+        [PAIR, "--frequency", "45", "--sweep", "up"],
+        "steady_states",
+        (None, False, False),
+    ),
 ]
 #: the command that reads no driveline (batch: below)
 NOT_ONE_DRIVELINE = {"schema"}

@@ -59,6 +59,7 @@ def test_every_kind_loads_in_a_fresh_process(tmp_path: Path) -> None:
         rwd.state_space(dt=1e-3),
         rwd.validate(),
         dt.load(CONFIGS / "clearance_oscillator.yaml").nlfrf(harmonics=3),
+        dt.load(CONFIGS / "clearance_oscillator.yaml").steady_states(frequency=0.135, starts=1),
     ]
     paths = [r.save(tmp_path / f"{k}_{r.kind}.json") for k, r in enumerate(made)]
     code = (

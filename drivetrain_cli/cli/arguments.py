@@ -15,6 +15,7 @@ OPTIONS: dict[str, str] = {
     "dmf": "--dmf",
     "duration": "--duration",
     "engaged": "--engaged",
+    "frequency": "--frequency",
     "keep": "--keep",
     "log": "--log",
     "method": "--method",
@@ -25,6 +26,7 @@ OPTIONS: dict[str, str] = {
     "reduce": "`drivetrain reduce --keep A --keep B --method guyan` "
     "(Driveline.reduce(keep=..., method=...))",
     "reduced": "--reduced",
+    "rpm": "--rpm",
     "rpm_range": "--rpm",
     "samples": "--samples",
     "scenario": "--scenario",
@@ -32,6 +34,9 @@ OPTIONS: dict[str, str] = {
     "sets": "--set",
     "shares": "--shares",
     "stages": "--stages",
+    "starts": "--starts",
+    "sweep": "--sweep",
+    "tolerance": "--tolerance",
 }
 """Python argument (of :class:`~drivetrain_cli.Driveline`'s methods and the studies) → option
 (``reduce``: the call a message suggests → the command that makes it)."""

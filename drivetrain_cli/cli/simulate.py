@@ -89,6 +89,35 @@ def simulate(
         bool,
         typer.Option("--verbose", help="print where the run's wall-clock time went (stderr)"),
     ] = False,
+    sweep: Annotated[
+        str | None,
+        typer.Option(
+            "--sweep",
+            help="up, down, both or none: each speed started from the previous one's end "
+            "state, reporting every distinct steady state per speed (default both with "
+            "--frequency or --starts alone: none)",
+        ),
+    ] = None,
+    starts: Annotated[
+        int | None,
+        typer.Option(
+            "--starts",
+            help="fresh runs per speed: the linear steady state, then seeded random starts",
+        ),
+    ] = None,
+    seed: Annotated[int, typer.Option("--seed", help="seed of the random starts")] = 0,
+    frequency: Annotated[
+        str | None,
+        typer.Option(
+            "--frequency",
+            help="F or LO:HI [Hz]: the harmonic torque of nlfrf (nlfrf.amplitude at "
+            "nlfrf.excite) instead of --rpm; a search for steady states",
+        ),
+    ] = None,
+    tolerance: Annotated[
+        float,
+        typer.Option("--tolerance", help="relative amplitude difference of distinct states"),
+    ] = 0.01,
 ) -> None:
     """Time-domain simulation about the mean rotation, and rattle metrics per loose wheel."""
     with guarded():
@@ -97,6 +126,25 @@ def simulate(
         loaded_at = time.perf_counter()
         announce_compile(d.config.simulate or Simulate())
         _, chosen = d.scenario(scenario)
+        if sweep is not None or starts is not None or frequency is not None:
+            if ramp or compare_dmf or response_coupling or jobs is not None or dask:
+                raise OptionError(
+                    "--sweep, --starts and --frequency search steady states of one flywheel, "
+                    "one run after another: drop --ramp, --compare-dmf, --response-coupling, "
+                    "--jobs and --dask"
+                )
+            searched = "none" if sweep is None and starts is not None else (sweep or "both")
+            fresh = (1 if searched == "none" else 0) if starts is None else starts
+            band = frequency_value(frequency, points) if frequency is not None else None
+            speed = rpm_value(rpm, points) if band is None else None
+            with terminal_progress():
+                found = d.steady_states(
+                    speed, band, searched, fresh, seed, points, scenario, duration, tolerance
+                )
+            run = results_run(found, "steady_states.csv", "steady_states.png", not no_plots)
+            tags = (*variant_tags(engaged, dmf, reduced), "simulate-states")
+            finish(run.outputs, output_folder(out, d.name, *tags), run.payload, as_json, run.show)
+            return
         if ramp or chosen.kind == "runup":
             if compare_dmf:
                 raise OptionError("--compare-dmf sweeps steady runs; drop --ramp")
@@ -177,6 +225,21 @@ def rpm_value(text: str | None, points: int) -> float | tuple[float, float] | No
         raise OptionError(f"--rpm must be R or LO:HI in rpm, got {text!r}") from None
     if not (math.isfinite(value) and 0.0 < value <= MAX_RPM):
         raise OptionError(f"--rpm must be a speed > 0 and <= {MAX_RPM:g} rpm, got {text!r}")
+    return value
+
+
+def frequency_value(text: str, points: int) -> float | tuple[float, float]:
+    """``--frequency`` F → F, LO:HI → (LO, HI) (``--points`` frequencies) [Hz]."""
+    if ":" in text:
+        lo, hi, _ = parse_span(text, "--frequency", "frequency")
+        check_points(points)
+        return lo, hi
+    try:
+        value = float(text)
+    except ValueError:
+        raise OptionError(f"--frequency must be F or LO:HI in Hz, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise OptionError(f"--frequency must be a frequency > 0 Hz, got {text!r}")
     return value
 
 

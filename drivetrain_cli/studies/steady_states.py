@@ -105,7 +105,7 @@ def steady_states_result(
     docstring), on the variant's time model."""
     from ..analysis.periodic import common_base, response_harmonic
     from ..analysis.time.branches import Runs, check_search, every_state
-    from ..analysis.time.steady_states import SpeedStates, SteadyState, SteadyStates
+    from ..analysis.time.steady_states import SpeedStates, SteadyStates, state_of
 
     check_search(sweep, starts, tolerance)
     if rpm is not None and frequency is not None:
@@ -133,7 +133,9 @@ def steady_states_result(
         speeds = speeds_of(loaded, chosen, rpm, points)
         model, more = time_model(loaded, chosen, speeds[0], engaged, dmf, reduced)
         exs = [excitation(loaded, model, chosen, r) for r in speeds]
-        orders = [float(o) for o, a in zip(exs[0].orders, exs[0].amplitudes) if a != 0.0]
+        orders = [
+            float(o) for o, a in zip(exs[0].orders, exs[0].amplitudes, strict=True) if a != 0.0
+        ]
         if not orders:
             raise OptionError(
                 "no torque orders to drive a periodic steady state (engine.harmonics or sources)"
@@ -154,20 +156,7 @@ def steady_states_result(
     runs = Runs(length, spec.settle, method, spec.rtol, impact_law(spec))
     found = every_state(model, exs, bases, k, runs, sweep, starts, seed, tolerance)
     table = tuple(
-        SpeedStates(
-            w,
-            float(ex.rpm) if base_order is not None else float("nan"),
-            tuple(
-                SteadyState(
-                    g[0].amplitude,
-                    g[0].impacts_per_s,
-                    g[0].contact_fraction,
-                    max(f.residual for f in g),
-                    tuple(f.found_by for f in g),
-                )  # fmt: skip
-                for g in groups
-            ),
-        )
+        SpeedStates(w, float(ex.rpm) if base_order else float("nan"), tuple(map(state_of, groups)))
         for w, ex, groups in zip(bases, exs, found, strict=True)
     )
     return SteadyStates(

@@ -8,13 +8,14 @@ reports them; impacts per period count both flanks of every backlash mesh over o
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from ..results import Results, ResultTable, serializable
-from .branches import SETTLED
+from .branches import SETTLED, Found
 
 TWO_PI = 2.0 * np.pi
 
@@ -32,6 +33,16 @@ class SteadyState:
     contact_fraction: np.ndarray
     residual: float
     found_by: tuple[str, ...]
+
+
+def state_of(group: Sequence[Found]) -> SteadyState:
+    """The state a group of runs found (:func:`.branches.distinct`): its first run's numbers,
+    the group's largest residual, every run's finder."""
+    first = group[0]
+    return SteadyState(
+        first.amplitude, first.impacts_per_s, first.contact_fraction,
+        max(f.residual for f in group), tuple(f.found_by for f in group),
+    )  # fmt: skip
 
 
 @serializable
@@ -106,8 +117,11 @@ class SteadyStates(Results):
             T = TWO_PI / s.omega
             for i, st in enumerate(s.states):
                 row: dict[str, Any] = {**self._where(s), "state": i, "states": len(s.states)}
-                row |= {f"amplitude_{d}_rad": float(a) for d, a in zip(self.dofs, st.amplitude)}
-                for m, n, c in zip(self.meshes, st.impacts_per_s, st.contact_fraction):
+                row |= {
+                    f"amplitude_{d}_rad": float(a)
+                    for d, a in zip(self.dofs, st.amplitude, strict=True)
+                }
+                for m, n, c in zip(self.meshes, st.impacts_per_s, st.contact_fraction, strict=True):
                     row[f"impacts_per_period_{m}"] = float(n) * T
                     row[f"contact_fraction_{m}"] = float(c)
                 row |= {"residual": st.residual, "found_by": " ".join(st.found_by)}
@@ -154,10 +168,14 @@ class SteadyStates(Results):
             T = TWO_PI / s.omega
             states = [
                 {
-                    "amplitude": dict(zip(self.dofs, st.amplitude.tolist())),
-                    "impacts_per_period": dict(zip(self.meshes, (st.impacts_per_s * T).tolist())),
-                    "impacts_per_s": dict(zip(self.meshes, st.impacts_per_s.tolist())),
-                    "contact_fraction": dict(zip(self.meshes, st.contact_fraction.tolist())),
+                    "amplitude": dict(zip(self.dofs, st.amplitude.tolist(), strict=True)),
+                    "impacts_per_period": dict(
+                        zip(self.meshes, (st.impacts_per_s * T).tolist(), strict=True)
+                    ),
+                    "impacts_per_s": dict(zip(self.meshes, st.impacts_per_s.tolist(), strict=True)),
+                    "contact_fraction": dict(
+                        zip(self.meshes, st.contact_fraction.tolist(), strict=True)
+                    ),
                     "residual": st.residual,
                     "settled": bool(st.residual < SETTLED),
                     "found_by": list(st.found_by),
