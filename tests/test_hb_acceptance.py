@@ -68,12 +68,13 @@ def test_three_solutions_at_0_85(document: dict) -> None:
 
 
 def test_an_rpm_sweep_of_a_sources_config_is_refused_not_misread(tmp_path: Path) -> None:
-    """The harmonic balance forces the engine role in phase; sources elsewhere or out of phase
-    would be silently wrong, so they are refused with the sources named."""
+    """The harmonic balance takes every source at its DOF with its phase (tests/
+    test_nlfrf_sources.py), but the P2 hybrid's orders (1/3 of the wheels behind the gear, up
+    to 48 of the rotor) have no common base within 60 harmonics: refused, the orders named."""
     config = ROOT / "configs/p2_hybrid.yaml"
     result = CliRunner().invoke(
         app, ["nlfrf", str(config), "--rpm", "1000:3000", "--out", str(tmp_path / "o")]
     )
     assert result.exit_code == 2
-    assert "e-machine" in result.stderr and "does not take yet" in result.stderr
+    assert "0.333333, 2, 4, 24, 48" in result.stderr and "no common base" in result.stderr
     assert not (tmp_path / "o").exists()

@@ -86,14 +86,10 @@ def nlfrf_result(
     )
     if rpm is not None:
         lo, hi = _span(rpm, "rpm", MAX_RPM)
-        sources = loaded.config.sources
-        if sources:  # each at its DOF with its phase: not (yet) in the harmonic balance
-            raise OptionError(
-                "an rpm sweep of nlfrf applies engine.harmonics at the engine role in phase; "
-                f"this config's sources ({', '.join(s.name for s in sources)}) act at their "
-                "own DOFs with their own phases, which the harmonic balance does not take yet: "
-                "use orders or simulate for them, or a frequency sweep"
-            )
+        if loaded.config.sources:  # each at its DOF with its phases
+            from .nlfrf_sources import sources_nlfrf
+
+            return sources_nlfrf(loaded, engaged, dmf, reduced, (lo, hi), H, scenario, notes)
         engine, _ = engine_of(loaded)
         name, chosen = pick_scenario(loaded, sim, scenario)
         model, more = time_model(loaded, chosen, lo, engaged, dmf, reduced)
