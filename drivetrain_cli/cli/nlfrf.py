@@ -28,7 +28,8 @@ from .views import results_run
 def nlfrf(
     config: ConfigArg,
     rpm: Annotated[
-        str | None, typer.Option("--rpm", help="rpm sweep LO:HI of the engine's orders")
+        str | None,
+        typer.Option("--rpm", help="rpm sweep LO:HI of the engine's or the sources' orders"),
     ] = None,
     frequency: Annotated[
         str | None,
