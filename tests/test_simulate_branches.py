@@ -125,23 +125,41 @@ def test_rattle_pair_hysteresis(tmp_path: Path) -> None:
             assert np.max(down.amplitude) > 1.2 * np.max(up.amplitude)
 
 
-def test_invariant_under_renaming(tmp_path: Path) -> None:
-    """Renaming the DOFs and the couplings changes no number."""
+def test_invariant_under_renaming_and_reordering(tmp_path: Path) -> None:
+    """Renaming the DOFs and the mesh and declaring the inertias in reverse order changes no
+    number (compared by name): six seeded starts at 41 Hz find the same two states, in contact
+    and rattling. (A sweep through the chaotic rattle at 44-46 Hz, flagged unsettled, amplifies
+    the round-off of another summation order until the basin it leaves into differs: only
+    renaming, which changes no arithmetic, keeps such a sweep bit for bit.)"""
     text = pair_config(tmp_path).read_text()
     renamed = text.replace("name: a,", "name: p,").replace("name: b,", "name: q,")
     renamed = renamed.replace("[a, ground]", "[p, ground]").replace("[a, b]", "[p, q]")
     renamed = renamed.replace("[b, ground]", "[q, ground]").replace("engine: b", "engine: q")
+    renamed = renamed.replace("name: pair\n", "name: mesh_1\n")
+    lines = renamed.splitlines(keepends=True)
+    first = next(i for i, line in enumerate(lines) if "{name: p," in line)
+    lines[first], lines[first + 1] = lines[first + 1], lines[first]
     other = tmp_path / "renamed.yaml"
-    other.write_text(renamed.replace("name: pair\n", "name: mesh_1\n"))
-    one = dt.load(tmp_path / "rattle_pair_long.yaml").steady_states(
-        frequency=(41.0, 42.0), points=2
-    )
-    two = dt.load(other).steady_states(frequency=(41.0, 42.0), points=2)
-    for s, t in zip(one.speeds, two.speeds, strict=True):
-        assert [x.amplitude.tolist() for x in s.states] == [x.amplitude.tolist() for x in t.states]
-        assert [x.impacts_per_s.tolist() for x in s.states] == [
-            x.impacts_per_s.tolist() for x in t.states
-        ]
+    other.write_text("".join(lines))
+    band = {"frequency": 41.0, "sweep": "none", "starts": 6, "seed": 0}
+    one = dt.load(tmp_path / "rattle_pair_long.yaml").steady_states(**band).to_dict()
+    two = dt.load(other).steady_states(**band).to_dict()
+    assert two["speeds"][0]["states"][0]["amplitude"].keys() == {"q", "p"}
+    names = {"p": "a", "q": "b", "mesh_1": "pair"}
+    assert len(one["speeds"][0]["states"]) == 2  # in contact, and rattling
+    for s, t in zip(one["speeds"], two["speeds"], strict=True):
+        assert len(s["states"]) == len(t["states"])
+        for x, y in zip(s["states"], t["states"], strict=True):
+            # the contact fraction weighs the integrator's steps (:mod:`.metrics`), which the
+            # order of summation moves: equal to 1e-3, the rest to 1e-6
+            for key, tol in (
+                ("amplitude", 1e-6),
+                ("impacts_per_s", 1e-6),
+                ("contact_fraction", 1e-3),
+            ):
+                theirs = {names[k]: v for k, v in y[key].items()}
+                assert theirs == pytest.approx(x[key], rel=tol, abs=1e-12), key
+            assert x["found_by"] == y["found_by"]
 
 
 def test_cli_json_is_the_api_result(tmp_path: Path) -> None:
@@ -163,6 +181,11 @@ def test_bad_search_exits_2(tmp_path: Path) -> None:
     assert done.exit_code == 2 and "--sweep" in done.output and "sideways" in done.output
     done = CliRunner().invoke(app, [*base, "--sweep", "none", "--starts", "0"])
     assert done.exit_code == 2 and "--starts" in done.output
+    done = CliRunner().invoke(app, [*base, "--rpm", "10"])
+    assert done.exit_code == 2 and "--rpm" in done.output and "--frequency" in done.output
+    paper = ["simulate", str(ROOT / "configs" / "paper_engine.yaml"), "--frequency", "30"]
+    done = CliRunner().invoke(app, [*paper, "--out", str(tmp_path)])
+    assert done.exit_code == 2 and "nlfrf.amplitude" in done.output
     assert not any(tmp_path.iterdir())
 
 

@@ -136,7 +136,7 @@ def simulate(
             searched = "none" if sweep is None and starts is not None else (sweep or "both")
             fresh = (1 if searched == "none" else 0) if starts is None else starts
             band = frequency_value(frequency, points) if frequency is not None else None
-            speed = rpm_value(rpm, points) if band is None else None
+            speed = rpm_value(rpm, points)
             with terminal_progress():
                 found = d.steady_states(
                     speed, band, searched, fresh, seed, points, scenario, duration, tolerance
