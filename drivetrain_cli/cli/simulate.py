@@ -94,8 +94,8 @@ def simulate(
         typer.Option(
             "--sweep",
             help="up, down, both or none: each speed started from the previous one's end "
-            "state, reporting every distinct steady state per speed (default both with "
-            "--frequency or --starts alone: none)",
+            "state, reporting every distinct steady state per speed (default both; with "
+            "--starts alone, none)",
         ),
     ] = None,
     starts: Annotated[

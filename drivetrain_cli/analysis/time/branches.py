@@ -46,7 +46,8 @@ START_SCALE = 4.0
 SETTLED = 1e-3
 """The period residual [-] below which a run counts as settled on a periodic orbit."""
 SAMPLES = 64
-"""Uniform samples per base period of the resampled steady part (harmonics up to 31)."""
+"""Uniform samples per base period of the resampled steady part, at least (8k for a response
+harmonic k above 8)."""
 
 
 @dataclass(frozen=True)
@@ -109,16 +110,17 @@ def measured(history: TimeHistory, w: float, k: int, found_by: str) -> Found:
     spline = CubicHermiteSpline(t[keep], th[:, keep], om[:, keep], axis=1)
     end = float(t[-1])
     periods = max(1, round((end - history.settle) / T))
-    grid = end - periods * T + np.arange(periods * SAMPLES) * (T / SAMPLES)
+    per = max(SAMPLES, 8 * k)  # samples per period: harmonic k well below Nyquist
+    grid = end - periods * T + np.arange(periods * per) * (T / per)
     y = spline(grid)
-    count = min(SAMPLES // 2 - 1, max(4 * k, 16))
+    count = min(per // 2 - 1, max(4 * k, 16))
     coef = harmonic_fit(grid, y, w * np.arange(1, count + 1))
     amplitude = np.abs(coef[:, k - 1])
     model = history.model
     phi = rigid_modes(model)
     M = model.system.M
     P = np.eye(model.n) - phi @ np.linalg.solve(phi.T @ M @ phi, phi.T @ M) if phi.size else None
-    last = y[:, -SAMPLES:]
+    last = y[:, -per:]
     change = th[:, -1] - spline(end - T)
     if P is not None:
         last, change = P @ last, P @ change
