@@ -218,6 +218,8 @@ def _show(result: Simulation) -> None:
         console.print(literal(note, "dim"))
     for r in result.runs:
         console.print(r.table())
+        if r.window is not None:
+            console.print(literal(r.window.note, "dim"))
 
 
 def ramp_rpm(text: str | None) -> tuple[float, float] | None:

@@ -130,10 +130,26 @@ class Simulate(Strict):
         "laws count the same impacts",
     )
 
+    standard_error: Annotated[float, Field(gt=0.0, le=1.0)] = Field(
+        0.05,
+        description="rattle severity: the relative batch-means standard error [-] the impact, "
+        "energy and impulse rates should reach; the default 5 %: a chaotic run's rates scatter "
+        "±8 % between 0.3 s windows (issue 23), and 5 % puts a rate's 95 % interval (2.26 SE "
+        "with 10 batches) at ±11 %, so that a 25 % change of a design stands out",
+    )
+    max_duration: Seconds | None = Field(
+        None,
+        description="simulated time [s] up to which a steady run is integrated on until "
+        "standard_error is met; absent, the window stays at duration (growth costs run time, "
+        "so it is asked for) and the result says whether the level was met",
+    )
+
     @model_validator(mode="after")
     def _settle_inside(self) -> Simulate:
         if self.settle >= self.duration:
             raise ValueError("settle must be shorter than duration")
+        if self.max_duration is not None and self.max_duration < self.duration:
+            raise ValueError("max_duration must be at least duration")
         if self.contact_restitution is not None and "contact_damping" in self.model_fields_set:
             raise ValueError(
                 "give the contact damper either as contact_damping or as contact_restitution"

@@ -278,11 +278,27 @@ def simulation_of(
     notes = list(notes)
     method = resolve_method(spec, notes)
     exs = [excitation(loaded, model, scenario, rpm) for rpm in speeds]
+    window = window_spec(spec, scenario, duration) if model.names_b else None
     runs = rattle_runs(
-        model, exs, name, fo, duration, spec.settle, method, spec.rtol, mapper, impact_law(spec)
-    )
+        model, exs, name, fo, duration, spec.settle, method, spec.rtol, mapper, impact_law(spec),
+        window,
+    )  # fmt: skip
     runs = [with_severity(r, spec, scenario) for r in runs]
     return simulation(model.system.name, notes, spec.settle, runs, rows)
+
+
+def window_spec(spec: Simulate, scenario: Scenario, duration: float) -> Any:
+    """How a steady run's window grows (:mod:`..analysis.time.window`): to
+    ``simulate.standard_error``, up to ``simulate.max_duration`` (without one, or below the
+    run's ``duration`` [s], the window stays at ``duration``); None for a tip scenario, a
+    transient whose window does not grow."""
+    from ..analysis.time.window import WindowSpec
+
+    if scenario.kind == "tip":
+        return None
+    limit = max(duration, spec.max_duration or duration)
+    law_e = spec.restitution if spec.contact_law == "restitution" else None
+    return WindowSpec(spec.standard_error, limit, spec.impact_threshold, law_e)
 
 
 def with_severity(run: Any, spec: Simulate, scenario: Scenario) -> Any:
@@ -295,6 +311,8 @@ def with_severity(run: Any, spec: Simulate, scenario: Scenario) -> Any:
     from ..analysis.time.severity import severity
 
     law_e = spec.restitution if spec.contact_law == "restitution" else None
+    if run.window is not None:  # the growing window took the severity of its whole length
+        return run
     began = time.perf_counter()
     found = severity(run.history, run.firing_order, spec.impact_threshold, law_e)
     reversals = clunk(run.history) if scenario.kind == "tip" else ()

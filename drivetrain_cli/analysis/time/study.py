@@ -28,8 +28,10 @@ from .metrics import WheelRattle, wheel_dof, wheel_rattle
 from .model import TimeModel
 from .severity import MeshSeverity
 from .timing import RunTiming
+from .window import Window, WindowSpec
 
 serializable(WheelRattle)
+serializable(Window)
 serializable(MeshSeverity)
 serializable(Reversal)
 serializable(RunTiming)
@@ -60,6 +62,7 @@ class RunMetrics:
     severity: tuple[MeshSeverity, ...] = ()
     clunk: tuple[Reversal, ...] = ()
     timing: RunTiming = field(default_factory=RunTiming)
+    window: Window | None = None
 
     def impacts_per_cycle(self, wheel: WheelRattle) -> float:
         """Impacts on both flanks per firing cycle [-] (:meth:`WheelRattle.impacts_per_cycle`)."""
@@ -114,7 +117,15 @@ class RunMetrics:
         if self.severity:
             view["≥v_t /cycle"] = [f"{r.impacts_per_cycle:.1f}" for r in self.severity]
             view["E rate W"] = [f"{r.energy_rate_w:.3g}" for r in self.severity]
+            view["SE %"] = [f"{100.0 * v:.3g}" for v in self.worst_relative_se()]
         return ResultTable(f"rattle at {self.rpm:g} rpm (steady part)", view)
+
+    def worst_relative_se(self) -> list[float]:
+        """Per mesh of ``severity``, the largest relative batch-means SE of its rates [-]
+        (:func:`.window.relative_se`)."""
+        from .window import relative_se
+
+        return [max(relative_se((r,)).values()) for r in self.severity]
 
     def clunk_table(self) -> ResultTable:
         """One row per reversal of the mean torque and mesh that changes flank (:mod:`.clunk`)."""
@@ -158,6 +169,7 @@ class RunMetrics:
             ],
             "severity": [r.to_dict() for r in self.severity],
             "clunk": [r.to_dict() for r in self.clunk],
+            "window": None if self.window is None else self.window.to_dict(),
         }
 
 
@@ -174,6 +186,7 @@ class RattleRun:
     clunk: tuple[Reversal, ...] = ()
     metrics_s: float = 0.0
     severity_s: float = 0.0
+    window: Window | None = None
 
     @property
     def rpm(self) -> float:
@@ -195,6 +208,7 @@ class RattleRun:
             self.severity,
             self.clunk,
             self.timing,
+            self.window,
         )
 
     @property
@@ -269,10 +283,11 @@ def _integrate(
     method: str,
     rtol: float,
     impact: ImpactLaw | None,
+    start: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> TimeHistory:
     if impact is None:
-        return simulate(model, ex, duration, settle, method=method, rtol=rtol)
-    return simulate_impacts(model, ex, duration, settle, impact, rtol=rtol)[0]
+        return simulate(model, ex, duration, settle, method=method, rtol=rtol, start=start)
+    return simulate_impacts(model, ex, duration, settle, impact, rtol=rtol, start=start)[0]
 
 
 def _steady(
@@ -285,8 +300,40 @@ def _steady(
     method: str,
     rtol: float,
     impact: ImpactLaw | None = None,
+    window: WindowSpec | None = None,
 ) -> RattleRun:
-    return rattle_run(model, ex, scenario, firing_order, duration, settle, method, rtol, impact)
+    run = rattle_run(model, ex, scenario, firing_order, duration, settle, method, rtol, impact)
+    return run if window is None else grown(run, model, method, rtol, impact, window)
+
+
+def grown(
+    run: RattleRun,
+    model: TimeModel,
+    method: str,
+    rtol: float,
+    impact: ImpactLaw | None,
+    spec: WindowSpec,
+) -> RattleRun:
+    """``run`` with its window grown until its severity's relative standard errors meet
+    ``spec`` (:mod:`.window`), integrated on with the same integrator; its wheel metrics and
+    severity are those of the whole grown window."""
+    from .severity import severity
+    from .window import grow
+
+    began = time.perf_counter()
+
+    def measure(history: TimeHistory) -> tuple[MeshSeverity, ...]:
+        return severity(history, run.firing_order, spec.threshold, spec.law_restitution)
+
+    def integrate(ex: Excitation, length: float, start: tuple) -> TimeHistory:
+        return _integrate(model, ex, length, 0.0, method, rtol, impact, start)
+
+    history, found, window = grow(run.history, measure, integrate, spec.level, spec.limit)
+    taken = time.perf_counter() - began - (history.wall_s - run.history.wall_s)
+    return replace(
+        run, history=history, wheels=wheel_rattle(history), severity=found, window=window,
+        severity_s=taken,
+    )  # fmt: skip
 
 
 def rattle_runs(
@@ -300,14 +347,16 @@ def rattle_runs(
     rtol: float = 1e-6,
     mapper: Callable[[Callable, list], Iterable[RattleRun]] | None = None,
     impact: ImpactLaw | None = None,
+    window: WindowSpec | None = None,
 ) -> list[RattleRun]:
     """:func:`rattle_run` at every excitation (an rpm sweep of steady runs), each run a task on
     its own: ``mapper(task, items)`` maps them (a process pool, a Dask cluster; the builtin
     ``map`` by default), chosen by the caller. The runs are deterministic, so every mapper
-    gives the same numbers."""
+    gives the same numbers. ``window``: grow each run's window until its standard errors
+    meet it (:func:`grown`)."""
     task = partial(
         _steady, model=model, scenario=scenario, firing_order=firing_order, duration=duration,
-        settle=settle, method=method, rtol=rtol, impact=impact,
+        settle=settle, method=method, rtol=rtol, impact=impact, window=window,
     )  # fmt: skip
     return list((mapper or map)(task, list(excitations)))
 
