@@ -122,9 +122,8 @@ def joined(first: TimeHistory, part: TimeHistory) -> TimeHistory:
     events = a
     if a is not None and b is not None:
         moved = replace(b, times=b.times + t0)
-        events = ContactEvents(
-            *(np.concatenate([x, y]) for x, y in zip(a.__dict__.values(), moved.__dict__.values()))
-        )
+        pairs = zip(a.__dict__.values(), moved.__dict__.values(), strict=True)
+        events = ContactEvents(*(np.concatenate([x, y]) for x, y in pairs))
     return replace(
         first,
         t=np.concatenate([first.t, part.t[1:] + t0]),
