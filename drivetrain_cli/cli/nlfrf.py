@@ -18,6 +18,7 @@ from .common import (
     finish,
     guarded,
     output_folder,
+    rich_console,
     variant_tags,
 )
 from .engine import parse_rpm
@@ -56,6 +57,7 @@ def nlfrf(
             lo, hi, _ = parse_span(frequency, "--frequency", "frequency")
             band = (lo, hi)
         result = d.nlfrf(span, band, harmonics, scenario)
-        run = results_run(result, "nlfrf.csv", "nlfrf.png", not no_plots)
+        run = results_run(result, "nlfrf.csv", "nlfrf.png", not no_plots,
+                          extra=lambda: rich_console().print(result.rattle_table()))  # fmt: skip
         folder = output_folder(out, d.name, *variant_tags(engaged, dmf, reduced), "nlfrf")
         finish(run.outputs, folder, run.payload, as_json, run.show)

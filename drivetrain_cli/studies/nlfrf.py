@@ -17,6 +17,7 @@ from .simulate import excitation, pick_scenario, time_model
 
 if TYPE_CHECKING:
     from ..analysis.hb.results import NonlinearFrf
+    from ..analysis.time.model import TimeModel
 
 TWO_PI = 2.0 * math.pi
 
@@ -114,7 +115,8 @@ def nlfrf_result(
         notes += (
             f"scenario {name!r}; base order {base:g}, amplitudes of order {response * base:g}",
         )
-        return nonlinear_frf(model, forcing, w, H, response, base, notes + tuple(more))
+        found = nonlinear_frf(model, forcing, w, H, response, base, notes + tuple(more))
+        return with_meshes(found, model, sim)
     if spec.amplitude is None:
         raise OptionError("a frequency sweep needs nlfrf.amplitude (the 0-peak harmonic torque)")
     model, more = time_model(
@@ -140,4 +142,15 @@ def nlfrf_result(
         f"harmonic torque {spec.amplitude:g} N·m at {at!r}, mean torque {spec.mean_torque:g} N·m",
     )
     lo, hi = (float(v) for v in omega)  # type: ignore[union-attr]
-    return nonlinear_frf(model, forcing, (lo, hi), H, 1, None, notes + tuple(more))
+    found = nonlinear_frf(model, forcing, (lo, hi), H, 1, None, notes + tuple(more))
+    return with_meshes(found, model, sim)
+
+
+def with_meshes(result: NonlinearFrf, model: TimeModel, sim: Simulate) -> NonlinearFrf:
+    """``result`` with its backlash meshes for the rattle metrics (:mod:`..analysis.hb.
+    metrics`), impacts counted above ``simulate.impact_threshold``."""
+    from dataclasses import replace
+
+    from ..analysis.hb.metrics import hb_meshes
+
+    return replace(result, meshes=hb_meshes(model, sim.impact_threshold))

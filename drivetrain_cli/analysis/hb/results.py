@@ -9,6 +9,7 @@ base frequency ω [rad/s] and, in an rpm sweep, the engine speed [rpm].
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -51,6 +52,24 @@ class NlBranch:
     coefficients: np.ndarray
 
 
+@serializable
+@dataclass(frozen=True)
+class HbMesh:
+    """What the rattle metrics of a backlash mesh need (:mod:`.metrics`): its name, its row
+    d (n,) [m/rad] (x = d·q), half clearance [m], contact stiffness [N/m] and damper [N·s/m],
+    effective mass m_e [kg], the contact's restitution e [-] and the impact threshold v_t
+    [m/s] (``simulate.impact_threshold``)."""
+
+    name: str
+    row: np.ndarray
+    half: float
+    stiffness: float
+    damping: float
+    effective_mass: float
+    restitution: float
+    threshold: float
+
+
 @dataclass(frozen=True, repr=False, eq=False)
 class NonlinearFrf(Results):
     """Harmonic-balance branches of one model (``drivetrain nlfrf``).
@@ -70,6 +89,7 @@ class NonlinearFrf(Results):
     base_order: float | None
     branches: tuple[NlBranch, ...]
     notes: tuple[str, ...] = ()
+    meshes: tuple[HbMesh, ...] = ()
 
     def hz(self, omega: np.ndarray | float) -> np.ndarray:
         """Frequency [Hz] of the response harmonic at base frequency ω [rad/s]."""
@@ -166,6 +186,10 @@ class NonlinearFrf(Results):
             for e in b.events:
                 marks[e.index] = "; ".join(filter(None, [marks[e.index], f"{e.element}: {e.kind}"]))
             cols["event"] += marks
+        for r in self.rattle:
+            for j, m in enumerate(self.meshes):
+                for name, values in r.mesh(j).items():
+                    cols.setdefault(f"{m.name}_{name}", []).extend(values)
         return cols
 
     def payload(self) -> dict[str, Any]:
@@ -183,6 +207,8 @@ class NonlinearFrf(Results):
             if self.base_order is not None:
                 entry["rpm"] = self.rpm(b.omega)
             branches.append(entry)
+        for entry, rattle in zip(branches, self.rattle, strict=True):
+            entry["rattle"] = {m.name: rattle.mesh(j) for j, m in enumerate(self.meshes)}
         return {
             "model": self.model,
             "harmonics": self.harmonics,
@@ -194,7 +220,43 @@ class NonlinearFrf(Results):
             "grazing_hz": self.grazing_hz,
             "events": self.marks(),
             "notes": list(self.notes),
+            "impact_threshold_m_s": {m.name: m.threshold for m in self.meshes},
         }
+
+    @cached_property
+    def rattle(self) -> tuple[Any, ...]:
+        """Per branch, the rattle metrics of every backlash mesh at every point
+        (:class:`.metrics.BranchRattle`, computed once; empty arrays without ``meshes``)."""
+        from .metrics import branch_rattle
+
+        return branch_rattle(self)
+
+    def rattle_table(self) -> ResultTable:
+        """Per branch and backlash mesh: where contact is lost along the branch [Hz], the
+        stable points' largest impacts per period, impact speed [m/s], impact energy rate [W]
+        and mesh-force spread [N] (:mod:`.metrics`)."""
+        keys = ("branch", "mesh", "separated Hz", "stable pts", "impacts/period", "v m/s",
+                "E rate W", "F std N")  # fmt: skip
+        view: dict[str, list[str]] = {k: [] for k in keys}
+        for k, (b, r) in enumerate(zip(self.branches, self.rattle, strict=True)):
+            for j, m in enumerate(self.meshes):
+                lost = r.contact_lost[:, j]
+                hz = self.hz(b.omega[lost])
+                on = lost & b.stable
+
+                def peak(a: np.ndarray, on: np.ndarray = on, j: int = j) -> str:
+                    return f"{a[on, j].max():.3g}" if on.any() else "-"
+
+                view["branch"].append(str(k))
+                view["mesh"].append(m.name)
+                view["separated Hz"].append(f"{hz.min():.4g}-{hz.max():.4g}" if hz.size else "-")
+                view["stable pts"].append(str(int(on.sum())))
+                view["impacts/period"].append(peak(r.impacts_per_period))
+                view["v m/s"].append(peak(r.impact_speed_m_s))
+                view["E rate W"].append(peak(r.energy_rate_w))
+                view["F std N"].append(peak(r.mesh_force_std_n))
+        title = f"{self.model}: rattle on the branches (largest over the stable separated points)"
+        return ResultTable(title, view)
 
     def _figure(self, ax: Any = None) -> Any:
         from ...report.plots.nlfrf import nlfrf_figure
