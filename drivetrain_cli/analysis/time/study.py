@@ -47,7 +47,9 @@ class RunMetrics:
     located events; not the start, the kernel load or the metrics: ``timing`` has those).
     ratio : mesh → linear I·|θ̈|/T_d [-]. severity : per mesh, impacts above the threshold,
     energy and impulse rates (:mod:`.severity`). clunk : per torque reversal of a tip scenario
-    (:mod:`.clunk`). timing : where the run's wall-clock time went [s] (measured).
+    (:mod:`.clunk`). timing : where the run's wall-clock time went [s] (measured). window :
+    how far the steady window grew for the severity's standard errors and why it stopped
+    (:mod:`.window`; None for a tip run, whose window is its duration).
     """
 
     scenario: str
