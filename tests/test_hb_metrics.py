@@ -140,3 +140,25 @@ def test_nlfrf_prints_and_writes_the_rattle_metrics(tmp_path):
     rattle = data["branches"][0]["rattle"]["gap"]
     assert len(rattle["energy_rate_w"]) == len(data["branches"][0]["omega_rad_s"])
     assert any(rattle["contact_lost"]) and data["impact_threshold_m_s"] == {"gap": 0.01}
+
+
+def test_the_metrics_do_not_depend_on_names_or_units(tmp_path):
+    """The oscillator with its DOF and mesh renamed and its lengths in mm: the same metrics,
+    under the new mesh name (they come from the rows and laws, not from names or units)."""
+    text = OSCILLATOR.read_text()
+    for old, new in (("x, ground", "osc, ground"), ("name: x,", "name: osc,"),
+                     ("engine: x", "engine: osc"), ("name: gap", "name: lash"),
+                     ("radii: [1 m, 1 m]", "radii: [1000 mm, 1000 mm]"),
+                     ("stiffness: 1 N/m", "stiffness: 0.001 N/mm"),
+                     ("backlash: 2 m", "backlash: 2000 mm")):  # fmt: skip
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "renamed.yaml"
+    path.write_text(text)
+    a, b = dt.load(OSCILLATOR).nlfrf(harmonics=5), dt.load(path).nlfrf(harmonics=5)
+    assert [m.name for m in b.meshes] == ["lash"]
+    for name, values in a.rattle[0].__dict__.items():
+        np.testing.assert_allclose(b.rattle[0].__dict__[name], values, rtol=1e-12, err_msg=name)
+    assert (
+        a.to_dict()["branches"][0]["rattle"]["gap"] == b.to_dict()["branches"][0]["rattle"]["lash"]
+    )
