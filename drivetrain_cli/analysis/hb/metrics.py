@@ -84,11 +84,14 @@ def _series(c: np.ndarray, H: int):
     return x, dx
 
 
-def point_rattle(c: np.ndarray, w: float, mesh: HbMesh) -> dict[str, float]:
+def point_rattle(
+    c: np.ndarray, w: float, mesh: HbMesh, E: np.ndarray | None = None
+) -> dict[str, float]:
     """The metrics (:class:`BranchRattle`) of one mesh at one point: c (2H + 1,) the Fourier
-    coefficients of its deflection x = d·q [m], ω [rad/s] the base frequency."""
+    coefficients of its deflection x = d·q [m], ω [rad/s] the base frequency; E the sampling
+    matrix (:data:`SAMPLES`, 2H + 1) of :func:`.fourier.basis` (made here if None)."""
     H = (c.size - 1) // 2
-    E, _ = basis(H, SAMPLES)
+    E = basis(H, SAMPLES)[0] if E is None else E
     tau = TWO_PI * np.arange(SAMPLES) / SAMPLES
     xs = E @ c
     vs = w * (E @ _derivative(c, H))
@@ -146,10 +149,11 @@ def branch_rattle(result: NonlinearFrf) -> tuple[BranchRattle, ...]:
         p, k = br.omega.size, len(result.meshes)
         cols: dict[str, np.ndarray] = {n: np.zeros((p, k)) for n in names}
         cols["contact_lost"] = np.zeros((p, k), dtype=bool)
+        E = basis(result.harmonics, SAMPLES)[0]
         for j, mesh in enumerate(result.meshes):
             x = br.coefficients @ np.asarray(mesh.row)  # (p, 2H + 1) [m]
             for i in range(p):
-                found = point_rattle(x[i], float(br.omega[i]), mesh)
+                found = point_rattle(x[i], float(br.omega[i]), mesh, E)
                 for n in names:
                     cols[n][i, j] = found[n]
         out.append(BranchRattle(**cols))
