@@ -3,10 +3,11 @@
 # frame by a dead-zone spring of contact stiffness 1 N·m/rad and half gap 1 rad, here a gear
 # mesh to ground of radius 1 m, 1 N/m and total backlash 2 m (deflection R·θ = θ), with a
 # viscous damper of 0.1 N·m·s/rad (ζ = 0.05). Load: a mean torque of 0.1 N·m and a harmonic
-# torque of 0.02 N·m, swept over Ω = 0.4-1.4 rad/s. The time model gives the damper across the
-# mesh row to the contact law (analysis/time/model.py: no viscous damping across a clearance in
-# free flight), so the separating branch differs from the always-damped oscillator of the
-# literature; in contact both are the linear 1/(1 − Ω² + 2iζΩ).
+# torque of 0.02 N·m, swept over Ω = 0.4-1.4 rad/s. The damper is a damper element, so the time
+# model keeps it acting in free flight too (analysis/time/model.py: only modal damping's mesh
+# share acts in contact alone), the always-damped oscillator of the literature; the mesh has no
+# contact damping of its own (restitution 1). In contact the response is the linear
+# 1/(1 − Ω² + 2iζΩ).
 name: clearance_oscillator
 description: Single-DOF clearance oscillator (Kahraman & Singh type) for the harmonic balance
 
