@@ -115,7 +115,7 @@ def test_the_axis_follows_the_power_path_with_the_dmf_in_place_of_the_flywheel()
     assert own[:9] == ["kw", "swa", "sw", "swb", "nb", "ew", "lg", "aw", "dg"]
     assert set(own[9:11]) == {"rl", "rr"} and own[11:] == ["fz"]
     rwd = dmf_axis(load(RWD).dmf())
-    # the countershaft group of 3rd is carried by the main shaft os (model/assembly._carriers)
+    # the countershaft group of 3rd is carried by the main shaft os (model/rigid_groups._carriers)
     assert rwd[:11] == ["e", "fa", "f", "fb", "h", "gi", "os", "p1", "p2", "pn", "d"]
     assert set(rwd[11:13]) == {"wl", "wr"} and rwd[13:] == ["v"]
 

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import Arg, Message, ModelError
 from ..model.absorbers import PendulumAbsorber
-from ..model.assembly import System
+from ..model.system import System
 from .damping import Damping
 from .frf import frequency_response
 from .modal import ModalResult, solve_modes

@@ -34,7 +34,7 @@ from functools import partial
 import numpy as np
 
 from ..errors import ModelError
-from ..model.assembly import System
+from ..model.system import System
 from .mac import pair_modes
 from .progress import advance
 

@@ -40,8 +40,8 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model import Network
-from ..model.assembly import System
 from ..model.clutch import ClutchCurve
+from ..model.system import System
 from .damping import Damping, ModalDamping
 from .describe import CLUTCH, SECOND_GROUP_SHARE, group_kind, group_kinds
 from .frf import frequency_response

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..model.assembly import System
+from ..model.system import System
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,7 @@ from typing import overload
 
 import numpy as np
 
-from ..model.assembly import System
+from ..model.system import System
 
 #: group words that name a kind of mode (the DMF spring's group, "flywheel (DMF spring)")
 GROUP_KINDS: tuple[str, ...] = ("flywheel",)

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.assembly import System, sparse_matrices
+from ..model.matrices import sparse_matrices
+from ..model.system import System
 from .blas import blas_threads
 
 SPARSE_ABOVE = 400

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ModelError
-from ..model.assembly import System
+from ..model.system import System
 from .blas import blas_threads
 from .complex_modes import modal_sum_response, state_space_modes
 from .coupling_torque import CouplingRow, coupling_responses

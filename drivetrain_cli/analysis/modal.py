@@ -17,8 +17,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import ModelError
-from ..model.assembly import System, stiffest
 from ..model.subspace import canonical_basis, ranking
+from ..model.system import System, stiffest
 from .describe import (
     CLUTCH,
     KINDS,

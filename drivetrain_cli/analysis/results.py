@@ -394,10 +394,10 @@ def serializable(cls: type) -> type:
 
 def _classes() -> dict[str, type]:
     """Dataclasses that may appear inside a results object, by qualified name."""
-    from ..model import assembly, elements, network
+    from ..model import elements, network, spring, system
 
     found: dict[str, type] = {}
-    for module in (elements, network, assembly):
+    for module in (elements, network, spring, system):
         for value in vars(module).values():
             if dataclasses.is_dataclass(value) and isinstance(value, type):
                 found[f"{value.__module__}.{value.__qualname__}"] = value

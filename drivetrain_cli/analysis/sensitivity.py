@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.assembly import System
+from ..model.system import System
 from .modal import ModalResult
 
 

@@ -29,7 +29,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ..errors import ModelError
-from ..model.assembly import DENSE_LIMIT
+from ..model.matrices import DENSE_LIMIT
 from .coupling_torque import CouplingRow
 from .damping import Damping, ModalDamping, damping_ratios, modal_damping_matrix
 from .modal import ModalResult

@@ -1,8 +1,10 @@
 """Driveline models: elements, networks and their assembly into matrices."""
 
-from .assembly import Spring, System, assemble
+from .assembly import assemble
 from .elements import Coupling, GearMesh, Inertia, Shaft, Weld
 from .network import Network
+from .spring import Spring
+from .system import System
 
 __all__ = [
     "Coupling",

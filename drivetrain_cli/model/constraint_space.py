@@ -11,7 +11,7 @@ carry. Rational ratios (teeth counts, radii in mm) are exact, so redundant meshe
 2N constraints of rank N + 1) are recognised as redundant, never as a lock.
 
 Only networks with a multi-node coupling take this path (:func:`needs_general`); every other
-network keeps the one-DOF-per-node walk of :mod:`~drivetrain_cli.model.assembly`. Nothing here
+network keeps the one-DOF-per-node walk of :mod:`~drivetrain_cli.model.rigid_groups`. Nothing here
 depends on the declaration order: the columns are ordered by inertia, coupling count and name
 before the elimination.
 """
@@ -35,6 +35,7 @@ from .elements import (
     is_rigid,
     multi_node,
 )
+from .matrices import require_inertia
 from .network import Network
 
 SpringSpec = tuple[str, str, float, float, np.ndarray, np.ndarray, str]
@@ -269,15 +270,7 @@ def general_matrices(
         if inertia.damping:
             t = row[inertia.name]
             C += inertia.damping * np.outer(t, t)
-    for name, m in zip(dofs, np.diag(M), strict=True):
-        if not m > 0.0:
-            raise ModelError(
-                f"DOF {name!r} has zero inertia, so the mass matrix is singular; give it an "
-                "inertia or weld it to a neighbour",
-                dof=name,
-                field="inertia",
-                reason="zero_inertia",
-            )
+    require_inertia(dofs, np.diag(M))
     eig = np.linalg.eigvalsh(M)
     if not eig[0] > 1e-14 * eig[-1]:
         raise ModelError(

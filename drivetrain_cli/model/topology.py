@@ -21,7 +21,7 @@ from collections.abc import Iterable
 from itertools import combinations
 
 from ..errors import ModelError
-from .assembly import System
+from .system import System
 
 
 def load_path(system: System, source: int, sinks: Iterable[int]) -> frozenset[int]:

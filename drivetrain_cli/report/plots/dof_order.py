@@ -17,7 +17,7 @@ import numpy as np
 from scipy import sparse
 
 if TYPE_CHECKING:
-    from ...model.assembly import System
+    from ...model.system import System
 
 
 def _adjacency(system: System) -> list[set[int]]:
