@@ -168,8 +168,23 @@ class Weld:
     group: str = ""
 
 
+class _MultiNodeEnds:
+    """``a`` and ``b`` of a coupling over ``nodes``: its first two nodes, for views that draw
+    two-ended couplings."""
+
+    nodes: tuple[str, ...]
+
+    @property
+    def a(self) -> str:
+        return self.nodes[0]
+
+    @property
+    def b(self) -> str:
+        return self.nodes[1]
+
+
 @dataclass(frozen=True)
-class Linkage:
+class Linkage(_MultiNodeEnds):
     """A general linear kinematic constraint Σ aᵢ·θᵢ = 0 over ``nodes`` (any number; an entry
     :data:`GROUND` is θ = 0): one mesh of a rigid planetary set or differential, whose contact
     points move with ``coefficients`` aᵢ [m] times the nodes' speeds (see
@@ -182,17 +197,9 @@ class Linkage:
     coefficients: tuple[float, ...]
     group: str = ""
 
-    @property
-    def a(self) -> str:
-        return self.nodes[0]
-
-    @property
-    def b(self) -> str:
-        return self.nodes[1]
-
 
 @dataclass(frozen=True)
-class LinearMesh:
+class LinearMesh(_MultiNodeEnds):
     """A flexible mesh whose deflection is Σ cᵢ·θᵢ [m] over ``nodes`` (three for a planet mesh:
     sun or ring, planet, carrier): strain energy ½·k·(Σ cᵢ·θᵢ)², ``stiffness`` k [N/m] and
     ``damping`` [N·s/m] along the line of action (Lin & Parker, J. Vib. Acoust. 121(3), 1999,
@@ -209,14 +216,6 @@ class LinearMesh:
     damping: float = 0.0
     group: str = ""
     backlash: float = 0.0
-
-    @property
-    def a(self) -> str:
-        return self.nodes[0]
-
-    @property
-    def b(self) -> str:
-        return self.nodes[1]
 
 
 Coupling = Shaft | GearMesh | Weld | Damper | Linkage | LinearMesh
