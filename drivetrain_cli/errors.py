@@ -50,8 +50,8 @@ class DrivetrainError(Exception):
         return rendered(self.args[0], names) if self.args else ""
 
 
-class ConfigError(DrivetrainError):
-    """A config file is malformed or describes an impossible driveline.
+class _Located:
+    """A message at a place in a config; ``str()`` is ``file:line: field: message``.
 
     Parameters
     ----------
@@ -86,6 +86,11 @@ class ConfigError(DrivetrainError):
         head = f"{where}: {self.field}: " if self.field else f"{where}: "
         return head + rendered(self.message, names)
 
+
+class ConfigError(_Located, DrivetrainError):
+    """A config file is malformed or describes an impossible driveline (the parameters of
+    :class:`_Located`)."""
+
     @property
     def problems(self) -> list[ConfigError]:
         """The independent problems this error stands for (itself, unless several)."""
@@ -115,26 +120,9 @@ class ConfigErrors(ConfigError):
         return "\n".join(ConfigError.text(e, names) for e in self.errors)
 
 
-class ConfigWarning(UserWarning):
+class ConfigWarning(_Located, UserWarning):
     """A config value that is allowed but probably not what was meant (a unit slip, a network in
     several parts). It never fails a run; ``str()`` is ``file:line: field: message``."""
-
-    def __init__(
-        self,
-        message: str,
-        *,
-        file: str | None = None,
-        line: int | None = None,
-        field: str | None = None,
-    ) -> None:
-        super().__init__(message)
-        self.message = message
-        self.file = file
-        self.line = line
-        self.field = field
-
-    def __str__(self) -> str:
-        return ConfigError.text(self)  # type: ignore[arg-type]
 
 
 ModelErrorReason = Literal[
