@@ -16,11 +16,17 @@ from ..model.differential import Differential
 from ..model.elements import GROUND
 from ..model.planetary import PlanetarySet
 from .network_elements import DOF_NAME
-from .quantities import InertiaQ, Length, LinearDamping, LinearStiffness, Strict, _quantity
+from .quantities import (
+    AngleOrZero,
+    InertiaQ,
+    Length,
+    LinearDamping,
+    LinearStiffness,
+    MassOrZero,
+    Strict,
+)
 from .simulate import Backlash
 
-MassOrZero = _quantity("mass", positive=False)
-AngleOrZero = _quantity("angle", positive=False)
 Count = Annotated[int, Field(ge=1, le=64)]
 
 

@@ -24,22 +24,20 @@ from ..model.elements import (
 from ..model.names import DOF_NAME
 from ..model.shaft import distributed_shaft, polar_moment, shaft_stiffness
 from .quantities import (
+    Density,
+    Force,
     InertiaOrZero,
     Length,
+    LengthOrZero,
     LinearDamping,
+    Mass,
+    Pressure,
+    QuadraticDamping,
     Strict,
     TorsionalDamping,
     TorsionalStiffness,
-    _quantity,
+    VehicleSpeed,
 )
-
-Force = _quantity("force", positive=True)
-Mass = _quantity("mass", positive=True)
-Pressure = _quantity("pressure", positive=True)
-Density = _quantity("density", positive=True)
-VehicleSpeed = _quantity("speed", positive=True)
-QuadraticDamping = _quantity("quadratic_damping", positive=False)
-LengthOrZero = _quantity("length", positive=False)
 
 
 class NetInertia(Strict):

@@ -11,9 +11,7 @@ from typing import Annotated
 
 from pydantic import Field, model_validator
 
-from .quantities import SignedTorque, Speed, Strict, Torque, _quantity
-
-AngularFrequency = _quantity("angular_speed", positive=True)
+from .quantities import AngularFrequency, SignedTorque, Speed, Strict, Torque
 
 
 class Nlfrf(Strict):

@@ -122,13 +122,33 @@ SignedTorque = _quantity("torque", positive=None)
 regeneration), where it winds a staged spring the other way."""
 Angle = _quantity("angle", positive=True)
 Frequency = _quantity("frequency", positive=True)
-Speed = Annotated[
-    float,
-    BeforeValidator(_speed),
-    AfterValidator(lambda v: _bounds(v, "rpm", True)),
-    WithJsonSchema(_schema("engine speed in rpm, or a string with a unit ('800 rpm')")),
-    Quantity("angular_speed", "rpm"),
-]
+Force = _quantity("force", positive=True)
+Mass = _quantity("mass", positive=True)
+MassOrZero = _quantity("mass", positive=False)
+Pressure = _quantity("pressure", positive=True)
+GaugePressure = _quantity("pressure", positive=None)
+Density = _quantity("density", positive=True)
+VehicleSpeed = _quantity("speed", positive=True)
+QuadraticDamping = _quantity("quadratic_damping", positive=False)
+LengthOrZero = _quantity("length", positive=False)
+SignedAngle = _quantity("angle", positive=None)
+AngleOrZero = _quantity("angle", positive=False)
+AngularFrequency = _quantity("angular_speed", positive=True)
+
+
+def _rpm(positive: bool, description: str) -> object:
+    """A speed in rpm (:func:`_speed`), > 0 when ``positive``, else >= 0."""
+    return Annotated[
+        float,
+        BeforeValidator(_speed),
+        AfterValidator(lambda v: _bounds(v, "rpm", positive)),
+        WithJsonSchema(_schema(description)),
+        Quantity("angular_speed", "rpm"),
+    ]
+
+
+Speed = _rpm(True, "engine speed in rpm, or a string with a unit ('800 rpm')")
+SpeedOrZero = _rpm(False, "speed in rpm (>= 0), or a string with a unit ('0 rpm')")
 Percent = Annotated[
     float,
     BeforeValidator(_percent),

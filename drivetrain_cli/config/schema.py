@@ -31,7 +31,6 @@ from .network_elements import (
     NetShaft,
     NetTyre,
     TemplateTyres,
-    VehicleSpeed,
 )
 from .network_staged import Absorber, NetGear, NetStaged, StagedStage, check_stages
 from .nlfrf import Nlfrf
@@ -52,6 +51,7 @@ from .quantities import (
     Torque,
     TorsionalDamping,
     TorsionalStiffness,
+    VehicleSpeed,
 )
 from .simulate import Backlash, Simulate
 from .sources import Sources

@@ -13,32 +13,21 @@ import itertools
 import math
 from typing import Annotated, Literal
 
-from pydantic import AfterValidator, BeforeValidator, Field, WithJsonSchema, model_validator
+from pydantic import AfterValidator, Field, model_validator
 
 from .quantities import (
     Angle,
+    GaugePressure,
     Length,
-    Quantity,
+    MassOrZero,
+    SignedAngle,
     SignedTorque,
     Speed,
+    SpeedOrZero,
     Strict,
     Torque,
-    _bounds,
-    _quantity,
-    _schema,
-    _speed,
 )
 
-SignedAngle = _quantity("angle", positive=None)
-MassOrZero = _quantity("mass", positive=False)
-GaugePressure = _quantity("pressure", positive=None)
-SpeedOrZero = Annotated[
-    float,
-    BeforeValidator(_speed),
-    AfterValidator(lambda v: _bounds(v, "rpm", False)),
-    WithJsonSchema(_schema("speed in rpm (>= 0), or a string with a unit ('0 rpm')")),
-    Quantity("angular_speed", "rpm"),
-]
 OrderValue = Annotated[float, Field(gt=0.0, le=1000.0, allow_inf_nan=False)]
 
 
