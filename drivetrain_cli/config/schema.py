@@ -210,7 +210,28 @@ GearText = Annotated[
 ]
 
 
-class Transmission(Strict):
+class GearboxTemplate(Strict):
+    """Base of the gearbox templates (:class:`Transmission`, ``RwdTransmission``): their
+    ``engaged``, ``gears`` and ``watch`` fields read YAML integers (``engaged: 3``, gear keys,
+    ``watch: [5]``) as gear text."""
+
+    @field_validator("engaged", mode="before", check_fields=False)
+    @classmethod
+    def _engaged_text(cls, value: object) -> object:
+        return gear_text(value)
+
+    @field_validator("gears", mode="before", check_fields=False)
+    @classmethod
+    def _gear_keys(cls, value: object) -> object:
+        return gear_keys(value)
+
+    @field_validator("watch", mode="before", check_fields=False)
+    @classmethod
+    def _watch_text(cls, value: object) -> object:
+        return watch_text(value)
+
+
+class Transmission(GearboxTemplate):
     """The front-wheel-drive transaxle (paper Fig 1); ``layout: rwd`` is
     :class:`~drivetrain_cli.config.schema_rwd.RwdTransmission`."""
 
@@ -242,21 +263,6 @@ class Transmission(Strict):
         if value != "fwd":
             raise ValueError("layout 'rwd' is read by RwdTransmission (schema_rwd)")
         return value
-
-    @field_validator("engaged", mode="before")
-    @classmethod
-    def _engaged_text(cls, value: object) -> object:
-        return gear_text(value)
-
-    @field_validator("gears", mode="before")
-    @classmethod
-    def _gear_keys(cls, value: object) -> object:
-        return gear_keys(value)
-
-    @field_validator("watch", mode="before")
-    @classmethod
-    def _watch_text(cls, value: object) -> object:
-        return watch_text(value)
 
 
 def gear_text(value: object) -> object:

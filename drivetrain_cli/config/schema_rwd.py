@@ -26,13 +26,11 @@ from .schema import (
     Clutch,
     Crank,
     Flywheel,
+    GearboxTemplate,
     GearName,
     GearText,
     InputShaft,
     Strict,
-    gear_keys,
-    gear_text,
-    watch_text,
 )
 from .simulate import Backlash
 
@@ -199,7 +197,7 @@ class RwdVehicle(Strict):
     )
 
 
-class RwdTransmission(Strict):
+class RwdTransmission(GearboxTemplate):
     """Rear-wheel-drive template: engine, clutch, longitudinal gearbox, propshaft, rear axle."""
 
     layout: Literal["rwd"]
@@ -225,21 +223,6 @@ class RwdTransmission(Strict):
     watch: list[GearText] = Field(
         default_factory=list, description="unloaded gears to keep in a reduction, e.g. ['5']"
     )
-
-    @field_validator("engaged", mode="before")
-    @classmethod
-    def _engaged_text(cls, value: object) -> object:
-        return gear_text(value)
-
-    @field_validator("gears", mode="before")
-    @classmethod
-    def _gear_keys(cls, value: object) -> object:
-        return gear_keys(value)
-
-    @field_validator("watch", mode="before")
-    @classmethod
-    def _watch_text(cls, value: object) -> object:
-        return watch_text(value)
 
     @field_validator("gears")
     @classmethod
