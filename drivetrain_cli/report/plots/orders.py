@@ -139,15 +139,7 @@ def campbell_figure(
     inside = [c for c in crossings if operating[0] <= c.rpm <= operating[1]]
     outside = [c for c in crossings if not operating[0] <= c.rpm <= operating[1]]
     if inside:
-        ax.plot(
-            [c.rpm for c in inside],
-            [c.frequency_hz for c in inside],
-            "o",
-            ms=5,
-            mfc="none",
-            color="tab:red",
-            label=INSIDE,
-        )
+        _mark(ax, inside, 5, "tab:red", INSIDE)
     # first choice below right: between the mode's line and the next lower order line
     marks = [
         ax.annotate(
@@ -163,15 +155,7 @@ def campbell_figure(
         for group in _clusters(ax, inside, 16.0)
     ]
     if outside:
-        ax.plot(
-            [c.rpm for c in outside],
-            [c.frequency_hz for c in outside],
-            "o",
-            ms=4,
-            mfc="none",
-            color="0.45",
-            label="critical speed outside it",
-        )
+        _mark(ax, outside, 4, "0.45", "critical speed outside it")
     stagger = [(0.0, 2.0, "center", "bottom"), (0.0, 11.0, "center", "bottom")]
     stagger += [(3.0, 2.0, "left", "bottom"), (-3.0, 2.0, "right", "bottom")]
     literal_texts(fig)
@@ -198,6 +182,19 @@ def campbell_figure(
         ]
     fig.legend(handles, names, loc="lower center", ncol=3, fontsize=8)
     return fig
+
+
+def _mark(ax: Any, crossings: Sequence[Crossing], size: float, color: str, label: str) -> None:
+    """Hollow circles of ``size`` [pt] at each crossing's (rpm, frequency [Hz])."""
+    ax.plot(
+        [c.rpm for c in crossings],
+        [c.frequency_hz for c in crossings],
+        "o",
+        ms=size,
+        mfc="none",
+        color=color,
+        label=label,
+    )
 
 
 def _clusters(ax: Any, crossings: Sequence[Crossing], radius_px: float) -> list[list[Crossing]]:
