@@ -228,8 +228,9 @@ def _system(
     springs: Sequence[Spring],
     known: Known | None = None,
 ) -> System:
-    """The :class:`System` of ``network`` from its matrices and springs, either path;
-    ``known``: what the caller found for free (None: the System finds it from M and C)."""
+    """The :class:`~drivetrain_cli.model.system.System` of ``network`` from its matrices and
+    springs, either path; ``known``: what the caller found for free (None: the System finds it
+    from M and C)."""
     return System(
         name=network.name,
         dofs=tuple(dofs),

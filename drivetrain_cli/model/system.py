@@ -26,15 +26,17 @@ class System:
 
     dofs : DOF names, length n. M, K, C : (n, n) inertia [kg·m²], stiffness [N·m/rad] and
     coupling-damper [N·m·s/rad] matrices. T : (n_nodes, n) constraint matrix, θ_node = T·θ_dof.
-    All four are dense arrays, or scipy.sparse CSR arrays beyond :data:`DENSE_LIMIT` DOFs.
+    All four are dense arrays, or scipy.sparse CSR arrays beyond
+    :data:`~drivetrain_cli.model.matrices.DENSE_LIMIT` DOFs.
     nodes : names of the network inertias (rows of T). springs : the flexible couplings.
     renamed : DOF names of the base driveline that a variant replaced (see ``Network.renamed``).
 
     Derived once, at construction: ``parts``, the connected parts of the DOF graph (DOF indices,
     ascending), and ``rigid_modes``, (n, r) mass-normalised rigid-body modes, one per part that
-    can turn freely (see :func:`rigid_kinematics`). ``free_motion``, (n, p): the speed ratios
-    of each part's rigid motion were its springs to ground released (a grounded geared part
-    still has speed ratios), scaled like the rigid modes where those exist.
+    can turn freely (see :func:`~drivetrain_cli.model.rigid_modes.rigid_kinematics`).
+    ``free_motion``, (n, p): the speed ratios of each part's rigid motion were its springs to
+    ground released (a grounded geared part still has speed ratios), scaled like the rigid modes
+    where those exist.
     """
 
     name: str
