@@ -66,20 +66,7 @@ def campbell_figure(
     points = []
     for rpm in operating_points:
         ax.axvline(rpm, color="tab:green", lw=0.9, ls="--")
-        points.append(
-            ax.annotate(
-                f"{rpm:g} rpm",
-                (rpm, 1.0),
-                xycoords=("data", "axes fraction"),
-                xytext=(0, 2),
-                textcoords="offset points",
-                va="bottom",
-                ha="center",
-                fontsize=7,
-                color="tab:green",
-                annotation_clip=False,
-            )
-        )
+        points.append(_top_label(ax, rpm, f"{rpm:g} rpm", "tab:green"))
     speed = np.array([lo, hi])
     for k, n in enumerate(orders):
         color = ORDER_COLORS[k % len(ORDER_COLORS)]
@@ -184,6 +171,22 @@ def campbell_figure(
     return fig
 
 
+def _top_label(ax: Any, rpm: float, text: str, color: str) -> Any:
+    """``text`` just above the top edge of ``ax`` at ``rpm`` (not clipped); the annotation."""
+    return ax.annotate(
+        text,
+        (rpm, 1.0),
+        xycoords=("data", "axes fraction"),
+        xytext=(0, 2),
+        textcoords="offset points",
+        va="bottom",
+        ha="center",
+        fontsize=7,
+        color=color,
+        annotation_clip=False,
+    )
+
+
 def _mark(ax: Any, crossings: Sequence[Crossing], size: float, color: str, label: str) -> None:
     """Hollow circles of ``size`` [pt] at each crossing's (rpm, frequency [Hz])."""
     ax.plot(
@@ -272,20 +275,7 @@ def order_response_figure(
     marks += [(rpm, f"{rpm:g} rpm", "tab:green") for rpm in operating_points]
     names = []
     for rpm, text, color in marks:
-        names.append(
-            top.annotate(
-                text,
-                (rpm, 1.0),
-                xycoords=("data", "axes fraction"),
-                xytext=(0, 2),
-                textcoords="offset points",
-                va="bottom",
-                ha="center",
-                fontsize=7,
-                color=color,
-                annotation_clip=False,
-            )
-        )
+        names.append(_top_label(top, rpm, text, color))
     for c in curves:
         top.plot(
             c.rpm,
