@@ -24,14 +24,7 @@ def model_facts(loaded: LoadedConfig, network: Network, system: System) -> Model
     labels = {i.name: i.label for i in network.inertias}
     ratios = ratio_column(system, engine) if engine else np.full(system.size, np.nan)
     engine = engine or "(no engine role: network.roles.engine)"
-    members: dict[str, list[str]] = {d: [] for d in system.dofs}
-    held: list[str] = []  # nodes the constraints hold at rest (a braked member)
-    for node, row in zip(system.nodes, system.T, strict=True):
-        moving = np.flatnonzero(row)
-        if moving.size:
-            members[system.dofs[int(moving[0])]].append(node)
-        else:
-            held.append(node)
+    members, held = _carried_nodes(system)  # held: at rest by the constraints (braked)
     dofs = tuple(
         (
             d,
@@ -68,6 +61,20 @@ def model_facts(loaded: LoadedConfig, network: Network, system: System) -> Model
         warnings=tuple(str(w) for w in loaded.warnings),
         engine={"idle_rpm": spec.idle_rpm, "max_rpm": spec.max_rpm} if spec else {},
     )
+
+
+def _carried_nodes(system: System) -> tuple[dict[str, list[str]], list[str]]:
+    """The nodes each DOF carries (a node goes to the first DOF of its row of T), and the nodes
+    that move with no DOF (clamped to ground, or held at rest by the constraints)."""
+    members: dict[str, list[str]] = {d: [] for d in system.dofs}
+    still: list[str] = []
+    for node, row in zip(system.nodes, system.T, strict=True):
+        moving = np.flatnonzero(row)
+        if moving.size:
+            members[system.dofs[int(moving[0])]].append(node)
+        else:
+            still.append(node)
+    return members, still
 
 
 def coupling_row(c: Any) -> tuple[str, str, str, str, str, str]:
@@ -189,14 +196,7 @@ def validation(loaded: LoadedConfig, network: Network, system: System) -> Valida
     from ..analysis.validation import Validation
     from ..model.loops import what_holds
 
-    members: dict[str, list[str]] = {d: [] for d in system.dofs}
-    clamped = []
-    for node, row in zip(system.nodes, system.T, strict=True):
-        moving = np.flatnonzero(row)
-        if moving.size:
-            members[system.dofs[int(moving[0])]].append(node)
-        else:
-            clamped.append(node)
+    members, clamped = _carried_nodes(system)
     labels = {i.name: i.label for i in network.inertias}
     engine = system.roles.get("engine")  # no role: no speed ratios, never the first DOF
     parts = len(system.components())
