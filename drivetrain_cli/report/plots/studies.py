@@ -48,6 +48,18 @@ def _grid(count: int) -> tuple[int, int]:
     return math.ceil(count / cols), cols
 
 
+def _panels(count: int, width: float, height: float, **shared: bool) -> tuple[Any, list[Any]]:
+    """A figure of ``count`` panels, three a row, each ``width`` × ``height`` [in], the grid's
+    spare axes hidden: (figure, the ``count`` axes). ``shared``: sharex, sharey."""
+    rows, cols = _grid(count)
+    fig, axes = pyplot().subplots(
+        rows, cols, figsize=(width * cols, height * rows), squeeze=False, **shared
+    )
+    for ax in axes.flat[count:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:count])
+
+
 def sweep_contours(
     paths: tuple[str, str],
     x: np.ndarray,
@@ -57,13 +69,8 @@ def sweep_contours(
     title: str = "",
 ) -> Any:
     """A contour map of each tracked mode's frequency [Hz] (nx, ny, m) over a 2-D grid."""
-    plt = pyplot()
-    rows, cols = _grid(len(labels))
-    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.0 * rows), squeeze=False)
-    for k, ax in enumerate(axes.flat):
-        if k >= len(labels):
-            ax.set_visible(False)
-            continue
+    fig, axes = _panels(len(labels), 3.6, 3.0)
+    for k, ax in enumerate(axes):
         cs = ax.contourf(x, y, freqs[:, :, k].T, levels=12, cmap="viridis")
         ax.contour(x, y, freqs[:, :, k].T, levels=12, colors="k", linewidths=0.3)
         fig.colorbar(cs, ax=ax, label="[Hz]")
@@ -107,18 +114,11 @@ def campbell_multiples(
     title: str = "",
 ) -> Any:
     """One small Campbell diagram per gear: modes [Hz] as horizontal lines, orders f = n·rpm/60."""
-    plt = pyplot()
-    rows, cols = _grid(len(gears))
-    fig, axes = plt.subplots(
-        rows, cols, figsize=(3.4 * cols, 2.8 * rows), squeeze=False, sharex=True, sharey=True
-    )
+    fig, axes = _panels(len(gears), 3.4, 2.8, sharex=True, sharey=True)
     lo, hi = rpm_range
     top = 1.1 * max(orders) * hi / 60.0
     rpm = np.array([lo, hi])
-    for g, ax in enumerate(axes.flat):
-        if g >= len(gears):
-            ax.set_visible(False)
-            continue
+    for g, ax in enumerate(axes):
         ax.axvspan(*operating, color="tab:green", alpha=0.08)
         for f in freqs[g]:
             if f <= top:
@@ -141,7 +141,7 @@ def campbell_multiples(
         ax.set_title(f"gear {gears[g]}", fontsize=8)
         ax.set_xlabel("engine speed [rpm]", fontsize=7)
         ax.set_ylabel("frequency [Hz]", fontsize=7)
-    axes.flat[0].legend(fontsize=6)
+    axes[0].legend(fontsize=6)
     fig.suptitle(title)
     literal_texts(fig)
     fig.tight_layout()
@@ -156,15 +156,9 @@ def elasticity_bars(
 ) -> Any:
     """Horizontal bars of the normalised elasticities (p/f)·∂f/∂p [-] (n_params, m), one panel
     per mode."""
-    plt = pyplot()
-    rows, cols = _grid(len(modes))
-    height = max(2.5, 0.22 * len(names) + 1.0)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, height * rows), squeeze=False)
+    fig, axes = _panels(len(modes), 4.2, max(2.5, 0.22 * len(names) + 1.0))
     ys = np.arange(len(names))
-    for k, ax in enumerate(axes.flat):
-        if k >= len(modes):
-            ax.set_visible(False)
-            continue
+    for k, ax in enumerate(axes):
         e = elasticities[:, k]
         ax.barh(ys, e, color=["tab:blue" if v >= 0 else "tab:orange" for v in e])
         ax.set_yticks(ys, list(names), fontsize=6)
@@ -182,13 +176,8 @@ def histograms(
     data: Sequence[tuple[np.ndarray, np.ndarray]], labels: Sequence[str], title: str = ""
 ) -> Any:
     """One histogram per mode: (edges [Hz], counts) each."""
-    plt = pyplot()
-    rows, cols = _grid(len(labels))
-    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.8 * rows), squeeze=False)
-    for k, ax in enumerate(axes.flat):
-        if k >= len(labels):
-            ax.set_visible(False)
-            continue
+    fig, axes = _panels(len(labels), 3.6, 2.8)
+    for k, ax in enumerate(axes):
         edges, counts = data[k]
         ax.stairs(counts, edges, fill=True, alpha=0.6)
         ax.set_title(labels[k], fontsize=8)
