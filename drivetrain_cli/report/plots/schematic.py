@@ -321,6 +321,12 @@ def _legend_handles(network: Network, layout: Layout, sets: Any = ()) -> list[An
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
+    def gear_set(marker: str, label: str) -> Any:
+        """The symbol of a gear set: a hollow ``marker``."""
+        return Line2D(
+            [], [], marker=marker, ms=9, mfc="white", mec="0.1", mew=2.0, ls="none", label=label
+        )
+
     kinds = {_kind(c) for c in network.couplings}
     entries = [
         (True, Patch(facecolor="#c6dbef", edgecolor="0.1", label="power path (box width ∝ log I)")),
@@ -342,31 +348,11 @@ def _legend_handles(network: Network, layout: Layout, sets: Any = ()) -> list[An
         ("other" in kinds, Line2D([], [], color="0.15", lw=1.0, ls="--", label="other coupling")),
         (
             any(s.kind == "planetary" for s in sets),
-            Line2D(
-                [],
-                [],
-                marker="o",
-                ms=9,
-                mfc="white",
-                mec="0.1",
-                mew=2.0,
-                ls="none",
-                label="planetary: ring, sun, planets, carrier",
-            ),
+            gear_set("o", "planetary: ring, sun, planets, carrier"),
         ),
         (
             any(s.kind == "differential" for s in sets),
-            Line2D(
-                [],
-                [],
-                marker="s",
-                ms=9,
-                mfc="white",
-                mec="0.1",
-                mew=2.0,
-                ls="none",
-                label="differential: case, sides, spiders",
-            ),
+            gear_set("s", "differential: case, sides, spiders"),
         ),
     ]
     return [handle for shown, handle in entries if shown]
