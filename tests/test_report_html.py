@@ -7,6 +7,8 @@ import base64
 import json
 import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -291,3 +293,20 @@ def test_report_command_runs_the_browser_check(tmp_path: Path) -> None:
     sandbox = "without the sandbox: running as root" if os.geteuid() == 0 else "sandboxed"
     assert f"browser check: Chromium ({sandbox}) rendered" in said
     assert "7 of 7 images loaded, no console errors" in said
+
+
+@needs_chromium
+def test_the_browser_check_runs_from_the_installed_command(tmp_path: Path) -> None:
+    """`drivetrain report` in its own process, with the browser check on: Popen's
+    pass_fds=(3, 4) made those fds inheritable before preexec_fn ran and failed (EBADF) in the
+    command's process; the pipe ends are now moved to 3 and 4 by preexec_fn alone."""
+    out = tmp_path / "report"
+    done = subprocess.run(
+        [sys.executable, "-m", "drivetrain_cli", "report", str(SIX), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "Traceback" not in done.stderr
+    assert "images loaded, no console errors" in " ".join(done.stdout.split())

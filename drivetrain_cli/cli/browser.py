@@ -170,11 +170,17 @@ def _check(executable: str, page: Path, width: int, unsandboxed: str | None) -> 
             # copies above 10 first, so that neither end is overwritten by the other's dup2
             ends = [fcntl.fcntl(fd, fcntl.F_DUPFD, 10) for fd in (to_browser_r, from_browser_w)]
             for fd, target in zip(ends, (3, 4), strict=True):
-                os.dup2(fd, target)
+                os.dup2(fd, target)  # dup2's copy is inheritable
+            for name in os.listdir("/dev/fd"):  # nothing else open passes into the browser
+                if int(name) > 4:
+                    with contextlib.suppress(OSError):
+                        os.set_inheritable(int(name), False)
 
+        # not pass_fds=(3, 4): Popen makes those inheritable in the child before preexec_fn
+        # runs, which fails (EBADF) where the parent has no fd 3 or 4 open
         process = subprocess.Popen(
             args,
-            pass_fds=(3, 4),  # kept open after preexec_fn put the pipe ends there
+            close_fds=False,
             preexec_fn=child_fds,
             stdin=subprocess.DEVNULL,
             stdout=subprocess.DEVNULL,

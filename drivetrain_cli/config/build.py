@@ -416,7 +416,11 @@ def _gear_couplings(spec: NetworkSpec, names: list[str]) -> tuple[set[str], list
                 )
     present = set(spec.gears[gear].couplings) if gear != "N" else set()
     absent = {c for g in spec.gears.values() for c in g.couplings} - present
-    path = "neutral: no gear coupling" if gear == "N" else f"gear couplings: {', '.join(present)}"
+    path = (
+        "neutral: no gear coupling"
+        if gear == "N"
+        else f"gear couplings: {', '.join(sorted(present))}"
+    )
     return absent, [f"engaged: {gear}", path]
 
 
