@@ -380,7 +380,7 @@ class StudiesMixin:
         harmonics: int | None = None,
         scenario: str | None = None,
     ) -> NonlinearFrf:
-        """Nonlinear frequency response by harmonic balance with continuation and Hill
+        """Nonlinear frequency response by harmonic balance with continuation and Floquet
         stability (``drivetrain nlfrf``): every point of the branch, stable or not, its folds
         and grazing points, on this variant's time model.
 

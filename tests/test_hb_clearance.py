@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from drivetrain_cli.analysis.hb.condensed import Condensed
 from drivetrain_cli.analysis.hb.continuation import continue_branch, newton
 from drivetrain_cli.analysis.hb.fourier import fourier
 from drivetrain_cli.analysis.hb.response import branch
@@ -52,10 +53,11 @@ def sweep15():
 def solutions_at(system: HBSystem, found, w: float) -> list[np.ndarray]:
     """Every solution of the branch at Ω = w, corrected there by Newton, low amplitude first."""
     t = found.trace
+    problem = Condensed.of(system)
     out = []
     for i in np.flatnonzero(np.sign(t.w[1:] - w) * np.sign(t.w[:-1] - w) <= 0.0):
         u = (w - t.w[i]) / (t.w[i + 1] - t.w[i])
-        out.append(newton(system, (1 - u) * t.Q[i] + u * t.Q[i + 1], w))
+        out.append(problem.recover(newton(problem, (1 - u) * t.X[i] + u * t.X[i + 1], w), w))
     return sorted(out, key=lambda Q: np.hypot(Q[1, 0], Q[2, 0]))
 
 
@@ -95,7 +97,7 @@ def test_no_impact_single_and_double_sided_branches() -> None:
     found = branch(system, Q, 0.4, 1.4)
     tau = np.linspace(0.0, 2.0 * np.pi, 1024, endpoint=False)
     kinds = set()
-    for Q in found.trace.Q:
+    for Q in found.Q:
         x = Q[0, 0] + sum(
             Q[2 * k - 1, 0] * np.cos(k * tau) + Q[2 * k, 0] * np.sin(k * tau)
             for k in range(1, system.basis.H + 1)
@@ -113,7 +115,9 @@ def test_converged_in_harmonics(sweep15) -> None:
         Q = solutions_at(system, found, w)[-1]
         Q30 = np.zeros((fine.basis.m, 1))
         Q30[: system.basis.m] = Q
-        assert amplitude(newton(fine, Q30, w)) == pytest.approx(amplitude(Q), rel=5e-3)
+        assert amplitude(newton(Condensed.of(fine), Q30, w)) == pytest.approx(
+            amplitude(Q), rel=5e-3
+        )
 
 
 def rhs(w: float):
@@ -146,6 +150,22 @@ def integrate(w: float, y0: np.ndarray, periods: int) -> tuple[np.ndarray, np.nd
         # restart just past the switch, so that the event at the start is not found again
         t0, y = t1 + 1e-9, sol.sol(t1 + 1e-9) if t1 < end else sol.y[:, -1]
     return np.concatenate(ts), np.concatenate(xs)
+
+
+def period_map(w: float, y0: np.ndarray) -> np.ndarray:
+    """(x, ẋ) after one forcing period from y0, the switches x = ±b located (rtol 1e-11)."""
+    events = []
+    for edge in (B, -B):
+        event = lambda t, y, edge=edge: y[0] - edge  # noqa: E731
+        event.terminal = True
+        events.append(event)
+    t0, y, end = 0.0, np.asarray(y0, dtype=float), 2.0 * np.pi / w
+    while True:
+        sol = solve_ivp(rhs(w), (t0, end), y, rtol=1e-11, atol=1e-13, events=events,
+                        dense_output=True)  # fmt: skip
+        if sol.t[-1] >= end:
+            return sol.y[:, -1]
+        t0, y = float(sol.t[-1]) + 1e-10, sol.sol(float(sol.t[-1]) + 1e-10)
 
 
 def first_harmonic(t: np.ndarray, x: np.ndarray, w: float, periods: int) -> float:
@@ -190,12 +210,11 @@ def test_the_unstable_solution_is_left(sweep15) -> None:
 
 def test_continuation_both_ways_finds_the_same_folds() -> None:
     """Continued down from Ω = 1.4, the branch turns at the same folds."""
-    system = oscillator(15)
-    Q = newton(system, linear_start(system, 1.4), 1.4)
+    system = Condensed.of(oscillator(15))
+    Q = newton(system, linear_start(system.system, 1.4), 1.4)
     down = np.sort(continue_branch(system, Q, 1.4, 0.4).folds)
-    up = np.sort(
-        continue_branch(system, newton(system, linear_start(system, 0.4), 0.4), 0.4, 1.4).folds
-    )
+    start = newton(system, linear_start(system.system, 0.4), 0.4)
+    up = np.sort(continue_branch(system, start, 0.4, 1.4).folds)
     np.testing.assert_allclose(down, up, atol=2e-3)
 
 
@@ -218,8 +237,9 @@ def test_free_oscillator_backbone(ratio: float, exact: float) -> None:
     Q = np.zeros((basis.m, 1))
     Q[1] = A  # a guess: the linear oscillation of peak A
     w = 0.8
+    condensed = Condensed.of(free)  # D = I: the unknowns are the coefficients of x
     for _ in range(60):
-        R, J, Rw = free.jacobian(Q, w)
+        R, J, Rw = condensed.jacobian(Q, w)
         F = np.append(R[cos], Q[cos, 0].sum() - A)  # x(0) = Σ c_k = A
         G = np.vstack(
             [np.hstack([J[np.ix_(cos, cos)], Rw[cos, None]]), np.append(np.ones(cos.size), 0.0)]
@@ -234,13 +254,24 @@ def test_free_oscillator_backbone(ratio: float, exact: float) -> None:
 
 
 def test_in_contact_the_exponents_are_the_tangent_systems(sweep15) -> None:
-    """Where the contact never opens, the Floquet exponents taken from the constant-coefficient
-    tangent system have the real parts of Hill's (whose |Im| sorting may return a copy shifted
-    by i·k·Ω: same real part): −ζ·ω0 = −0.05 [1/s] twice."""
-    from drivetrain_cli.analysis.hb.stability import hill_exponents
-
+    """Where the contact never opens, the Floquet exponents are the constant-coefficient
+    tangent system's, −ζ·ω0 ± i·ω0·√(1 − ζ²) (ω0 = 1), exactly; on the separating solution at
+    Ω = 0.85 the monodromy's multipliers are those of a numerically differentiated period of
+    the time integration (the saltation of the contact damper has no jump here: c = 0)."""
     system, found = sweep15
     Q = solutions_at(system, found, 0.6)[0]
-    tangent = np.sort(floquet_exponents(system, Q, 0.6).real)
-    np.testing.assert_allclose(tangent, [-ZETA, -ZETA], atol=1e-12)
-    np.testing.assert_allclose(np.sort(hill_exponents(system, Q, 0.6).real), tangent, atol=1e-9)
+    exact = -ZETA + 1j * np.sqrt(1.0 - ZETA**2) * np.array([1.0, -1.0])
+    np.testing.assert_allclose(np.sort_complex(floquet_exponents(system, Q, 0.6)),
+                               np.sort_complex(exact), atol=1e-12)  # fmt: skip
+    high = solutions_at(system, found, 0.85)[-1]
+    T = 2.0 * np.pi / 0.85
+    y0 = state(high, 0.85)
+    Phi = np.empty((2, 2))
+    for j in range(2):
+        dy = np.zeros(2)
+        dy[j] = 1e-6
+        ends = [period_map(0.85, y0 + s * dy) for s in (1.0, -1.0)]
+        Phi[:, j] = (ends[0] - ends[1]) / 2e-6
+    mu = np.sort(np.abs(np.linalg.eigvals(Phi)))
+    got = np.sort(np.abs(np.exp(floquet_exponents(system, high, 0.85) * T)))
+    np.testing.assert_allclose(got, mu, rtol=2e-2)

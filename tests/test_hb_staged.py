@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from drivetrain_cli.analysis.hb.condensed import Condensed
 from drivetrain_cli.analysis.hb.continuation import newton
 from drivetrain_cli.analysis.hb.fourier import fourier
 from drivetrain_cli.analysis.hb.response import branch
@@ -48,7 +49,7 @@ def test_inside_one_stage_it_is_the_linear_frf() -> None:
     found = branch(system, first_stage(system, 0.01, 0.3), 0.3, 2.0)
     t = found.trace
     h = 0.01 / np.abs(K1 - t.w**2 + 1j * C * t.w)
-    np.testing.assert_allclose(np.hypot(t.Q[:, 1, 0], t.Q[:, 2, 0]), h, rtol=1e-9)
+    np.testing.assert_allclose(np.hypot(found.Q[:, 1, 0], found.Q[:, 2, 0]), h, rtol=1e-9)
     assert not found.events and found.stable.all()
 
 
@@ -60,7 +61,7 @@ def test_reaching_the_second_stage_matches_time_integration() -> None:
     found = branch(system, first_stage(system, 0.1, 0.3), 0.3, 2.0)
     t = found.trace
     assert any(e.kind == "stage 2 entered" for e in found.events)
-    amp = np.hypot(t.Q[:, 1, 0], t.Q[:, 2, 0])
+    amp = np.hypot(found.Q[:, 1, 0], found.Q[:, 2, 0])
     assert t.w[np.argmax(amp)] > 1.02  # hardening: the peak above the first stage's 1 rad/s
     compared = 0
     for w in (0.8, 1.1, 1.5):
@@ -68,7 +69,8 @@ def test_reaching_the_second_stage_matches_time_integration() -> None:
         if not found.stable[i]:
             continue
         compared += 1
-        Q = newton(system, t.Q[i], w)
+        problem = Condensed.of(system)
+        Q = problem.recover(newton(problem, t.X[i], w), w)
         k = np.arange(1, system.basis.H + 1)
         y0 = [Q[0, 0] + Q[1::2, 0].sum(), w * (k * Q[2::2, 0]).sum()]
 

@@ -1,4 +1,4 @@
-"""`nlfrf`: nonlinear frequency response by harmonic balance, continuation and Hill stability."""
+"""`nlfrf`: nonlinear frequency response by harmonic balance, continuation and Floquet stability."""
 
 from __future__ import annotations
 

@@ -77,7 +77,8 @@ def nlfrf_result(
         )
     sim = loaded.config.simulate or Simulate()
     notes = (
-        "harmonic balance with AFT, pseudo-arc-length continuation and Hill stability on the "
+        "harmonic balance condensed to the nonlinear rows, with AFT, pseudo-arc-length "
+        "continuation and Floquet stability (monodromy of the tangent system) on the "
         "time model's matrices and laws (simulate's backlash, staged clutch and drag)",
         "drag: its mean at the mean speed plus the viscous part as a damper (exact above "
         "simulate.slip_speed)",

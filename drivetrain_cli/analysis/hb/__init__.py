@@ -1,2 +1,2 @@
 """Harmonic balance with alternating frequency-time evaluation, arc-length continuation and
-Hill stability, for the driveline's nonlinear couplings (issue 22)."""
+Floquet stability (monodromy), for the driveline's nonlinear couplings (issue 22)."""

@@ -17,9 +17,11 @@ import numpy as np
 from ...errors import ModelError
 from ..time.integrate import Excitation, mean_forces, static_state
 from ..time.model import TimeModel, rigid_modes
-from .continuation import REACHED
+from .condensed import Condensed
+from .continuation import REACHED, newton
 from .fourier import fourier
-from .response import branch
+from .homotopy import forcing_homotopy
+from .response import Branch, branch_from
 from .results import ContactEvent, NlBranch, NonlinearFrf
 from .system import HBSystem
 
@@ -79,6 +81,29 @@ def start(model: TimeModel, system: HBSystem, w: float) -> np.ndarray:
     return Q
 
 
+def solution_at(model: TimeModel, system: HBSystem, w: float) -> np.ndarray:
+    """X (m, k): the condensed solution at base ω [rad/s] by Newton from :func:`start`, or,
+    where that does not converge, continued from the linear solution at a small forcing to the
+    full one (:func:`.homotopy.forcing_homotopy`). ModelError when neither finds it."""
+    Q, D = start(model, system, w), system.D
+    try:
+        return newton(Condensed.of(system), Q @ D.T, w)
+    except ModelError:
+        pass
+
+    def linear(lam: float) -> np.ndarray:
+        scaled = Q.copy()
+        scaled[1:] *= lam
+        return scaled @ D.T
+
+    return forcing_homotopy(system, linear, w)
+
+
+def sweep_from(model: TimeModel, system: HBSystem, w0: float, w1: float, steps: int) -> Branch:
+    """The branch from ω0 towards ω1 [rad/s] (:func:`solution_at`, then continued)."""
+    return branch_from(Condensed.of(system), solution_at(model, system, w0), w0, w1, steps)
+
+
 def nonlinear_frf(
     model: TimeModel,
     forcing: Forcing,
@@ -94,24 +119,28 @@ def nonlinear_frf(
     that both ends of the range are on a branch. The branches as results."""
     system = hb_system(model, forcing, harmonics)
     k = response_harmonic
-    found = [branch(system, start(model, system, omega[0]), omega[0], omega[1], steps)]
-    if found[0].trace.end != REACHED:
+    found = []
+    try:
+        found.append(sweep_from(model, system, omega[0], omega[1], steps))
+    except ModelError as exc:
+        notes += (f"no periodic solution found at {omega[0]:.6g} rad/s: {exc}",)
+    if not found or found[0].trace.end != REACHED:
         try:
-            found.append(branch(system, start(model, system, omega[1]), omega[1], omega[0], steps))
+            found.append(sweep_from(model, system, omega[1], omega[0], steps))
         except ModelError as exc:
-            notes += (f"no second branch from {omega[1]:.6g} rad/s down: {exc}",)
+            notes += (f"no periodic solution found from {omega[1]:.6g} rad/s down: {exc}",)
     branches = tuple(
         NlBranch(
             b.trace.w,
-            np.hypot(b.trace.Q[:, 2 * k - 1], b.trace.Q[:, 2 * k]),
-            b.trace.Q[:, 0],
+            np.hypot(b.Q[:, 2 * k - 1], b.Q[:, 2 * k]),
+            b.Q[:, 0],
             b.stable,
             b.max_real,
             b.trace.folds,
             b.trace.fold_index,
             tuple(ContactEvent(e.element, e.kind, e.w, e.index) for e in b.events),
             b.trace.end,
-            b.trace.Q,
+            b.Q,
         )
         for b in found
     )

@@ -1,27 +1,44 @@
-"""Pseudo-arc-length continuation of harmonic-balance solutions in the base frequency ω.
+"""Pseudo-arc-length continuation of harmonic-balance solutions in the base frequency ω, or in
+any parameter p of a family of systems (a forcing amplitude, a drag, a stiffness).
 
-Unknowns y = (Q/q_s, ω/ω_s), scaled so that amplitudes and frequency weigh alike in the arc
+A problem (:class:`Problem`: the condensed balance :class:`.condensed.Condensed` in ω, or
+:class:`.homotopy.ParameterProblem` in p at fixed ω) gives the residual r(X, p) in the units of
+its unknowns X (m, k), its Jacobians and a length of each of its k rows. Unknowns
+y = (X/x_s, p/p_s), scaled so that amplitudes and the parameter weigh alike in the arc
 length. Predictor along the unit tangent t of the solution curve (the null vector of
-[∂R/∂Q, ∂R/∂ω], oriented by the previous tangent), corrector by Newton on R = 0 with the
+[∂r/∂X, ∂r/∂p], oriented by the previous tangent), corrector by Newton on R = 0 with the
 pseudo-arc-length condition tᵀ·(y − y_pred) = 0 (Keller 1977; Seydel, Practical Bifurcation and
 Stability Analysis, 3rd ed., 2010, §4.4; NLvib's ``solve_and_continue``, Krack & Gross,
 Harmonic Balance for Nonlinear Vibration Problems, 2019, §4.2). Step control: the step grows or
 shrinks by the ratio of a target to the corrector's iterations, is halved when the corrector
 fails or lands behind the tangent (the branch retraced past a sharp corner), and the branch
 ends, with its reason, when the step falls below its minimum.
-A fold (turning point in ω) is where the tangent's ω component changes sign; it is located on
-the cubic Hermite interpolant of ω(s) between the two points about it.
+A fold (turning point in p) is where the tangent's p component changes sign; it is located on
+the cubic Hermite interpolant of p(s) between the two points about it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from itertools import pairwise
+from typing import Protocol
 
 import numpy as np
 
 from ...errors import ModelError
-from .system import HBSystem
+
+
+class Problem(Protocol):
+    """A harmonic balance r(X, p) = 0 in unknowns X (m, k) and a parameter p [``unit``]."""
+
+    unit: str
+
+    def residual(self, X: np.ndarray, p: float) -> np.ndarray: ...
+
+    def jacobian(self, X: np.ndarray, p: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+
+    def scale(self, p: float) -> np.ndarray: ...
+
 
 TARGET_ITERATIONS = 4
 REACHED = "reached the end of the range"
@@ -30,12 +47,12 @@ MAX_ITERATIONS = 15
 
 @dataclass(frozen=True)
 class Trace:
-    """One continued branch: ω (p,) [rad/s], Q (p, m, n), arc length s (p,) [-], the tangent's
-    ω component (p,) [-], folds (f,) [rad/s] with the index of the point after each, and why
-    the branch ended."""
+    """One continued branch: the parameter w (p,) (ω [rad/s] in a frequency continuation), the
+    unknowns X (p, m, k), arc length s (p,) [-], the tangent's parameter component (p,) [-],
+    folds (f,) with the index of the point after each, and why the branch ended."""
 
     w: np.ndarray
-    Q: np.ndarray
+    X: np.ndarray
     s: np.ndarray
     tangent_w: np.ndarray
     folds: np.ndarray
@@ -43,60 +60,68 @@ class Trace:
     end: str
 
 
-def newton(system: HBSystem, Q: np.ndarray, w: float, tol: float = 1e-10) -> np.ndarray:
-    """Q (m, n) with R(Q, ω) = 0 at fixed ω [rad/s], from the guess Q: Newton's method with
-    backtracking on ‖R‖ (Armijo's rule; Dennis & Schnabel, Numerical Methods for Unconstrained
-    Optimization and Nonlinear Equations, 1983, §6.3), as the non-smooth laws need."""
-    scale = max(np.abs(system.forcing(w)).max(), 1e-300)
-    Q = Q.copy()
+def newton(problem: Problem, X: np.ndarray, w: float, tol: float = 1e-10) -> np.ndarray:
+    """X (m, k) with r(X, p) = 0 at fixed p = w, from the guess X: Newton's method with
+    backtracking on ‖r/x_s‖ (Armijo's rule; Dennis & Schnabel, Numerical Methods for
+    Unconstrained Optimization and Nonlinear Equations, 1983, §6.3), as the non-smooth laws
+    need; converged when r and the step are below ``tol`` of each row's length x_s."""
+    xs = problem.scale(w)
+    X = X.copy()
     for _ in range(6 * MAX_ITERATIONS):
-        R, J, _ = system.jacobian(Q, w)
-        dQ = np.linalg.solve(J, -R).reshape(Q.shape)
+        R, J, _ = problem.jacobian(X, w)
+        R = R.reshape(X.shape) / xs
+        try:
+            dX = np.linalg.solve(J, -(R * xs).ravel()).reshape(X.shape)
+        except np.linalg.LinAlgError:
+            break
         step, norm = 1.0, np.linalg.norm(R)
         while (
             step > 1e-4
-            and np.linalg.norm(system.residual(Q + step * dQ, w)) > (1.0 - 1e-4 * step) * norm
+            and np.linalg.norm(problem.residual(X + step * dX, w) / xs) > (1.0 - 1e-4 * step) * norm
         ):
             step *= 0.5
-        Q += step * dQ
-        if np.abs(R).max() <= tol * scale and np.abs(dQ).max() <= tol * max(np.abs(Q).max(), 1):
-            return Q
-    raise ModelError(f"the harmonic balance did not converge at {w:g} rad/s")
+        X += step * dX
+        if not np.all(np.isfinite(X)):
+            break
+        if np.abs(R).max() <= tol and np.abs(dX / xs).max() <= tol:
+            return X
+    raise ModelError(f"the harmonic balance did not converge at {w:g} {problem.unit}")
 
 
 def continue_branch(
-    system: HBSystem,
-    Q0: np.ndarray,
+    problem: Problem,
+    X0: np.ndarray,
     w0: float,
     w_end: float,
     *,
     steps: int = 80,
     max_points: int = 2000,
     tol: float = 1e-9,
+    min_step: float = 1e-6,
 ) -> Trace:
-    """Continue from the solution Q0 (m, n) at ω0 towards ``w_end`` [rad/s] and stop beyond it.
+    """Continue from the solution X0 (m, k) at p = w0 towards ``w_end`` and stop beyond it.
 
     steps : about how many maximal steps span |w_end − ω0| (the step's upper bound); the
-    smallest step is 10⁻⁶ of it. max_points : the most points before the branch is cut.
+    smallest step is ``min_step`` of it. max_points : the most points before the branch is cut.
     """
-    m, n = Q0.shape
+    m, n = X0.shape
     ws = abs(w0)
-    qs = max(np.abs(Q0).max(), 1e-300)
-    fs = max(np.abs(system.forcing(w0)).max(), 1e-300)
+    qs = np.broadcast_to(problem.scale(w0), (m, n)).ravel()
+    fs = qs
     ds_max = abs(w_end - w0) / ws / steps
-    ds_min, ds = 1e-6 * ds_max, 0.25 * ds_max
+    ds_min, ds = min_step * ds_max, 0.25 * ds_max
     direction = np.sign(w_end - w0)
 
     def aug(y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        Q, w = y[:-1].reshape(m, n) * qs, y[-1] * ws
-        R, J, Rw = system.jacobian(Q, w)
-        return R / fs, np.hstack([J * (qs / fs), Rw[:, None] * (ws / fs)])
+        Q, w = (y[:-1] * qs).reshape(m, n), y[-1] * ws
+        R, J, Rw = problem.jacobian(Q, w)
+        return R / fs, np.hstack([J * (qs[None, :] / fs[:, None]), (Rw / fs * ws)[:, None]])
 
     def tangent(Jy: np.ndarray, previous: np.ndarray) -> np.ndarray:
         t = np.linalg.solve(np.vstack([Jy, previous]), np.eye(Jy.shape[0] + 1)[-1])
         return t / np.linalg.norm(t)
 
-    y = np.append(Q0.ravel() / qs, w0 / ws)
+    y = np.append(X0.ravel() / qs, w0 / ws)
     R, Jy = aug(y)
     t = tangent(Jy, np.append(np.zeros(m * n), direction))
     ys, ts, arc = [y], [t], [0.0]
@@ -127,14 +152,18 @@ def continue_branch(
                 if ds < ds_min:
                     break
         if done is None:
-            end = f"the step vanished at {y[-1] * ws:.6g} rad/s (a branch point or an edge)"
+            end = (
+                f"the step vanished at {y[-1] * ws:.6g} {problem.unit} (a branch point or an edge)"
+            )
             break
         y_new, it = done
         if retraces(np.array(ys[-50:]), y_new):
             turn = np.flatnonzero(np.sign([u[-1] for u in ts[1:]]) != np.sign(ts[-1][-1]))
             cut = len(ys) if not turn.size else int(turn[-1]) + 1
             ys, ts, arc = ys[:cut], ts[:cut], arc[:cut]
-            end = f"retraced its own path at {y_new[-1] * ws:.6g} rad/s (a non-smooth turn)"
+            end = (
+                f"retraced its own path at {y_new[-1] * ws:.6g} {problem.unit} (a non-smooth turn)"
+            )
             break
         _, Jy = aug(y_new)
         t = tangent(Jy, t)
@@ -146,13 +175,13 @@ def continue_branch(
         if direction * (y[-1] * ws - w_end) > 0.0:
             break
         if direction * (w0 - y[-1] * ws) > 0.05 * abs(w_end - w0) or y[-1] <= 0.0:
-            end = f"turned back out of the range at {y[-1] * ws:.6g} rad/s"
+            end = f"turned back out of the range at {y[-1] * ws:.6g} {problem.unit}"
             break
     Y, T, S = np.array(ys), np.array(ts), np.array(arc)
     w = Y[:, -1] * ws
     folds, index = locate_folds(S, w, T[:, -1], ws)
-    Q = Y[:, :-1].reshape(-1, m, n) * qs
-    return Trace(w, Q, S, T[:, -1], folds, index, end)
+    X = (Y[:, :-1] * qs).reshape(-1, m, n)
+    return Trace(w, X, S, T[:, -1], folds, index, end)
 
 
 def retraces(previous: np.ndarray, y: np.ndarray) -> bool:

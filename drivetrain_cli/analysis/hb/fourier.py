@@ -39,6 +39,41 @@ class Fourier:
         E = self.E if N is None else basis(self.H, N)[0]
         return np.tensordot(E, Q, axes=1)
 
+    def weighted(self, weights: np.ndarray) -> np.ndarray:
+        """(k, m, m) E_inv·diag(w_j)·E for each column w_j of ``weights`` (N, k) from the
+        discrete Fourier coefficients of w_j up to harmonic 2H (exact for N > 4H: the product
+        of basis functions α and β holds harmonics α ± β only): cos α·cos β = ½[cos(α − β) +
+        cos(α + β)], cos α·sin β = ½[sin(α + β) − sin(α − β)], sin α·cos β = ½[sin(α + β) +
+        sin(α − β)], sin α·sin β = ½[cos(α − β) − cos(α + β)]."""
+        spectrum = np.fft.rfft(weights, axis=0)[: 2 * self.H + 1] / self.N
+        Wc, Ws = spectrum.real, -spectrum.imag  # (2H + 1, k): (1/N)·Σ w·cos pτ, (1/N)·Σ w·sin pτ
+        h = self.harmonic
+        odd = np.arange(self.m) % 2 == 1  # cosine rows (c_k); row 0 the mean
+        sine = ~odd
+        sine[0] = False
+        plus = h[:, None] + h[None, :]
+        minus = h[:, None] - h[None, :]
+        sign = np.sign(minus)
+        cm, cp = Wc[np.abs(minus)], Wc[plus]  # (m, m, k)
+        sm, sp = sign[..., None] * Ws[np.abs(minus)], Ws[plus]
+        ga, eb = sine[:, None, None], sine[None, :, None]
+        out = np.where(
+            ga,
+            np.where(eb, cm - cp, sp + sm),
+            np.where(eb, sp - sm, cm + cp),
+        )
+        scale = np.where(np.arange(self.m) == 0, 0.5, 1.0)[:, None, None]
+        return (scale * out).transpose(2, 0, 1)
+
+    def times_dt(self, A: np.ndarray) -> np.ndarray:
+        """A·Dt (..., m, m) by columns: (A·Dt)[:, c_k] = −k·A[:, s_k] and
+        (A·Dt)[:, s_k] = k·A[:, c_k]."""
+        out = np.zeros_like(A)
+        k = np.arange(1, self.H + 1)
+        out[..., 1::2] = -k * A[..., 2::2]
+        out[..., 2::2] = k * A[..., 1::2]
+        return out
+
     def amplitude(self, Q: np.ndarray, k: int = 1) -> np.ndarray:
         """0-peak amplitude √(c_k² + s_k²) of harmonic k of Q (m, ...) [unit of Q]."""
         return np.hypot(Q[2 * k - 1], Q[2 * k])

@@ -18,6 +18,7 @@ import numpy as np
 
 from ...errors import ModelError
 from ..blas import blas_threads
+from .condensed import Condensed
 from .continuation import Trace, continue_branch, newton
 from .stability import TOL, floquet_exponents, is_stable
 from .system import HBSystem
@@ -37,19 +38,21 @@ class Event:
 
 @dataclass(frozen=True)
 class Branch:
-    """A continued branch: :class:`.continuation.Trace` plus the largest real part of the
-    Floquet exponents (p,) [1/s], the stability (p,), and the contact events."""
+    """A continued branch: :class:`.continuation.Trace` (of the condensed unknowns), every
+    DOF's coefficients Q (p, m, n) [rad], the largest real part of the Floquet exponents (p,)
+    [1/s], the stability (p,), and the contact events."""
 
     trace: Trace
+    Q: np.ndarray
     max_real: np.ndarray
     stable: np.ndarray
     events: tuple[Event, ...]
 
 
-def contact_functions(system: HBSystem, Q: np.ndarray) -> list[tuple[str, str, np.ndarray]]:
-    """(element, kind, values (p,)) of every contact function at the points Q (p, m, n)."""
-    x = np.einsum("sa,pai,ji->pjs", system.basis.samples(np.eye(system.basis.m), FINE), Q,
-                  system.D)  # fmt: skip
+def contact_functions(system: HBSystem, X: np.ndarray) -> list[tuple[str, str, np.ndarray]]:
+    """(element, kind, values (p,)) of every contact function at the row coefficients
+    X (p, m, k) of the nonlinear elements' deflections."""
+    x = np.einsum("sa,paj->pjs", system.basis.samples(np.eye(system.basis.m), FINE), X)
     out = []
     kb = system.D_b.shape[0]
     for j in range(kb):
@@ -72,19 +75,19 @@ MEANING = {
 }
 
 
-def locate_events(system: HBSystem, trace: Trace) -> tuple[Event, ...]:
+def locate_events(problem: Condensed, trace: Trace) -> tuple[Event, ...]:
     """Every sign change of a contact function along the arc, in order (:func:`refine`)."""
     events = []
-    for c, (element, kind, g) in enumerate(contact_functions(system, trace.Q)):
+    for c, (element, kind, g) in enumerate(contact_functions(problem.system, trace.X)):
         for i in np.flatnonzero(np.sign(g[1:]) * np.sign(g[:-1]) < 0.0):
-            w = refine(system, trace, int(i), c, (float(g[i]), float(g[i + 1])))
+            w = refine(problem, trace, int(i), c, (float(g[i]), float(g[i + 1])))
             lost, regained = MEANING.get(kind, (f"{kind} entered", f"{kind} left"))
             events.append(Event(element, lost if g[i] > 0.0 else regained, w, int(i + 1)))
     return tuple(sorted(events, key=lambda e: e.index))
 
 
 def refine(
-    system: HBSystem, trace: Trace, i: int, c: int, g: tuple[float, float], tol: float = 1e-10
+    problem: Condensed, trace: Trace, i: int, c: int, g: tuple[float, float], tol: float = 1e-10
 ) -> float:
     """ω [rad/s] where contact function ``c`` vanishes between points i and i + 1: regula
     falsi (Illinois variant; Dahlquist & Björck, Numerical Methods, 1974, §6.2) on the fraction
@@ -97,10 +100,10 @@ def refine(
     for _ in range(40):
         w = w0 + u * (w1 - w0)
         try:
-            Q = newton(system, (1 - u) * trace.Q[i] + u * trace.Q[i + 1], w)
+            X = newton(problem, (1 - u) * trace.X[i] + u * trace.X[i + 1], w)
         except ModelError:
             return float(w0 + ga / (ga - gb) * (w1 - w0))
-        gu = float(contact_functions(system, Q[None])[c][2][0])
+        gu = float(contact_functions(problem.system, X[None])[c][2][0])
         if abs(gu) <= tol or abs(b - a) <= tol:
             break
         if np.sign(gu) == np.sign(ga):
@@ -116,21 +119,30 @@ def refine(
 
 
 def branch(system: HBSystem, Q0: np.ndarray, w0: float, w_end: float, steps: int = 80) -> Branch:
-    """Solve at ω0 from the guess Q0 (m, n), continue to ``w_end`` [rad/s], and classify
-    (single-threaded BLAS: :mod:`drivetrain_cli.analysis.blas`)."""
-    with blas_threads(2 * system.size):
-        Q = newton(system, Q0, w0)
-        trace = continue_branch(system, Q, w0, w_end, steps=steps)
+    """Solve at ω0 from the guess Q0 (m, n) of every DOF's coefficients and continue to
+    ``w_end`` [rad/s] (:func:`branch_from`)."""
+    problem = Condensed.of(system)
+    with blas_threads(2 * problem.size):
+        X = newton(problem, Q0 @ system.D.T, w0)
+    return branch_from(problem, X, w0, w_end, steps)
+
+
+def branch_from(
+    problem: Condensed, X: np.ndarray, w0: float, w_end: float, steps: int = 80
+) -> Branch:
+    """Continue the solution X (m, k) at ω0 to ``w_end`` [rad/s] on the condensed balance,
+    recover every DOF and classify (single-threaded BLAS: :mod:`drivetrain_cli.analysis.blas`)."""
+    system = problem.system
+    with blas_threads(2 * problem.size):
+        trace = continue_branch(problem, X, w0, w_end, steps=steps)
+        Q = np.array([problem.recover(x, w) for x, w in zip(trace.X, trace.w, strict=True)])
         max_real = np.array(
-            [
-                floquet_exponents(system, q, w).real.max()
-                for q, w in zip(trace.Q, trace.w, strict=True)
-            ]
+            [floquet_exponents(system, q, w).real.max() for q, w in zip(Q, trace.w, strict=True)]
         )
-        events = locate_events(system, trace)
+        events = locate_events(problem, trace)
     stable = np.array([is_stable(np.array([r]), w) for r, w in zip(max_real, trace.w, strict=True)])
-    return Branch(trace, max_real, stable, tuple(sorted(events + transitions(trace, max_real),
-                                                        key=lambda e: e.index)))  # fmt: skip
+    return Branch(trace, Q, max_real, stable, tuple(sorted(events + transitions(trace, max_real),
+                                                           key=lambda e: e.index)))  # fmt: skip
 
 
 def transitions(trace: Trace, max_real: np.ndarray) -> tuple[Event, ...]:

@@ -1,5 +1,5 @@
-"""The harmonic-balance residual of M·q̈ + C·q̇ + K·q + D_bᵀ·f_b + D_sᵀ·f_s = F(t) and its
-analytic Jacobian.
+"""The harmonic-balance residual of M·q̈ + C·q̇ + K·q + D_bᵀ·f_b + D_sᵀ·f_s = F(t) on every
+DOF: the definition that :mod:`.condensed` solves on the nonlinear rows alone.
 
 q (n,) [rad] about the mean rotation, with M, C, K the time model's (its backlash meshes and
 staged springs taken out of K and C, :mod:`drivetrain_cli.analysis.time.model`), rows D_b, D_s
@@ -73,75 +73,101 @@ class HBSystem:
         MP = self.M @ self.rigid
         return s * MP @ MP.T
 
-    def nonlinear(self, Q: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Samples f, ∂f/∂x, ∂f/∂v (N, k) of every nonlinear element at coefficients Q (m, n)."""
+    def laws(self, X: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Samples f, ∂f/∂x, ∂f/∂v (N, k) of every nonlinear element at the coefficients
+        X (m, k) of its deflection x = D·q [m or rad]."""
         F = self.basis
-        x = F.E @ Q @ self.D.T
-        v = w * (F.E @ (F.Dt @ Q)) @ self.D.T
+        return self.at(F.E @ X, w * (F.E @ (F.Dt @ X)))
+
+    def at(self, x: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """f, ∂f/∂x, ∂f/∂v (s, k) of every nonlinear element at samples x, v (s, k)."""
         kb = self.D_b.shape[0]
         parts = [laws.backlash(self.backlash, x[:, :kb], v[:, :kb])] if kb else []
         if self.D_s.shape[0]:
             parts.append(laws.staged(self.staged, x[:, kb:], v[:, kb:]))
         if not parts:
-            z = np.zeros((F.N, 0))
+            z = np.zeros((x.shape[0], 0))
             return z, z, z
         return tuple(np.hstack(p) for p in zip(*parts, strict=True))  # type: ignore[return-value]
+
+    def forces(self, X: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The coefficients f (m, k) of the laws' forces [N or N·m] at the row coefficients
+        X (m, k), their Jacobian ∂f/∂X (k, m, m) per element and ∂f/∂ω (m, k) (the AFT,
+        Krack & Gross 2019, Eq 3.26), with the entries into contact located between the
+        samples (:func:`entries`)."""
+        basis = self.basis
+        f, kx, kv = self.laws(X, w)
+        fn = basis.E_inv @ f
+        J = basis.weighted(kx) + w * basis.times_dt(basis.weighted(kv))
+        dfn = basis.E_inv @ (kv * (basis.E @ (basis.Dt @ X)))
+        weight = np.r_[0.5, np.ones(basis.m - 1)] / np.pi  # coefficients of a unit area
+        for j, tau, gap, slope, curvature in entries(self, X, kx):
+            c = self.backlash.damping[j] * w
+            e = _functions(basis.H, tau)
+            de = e @ basis.Dt  # d/dτ of the basis functions at τ*
+            jump = c * slope
+            fn[:, j] += jump * gap * weight * e
+            dfn[:, j] += jump * gap * weight * e / w
+            t = -e / slope  # ∂τ*/∂X
+            J[j] += np.outer(weight * e, c * (de + curvature * t) * gap - jump * t)
+            J[j] += np.outer(weight * de, jump * gap * t)
+        return fn, J, dfn
 
     def residual(self, Q: np.ndarray, w: float) -> np.ndarray:
         """R (m, n) [N·m] (module docstring)."""
         F = self.basis
         R = Q @ self.K.T + w * (F.Dt @ Q) @ self.C.T + w**2 * (F.Dt @ F.Dt @ Q) @ self.M.T
         R[0] += Q[0] @ self._pin()
-        f, _, _ = self.nonlinear(Q, w)
-        return R + F.E_inv @ f @ self.D - self.forcing(w)
-
-    def jacobian(self, Q: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """R (m·n,), ∂R/∂Q (m·n, m·n) and ∂R/∂ω (m·n,), Q flattened harmonic-major.
-
-        ∂F_nl/∂Q = Σ_j (E⁺·diag(∂f_j/∂x)·E + ω·E⁺·diag(∂f_j/∂v)·E·Dt) ⊗ d_j·d_jᵀ (Krack & Gross
-        2019, Eq 3.26); ∂F/∂ω by a central difference of the forcing alone.
-        """
-        F, D = self.basis, self.D
-        eye = np.eye(F.m)
-        Dt2 = F.Dt @ F.Dt
-        J = np.kron(eye, self.K) + w * np.kron(F.Dt, self.C) + w**2 * np.kron(Dt2, self.M)
-        J[: self.n, : self.n] += self._pin()
-        f, kx, kv = self.nonlinear(Q, w)
-        EDt = F.E @ F.Dt
-        G = _weighted(F.E_inv, kx, F.E) + w * _weighted(F.E_inv, kv, EDt)
-        J += _expand(G, D)
-        R = Q @ self.K.T + w * (F.Dt @ Q) @ self.C.T + w**2 * (Dt2 @ Q) @ self.M.T
-        R[0] += Q[0] @ self._pin()
-        R = (R + F.E_inv @ f @ D - self.forcing(w)).ravel()
-        dw = 1e-7 * max(w, 1e-12)
-        dF = (self.forcing(w + dw) - self.forcing(w - dw)) / (2.0 * dw)
-        v_nl = F.E_inv @ (kv * (EDt @ Q @ D.T)) @ D
-        Rw = (F.Dt @ Q) @ self.C.T + 2.0 * w * (Dt2 @ Q) @ self.M.T + v_nl - dF
-        return R, J, Rw.ravel()
-
-    def hill_matrices(self, Q: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray]:
-        """Λ₀, Λ₁ (m·n, m·n) of Hill's quadratic eigenproblem (Λ₀ + λΛ₁ + λ²Λ₂)·p = 0 for
-        perturbations e^{λt}·p(ωt): Λ₀ the Jacobian without the pin of the mean,
-        Λ₁ = 2ω·Dt ⊗ M + I ⊗ C + Σ_j E⁺·diag(∂f_j/∂v)·E ⊗ d_j·d_jᵀ, and Λ₂ = I ⊗ M
-        (Krack & Gross 2019, §3.6, Eq 3.46; Detroux et al., Comput. Methods Appl. Mech. Engrg.
-        296, 2015, Eq 20)."""
-        F, D = self.basis, self.D
-        _, J, _ = self.jacobian(Q, w)
-        J[: self.n, : self.n] -= self._pin()
-        _, _, kv = self.nonlinear(Q, w)
-        L1 = 2.0 * w * np.kron(F.Dt, self.M) + np.kron(np.eye(F.m), self.C)
-        L1 += _expand(_weighted(F.E_inv, kv, F.E), D)
-        return J, L1
+        fn, _, _ = self.forces(Q @ self.D.T, w)
+        return R + fn @ self.D - self.forcing(w)
 
 
-def _weighted(A: np.ndarray, weights: np.ndarray, B: np.ndarray) -> np.ndarray:
-    """(k, m, m) A·diag(weights[:, j])·B for each column j of ``weights`` (N, k): one batched
-    matrix product."""
-    return np.matmul(A[None], weights.T[:, :, None] * B[None])
+def _functions(H: int, tau: float) -> np.ndarray:
+    """(2H + 1,) the basis functions [1, cos τ, sin τ, …, cos Hτ, sin Hτ] at τ [rad]."""
+    k = np.arange(1, H + 1)
+    out = np.empty(2 * H + 1)
+    out[0] = 1.0
+    out[1::2], out[2::2] = np.cos(k * tau), np.sin(k * tau)
+    return out
 
 
-def _expand(G: np.ndarray, D: np.ndarray) -> np.ndarray:
-    """Σ_j G_j ⊗ d_j·d_jᵀ (m·n, m·n) of G (k, m, m) and rows D (k, n), harmonic-major."""
-    m, n = G.shape[1], D.shape[1]
-    W = D[:, :, None] * D[:, None, :]
-    return np.tensordot(G, W, axes=([0], [0])).transpose(0, 2, 1, 3).reshape(m * n, m * n)
+def entries(
+    system: HBSystem, X: np.ndarray, kx: np.ndarray
+) -> list[tuple[int, float, float, float, float]]:
+    """Each entry of a backlash mesh into contact from the gap over the period: (element j,
+    crossing τ* [rad], gap [rad], x'(τ*), x''(τ*) [m/rad, m/rad²]).
+
+    There the contact damper's force jumps by c·ẋ = c·ω·x' (the law is f = k·(x ∓ b) + c·ẋ
+    from x = ±b on). The samples put the jump at τ_i − Δτ/2, before the first sample i in
+    contact; τ* is where x(τ*) = ±b between samples i − 1 and i (on the Fourier series, by
+    Newton from the linear interpolation), gap = τ_i − Δτ/2 − τ* the stretch the samples give
+    to the wrong side. Adding c·ω·x'·gap·e(τ*)/π to the coefficients makes them continuous in
+    X, and its derivative (through ∂τ*/∂X = −e(τ*)/x'(τ*)) joins the Jacobian, so that Newton
+    is not left cycling by samples that change sides. ``kx`` (N, k): ∂f/∂x at the samples
+    (non-zero in contact).
+    """
+    kb = system.D_b.shape[0]
+    c, half = system.backlash.damping, system.backlash.half
+    live = (c > 0.0) & (half > 0.0)
+    if not kb or not live.any():
+        return []
+    basis = system.basis
+    x = basis.E @ X[:, :kb]
+    touching = kx[:, :kb] != 0.0
+    before = np.roll(x, 1, axis=0)
+    entered = touching & ~np.roll(touching, 1, axis=0) & (np.abs(before) <= half) & live
+    dtau = 2.0 * np.pi / basis.N
+    Dt2 = basis.Dt @ basis.Dt
+    out = []
+    for i, j in zip(*np.nonzero(entered), strict=True):
+        edge = np.sign(x[i, j]) * half[j]
+        u = float(np.clip((edge - before[i, j]) / (x[i, j] - before[i, j]), 0.0, 1.0))
+        tau = (i - 1 + u) * dtau
+        for _ in range(3):
+            e = _functions(basis.H, tau)
+            slope = float(e @ basis.Dt @ X[:, j])
+            tau = float(np.clip(tau - (e @ X[:, j] - edge) / slope, (i - 1) * dtau, i * dtau))
+        e = _functions(basis.H, tau)
+        slope, curvature = float(e @ basis.Dt @ X[:, j]), float(e @ Dt2 @ X[:, j])
+        out.append((int(j), tau, (i - 0.5) * dtau - tau, slope, curvature))
+    return out

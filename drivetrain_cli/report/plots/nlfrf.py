@@ -48,7 +48,9 @@ def nlfrf_figure(result: Any, ax: Any = None) -> Any:
         "solid stable, dashed unstable, x fold, o grazing (contact lost or regained)",
         fontsize="medium",
     )
-    if len(result.dofs) <= 16:
+    if not result.branches:
+        ax.text(0.5, 0.5, "no periodic solution found", ha="center", transform=ax.transAxes)
+    elif len(result.dofs) <= 16:
         ax.legend(fontsize="small", ncol=2)
     literal_texts(fig)
     fig.tight_layout()
