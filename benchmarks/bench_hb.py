@@ -10,7 +10,9 @@ contact switches located), each for ``--settle`` periods to settle plus 10 perio
 one solution per frequency, whichever the start falls into. Second, configs/paper_engine.yaml
 with the dual-mass flywheel (14 + 1 DOFs, seven backlash meshes, drag): ``nlfrf`` over
 1400-3000 rpm (H = 4) against ``simulate`` over the same speeds at ``--speeds`` points
-(simulate.duration each, the issue's steady sweep). Wall times are medians of ``--rounds``
+(simulate.duration each, the issue's steady sweep). Third, the single-mass flywheel over
+800-3000 rpm, where the wheels rattle (H = 6; the HB finds no periodic solution there, and the
+line says so). Wall times are medians of ``--rounds``
 interleaved rounds (benchmarks/_timing.py); the ratio is HB / time.
 
     python benchmarks/bench_hb.py [--speeds 20] [--settle 50] [--rounds 3]
@@ -78,6 +80,21 @@ def main() -> None:
         f"paper_engine DMF {span[0]:g}-{span[1]:g} rpm: nlfrf H = 4 {times['hb']:.2f} s, "
         f"simulate at {args.speeds} speeds {times['time']:.2f} s, "
         f"ratio {times['hb'] / times['time']:.3f}"
+    )
+    smf = dt.load(ENGINE)
+    span = (800.0, 3000.0)
+    found = smf.nlfrf(rpm=span, harmonics=6)
+    engine = {
+        "hb": lambda: smf.nlfrf(rpm=span, harmonics=6),
+        "time": lambda: smf.simulate(rpm=span, points=args.speeds),
+    }
+    times = interleaved(engine, args.rounds)
+    points = sum(b.omega.size for b in found.branches)
+    print(
+        f"paper_engine SMF {span[0]:g}-{span[1]:g} rpm (7 backlash meshes, rattling): nlfrf "
+        f"H = 6 {times['hb']:.2f} s ({len(found.branches)} branch(es), {points} points"
+        f"{'; no periodic solution found' if not found.branches else ''}), simulate at "
+        f"{args.speeds} speeds {times['time']:.2f} s, ratio {times['hb'] / times['time']:.3f}"
     )
 
 

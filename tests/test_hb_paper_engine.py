@@ -50,3 +50,16 @@ def test_smf_grazing_brackets_the_end_of_the_impacts() -> None:
         for s in (3200.0, 3400.0)
     }
     assert impacts[3200.0] > 0.0 and impacts[3400.0] == pytest.approx(0.0)
+
+
+def test_smf_rattle_reports_no_periodic_solution() -> None:
+    """At 1800 rpm the single-mass flywheel's loose wheels rattle (simulate: 4-10 impacts per
+    firing period on six meshes). Newton from the linear start does not converge there, and
+    the forcing homotopy stops where a mesh first loses contact: the result says that no
+    periodic solution was found, with no branch, instead of drawing one."""
+    d = dt.load(ENGINE)
+    r = d.nlfrf(rpm=(1790.0, 1810.0), harmonics=4)
+    assert not r.branches
+    found = [n for n in r.notes if n.startswith("no periodic solution found")]
+    assert len(found) == 2 and all("× the forcing" in n for n in found)
+    assert "no periodic solution" in r.table().notes[-1]
