@@ -63,3 +63,25 @@ def test_smf_rattle_reports_no_periodic_solution() -> None:
     found = [n for n in r.notes if n.startswith("no periodic solution found")]
     assert len(found) == 2 and all("× the forcing" in n for n in found)
     assert "no periodic solution" in r.table().notes[-1]
+
+
+def test_dmf_grazing_is_where_simulate_first_shows_impacts() -> None:
+    """With the dual-mass flywheel the HB branch from 1240 rpm up regains contact on a single
+    mesh; simulate shows impacts on that mesh alone at 1240 rpm and none at 1260 rpm, and the
+    grazing speed lies between (1246.7 rpm measured)."""
+    d = dt.load(ENGINE).variant(dmf=True)
+    r = d.nlfrf(rpm=(1240.0, 1300.0), harmonics=4)
+    grazing = [e for e in r.marks() if e["event"].startswith("contact")]
+    assert len(grazing) == 1 and grazing[0]["event"] == "contact regained"
+    mesh, speed = grazing[0]["element"], grazing[0]["rpm"]
+    assert 1240.0 < speed < 1260.0
+    impacts = {
+        s: {
+            w.mesh: w.impacts_per_s + w.coast_impacts_per_s
+            for w in d.simulate(rpm=s).runs[0].wheels
+        }
+        for s in (1240.0, 1260.0)
+    }
+    assert impacts[1240.0][mesh] > 0.0
+    assert all(v == 0.0 for m, v in impacts[1240.0].items() if m != mesh)
+    assert all(v == 0.0 for v in impacts[1260.0].values())
