@@ -56,11 +56,6 @@ class HBSystem:
         return self.M.shape[0]
 
     @property
-    def size(self) -> int:
-        """Unknowns m·n of one solution."""
-        return self.basis.m * self.n
-
-    @property
     def D(self) -> np.ndarray:
         """(k, n) every nonlinear row, backlash meshes first."""
         return np.vstack([self.D_b, self.D_s])
