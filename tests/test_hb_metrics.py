@@ -119,7 +119,8 @@ def test_a_stable_separating_branch_of_the_gear_pair_matches_simulate():
     threshold = result.meshes[0].threshold
     (s,) = severity(h, 1.0, threshold, None)
     (wr,) = wheel_rattle(h)
-    assert s.impacts_per_s_se == 0.0 and s.energy_rate_w_se < 0.01 * s.energy_rate_w  # periodic
+    assert s.impacts_per_s_se <= 1e-12 * s.impacts_per_s  # periodic: one count per batch
+    assert s.energy_rate_w_se < 0.01 * s.energy_rate_w
     assert r.impacts_per_period[i, 0] == 3.0
     assert s.impacts_per_cycle == pytest.approx(3.0, rel=1e-3)
     assert r.impact_speed_m_s[i, 0] == pytest.approx(wr.impact_velocity_max, rel=2e-2)
