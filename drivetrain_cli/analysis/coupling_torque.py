@@ -8,7 +8,10 @@ d = e_a − e_b for a shaft or a tyre, Ra·e_a ± Rb·e_b for a gear mesh, paper
 [N·m for a shaft or tyre, N along the line of action for a mesh] (Den Hartog, Mechanical
 Vibrations, 1985, §2.5: the shaft torque is the stiffness times the twist). For a receptance H
 (n, f) of a unit torque this is the torque per unit input torque [N·m/(N·m)] or the mesh force
-per unit input torque [N/(N·m)]. A pure damper (no spring) carries iω·c·d·θ.
+per unit input torque [N/(N·m)]. A pure damper (no spring, k = 0) carries T = c·(d·θ̇), harmonically
+iω·c·d·θ [N·m] (the dashpot law, Den Hartog 1985, §2.2), with d = s_a − s_b the difference of its
+ends' selector rows (a row of the constraint matrix T each; s_b = 0 for ground): the
+:class:`CouplingRow` of :func:`damper_row`.
 
 Only a coupling that deflects has a torque to read: a weld, a rigid mesh or a kinematic link is
 a constraint whose reaction the linear model does not solve, and a coupling eliminated by a
@@ -24,6 +27,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.assembly import System
+from ..model.network import Network
 
 
 @dataclass(frozen=True)
@@ -54,21 +58,56 @@ class CouplingRow:
         return k * (self.deflection @ receptance)
 
 
+def damper_row(system: System, name: str, a: str, b: str, damping: float) -> CouplingRow:
+    """The row of a pure damper ``name`` of ``damping`` c [N·m·s/rad] between nodes ``a`` and
+    ``b`` of ``system`` (:data:`~drivetrain_cli.model.elements.GROUND` for the frame):
+    T = c·d·θ̇ [N·m], d = s_a − s_b (module docstring)."""
+    from ..model.elements import GROUND
+
+    d = np.zeros(system.size)
+    for node, sign in ((a, 1.0), (b, -1.0)):
+        if node != GROUND:
+            d = d + sign * system.selector(node)
+    return CouplingRow(name, 0.0, float(damping), d, "N*m")
+
+
+def damper_rows(network: Network, system: System) -> dict[str, CouplingRow]:
+    """The :func:`damper_row` of each pure damper of ``network`` whose ends are nodes of
+    ``system`` (the assembly of ``network``, or a reduction of it) or ground, by name: a
+    reduction that removed an end has none."""
+    from ..model.elements import GROUND, Damper
+
+    nodes = {*system.nodes, GROUND}
+    return {
+        c.name: damper_row(system, c.name, c.a, c.b, c.damping)
+        for c in network.couplings
+        if isinstance(c, Damper) and c.a in nodes and c.b in nodes
+    }
+
+
 def coupling_rows(
-    system: System, names: Sequence[str], refused: Mapping[str, str] | None = None
+    system: System,
+    names: Sequence[str],
+    refused: Mapping[str, str] | None = None,
+    dampers: Mapping[str, CouplingRow] | None = None,
 ) -> tuple[CouplingRow, ...]:
-    """The :class:`CouplingRow` of each coupling ``names`` names among ``system``'s springs.
+    """The :class:`CouplingRow` of each coupling ``names`` names among ``system``'s springs
+    and the pure ``dampers`` (name → its :func:`damper_row`).
 
     refused : why a coupling of the model that is not a spring here cannot be a response
     (rigid, eliminated by the reduction), by name. Any other name is a ModelError that lists
     the couplings that can be asked.
     """
     springs = {s.name: s for s in system.springs}
+    dampers = dampers or {}
     rows = []
     for name in names:
+        if name in dampers and name not in springs:
+            rows.append(dampers[name])
+            continue
         spring = springs.get(name)
         if spring is None:
-            allowed = ", ".join(repr(s) for s in springs) or "none"
+            allowed = ", ".join(repr(s) for s in [*springs, *dampers]) or "none"
             why = (refused or {}).get(name)
             head = (
                 f"coupling {name!r} {why}"

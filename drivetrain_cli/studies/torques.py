@@ -1,22 +1,24 @@
 """Which couplings of a variant can be torque responses, and why the others cannot.
 
-A study asks :func:`torque_rows` for the rows of the couplings it reads; a coupling that is rigid,
-a pure damper or eliminated by the reduction is refused with the reason and the couplings that
-can be asked (:func:`~drivetrain_cli.analysis.coupling_torque.coupling_rows`).
+A study asks :func:`torque_rows` for the rows of the couplings it reads: a spring's k·Δθ + c·Δθ̇, a
+pure damper's c·Δθ̇ (:func:`~drivetrain_cli.analysis.coupling_torque.damper_row`). A coupling that is
+rigid, or eliminated by the reduction (a damper with an end that is not a node of the reduced
+model), is refused with the reason and the couplings that can be asked
+(:func:`~drivetrain_cli.analysis.coupling_torque.coupling_rows`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
-from ..analysis.coupling_torque import CouplingRow, coupling_rows
+from ..analysis.coupling_torque import CouplingRow, coupling_rows, damper_rows
 from ..model import Network, System
-from ..model.elements import Damper, is_rigid
+from ..model.elements import is_rigid
 
 
 def refusals(network: Network, system: System) -> dict[str, str]:
     """Why each coupling of ``network`` that is not a spring of ``system`` has no torque row."""
-    springs = {s.name for s in system.springs}
+    springs = {s.name for s in system.springs} | set(damper_rows(network, system))
     out = {}
     for c in network.couplings:
         if c.name in springs:
@@ -26,8 +28,6 @@ def refusals(network: Network, system: System) -> dict[str, str]:
                 "is rigid (a weld, a rigid mesh or a kinematic link): a constraint has no "
                 "deflection, and the linear model does not solve its reaction torque"
             )
-        elif isinstance(c, Damper):
-            out[c.name] = "is a pure damper (no spring): it is not a torque response yet"
         else:
             out[c.name] = (
                 f"is eliminated by the reduction of {system.name} (condensed or merged "
@@ -43,4 +43,6 @@ def torque_rows(
     reduction) of ``network``."""
     if not names:
         return ()
-    return coupling_rows(system, list(names), refusals(network, system))
+    return coupling_rows(
+        system, list(names), refusals(network, system), damper_rows(network, system)
+    )

@@ -36,6 +36,7 @@ from ...model.contact import with_contact_dampers
 from ...model.elements import GearMesh, LinearMesh
 from ...model.network import Network, engine_dof
 from ...model.nonlinear import BacklashMeshes, Drag, StagedSprings
+from ..coupling_torque import CouplingRow, damper_rows
 from ..damping import Damping, ModalDamping, damping_ratios, modal_damping_matrix
 from ..modal import kinematic_ratios, rigid_body_modes, solve_modes
 
@@ -56,6 +57,8 @@ class TimeModel:
         ratios to the engine [-]. names_b, names_s, names_w : element names.
     K_tangent : (n, n) the tangent stiffness at the operating point, backlash meshes in contact.
     C_contact : (n, n) the contact dampers of the backlash meshes as if in contact.
+    dampers : the pure dampers of the network whose ends are nodes of ``system``, as torque
+        rows T = c·d·θ̇ (:func:`~drivetrain_cli.analysis.coupling_torque.damper_row`).
     """
 
     system: System
@@ -75,6 +78,7 @@ class TimeModel:
     K_tangent: np.ndarray
     C_contact: np.ndarray
     ratio: np.ndarray
+    dampers: tuple[CouplingRow, ...] = ()
 
     @property
     def n(self) -> int:
@@ -219,9 +223,10 @@ def build_time_model(
         slip_speed,
     )
     C_contact = D_b.T @ (backlash.damping[:, None] * D_b)
+    dampers = tuple(damper_rows(network, system).values())
     return TimeModel(
         system, K, C_time, backlash, D_b, tuple(names_b), tuple(ends_b), staged, D_s,
-        tuple(names_s), law, S_w, ratio_w, tuple(wheels), K_tangent, C_contact, ratio,
+        tuple(names_s), law, S_w, ratio_w, tuple(wheels), K_tangent, C_contact, ratio, dampers,
     )  # fmt: skip
 
 

@@ -1,4 +1,5 @@
-"""Coupling torques of a time history: T(t) = k·d·θ(t) + c·d·θ̇(t) of a linear coupling.
+"""Coupling torques of a time history: T(t) = k·d·θ(t) + c·d·θ̇(t) of a linear coupling (a pure
+damper's k = 0: T = c·d·θ̇, :func:`~..coupling_torque.damper_row`).
 
 θ is the integrator's angle about the mean rotation, static wind-up included, so T is the whole
 torque the coupling carries [N·m, or N along the line of action for a mesh] (Den Hartog,
@@ -68,12 +69,13 @@ def time_rows(model: TimeModel, names: Sequence[str]) -> tuple[CouplingRow, ...]
     for name in names:
         if name in nonlinear:
             linear = [s.name for s in model.system.springs if s.name not in nonlinear]
+            linear += [r.name for r in model.dampers]
             allowed = ", ".join(repr(s) for s in linear) or "none"
             raise ModelError(
                 f"coupling {name!r} {refused[name]}: its torque is not k·Δθ + c·Δθ̇; couplings "
                 f"whose torque history can be read: {allowed}"
             )
-    return coupling_rows(model.system, names)
+    return coupling_rows(model.system, names, dampers={r.name: r for r in model.dampers})
 
 
 def torque_history(row: CouplingRow, history: TimeHistory) -> np.ndarray:
