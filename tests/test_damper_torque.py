@@ -3,7 +3,6 @@ closed form of two free discs (tests/configs/two_disc_damper.yaml)."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
