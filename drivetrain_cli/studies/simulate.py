@@ -230,13 +230,15 @@ def excitation(
     system = model.system
     at = engine_dof(system.roles, system.dofs)
     if has_sources(loaded) and ramp == 0.0:  # every source at its DOF, with its phases
-        from .simulate_sources import source_harmonics
+        from .simulate_sources import check_means, source_harmonics, source_means
 
         found, level, sites, phases = source_harmonics(loaded, system, at, float(rpm))
         level = level * scenario.harmonic_scale
+        means = source_means(loaded, system)
+        check_means(loaded, scenario, system.resolve(at), means)
         return Excitation(
             at, float(rpm), scenario.mean_torque, found, level, system.roles.get("vehicle"),
-            ramp, np.array([float(rpm)]), level[:, None], step, sites, phases,
+            ramp, np.array([float(rpm)]), level[:, None], step, sites, phases, means,
         )  # fmt: skip
     return Excitation(
         at,

@@ -1,6 +1,7 @@
 """`simulate` of a config with ``sources:``: every source's harmonics at its own DOF with its
 phases, counted in orders of the speed the run turns at (the engine role's), as `orders`
-superposes them (:mod:`..analysis.orders_sources`)."""
+superposes them (:mod:`..analysis.orders_sources`), and each motor's mean torque at its own DOF
+(:func:`source_means`)."""
 
 from __future__ import annotations
 
@@ -8,8 +9,9 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis.modal import kinematic_ratios
 from ..config import LoadedConfig
-from ..errors import DrivetrainError
+from ..errors import ConfigError, DrivetrainError
 from .orders_sources import sources_of
 
 
@@ -36,3 +38,44 @@ def source_harmonics(
             sites.append(system.resolve(source.dof))
             phases.append(sign * float(np.radians(p)))
     return np.array(orders), np.array(amps), tuple(sites), np.array(phases)
+
+
+def source_means(loaded: LoadedConfig, system: Any) -> tuple[tuple[str, float], ...]:
+    """(DOF, T [N·m]) of every source whose mean torque is applied at its DOF: a motor's
+    ``mean_torque`` (its air-gap torque, the point its ripple tables are read at; Jahns & Soong,
+    IEEE Trans. Ind. Electron. 43(2), 1996), positive where it drives, so that it acts along the
+    DOF's rigid-body rotation: T = sign(ρ)·T_mean, ρ the DOF's speed ratio to the reference
+    (a gear mesh counter-rotates, paper Eqs 13-19). Not applied: a cardan's ``mean_torque``,
+    the torque that passes through the joint from the shaft driving it (its fluctuation is the
+    source, Seherr-Thoss et al. 2006, ch. 1); an engine source's mean gas torque (the engine's
+    brake torque at the engine role is the scenario's ``mean_torque``: the friction between
+    them is not modelled). The same mean the linear ``orders`` reads the motor's tables at."""
+    sources, _, reference = sources_of(loaded, system)
+    ratios = kinematic_ratios(system, reference)
+    base = float(system.selector(reference) @ ratios)
+    out = []
+    for source in sources:
+        if source.kind != "motor" or source.mean_torque == 0.0:
+            continue
+        dof = system.resolve(source.dof)
+        rho = float(system.selector(dof) @ ratios) / base
+        out.append((dof, (-1.0 if rho < 0.0 else 1.0) * float(source.mean_torque)))
+    return tuple(out)
+
+
+def check_means(
+    loaded: LoadedConfig, scenario: Any, at: str, means: tuple[tuple[str, float], ...]
+) -> None:
+    """Refuse a mean torque given twice at the engine role ``at``: the scenario's
+    ``mean_torque`` and a motor source's there (their sum would be taken)."""
+    twice = [d for d, _ in means if d == at]
+    if scenario.mean_torque != 0.0 and twice:
+        names = [s.name for s in loaded.config.sources or [] if s.kind == "motor"]
+        raise loaded.locate(
+            ConfigError(
+                f"the mean torque at {at!r} is given twice: the scenario's mean_torque "
+                f"({scenario.mean_torque:g} N·m) and the motor source's mean_torque (candidates: "
+                f"{', '.join(repr(n) for n in names)}); give it once, at the source",
+                field="simulate.scenarios",
+            )
+        )

@@ -73,6 +73,10 @@ class Excitation:
     ramp : dΩ/dt as rpm per second (0: steady; a run-up > 0, a run-down < 0), ``rpm`` the start.
     table_rpm (g,) [rpm], table (h, g) [N·m 0-peak] : the amplitudes against speed that a ramp
     follows (None: ``amplitudes`` throughout). step : a tip-in/tip-out of the mean torque.
+    sites, phases : each harmonic's DOF and phase [rad] (None: every harmonic at ``at``, in
+    cosine phase). means : further constant torques (DOF, T [N·m]) beside ``mean_torque`` at
+    ``at``, each at its own DOF (the mean torques of the sources), in the mean force and its
+    road load (:func:`mean_forces`).
     """
 
     at: str
@@ -87,6 +91,7 @@ class Excitation:
     step: TorqueStep | None = None
     sites: tuple[str, ...] | None = None
     phases: np.ndarray | None = None
+    means: tuple[tuple[str, float], ...] = ()
 
     def force_rows(self, system: Any) -> tuple[np.ndarray, np.ndarray]:
         """(g, n) the unit generalised force of each DOF a harmonic acts at, and (h,) the row
@@ -150,13 +155,17 @@ class Excitation:
 
 
 def mean_forces(model: TimeModel, ex: Excitation) -> np.ndarray:
-    """(n,) constant generalised force [N·m]: mean engine torque, mean drag, and the road load.
+    """(n,) constant generalised force [N·m]: mean engine torque, the further mean torques at
+    their DOFs (``ex.means``, F = Σ T_j·s_j with s_j the DOF's selector row: virtual work),
+    mean drag, and the road load.
 
     The load makes the mean force orthogonal to the rigid-body mode φ that moves the engine,
     φᵀ·F = 0, so the mean rotation neither speeds up nor slows down.
     """
     system = model.system
     F = system.selector(ex.at) * ex.mean_torque
+    for dof, torque in ex.means:
+        F = F + system.selector(dof) * torque
     if model.S_w.shape[0]:
         F = F + model.S_w.T @ model.drag.torque(ex.speed * model.ratio_w)
     return balanced(model, ex, F)
