@@ -81,5 +81,5 @@ def test_a_mean_given_twice_at_the_engine_role_is_refused() -> None:
     d = dt.load(CONFIG)
     scenario = Scenario(mean_torque=150.0)
     model, _ = time_model(d.loaded, scenario, RPM, None, False)
-    with pytest.raises(ConfigError, match="given twice.*'main machine'"):
+    with pytest.raises(ConfigError, match=r"given twice.*'main machine'"):
         excitation(d.loaded, model, scenario, RPM)
