@@ -13,6 +13,7 @@ from ..config import LoadedConfig
 from ..config.simulate import Scenario, Simulate
 from ..errors import ModelError, OptionError
 from .engine import MAX_RPM, engine_of, firing, torque_harmonic
+from .orders_sources import default_order, has_sources, superposed
 from .simulate import (
     check_duration,
     excitation,
@@ -54,6 +55,29 @@ def ramp_rate(
     return math.copysign(rate, hi - lo)
 
 
+def tracked_order(loaded: LoadedConfig, system, engine, span: tuple[float, float]) -> float:
+    """The order [per rev] the run-up tracks: the engine's firing order, or with ``sources:``
+    the reference order of the largest torque at the top of the run (as ``orders`` takes it,
+    :func:`.orders_sources.default_order`)."""
+    if has_sources(loaded):
+        return default_order(loaded, system, max(span))
+    return firing(engine)
+
+
+def linear_source_acceleration(
+    loaded: LoadedConfig, system, order: float, dofs: tuple[str, ...], rpm: np.ndarray
+) -> np.ndarray:
+    """(k, r) |θ̈| [rad/s², 0-peak] of ``dofs`` at the reference ``order`` against ``rpm``: every
+    source superposed at its DOF with its phases (the linear ``orders`` result,
+    :func:`.orders_sources.superposed`), every mesh in contact."""
+    from ..analysis.modal import solve_modes
+    from ..analysis.orders import order_response
+
+    problem = superposed(loaded, solve_modes(system), order, config_damping(loaded), ())
+    response = order_response(problem, rpm)
+    return np.array([response.magnitude(d) for d in dofs])
+
+
 def run_up_result(
     loaded: LoadedConfig,
     variant: Variant,
@@ -68,12 +92,6 @@ def run_up_result(
     from ..analysis.time.study import linear_order_acceleration, run_up
 
     spec = loaded.config.simulate or Simulate()
-    if loaded.config.sources:  # the ramp's excitation is the engine table's, at the engine role
-        raise OptionError(
-            "a run-up applies engine.harmonics at the engine role; this config's sources ("
-            f"{', '.join(s.name for s in loaded.config.sources)}) act at their own DOFs and "
-            "phases, which the run-up does not take yet: simulate steady speeds over the range"
-        )
     name, chosen = pick_scenario(loaded, spec, scenario)
     span = ramp_span(chosen, rpm)
     engaged = None if variant.engaged is None else str(variant.engaged)
@@ -86,7 +104,7 @@ def run_up_result(
             "has none: give the gears' backlash"
         )
     engine, _ = engine_of(loaded)
-    fo = firing(engine)
+    fo = tracked_order(loaded, model.system, engine, span)
     rate = ramp_rate(chosen, spec, span, duration)
     start = span[0] - rate * spec.settle
     if not start > 0.0:
@@ -94,16 +112,19 @@ def run_up_result(
             f"the ramp of {rate:g} rpm/s reaches {span[0]:g} rpm only from {start:g} rpm after "
             f"the settling time {spec.settle:g} s: a slower ramp or a higher start speed"
         )
-    ex = excitation(loaded, model, chosen, start, rate)
+    ex = excitation(loaded, model, chosen, start, rate, (start, span[1]))
     run = run_up(
         model, ex, name, fo, span, spec.settle, chosen.bins, resolve_method(spec, notes),
         spec.rtol, impact_law(spec),
     )  # fmt: skip
     omap = run.order_map
-    linear = linear_order_acceleration(
-        model.system, config_damping(loaded), ex.at, torque_harmonic(engine, fo), omap.dofs,
-        np.sort(omap.rpm),
-    )  # fmt: skip
+    if has_sources(loaded):
+        linear = linear_source_acceleration(loaded, model.system, fo, omap.dofs, np.sort(omap.rpm))
+    else:
+        linear = linear_order_acceleration(
+            model.system, config_damping(loaded), ex.at, torque_harmonic(engine, fo), omap.dofs,
+            np.sort(omap.rpm),
+        )  # fmt: skip
     h = run.history
     result = RunUpResult(
         model.system.name, name, h.integrator, h.duration, h.settle, h.excitation.ramp,

@@ -210,10 +210,17 @@ def contact_by_restitution(
 
 
 def excitation(
-    loaded: LoadedConfig, model: TimeModel, scenario: Scenario, rpm: float, ramp: float = 0.0
+    loaded: LoadedConfig,
+    model: TimeModel,
+    scenario: Scenario,
+    rpm: float,
+    ramp: float = 0.0,
+    span: tuple[float, float] | None = None,
 ):
     """The engine torque of ``scenario`` at ``rpm``: mean plus every order harmonic given, the
-    torque table against speed for a ramp, and a tip scenario's step."""
+    torque table against speed for a ramp, and a tip scenario's step. With ``sources:`` every
+    source at its DOF; a ramp samples their amplitudes over ``span`` [rpm], the speeds it
+    passes (:func:`.simulate_sources.source_table`)."""
     from ..analysis.time.integrate import Excitation, TorqueStep
 
     engine, _ = engine_of(loaded)
@@ -229,16 +236,19 @@ def excitation(
         step = TorqueStep(scenario.step_torque, scenario.t_on, scenario.rise, t_off, scenario.fall)
     system = model.system
     at = engine_dof(system.roles, system.dofs)
-    if has_sources(loaded) and ramp == 0.0:  # every source at its DOF, with its phases
-        from .simulate_sources import check_means, source_harmonics, source_means
+    if has_sources(loaded):  # every source at its DOF, with its phases; a ramp's speeds
+        from .simulate_sources import RAMP_POINTS, check_means, source_means, source_table
 
-        found, level, sites, phases = source_harmonics(loaded, system, at, float(rpm))
+        lo, hi = sorted(span) if ramp != 0.0 and span is not None else (rpm, rpm)
+        speeds = np.linspace(lo, hi, RAMP_POINTS) if hi > lo else np.array([float(rpm)])
+        found, level, sites, phases = source_table(loaded, system, at, speeds)
         level = level * scenario.harmonic_scale
         means = source_means(loaded, system)
         check_means(loaded, scenario, system.resolve(at), means)
+        start = np.array([np.interp(rpm, speeds, row) for row in level])
         return Excitation(
-            at, float(rpm), scenario.mean_torque, found, level, system.roles.get("vehicle"),
-            ramp, np.array([float(rpm)]), level[:, None], step, sites, phases, means,
+            at, float(rpm), scenario.mean_torque, found, start, system.roles.get("vehicle"),
+            ramp, speeds, level, step, sites, phases, means,
         )  # fmt: skip
     return Excitation(
         at,

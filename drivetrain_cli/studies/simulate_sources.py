@@ -40,6 +40,34 @@ def source_harmonics(
     return np.array(orders), np.array(amps), tuple(sites), np.array(phases)
 
 
+RAMP_POINTS = 401
+"""Speeds on which a run-up samples every source's amplitudes across its ramp (linear between,
+as the engine table's rows are): the crank model's ω² inertia torque is then within
+(Δn/n)²/4 of exact, Δn the grid step [rpm] (1e-4 at 20 rpm steps from 1000 rpm)."""
+
+
+def source_table(
+    loaded: LoadedConfig, system: Any, at: str, speeds: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, tuple[str, ...], np.ndarray]:
+    """Every source's harmonics at ``speeds`` (g,) [rpm of ``at``], the speeds a run passes:
+    orders (h,) [per rev of ``at``], the 0-peak amplitude table (h, g) [N·m], sites and phases
+    [rad] (:func:`source_harmonics` at each speed). Each source's orders follow the speed
+    reference at its fixed speed ratio, so its orders, sites and phases are those of every
+    speed and only its amplitudes change."""
+    orders, first, sites, phases = source_harmonics(loaded, system, at, float(speeds[0]))
+    table = np.empty((first.size, speeds.size))
+    table[:, 0] = first
+    for k, rpm in enumerate(speeds[1:], start=1):
+        found, level, _, _ = source_harmonics(loaded, system, at, float(rpm))
+        if not np.array_equal(found, orders):
+            raise DrivetrainError(
+                f"the sources' orders change between {speeds[0]:g} and {rpm:g} rpm: a ramp "
+                "needs each source's orders at every speed of it"
+            )
+        table[:, k] = level
+    return orders, table, sites, phases
+
+
 def source_means(loaded: LoadedConfig, system: Any) -> tuple[tuple[str, float], ...]:
     """(DOF, T [N·m]) of every source whose mean torque is applied at its DOF: a motor's
     ``mean_torque`` (its air-gap torque, the point its ripple tables are read at; Jahns & Soong,

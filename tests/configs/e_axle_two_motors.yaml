@@ -1,6 +1,7 @@
 # The e-axle of e_axle.yaml (its network copied unchanged below: backlash in both reduction
 # meshes, in the power path) driven by two motor sources instead of an engine table: the main
-# machine at the rotor (150 N*m mean, order-24 ripple of 4 N*m) and a second machine on the
+# machine at the rotor (150 N*m mean, order-24 ripple of 2.1-4.1 N*m
+# from 1000 to 3000 rpm at that mean) and a second machine on the
 # intermediate shaft g1 (50 N*m mean, drive-positive, its order-12 ripple of 0.5 N*m counted of
 # g1's speed). Statics of the gear train: the half-shafts together carry
 # (150*(41/17) + 50)*(69/23) = 1235.29 N*m. The ripple is small against the mean torques, so no
@@ -53,7 +54,11 @@ sources:
     dof: rotor
     mean_torque: 150 N*m
     orders:
-      - {order: 24, amplitude: 4 N*m}
+      - order: 24
+        table:                 # 0-peak [N*m]: rows 1000, 3000 rpm; columns 0, 300 N*m
+          rpm: [1000 rpm, 3000 rpm]
+          torque: [0 N*m, 300 N*m]
+          amplitude: [[0.2, 4], [0.2, 8]]
   - name: second machine
     kind: motor
     dof: g1
@@ -63,3 +68,6 @@ sources:
 
 simulate:
   settle: 0.05
+  scenarios:
+    drive: {kind: steady}
+    runup: {kind: runup, rpm_range: [1400 rpm, 2000 rpm], ramp: 1000, bins: 4}
