@@ -123,6 +123,7 @@ engine:                            # Sec 3.1: WOT at 1800 rpm; 4-cylinder four-s
   idle_rpm: 800
   max_rpm: 6000
   operating_rpm: [1800]
+  idle: {mean_torque: 15 N*m, harmonic_scale: 0.3}  # assumed: at idle 0.3 of the WOT harmonics
   harmonics:                       # illustrative, 0-peak engine torque at the flywheel, WOT
     - order: 2                     # firing order: gas torque minus the reciprocating inertia torque
       table:                       # [rpm, torque]; the inertia part grows with speed squared
@@ -146,7 +147,7 @@ rattle:                            # Sec 3.1 criterion: gearbox (i) against engi
 simulate:                          # ASSUMED time-domain settings, not the paper's (issue 13)
   scenarios:
     wot: {kind: steady, rpm: 1800, mean_torque: 150 N*m}   # assumed WOT mean torque
-    idle: {kind: idle, mean_torque: 15 N*m, drag_factor: 3, harmonic_scale: 0.3}  # cold oil
+    idle: {kind: idle, drag_factor: 3}  # at engine.idle, cold oil
   duration: 0.5                    # [s] simulated, settling included
   settle: 0.2                      # [s] discarded before the metrics
   method: auto                     # DP54-numba if numba is installed, else scipy RK45

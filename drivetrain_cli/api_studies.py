@@ -121,12 +121,21 @@ class StudiesMixin:
         else:
             drivelines = [self]
             modals, flags = [self.modes()], [bool(self.settings.dmf)]
-        from .studies.operating import operating_problem
+        from .studies.operating import idle_problem, operating_problem
         from .studies.torques import torque_rows
 
         rows = [torque_rows(d.network, d.system, response_coupling) for d in drivelines]
         reduced = bool(self.settings.reduced)
-        builders = [operating_problem(self.loaded, d.network, reduced) for d in drivelines]
+        builders = [
+            idle_problem(
+                self.loaded,
+                d.network,
+                reduced,
+                operating_problem(self.loaded, d.network, reduced),
+                bool(d.settings.dmf),
+            )  # fmt: skip
+            for d in drivelines
+        ]
         return order_result(
             self.loaded, modals, flags, order, span, points, self.damping, rows, builders
         )

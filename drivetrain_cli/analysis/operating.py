@@ -131,6 +131,30 @@ class OperatingProblem(OrderProblem):
         return out
 
 
+@dataclass(frozen=True)
+class IdleProblem(OrderProblem):
+    """An order problem that idles at and below ``idle_rpm`` [rpm]: those speeds take the
+    model of ``idle`` (each staged spring at the stage the idle mean torque loads, an
+    :class:`OperatingProblem` of that one torque), the faster ones ``running``'s; the torque is
+    ``harmonic`` (an :class:`~.orders.IdleHarmonic`)."""
+
+    idle_rpm: float = 0.0
+    running: OrderProblem | None = None
+    idle: OrderProblem | None = None
+
+    def receptance(self, rpm: np.ndarray) -> np.ndarray:
+        """(n, r) θ/T [rad/(N·m)]: ``idle``'s at the idle speeds, ``running``'s above."""
+        assert self.running is not None and self.idle is not None
+        rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+        slow = rpm <= self.idle_rpm
+        out = np.empty((self.modal.system.size, rpm.size), dtype=complex)
+        if (~slow).any():
+            out[:, ~slow] = self.running.receptance(rpm[~slow])
+        if slow.any():
+            out[:, slow] = self.idle.receptance(rpm[slow])
+        return out
+
+
 def with_tyre_damping(modal: ModalResult, damping: dict[str, float]) -> ModalResult:
     """``modal`` whose system has the series slip damping ``damping`` [N·m·s/rad] by tyre."""
     system = modal.system

@@ -320,6 +320,23 @@ class TorqueHarmonic:
 
 
 @dataclass(frozen=True)
+class IdleHarmonic(TorqueHarmonic):
+    """A harmonic whose torque at and below ``idle_rpm`` [rpm] is ``scale`` [-] times the
+    table's: the engine idles there (its idle operating point), a small charge burning, and
+    the table above is its full-load torque (Heywood, Internal Combustion Engine Fundamentals,
+    1988, §2.3: the gas torque scales with the indicated mean effective pressure)."""
+
+    idle_rpm: float = 0.0
+    scale: float = 1.0
+
+    def at(self, rpm: np.ndarray | float) -> np.ndarray:
+        """Torque amplitude [N·m, 0-peak] at ``rpm``: the table's, times ``scale`` at idle."""
+        rpm = np.asarray(rpm, dtype=float)
+        table = np.interp(rpm, self.rpm, self.torque)
+        return np.where(rpm <= self.idle_rpm, self.scale * table, table)
+
+
+@dataclass(frozen=True)
 class OrderProblem:
     """A harmonic engine-order torque at one DOF of a model with given damping; pendulum
     ``absorbers`` act at this order (:func:`~.absorbers.order_receptance`)."""

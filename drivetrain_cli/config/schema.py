@@ -486,6 +486,20 @@ class Harmonic(Strict):
         return self
 
 
+class IdlePoint(Strict):
+    """The engine's idle operating point at ``idle_rpm``: its mean torque and its order torques
+    as a fraction of ``harmonics`` there (a full-load table; at idle the cylinders burn a
+    small charge). The one place that says what idle is: ``orders`` at and below idle_rpm and
+    the ``idle`` scenario of ``simulate`` both take it."""
+
+    mean_torque: SignedTorque = Field(
+        0.0, description="mean engine torque at idle [N·m]: sets the staged springs' stage"
+    )
+    harmonic_scale: Annotated[float, Field(ge=0.0, le=10.0)] = Field(
+        1.0, description="the order torques at idle over the harmonics table at idle_rpm [-]"
+    )
+
+
 class Engine(Strict):
     cylinders: Annotated[int, Field(ge=1, le=24)] = 4
     strokes: Literal[2, 4] = 4
@@ -493,6 +507,9 @@ class Engine(Strict):
     max_rpm: Speed = 6000.0
     operating_rpm: list[Speed] = Field(default_factory=lambda: [1800.0])
     harmonics: list[Harmonic] = Field(default_factory=list)
+    idle: IdlePoint | None = Field(
+        None, description="the idle operating point (orders at idle_rpm, the idle scenario)"
+    )
 
     @model_validator(mode="after")
     def _range(self) -> Engine:
@@ -549,4 +566,9 @@ class DrivetrainConfig(Strict):
     def _one_driveline(self) -> DrivetrainConfig:
         if (self.transmission is None) == (self.network is None):
             raise ValueError("give exactly one of 'transmission' and 'network'")
+        if self.sources is not None and self.engine is not None and self.engine.idle is not None:
+            raise ValueError(
+                "engine.idle scales the engine: section's harmonics; with sources: each source "
+                "gives its own torques: leave engine.idle out"
+            )
         return self

@@ -23,8 +23,9 @@ class Scenario(Strict):
     """One excitation from the ``engine:`` section.
 
     steady: constant speed ``rpm`` (default: the first operating speed), mean torque plus the
-    engine's order harmonics. idle: the engine's idle speed, a low mean torque and the drag
-    torques multiplied by ``drag_factor`` (a cold gearbox). runup: one run through
+    engine's order harmonics. idle: the engine's idle operating point (``engine.idle``: idle
+    speed, mean torque and harmonic scale, which ``orders`` reads too) and the drag torques
+    multiplied by ``drag_factor`` (a cold gearbox). runup: one run through
     ``rpm_range`` [from, to] (a run-down if it falls) at ``ramp`` rpm/s, the harmonics following
     the engine's torque table, metrics per speed bin. tip: steady at ``rpm``, the mean torque
     stepped by ``step_torque`` at ``t_on`` over ``rise`` s (tip-in; negative: tip-out) and
@@ -64,6 +65,13 @@ class Scenario(Strict):
     def _idle_speed(self) -> Scenario:
         if self.kind == "idle" and self.rpm is not None:
             raise ValueError("an idle scenario runs at engine.idle_rpm; leave 'rpm' out")
+        given = sorted({"mean_torque", "harmonic_scale"} & self.model_fields_set)
+        if self.kind == "idle" and given:
+            raise ValueError(
+                "an idle scenario runs at the engine's idle operating point: give "
+                f"{' and '.join(given)} in engine.idle (where orders reads them too), not in "
+                "the scenario"
+            )
         if self.kind == "runup":
             if self.rpm is not None:
                 raise ValueError("a runup scenario gives 'rpm_range', not 'rpm'")

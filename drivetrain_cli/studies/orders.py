@@ -160,7 +160,7 @@ def order_result(
             if harmonic.given
             else f"no engine.harmonics entry for order {order:g}: unit torque 1 N·m (0-peak)"
         )
-        notes = held_flat(harmonic, rpm_range)
+        notes = held_flat(harmonic, rpm_range) + idle_note(engine, rpm_range)
     inside, outside = operating_points(engine, rpm_range)
     if outside:
         notes.append(
@@ -206,6 +206,19 @@ def variant_name(loaded: LoadedConfig | None, dmf: bool) -> str:
     if has_sources(loaded) and loaded.config.dmf is None:  # type: ignore[union-attr]
         return "model"
     return "SMF"
+
+
+def idle_note(engine: Engine, rpm_range: tuple[float, float]) -> list[str]:
+    """The note on the idle operating point when ``engine.idle`` applies inside ``rpm_range``
+    (:func:`.operating.idle_problem`)."""
+    idle = engine.idle
+    if idle is None or rpm_range[0] > engine.idle_rpm:
+        return []
+    return [
+        f"at and below idle_rpm {engine.idle_rpm:g} rpm the engine idles (engine.idle, as the "
+        f"idle scenario of simulate): order torque × {idle.harmonic_scale:g}, staged springs at "
+        f"the stage of {idle.mean_torque:g} N·m"
+    ]
 
 
 def held_flat(harmonic: TorqueHarmonic, rpm_range: tuple[float, float]) -> list[str]:

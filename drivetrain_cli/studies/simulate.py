@@ -35,13 +35,24 @@ def pick_scenario(loaded: LoadedConfig, spec: Simulate, name: str | None) -> tup
             )
         return "steady", Scenario()
     if name is None:
-        return next(iter(spec.scenarios.items()))
+        name = next(iter(spec.scenarios))
     if name not in spec.scenarios:
         raise OptionError(
             Arg("scenario"),
             f" {name!r} is not in simulate.scenarios; candidates: " + ", ".join(spec.scenarios),
         )
-    return name, spec.scenarios[name]
+    return name, at_idle(loaded, spec.scenarios[name])
+
+
+def at_idle(loaded: LoadedConfig, scenario: Scenario) -> Scenario:
+    """An ``idle`` scenario with the mean torque and harmonic scale of ``engine.idle`` (the
+    idle operating point ``orders`` takes at idle_rpm too); any other as it is."""
+    idle = loaded.config.engine.idle if loaded.config.engine is not None else None
+    if scenario.kind != "idle" or idle is None:
+        return scenario
+    return scenario.model_copy(
+        update={"mean_torque": idle.mean_torque, "harmonic_scale": idle.harmonic_scale}
+    )
 
 
 def scenario_speeds(loaded: LoadedConfig, scenario: Scenario) -> list[float]:
@@ -111,7 +122,7 @@ def time_model(
 ) -> tuple[TimeModel, list[str]]:
     """The time-domain model of the config variant, and notes on what it holds."""
     from ..analysis.time.model import LINEAR_NOTE, build_time_model
-    from ..model.clutch import ClutchCurve
+    from .operating import template_clutch_curve
 
     spec = loaded.config.simulate or Simulate()
     network = loaded.network(dmf=dmf, engaged=engaged)
@@ -119,15 +130,9 @@ def time_model(
     system = solve_network(loaded, network, True) if reduced else None
     if system is not None:
         notes.append(f"reduced model: {system.size} DOFs ({', '.join(system.dofs)})")
-    curve = None
     tm = loaded.config.transmission
-    if tm is not None and tm.clutch.stages is not None and not dmf:
-        stages = tm.clutch.stages
-        curve = ClutchCurve(
-            np.array([s.stiffness for s in stages]),
-            np.array([s.end_angle for s in stages[:-1]]),
-            tuple(s.label for s in stages),
-        )
+    curve = template_clutch_curve(loaded, dmf)
+    if curve is not None:
         notes.append(f"clutch: the {curve.size}-stage curve of transmission.clutch.stages")
     elif dmf:
         notes.append("DMF: its spring and the clutch are linear (dmf.stiffness, clutch_stiffness)")

@@ -204,7 +204,15 @@ def build_time_model(
         k_tan = np.zeros(0)
     K_free = K + D_s.T @ (k_tan[:, None] * D_s)
     K_tangent = K_free + D_b.T @ (np.array(k_b)[:, None] * D_b)
-    modal = solve_modes(replace(system, K=K_tangent))
+    # the tangent model's springs carry the staged spring's tangent too: the modes' ω² are the
+    # Rayleigh quotients of the springs (:func:`~..modal.solve_modes`), so a K alone would
+    # pair K_tangent's shapes with the network's stiffness in C = M·Φ·diag(2ζω)·Φᵀ·M
+    tangent = {name: float(k) for name, k in zip(names_s, k_tan, strict=True)}
+    springs = tuple(
+        replace(sp, stiffness=tangent[sp.name]) if sp.name in tangent else sp
+        for sp in system.springs
+    )
+    modal = solve_modes(replace(system, K=K_tangent, springs=springs))
     C_modal = modal_damping_matrix(modal, damping_ratios(modal, damping or ModalDamping()))
     C_rest = system.C - D_b.T @ (c_own[:, None] * D_b)  # the meshes' own dampers taken out
     # only the modal damping has a mesh share that acts in contact alone; a damper element of
