@@ -37,8 +37,8 @@ def exceedance_ranges(
     """Intervals of ``x`` (ascending) where ``margin`` > 0.
 
     Each crossing between two samples is found by linear interpolation, or by a bracketed root
-    search on ``exact(x)`` (the margin as a function) when given. A range open at an end of the
-    grid is closed there.
+    search on ``exact(x)`` (the margin as a function) when given, strictly between them. A
+    range open at an end of the grid is closed there.
     """
     x, m = np.asarray(x, dtype=float), np.asarray(margin, dtype=float)
     if x.shape != m.shape or x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0.0):
@@ -50,7 +50,11 @@ def exceedance_ranges(
         if exact is not None:
             a, b = exact(lo), exact(hi)
             if (a > 0.0) != (b > 0.0) and a != 0.0 and b != 0.0:
-                return bracketed_root(exact, lo, hi, xtol=1e-12)
+                # strictly between the samples, whose margins differ in sign: a margin that
+                # jumps at a sample (the idle point, :class:`~.orders.IdleHarmonic`) must not
+                # put a range's end on the sample outside it
+                at = bracketed_root(exact, lo, hi, xtol=1e-12)
+                return float(np.clip(at, np.nextafter(lo, hi), np.nextafter(hi, lo)))
         return float(lo + (hi - lo) * m[i] / (m[i] - m[i + 1]))
 
     ranges: list[Range] = []
