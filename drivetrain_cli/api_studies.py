@@ -133,7 +133,7 @@ class StudiesMixin:
                 reduced,
                 operating_problem(self.loaded, d.network, reduced),
                 bool(d.settings.dmf),
-            )  # fmt: skip
+            )
             for d in drivelines
         ]
         return order_result(

@@ -129,8 +129,9 @@ def idle_problem(
     the stage ``engine.idle.mean_torque`` loads (:class:`~..analysis.operating.IdleProblem`),
     as the ``idle`` scenario of ``simulate`` takes them (a template's clutch stages too,
     :func:`template_clutch_curve`; ``dmf``: the variant has the DMF's linear clutch);
-    ``operating`` itself when the engine gives no ``idle``. With an ``operating:`` map the map's torque at idle sets the stage, and
-    ``engine.idle.mean_torque`` as well is refused (the idle mean torque given twice)."""
+    ``operating`` itself when the engine gives no ``idle``. With an ``operating:`` map the
+    map's torque at idle sets the stage, and ``engine.idle.mean_torque`` as well is refused
+    (the idle mean torque given twice)."""
     from ..analysis.operating import IdleProblem
     from ..analysis.orders import IdleHarmonic
     from ..errors import ConfigError
