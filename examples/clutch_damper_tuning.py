@@ -4,8 +4,10 @@ Singh, Xie & Comparin (J. Sound Vib. 131, 1989): a loose wheel of inertia I held
 by a drag torque T_d rattles where I·|θ̈| > T_d at the firing order. This script searches the
 clutch spring k_C [N·m/rad] (log scale, 300-5000: below 300 the spring winds more than 0.5 rad,
 29°, under the 150 N·m WOT torque, beyond a disc damper's travel) for the least worst ratio
-I·|θ̈|/T_d over every loose wheel, every forward gear and both idle and 1800 rpm (a min-max: a
-grid, then a bounded Brent search around its best), and sets the DMF beside it.
+I·|θ̈|/T_d over every loose wheel, every forward gear and both 800 and 1800 rpm under the
+full-load harmonics (a min-max: a grid, then a bounded Brent search around its best), and sets
+the DMF beside it. The config's idle operating point (``engine.idle``) is left out: at idle the
+pre-damper stage that its 15 N·m loads is the spring, not k_C, and ``orders`` takes it there.
 
     python examples/clutch_damper_tuning.py [OUT]     # writes OUT/clutch_damper_tuning.json
 """
@@ -21,11 +23,12 @@ import drivetrain_cli as dt
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "paper_engine.yaml"
 LINE = "    stiffness: 1838 N*m/rad        # Table 1"
-SPEEDS = (800.0, 1800.0)  # idle and 1800 rpm
+SPEEDS = (800.0, 1800.0)  # idle speed and 1800 rpm, both at full load
+IDLE = "  idle: {mean_torque: 15 N*m, harmonic_scale: 0.3}"
 
 
 def worst_ratios(driveline):
-    """{gear: [worst I·|θ̈|/T_d at idle, at 1800 rpm]} over the loose wheels."""
+    """{gear: [worst I·|θ̈|/T_d at 800, at 1800 rpm]} over the loose wheels."""
     out = {}
     for gear in driveline.config.transmission.gears:
         found = driveline.variant(engaged=gear).orders(rpm=SPEEDS, points=2).variants[0]
@@ -35,9 +38,11 @@ def worst_ratios(driveline):
 
 
 def with_clutch(stiffness, folder):
-    """paper_engine with the clutch spring k_C [N·m/rad] (its text rewritten)."""
+    """paper_engine with the clutch spring k_C [N·m/rad] (its text rewritten), without its
+    idle point: 800 rpm is then at full load."""
     path = folder / "paper_engine_tuned.yaml"
     text = CONFIG.read_text().replace(LINE, f"    stiffness: {float(stiffness)!r} N*m/rad  #")
+    text = text.replace(IDLE, "  # idle point left out:")
     path.write_text(text)
     return dt.load(path)
 
@@ -56,7 +61,7 @@ def main(out):
                             method="bounded", options={"xatol": 1e-3})  # fmt: skip
     best = float(np.exp(found.x))
     smf = worst_ratios(with_clutch(best, out))
-    dmf = worst_ratios(dt.load(CONFIG).variant(dmf=True))
+    dmf = worst_ratios(with_clutch(1838.0, out).variant(dmf=True))
     result = {
         "clutch_stiffness_n_m_rad": best,
         "smf_worst_ratio": max(max(v) for v in smf.values()),
@@ -73,8 +78,8 @@ def main(out):
           f"(1838 N·m/rad: {result['original_worst_ratio']:.2f}); DMF: "
           f"{result['dmf_worst_ratio']:.2f}")  # fmt: skip
     for gear in smf:
-        print(f"  gear {gear}: SMF idle {smf[gear][0]:.2f}, 1800 rpm {smf[gear][1]:.2f}; "
-              f"DMF idle {dmf[gear][0]:.2f}, 1800 rpm {dmf[gear][1]:.2f}")  # fmt: skip
+        print(f"  gear {gear}: SMF 800 rpm {smf[gear][0]:.2f}, 1800 rpm {smf[gear][1]:.2f}; "
+              f"DMF 800 rpm {dmf[gear][0]:.2f}, 1800 rpm {dmf[gear][1]:.2f}")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -61,7 +61,7 @@ def test_clutch_damper_tuning(tmp_path: Path) -> None:
     assert ex.worst(1.05 * k, tmp_path) > got["smf_worst_ratio"]
     assert ex.worst(k / 1.05, tmp_path) > got["smf_worst_ratio"]
     assert got["smf_worst_ratio"] < got["original_worst_ratio"]
-    dmf = ex.worst_ratios(dt.load(ex.CONFIG).variant(dmf=True))
+    dmf = ex.worst_ratios(ex.with_clutch(1838.0, tmp_path).variant(dmf=True))
     assert got["dmf"] == dmf and not got["smf_passes"] and not got["dmf_passes"]
 
 
