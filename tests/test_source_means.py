@@ -83,3 +83,32 @@ def test_a_mean_given_twice_at_the_engine_role_is_refused() -> None:
     model, _ = time_model(d.loaded, scenario, RPM, None, False)
     with pytest.raises(ConfigError, match=r"given twice.*'main machine'"):
         excitation(d.loaded, model, scenario, RPM)
+
+
+def test_the_means_follow_the_topology_not_names_or_order(tmp_path: Path) -> None:
+    """Every DOF renamed and the inertias declared in reverse: the same signed means at the
+    renamed DOFs (the sign is g1's rigid-body rotation against the rotor's, from the meshes)."""
+    import yaml
+
+    data = yaml.safe_load(CONFIG.read_text())
+    net = data["network"]
+    new = {i["name"]: "X" + i["name"] for i in net["inertias"]}
+    for i in net["inertias"]:
+        i["name"] = new[i["name"]]
+    net["inertias"].reverse()
+    for c in net["couplings"]:
+        c["between"] = [new[n] for n in c["between"]]
+    net["roles"] = {k: new[v] for k, v in net["roles"].items()}
+    for source in data["sources"]:
+        source["dof"] = new[source["dof"]]
+    path = tmp_path / "renamed.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
+    d = dt.load(path)
+    model, _ = time_model(d.loaded, Scenario(), RPM, None, False)
+    ex = excitation(d.loaded, model, Scenario(), RPM)
+    assert dict(ex.means) == {"Xrotor": 150.0, "Xg1": -50.0}
+    names = ["left half-shaft", "right half-shaft"]
+    run = d.simulate(rpm=RPM, duration=0.2, response_coupling=names).to_dict()
+    base = dt.load(CONFIG).simulate(rpm=RPM, duration=0.2, response_coupling=names).to_dict()
+    for a, b in zip(run["coupling_torque"], base["coupling_torque"], strict=True):
+        assert a["mean"] == pytest.approx(b["mean"], rel=1e-6)
