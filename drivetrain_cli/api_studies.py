@@ -130,9 +130,8 @@ class StudiesMixin:
             idle_problem(
                 self.loaded,
                 d.network,
-                reduced,
+                d._study_variant(),
                 operating_problem(self.loaded, d.network, reduced),
-                bool(d.settings.dmf),
             )
             for d in drivelines
         ]

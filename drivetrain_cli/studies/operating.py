@@ -20,7 +20,7 @@ from ..analysis.operating import (
 from ..model import Network, Shaft
 from ..model.clutch import ClutchCurve
 from ..model.elements import Tyre
-from .variant import solve_network
+from .variant import Variant, solve_network
 
 if TYPE_CHECKING:
     from ..analysis.orders import OrderProblem
@@ -121,14 +121,14 @@ def _builder(
 
 
 def idle_problem(
-    loaded: LoadedConfig | None, network: Network, reduced: bool, operating: Any, dmf: bool
+    loaded: LoadedConfig | None, network: Network, variant: Variant, operating: Any
 ) -> Any:
     """``operating`` (the :func:`operating_problem` builder, or None) with the engine's idle
     operating point at and below ``engine.idle_rpm``: the order torque times
     ``engine.idle.harmonic_scale`` (:class:`~..analysis.orders.IdleHarmonic`) and the model at
     the stage ``engine.idle.mean_torque`` loads (:class:`~..analysis.operating.IdleProblem`),
     as the ``idle`` scenario of ``simulate`` takes them (a template's clutch stages too,
-    :func:`template_clutch_curve`; ``dmf``: the variant has the DMF's linear clutch);
+    :func:`template_clutch_curve`, unless ``variant`` has the DMF's linear clutch);
     ``operating`` itself when the engine gives no ``idle``. With an ``operating:`` map the
     map's torque at idle sets the stage, and ``engine.idle.mean_torque`` as well is refused
     (the idle mean torque given twice)."""
@@ -149,8 +149,9 @@ def idle_problem(
                 field="engine.idle.mean_torque",
             )
         )
-    clutch = template_clutch_curve(loaded, dmf)
-    fixed = _builder(loaded, network, reduced, np.array([[at, idle.mean_torque]]), clutch)
+    clutch = template_clutch_curve(loaded, variant.dmf)
+    table = np.array([[at, idle.mean_torque]])
+    fixed = _builder(loaded, network, variant.reduced, table, clutch)
 
     def build(problem: OrderProblem) -> Any:
         h = problem.harmonic
