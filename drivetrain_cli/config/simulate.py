@@ -37,13 +37,13 @@ class Scenario(Strict):
     mean_torque: SignedTorque = Field(
         0.0,
         description="mean engine torque at the engine DOF [N·m]; negative on the coast side "
-        "(engine braking, regeneration)",
+        "(engine braking, regeneration); a motor source's own mean acts at its DOF besides",
     )
     drag_factor: Annotated[float, Field(gt=0.0, le=100.0)] = Field(
         1.0, description="multiplies every drag torque (idle: cold oil, e.g. 3)"
     )
     harmonic_scale: Annotated[float, Field(ge=0.0, le=10.0)] = Field(
-        1.0, description="multiplies every engine-order harmonic (part load, idle)"
+        1.0, description="multiplies every engine-order harmonic (part load; idle: engine.idle's)"
     )
 
     rpm_range: tuple[Speed, Speed] | None = Field(
