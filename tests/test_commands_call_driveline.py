@@ -54,6 +54,24 @@ CASES = [
         (None, False, False),
     ),
     (
+        "tune",
+        [
+            str(Path(__file__).resolve().parent / "configs" / "tune_loose_wheel.yaml"),
+            "--vary",
+            "network.couplings.input.stiffness=1000:20000",
+            "--samples",
+            "4",
+            "--objective",
+            "simulate.drag_ratio;speeds=1500",
+            "--objective",
+            "natural_frequency;mode=input",
+            "--jobs",
+            "2",
+        ],
+        "tune",
+        (None, False, False),
+    ),
+    (
         "excitation",
         [str(CONFIGS / "inline4_inertia.yaml"), "--rpm", "3000"],
         "excitation",
@@ -66,6 +84,12 @@ CASES = [
     ("report", [SIX, "--engaged", "2", "--no-browser-check"], "report", ("2", False, False)),
     ("reproduce", [PAPER], "reproduce", (None, False, False)),
     ("nlfrf", [PAIR, "--harmonics", "3"], "nlfrf", (None, False, False)),
+    (
+        "simulate",
+        [PAIR, "--frequency", "45", "--sweep", "up"],
+        "steady_states",
+        (None, False, False),
+    ),
 ]
 #: the command that reads no driveline (batch: below)
 NOT_ONE_DRIVELINE = {"schema"}

@@ -58,11 +58,16 @@ def test_clutch_damper_tuning(tmp_path: Path) -> None:
         sys.path.remove(str(EXAMPLES))
     k = got["clutch_stiffness_n_m_rad"]
     assert ex.worst(k, tmp_path) == pytest.approx(got["smf_worst_ratio"], rel=1e-12)
+    assert got["tune_objective"] == pytest.approx(got["smf_worst_ratio"], rel=1e-9)
     assert ex.worst(1.05 * k, tmp_path) > got["smf_worst_ratio"]
     assert ex.worst(k / 1.05, tmp_path) > got["smf_worst_ratio"]
     assert got["smf_worst_ratio"] < got["original_worst_ratio"]
-    dmf = ex.worst_ratios(ex.with_clutch(1838.0, tmp_path).variant(dmf=True))
+    dmf = ex.worst_ratios(ex.with_clutch(1838.0, tmp_path, True).variant(dmf=True))
     assert got["dmf"] == dmf and not got["smf_passes"] and not got["dmf_passes"]
+    run = ex.with_clutch(k, tmp_path).variant(engaged="3").simulate("idle").runs[0]
+    idle = max(s.drag_ratio for s in run.severity if s.drag_ratio is not None)
+    assert got["smf_time"]["3"][0] == pytest.approx(idle, rel=1e-12)
+    assert set(got["smf_time"]) == set(got["dmf_time"]) == set(got["smf"])
 
 
 def test_paper_in_20_lines(tmp_path: Path) -> None:

@@ -130,3 +130,14 @@ def test_time_model_damping_is_the_tangent_models(tmp_path: Path) -> None:
     expected = damping_ratios(tangent, d.damping)[tangent.n_rigid :]
     np.testing.assert_allclose(zeta, expected, rtol=1e-9)
     assert np.allclose(expected, 0.04)
+
+
+def test_a_dumped_config_with_an_idle_scenario_validates_again() -> None:
+    """tune, sweep and tolerance re-validate the config with every field written out: the idle
+    scenario's default mean torque and harmonic scale are not 'given' there."""
+    from drivetrain_cli.config.schema import DrivetrainConfig
+
+    config = dt.load(ROOT / "configs/paper_engine.yaml").config
+    again = DrivetrainConfig.model_validate(config.model_dump())
+    assert again.simulate.scenarios["idle"].harmonic_scale == 1.0
+    assert again.engine.idle.harmonic_scale == 0.3

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import drivetrain_cli as dt
 from drivetrain_cli.analysis.results import RESULTS_MODULES
+from drivetrain_cli.config.tune import TuneObjective
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ROOT / "configs"
@@ -54,11 +55,15 @@ def test_every_kind_loads_in_a_fresh_process(tmp_path: Path) -> None:
         engine.simulate(duration=0.22, compare_dmf=True),
         rwd.tune({"network.couplings.clutch.stiffness": (500.0, 3000.0)}, samples=4),
         dt.load(CONFIGS / "tva_den_hartog.yaml").tune(),
+        dt.load(CONFIGS / "tva_den_hartog.yaml").tune(
+            samples=4, objective=[TuneObjective(quantity="natural_frequency", mode=0)] * 2
+        ),
         dt.load(CONFIGS / "inline4_inertia.yaml").excitation(3000.0),
         engine.run_up(rpm=(1000.0, 1400.0)),
         rwd.state_space(dt=1e-3),
         rwd.validate(),
         dt.load(CONFIGS / "clearance_oscillator.yaml").nlfrf(harmonics=3),
+        dt.load(CONFIGS / "clearance_oscillator.yaml").steady_states(frequency=0.135, starts=1),
     ]
     paths = [r.save(tmp_path / f"{k}_{r.kind}.json") for k, r in enumerate(made)]
     code = (

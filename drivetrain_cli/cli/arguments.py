@@ -15,16 +15,19 @@ OPTIONS: dict[str, str] = {
     "dmf": "--dmf",
     "duration": "--duration",
     "engaged": "--engaged",
+    "frequency": "--frequency",
     "keep": "--keep",
     "log": "--log",
     "method": "--method",
     "n_modes": "--modes",
+    "objective": "--objective",
     "order": "--order",
     "orders": "--orders",
     "points": "--points",
     "reduce": "`drivetrain reduce --keep A --keep B --method guyan` "
     "(Driveline.reduce(keep=..., method=...))",
     "reduced": "--reduced",
+    "rpm": "--rpm",
     "rpm_range": "--rpm",
     "samples": "--samples",
     "scenario": "--scenario",
@@ -32,6 +35,9 @@ OPTIONS: dict[str, str] = {
     "sets": "--set",
     "shares": "--shares",
     "stages": "--stages",
+    "starts": "--starts",
+    "sweep": "--sweep",
+    "tolerance": "--tolerance",
 }
 """Python argument (of :class:`~drivetrain_cli.Driveline`'s methods and the studies) → option
 (``reduce``: the call a message suggests → the command that makes it)."""

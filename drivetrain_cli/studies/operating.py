@@ -130,8 +130,8 @@ def idle_problem(
     as the ``idle`` scenario of ``simulate`` takes them (a template's clutch stages too,
     :func:`template_clutch_curve`, unless ``variant`` has the DMF's linear clutch);
     ``operating`` itself when the engine gives no ``idle``. With an ``operating:`` map the
-    map's torque at idle sets the stage, and ``engine.idle.mean_torque`` as well is refused
-    (the idle mean torque given twice)."""
+    map's torque at idle sets the stage, and a non-zero ``engine.idle.mean_torque`` as well is
+    refused (the idle mean torque given twice)."""
     from ..analysis.operating import IdleProblem
     from ..analysis.orders import IdleHarmonic
     from ..errors import ConfigError
@@ -141,7 +141,7 @@ def idle_problem(
         return operating
     assert loaded is not None
     idle, at = engine.idle, float(engine.idle_rpm)
-    if operating is not None and "mean_torque" in idle.model_fields_set:
+    if operating is not None and idle.mean_torque != 0.0:
         raise loaded.locate(
             ConfigError(
                 "the idle mean torque is given twice: engine.idle.mean_torque and the "
