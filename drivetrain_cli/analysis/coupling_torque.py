@@ -26,8 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..model.assembly import System
 from ..model.network import Network
+from ..model.system import System
 
 
 @dataclass(frozen=True)
