@@ -115,8 +115,8 @@ def test_engine_idle_with_sources_is_refused(tmp_path: Path) -> None:
 def test_time_model_damping_is_the_tangent_models(tmp_path: Path) -> None:
     """The time model's modal damping at the idle stage is M·Φ·diag(2ζω)·Φᵀ·M of the tangent
     model's own modes (ζ = 0.04 of every elastic mode): before, the modes' ω came from the
-    network's drive-stage spring (solve_modes' Rayleigh quotients read the springs), ζ of the
-    clutch mode 0.0094 instead of 0.04."""
+    network's drive-stage spring (solve_modes' Rayleigh quotients read the springs): ζ of the
+    tangent model's modes at 2.51 and 19.52 Hz were 0.073 and 0.069 instead of 0.04."""
     d = dt.load(_truck(tmp_path, idle=None))
     model, _ = time_model(d.loaded, Scenario(mean_torque=60.0), 600.0, None, False)
     k = 2000.0  # the idle stage
