@@ -5,8 +5,11 @@ by a drag torque T_d rattles where I·|θ̈| > T_d at the firing order. This scr
 for the clutch spring k_C [N·m/rad] (300-5000: below 300 the spring winds more than 0.5 rad,
 29°, under the 150 N·m WOT torque, beyond a disc damper's travel) with the least worst ratio
 I·|θ̈|/T_d (the objective ``orders.drag_ratio``) over every loose wheel, every driving gear and
-both idle and 1800 rpm (a min-max, by SLSQP in epigraph form), recomputes that worst ratio
-through ``orders`` in each gear, and sets the DMF beside it.
+both 800 and 1800 rpm under the full-load harmonics (a min-max, by SLSQP in epigraph form),
+recomputes that worst ratio through ``orders`` in each gear, and sets the DMF beside it. For
+``orders`` the config's idle operating point (``engine.idle``) is left out: at idle the
+pre-damper stage that its 15 N·m loads is the spring, not k_C (``orders`` takes it there); the
+time-domain runs keep it (the idle scenario runs at it).
 
     python examples/clutch_damper_tuning.py [OUT]     # writes OUT/clutch_damper_tuning.json
 """
@@ -22,12 +25,13 @@ from drivetrain_cli.config.tune import TuneObjective
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "paper_engine.yaml"
 LINE = "    stiffness: 1838 N*m/rad        # Table 1"
-SPEEDS = (800.0, 1800.0)  # idle and 1800 rpm
+SPEEDS = (800.0, 1800.0)  # idle speed and 1800 rpm, both at full load
+IDLE = "  idle: {mean_torque: 15 N*m, harmonic_scale: 0.3}"
 CLUTCH = "transmission.clutch.stiffness"
 
 
 def worst_ratios(driveline):
-    """{gear: [worst I·|θ̈|/T_d at idle, at 1800 rpm]} over the loose wheels."""
+    """{gear: [worst I·|θ̈|/T_d at 800, at 1800 rpm]} over the loose wheels."""
     out = {}
     for gear in driveline.config.transmission.gears:
         found = driveline.variant(engaged=gear).orders(rpm=SPEEDS, points=2).variants[0]
@@ -50,25 +54,28 @@ def time_ratios(driveline):
     return out
 
 
-def with_clutch(stiffness, folder):
-    """paper_engine with the clutch spring k_C [N·m/rad] (its text rewritten)."""
-    path = folder / "paper_engine_tuned.yaml"
+def with_clutch(stiffness, folder, full_load=False):
+    """paper_engine with the clutch spring k_C [N·m/rad] (its text rewritten); ``full_load``
+    leaves its idle point out, so that ``orders`` at 800 rpm is at full load."""
+    path = folder / ("paper_engine_full_load.yaml" if full_load else "paper_engine_tuned.yaml")
     text = CONFIG.read_text().replace(LINE, f"    stiffness: {float(stiffness)!r} N*m/rad  #")
+    if full_load:
+        text = text.replace(IDLE, "  # idle point left out:")
     path.write_text(text)
     return dt.load(path)
 
 
 def worst(stiffness, folder):
-    return max(max(v) for v in worst_ratios(with_clutch(stiffness, folder)).values())
+    return max(max(v) for v in worst_ratios(with_clutch(stiffness, folder, True)).values())
 
 
 def main(out):
     out.mkdir(parents=True, exist_ok=True)
     objective = TuneObjective(quantity="orders.drag_ratio", gears="all", speeds=list(SPEEDS))
-    tuned = dt.load(CONFIG).tune({CLUTCH: (300.0, 5000.0)}, objective=objective)
+    tuned = with_clutch(1838.0, out, True).tune({CLUTCH: (300.0, 5000.0)}, objective=objective)
     best = tuned.optimum[CLUTCH]
-    smf = worst_ratios(with_clutch(best, out))
-    dmf = worst_ratios(dt.load(CONFIG).variant(dmf=True))
+    smf = worst_ratios(with_clutch(best, out, True))
+    dmf = worst_ratios(with_clutch(1838.0, out, True).variant(dmf=True))
     result = {
         "clutch_stiffness_n_m_rad": best,
         "tune_objective": tuned.objective,
@@ -92,8 +99,8 @@ def main(out):
     print(f"tune's objective {tuned.objective:.4f}, d(ratio)/dk_C {tuned.sensitivity[0]:.3g} "
           f"per N·m/rad (finite differences at a min-max kink), {tuned.method}")  # fmt: skip
     for gear in smf:
-        print(f"  gear {gear}: SMF idle {smf[gear][0]:.2f}, 1800 rpm {smf[gear][1]:.2f}; "
-              f"DMF idle {dmf[gear][0]:.2f}, 1800 rpm {dmf[gear][1]:.2f}")  # fmt: skip
+        print(f"  gear {gear}: SMF 800 rpm {smf[gear][0]:.2f}, 1800 rpm {smf[gear][1]:.2f}; "
+              f"DMF 800 rpm {dmf[gear][0]:.2f}, 1800 rpm {dmf[gear][1]:.2f}")  # fmt: skip
     print("time domain (simulate, idle scenario and WOT at 1800 rpm):")
     for gear, (a, b) in result["smf_time"].items():
         c, d = result["dmf_time"][gear]

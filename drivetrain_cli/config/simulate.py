@@ -23,8 +23,9 @@ class Scenario(Strict):
     """One excitation from the ``engine:`` section.
 
     steady: constant speed ``rpm`` (default: the first operating speed), mean torque plus the
-    engine's order harmonics. idle: the engine's idle speed, a low mean torque and the drag
-    torques multiplied by ``drag_factor`` (a cold gearbox). runup: one run through
+    engine's order harmonics. idle: the engine's idle operating point (``engine.idle``: idle
+    speed, mean torque and harmonic scale, which ``orders`` reads too) and the drag torques
+    multiplied by ``drag_factor`` (a cold gearbox). runup: one run through
     ``rpm_range`` [from, to] (a run-down if it falls) at ``ramp`` rpm/s, the harmonics following
     the engine's torque table, metrics per speed bin. tip: steady at ``rpm``, the mean torque
     stepped by ``step_torque`` at ``t_on`` over ``rise`` s (tip-in; negative: tip-out) and
@@ -36,13 +37,13 @@ class Scenario(Strict):
     mean_torque: SignedTorque = Field(
         0.0,
         description="mean engine torque at the engine DOF [N·m]; negative on the coast side "
-        "(engine braking, regeneration)",
+        "(engine braking, regeneration); a motor source's own mean acts at its DOF besides",
     )
     drag_factor: Annotated[float, Field(gt=0.0, le=100.0)] = Field(
         1.0, description="multiplies every drag torque (idle: cold oil, e.g. 3)"
     )
     harmonic_scale: Annotated[float, Field(ge=0.0, le=10.0)] = Field(
-        1.0, description="multiplies every engine-order harmonic (part load, idle)"
+        1.0, description="multiplies every engine-order harmonic (part load; idle: engine.idle's)"
     )
 
     rpm_range: tuple[Speed, Speed] | None = Field(
@@ -64,6 +65,17 @@ class Scenario(Strict):
     def _idle_speed(self) -> Scenario:
         if self.kind == "idle" and self.rpm is not None:
             raise ValueError("an idle scenario runs at engine.idle_rpm; leave 'rpm' out")
+        given = [
+            name
+            for name, default in (("mean_torque", 0.0), ("harmonic_scale", 1.0))
+            if getattr(self, name) != default  # a default written out (a dumped config) is none
+        ]
+        if self.kind == "idle" and given:
+            raise ValueError(
+                "an idle scenario runs at the engine's idle operating point: give "
+                f"{' and '.join(given)} in engine.idle (where orders reads them too), not in "
+                "the scenario"
+            )
         if self.kind == "runup":
             if self.rpm is not None:
                 raise ValueError("a runup scenario gives 'rpm_range', not 'rpm'")

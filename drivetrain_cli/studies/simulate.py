@@ -35,13 +35,24 @@ def pick_scenario(loaded: LoadedConfig, spec: Simulate, name: str | None) -> tup
             )
         return "steady", Scenario()
     if name is None:
-        return next(iter(spec.scenarios.items()))
+        name = next(iter(spec.scenarios))
     if name not in spec.scenarios:
         raise OptionError(
             Arg("scenario"),
             f" {name!r} is not in simulate.scenarios; candidates: " + ", ".join(spec.scenarios),
         )
-    return name, spec.scenarios[name]
+    return name, at_idle(loaded, spec.scenarios[name])
+
+
+def at_idle(loaded: LoadedConfig, scenario: Scenario) -> Scenario:
+    """An ``idle`` scenario with the mean torque and harmonic scale of ``engine.idle`` (the
+    idle operating point ``orders`` takes at idle_rpm too); any other as it is."""
+    idle = loaded.config.engine.idle if loaded.config.engine is not None else None
+    if scenario.kind != "idle" or idle is None:
+        return scenario
+    return scenario.model_copy(
+        update={"mean_torque": idle.mean_torque, "harmonic_scale": idle.harmonic_scale}
+    )
 
 
 def scenario_speeds(loaded: LoadedConfig, scenario: Scenario) -> list[float]:
@@ -111,7 +122,7 @@ def time_model(
 ) -> tuple[TimeModel, list[str]]:
     """The time-domain model of the config variant, and notes on what it holds."""
     from ..analysis.time.model import LINEAR_NOTE, build_time_model
-    from ..model.clutch import ClutchCurve
+    from .operating import template_clutch_curve
 
     spec = loaded.config.simulate or Simulate()
     network = loaded.network(dmf=dmf, engaged=engaged)
@@ -119,15 +130,9 @@ def time_model(
     system = solve_network(loaded, network, True) if reduced else None
     if system is not None:
         notes.append(f"reduced model: {system.size} DOFs ({', '.join(system.dofs)})")
-    curve = None
     tm = loaded.config.transmission
-    if tm is not None and tm.clutch.stages is not None and not dmf:
-        stages = tm.clutch.stages
-        curve = ClutchCurve(
-            np.array([s.stiffness for s in stages]),
-            np.array([s.end_angle for s in stages[:-1]]),
-            tuple(s.label for s in stages),
-        )
+    curve = template_clutch_curve(loaded, dmf)
+    if curve is not None:
         notes.append(f"clutch: the {curve.size}-stage curve of transmission.clutch.stages")
     elif dmf:
         notes.append("DMF: its spring and the clutch are linear (dmf.stiffness, clutch_stiffness)")
@@ -210,10 +215,17 @@ def contact_by_restitution(
 
 
 def excitation(
-    loaded: LoadedConfig, model: TimeModel, scenario: Scenario, rpm: float, ramp: float = 0.0
+    loaded: LoadedConfig,
+    model: TimeModel,
+    scenario: Scenario,
+    rpm: float,
+    ramp: float = 0.0,
+    span: tuple[float, float] | None = None,
 ):
     """The engine torque of ``scenario`` at ``rpm``: mean plus every order harmonic given, the
-    torque table against speed for a ramp, and a tip scenario's step."""
+    torque table against speed for a ramp, and a tip scenario's step. With ``sources:`` every
+    source at its DOF; a ramp samples their amplitudes over ``span`` [rpm], the speeds it
+    passes (:func:`.simulate_sources.source_table`)."""
     from ..analysis.time.integrate import Excitation, TorqueStep
 
     engine, _ = engine_of(loaded)
@@ -229,14 +241,19 @@ def excitation(
         step = TorqueStep(scenario.step_torque, scenario.t_on, scenario.rise, t_off, scenario.fall)
     system = model.system
     at = engine_dof(system.roles, system.dofs)
-    if has_sources(loaded) and ramp == 0.0:  # every source at its DOF, with its phases
-        from .simulate_sources import source_harmonics
+    if has_sources(loaded):  # every source at its DOF, with its phases; a ramp's speeds
+        from .simulate_sources import RAMP_POINTS, check_means, source_means, source_table
 
-        found, level, sites, phases = source_harmonics(loaded, system, at, float(rpm))
+        lo, hi = sorted(span) if ramp != 0.0 and span is not None else (rpm, rpm)
+        speeds = np.linspace(lo, hi, RAMP_POINTS) if hi > lo else np.array([float(rpm)])
+        found, level, sites, phases = source_table(loaded, system, at, speeds)
         level = level * scenario.harmonic_scale
+        means = source_means(loaded, system)
+        check_means(loaded, scenario, system.resolve(at), means)
+        start = np.array([np.interp(rpm, speeds, row) for row in level])
         return Excitation(
-            at, float(rpm), scenario.mean_torque, found, level, system.roles.get("vehicle"),
-            ramp, np.array([float(rpm)]), level[:, None], step, sites, phases,
+            at, float(rpm), scenario.mean_torque, found, start, system.roles.get("vehicle"),
+            ramp, speeds, level, step, sites, phases, means,
         )  # fmt: skip
     return Excitation(
         at,

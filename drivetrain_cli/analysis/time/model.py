@@ -36,6 +36,7 @@ from ...model.contact import with_contact_dampers
 from ...model.elements import GearMesh, LinearMesh
 from ...model.network import Network, engine_dof
 from ...model.nonlinear import BacklashMeshes, Drag, StagedSprings
+from ..coupling_torque import CouplingRow, damper_rows
 from ..damping import Damping, ModalDamping, damping_ratios, modal_damping_matrix
 from ..modal import kinematic_ratios, rigid_body_modes, solve_modes
 
@@ -56,6 +57,8 @@ class TimeModel:
         ratios to the engine [-]. names_b, names_s, names_w : element names.
     K_tangent : (n, n) the tangent stiffness at the operating point, backlash meshes in contact.
     C_contact : (n, n) the contact dampers of the backlash meshes as if in contact.
+    dampers : the pure dampers of the network whose ends are nodes of ``system``, as torque
+        rows T = c·d·θ̇ (:func:`~drivetrain_cli.analysis.coupling_torque.damper_row`).
     """
 
     system: System
@@ -75,6 +78,7 @@ class TimeModel:
     K_tangent: np.ndarray
     C_contact: np.ndarray
     ratio: np.ndarray
+    dampers: tuple[CouplingRow, ...] = ()
 
     @property
     def n(self) -> int:
@@ -200,7 +204,15 @@ def build_time_model(
         k_tan = np.zeros(0)
     K_free = K + D_s.T @ (k_tan[:, None] * D_s)
     K_tangent = K_free + D_b.T @ (np.array(k_b)[:, None] * D_b)
-    modal = solve_modes(replace(system, K=K_tangent))
+    # the tangent model's springs carry the staged spring's tangent too: the modes' ω² are the
+    # Rayleigh quotients of the springs (:func:`~..modal.solve_modes`), so a K alone would
+    # pair K_tangent's shapes with the network's stiffness in C = M·Φ·diag(2ζω)·Φᵀ·M
+    tangent = {name: float(k) for name, k in zip(names_s, k_tan, strict=True)}
+    springs = tuple(
+        replace(sp, stiffness=tangent[sp.name]) if sp.name in tangent else sp
+        for sp in system.springs
+    )
+    modal = solve_modes(replace(system, K=K_tangent, springs=springs))
     C_modal = modal_damping_matrix(modal, damping_ratios(modal, damping or ModalDamping()))
     C_rest = system.C - D_b.T @ (c_own[:, None] * D_b)  # the meshes' own dampers taken out
     # only the modal damping has a mesh share that acts in contact alone; a damper element of
@@ -219,9 +231,10 @@ def build_time_model(
         slip_speed,
     )
     C_contact = D_b.T @ (backlash.damping[:, None] * D_b)
+    dampers = tuple(damper_rows(network, system).values())
     return TimeModel(
         system, K, C_time, backlash, D_b, tuple(names_b), tuple(ends_b), staged, D_s,
-        tuple(names_s), law, S_w, ratio_w, tuple(wheels), K_tangent, C_contact, ratio,
+        tuple(names_s), law, S_w, ratio_w, tuple(wheels), K_tangent, C_contact, ratio, dampers,
     )  # fmt: skip
 
 
