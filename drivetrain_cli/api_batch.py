@@ -194,23 +194,37 @@ def _run_config(path: str, driveline: type, stage: Stage | None, plots: bool) ->
     )
 
 
-def run_config_staged(
-    path: str, driveline: type, stage: Stage, plots: bool, root: str
-) -> ConfigReport:
-    """:func:`run_config` in a pool worker that writes the files itself, into a staging folder
-    in ``root`` (:func:`~.report.export.stage_outputs`): the parent gets their names and
-    digests, not their bytes (tens of MB a batch, unpickled and written by one process). When
-    the worker cannot write, the report carries the bytes as before."""
+def run_configs_staged(
+    paths: list[str], driveline: type, stage: Stage, plots: bool, root: str
+) -> list[ConfigReport]:
+    """:func:`run_config` of each of ``paths`` in a pool worker that writes the files itself,
+    each config's into a staging folder in ``root`` (:func:`~.report.export.stage_outputs`):
+    the parent gets their names and digests, not their bytes (tens of MB a batch, unpickled
+    and written by one process). A thread writes and hashes one config's files while the next
+    one computes, as a serial batch's writer threads do. When the worker cannot write, the
+    report carries the bytes as before."""
+    from concurrent.futures import Future, ThreadPoolExecutor
+
     from .report.export import stage_outputs
 
-    report = run_config(path, driveline, stage, plots)
-    if not report.files:
-        return report
-    try:
-        folder, digests = stage_outputs(Path(root), report.files)
-    except OSError:
-        return report
-    return replace(report, files={}, staged=str(folder), digests=digests)
+    def staged(report: ConfigReport, writing: Future | None) -> ConfigReport:
+        if writing is None:
+            return report
+        try:
+            folder, digests = writing.result()
+        except OSError:
+            return report
+        return replace(report, files={}, staged=str(folder), digests=digests)
+
+    with ThreadPoolExecutor(1, thread_name_prefix="drivetrain-stage") as writer:
+        pending = []
+        for path in paths:
+            report = run_config(path, driveline, stage, plots)
+            files = report.files
+            pending.append(
+                (report, writer.submit(stage_outputs, Path(root), files) if files else None)
+            )
+        return [staged(report, writing) for report, writing in pending]
 
 
 def batch_reports(
@@ -230,9 +244,9 @@ def batch_reports(
     (:func:`~.studies.mappers.pool_map`: forked after ``preload`` where the platform allows it,
     the configs in chunks, the reports in order, so the outputs equal one worker's); with
     ``stage_into`` (a folder) and a ``stage``, the workers write their files there
-    (:func:`run_config_staged`).
+    (:func:`run_configs_staged`, a chunk of configs a call).
     """
-    from .studies.mappers import chunk_mapper, default_jobs, pool_map
+    from .studies.mappers import chunk_mapper, default_jobs, pool_map, pool_map_chunks
 
     work = partial(run_config, driveline=driveline, stage=stage, plots=plots)
     if dask:
@@ -243,11 +257,14 @@ def batch_reports(
     if workers < 2:
         from .analysis.blas import one_thread
 
-        with one_thread():  # as the pool's workers run
-            for path in paths:
-                yield work(path)
+        for path in paths:
+            with one_thread():  # as the pool's workers run (and a BLAS loaded since too)
+                report = work(path)
+            yield report
         return
     if stage_into and stage is not None:
-        work = partial(run_config_staged, driveline=driveline, stage=stage, plots=plots,
+        many = partial(run_configs_staged, driveline=driveline, stage=stage, plots=plots,
                        root=str(stage_into))  # fmt: skip
+        yield from pool_map_chunks(many, paths, workers, preload or (lambda: None))
+        return
     yield from pool_map(work, paths, workers, preload or (lambda: None))

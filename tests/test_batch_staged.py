@@ -97,3 +97,16 @@ def test_a_serial_batch_runs_one_blas_thread_as_the_workers(monkeypatch) -> None
     monkeypatch.setenv("DRIVETRAIN_BLAS_THREADS", "default")
     list(Driveline.batch([path], stage, plots=False, jobs=1))
     assert seen and all(s == own for s in seen)
+
+
+def test_a_worker_that_cannot_stage_returns_the_bytes(tmp_path: Path) -> None:
+    """With no staging folder to write into, each report of a chunk carries its files, as the
+    serial batch's do (the parent writes them then)."""
+    from drivetrain_cli.api_batch import run_configs_staged
+
+    paths = [str(ROOT / "configs" / f"{s}.yaml") for s in ("rwd_propshaft", "test_rig")]
+    serial = list(Driveline.batch(paths, stage_files, plots=False, jobs=1))
+    missing = str(tmp_path / "not-there")
+    reports = run_configs_staged(paths, Driveline, stage_files, False, missing)
+    assert [r.files for r in reports] == [r.files for r in serial] and serial[0].files
+    assert all(r.staged == "" and r.digests == {} for r in reports)

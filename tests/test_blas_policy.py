@@ -56,3 +56,29 @@ def test_limited_solve_is_the_same_solve(no_user_setting: None, monkeypatch) -> 
     lam0, X0, _ = eigenpairs(system)
     np.testing.assert_allclose(lam, lam0, rtol=1e-12, atol=1e-6)
     assert np.all(np.abs(np.abs(np.sum(X * X0 * system.M.diagonal()[:, None], axis=0)) - 1) < 1e-9)
+
+
+def test_a_blas_loaded_after_the_first_limit_is_limited_too() -> None:
+    """scipy's OpenBLAS, loaded after a serial batch's first config (numpy's alone then), runs
+    one thread under the next limit as numpy's does (a fresh process: scipy not loaded yet)."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import json\n"
+        "from threadpoolctl import threadpool_info\n"
+        "from drivetrain_cli.analysis import blas\n"
+        "with blas.one_thread(): pass\n"
+        "import scipy.linalg\n"
+        "with blas.one_thread():\n"
+        "    print(json.dumps([i['num_threads'] for i in threadpool_info()"
+        " if i['user_api'] == 'blas']))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in blas.USER_SETTINGS}
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
+    )
+    threads = json.loads(out.stdout)
+    assert len(threads) >= 2 and set(threads) == {1}, threads

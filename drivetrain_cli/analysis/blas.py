@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import functools
 import os
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager, nullcontext
 from typing import Any
@@ -58,10 +59,15 @@ def one_thread() -> Any:
     return nullcontext() if user_chose() else _one_thread()
 
 
-@functools.cache
 def _controller() -> Any:
     """The process's threadpoolctl controller, made at the first large solve (numpy's BLAS is
-    loaded by then); a limit through it costs about 2 µs."""
+    loaded by then) and again after an import (a BLAS loaded since, scipy's, is limited too);
+    a limit through it costs about 2 µs, finding the BLAS 1-3 ms."""
+    return _controller_for(len(sys.modules))
+
+
+@functools.lru_cache(maxsize=1)
+def _controller_for(modules: int) -> Any:
     from threadpoolctl import ThreadpoolController
 
     return ThreadpoolController()

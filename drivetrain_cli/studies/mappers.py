@@ -16,6 +16,7 @@ import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
+from functools import partial
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -187,6 +188,16 @@ def _run(task: tuple[int, Callable[[Any], Any], Any]) -> tuple[int, Any]:
     return index, work(item)
 
 
+def _run_chunk(task: tuple[list[int], Callable[[list[Any]], list[Any]], list[Any]]) -> list:
+    indices, work_many, items = task
+    return list(zip(indices, work_many(items), strict=True))
+
+
+def each(work: Callable[[Any], Any], items: list[Any]) -> list[Any]:
+    """``work(item)`` for each of ``items``: a chunk's work made of an item's."""
+    return [work(item) for item in items]
+
+
 def cost(path: str) -> int:
     """A guess at a config's run time: its size in bytes (0 when it cannot be read)."""
     try:
@@ -254,9 +265,31 @@ def pool_map(
 ) -> Iterator[Any]:
     """``work(path)`` for each of ``paths`` on ``workers`` processes (:func:`process_pool`),
     sent out as :func:`schedule` orders them, yielded in the order of ``paths``."""
+    yield from pool_map_chunks(partial(each, work), paths, workers, preload)
+
+
+def pool_map_chunks(
+    work_many: Callable[[list[str]], list[Any]],
+    paths: list[str],
+    workers: int,
+    preload: Callable[[], None],
+) -> Iterator[Any]:
+    """:func:`pool_map` with the work of a whole chunk in one call, ``work_many(chunk_paths)``
+    (one result per path, in their order), so that a worker may overlap one path's writing
+    with the next one's computing; the chunks as :func:`schedule` makes them."""
     order, chunk = schedule(paths, workers)
+    tasks = [
+        (order[k : k + chunk], work_many, [paths[j] for j in order[k : k + chunk]])
+        for k in range(0, len(order), chunk)
+    ]
+    done: dict[int, Any] = {}
+    next_index = 0
     with process_pool(workers, preload) as pool:
-        yield from in_order(pool, work, paths, order, chunk)
+        for results in pool.imap_unordered(_run_chunk, tasks):
+            done.update(results)
+            while next_index in done:
+                yield done.pop(next_index)
+                next_index += 1
 
 
 @contextmanager
