@@ -144,8 +144,8 @@ def test_export_state_space_json_is_the_api_result(path: Path, tmp_path: Path) -
 
 
 def _without_clock(document: dict) -> dict:
-    """The run-up's document without its wall-clock real-time factor."""
-    return {k: v for k, v in document.items() if k != "real_time_factor"}
+    """The run-up's document without its wall-clock real-time factor and timing."""
+    return {k: v for k, v in document.items() if k not in WALL_CLOCK}
 
 
 def test_simulate_ramp_json_is_the_api_run_up(tmp_path: Path) -> None:

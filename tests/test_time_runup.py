@@ -71,7 +71,7 @@ def test_a_run_down_is_the_api_run_up_with_falling_speeds(tmp_path: Path) -> Non
     api = json.loads(json.dumps(dt.load(path).run_up(rpm=(1800.0, 1000.0)).to_dict()))
     assert cli["ramp_rpm_per_s"] == -1000.0 and cli["rpm"] == sorted(cli["rpm"], reverse=True)
     assert cli["rpm"][0] == pytest.approx(1750.0)
-    clock = "real_time_factor"
-    assert {k: v for k, v in cli.items() if k != clock} == {
-        k: v for k, v in api.items() if k != clock
+    clock = ("real_time_factor", "timing_s")
+    assert {k: v for k, v in cli.items() if k not in clock} == {
+        k: v for k, v in api.items() if k not in clock
     }

@@ -66,3 +66,32 @@ def test_verbose_prints_where_the_time_went(tmp_path: Path) -> None:
         assert phase in done.stderr
     quiet = CliRunner().invoke(app, args[:-3] + args[-2:])
     assert quiet.exit_code == 0 and "where the time went" not in quiet.stderr
+
+
+RAMP = ["simulate", str(CONFIGS / "paper_engine.yaml"), "--ramp", "--rpm", "1000:1400",
+        "--no-plots", "--json"]  # fmt: skip
+
+
+def test_a_run_up_carries_its_timing_and_verbose_prints_it(tmp_path: Path) -> None:
+    """``--ramp --verbose`` prints the run-up's phases and parts as a steady run does; the
+    JSON's ``timing_s`` is the typed timing, its real-time factor the integration's."""
+    done = CliRunner().invoke(app, [*RAMP, "--verbose", "--out", str(tmp_path)])
+    assert done.exit_code == 0, done.stderr
+    document = json.loads(done.stdout)
+    t = RunTiming(**{p: document["timing_s"][p] for p in PARTS})
+    assert document["timing_s"]["total_s"] == pytest.approx(t.total_s, rel=1e-12)
+    assert t.integrate_s > 0.0 and t.metrics_s > 0.0 and t.severity_s == 0.0
+    assert document["real_time_factor"] == pytest.approx(
+        document["duration_s"] / t.integrate_s, rel=1e-12
+    )
+    for phase in ("where the time went", "config load", "run-up 1000-1400 rpm", "outputs",
+                  "kernel load", "integration", "real-time factor", "metrics"):  # fmt: skip
+        assert phase in done.stderr
+    quiet = CliRunner().invoke(app, [*RAMP, "--out", str(tmp_path)])
+    assert quiet.exit_code == 0 and "where the time went" not in quiet.stderr
+
+
+def test_a_run_ups_timing_survives_save(tmp_path: Path) -> None:
+    result = dt.load(CONFIGS / "paper_engine.yaml").run_up(rpm=(1000.0, 1400.0))
+    result.save(tmp_path / "runup.json")
+    assert dt.load_results(tmp_path / "runup.json").timing == result.timing

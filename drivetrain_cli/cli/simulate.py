@@ -41,7 +41,7 @@ from .views import results_run
 if TYPE_CHECKING:
     from ..analysis.time.runup import RunUpResult
     from ..analysis.time.simulation import Simulation, SimulationPair
-    from ..analysis.time.study import RunMetrics
+    from ..analysis.time.timing import RunTiming
 
 SimRpmOpt = Annotated[
     str | None,
@@ -107,12 +107,23 @@ def simulate(
                 )
             if rpm is None and chosen.rpm_range is None:
                 raise OptionError("a run-up needs --rpm LO:HI or the scenario's rpm_range")
+            ran_at = time.perf_counter()
             with terminal_progress():
                 result = d.run_up(scenario, ramp_rpm(rpm), duration)
+            done_at = time.perf_counter()
             run = runup_run(result, not no_plots)
             tags = variant_tags(engaged, dmf, reduced)
             folder = output_folder(out, d.name, *tags, "simulate-runup")
             finish(run.outputs, folder, run.payload, as_json, run.show)
+            if verbose:
+                wall = {
+                    "config load": loaded_at - began,
+                    "run-up (set-up and integration)": done_at - ran_at,
+                    "outputs (CSV, npz, plots, JSON, writing)": time.perf_counter() - done_at,
+                }
+                lo, hi = result.span
+                part = (f"run-up {lo:g}-{hi:g} rpm", result.timing, result.real_time_factor)
+                typer.echo(timing_text(wall, [part]), err=True)
             return
         speed = rpm_value(rpm, points)
         if compare_dmf and dmf:
@@ -141,21 +152,22 @@ def simulate(
                 "runs (set-up, pool and integration)": done_at - ran_at,
                 "outputs (CSV, npz, plots, JSON, writing)": time.perf_counter() - done_at,
             }
-            typer.echo(timing_text(wall, [r for side in sides for r in side.runs]), err=True)
+            parts = [(f"run at {r.rpm:g} rpm", r.timing, r.real_time_factor)
+                     for side in sides for r in side.runs]  # fmt: skip
+            typer.echo(timing_text(wall, parts), err=True)
 
 
-def timing_text(wall: dict[str, float], runs: list[RunMetrics]) -> str:
-    """``--verbose``: the command's phases [s] and, per run, its typed timing
-    (:class:`~..analysis.time.timing.RunTiming`); the set-up is what the runs leave of their
-    phase (the time model, the excitation, the pool)."""
+def timing_text(wall: dict[str, float], runs: list[tuple[str, RunTiming, float]]) -> str:
+    """``--verbose``: the command's phases [s] and, per run (its label, typed timing
+    :class:`~..analysis.time.timing.RunTiming` and real-time factor), where its time went; the
+    set-up is what the runs leave of their phase (the time model, the excitation, the pool)."""
     lines = ["where the time went (wall-clock s):"]
     lines += [f"  {name:<44}{seconds:9.3f}" for name, seconds in wall.items()]
-    for r in runs:
-        t = r.timing
+    for label, t, factor in runs:
         lines.append(
-            f"  run at {r.rpm:g} rpm: start (static, linear steady state) {t.start_s:.3f}, "
+            f"  {label}: start (static, linear steady state) {t.start_s:.3f}, "
             f"kernel load {t.load_s:.3f}, integration {t.integrate_s:.3f} "
-            f"(real-time factor {r.real_time_factor:.3g}), metrics {t.metrics_s:.3f}, "
+            f"(real-time factor {factor:.3g}), metrics {t.metrics_s:.3f}, "
             f"severity {t.severity_s:.3f}"
         )
     return "\n".join(lines)

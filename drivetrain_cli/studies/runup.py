@@ -5,6 +5,8 @@ response (:class:`~drivetrain_cli.analysis.time.runup.RunUpResult`)."""
 from __future__ import annotations
 
 import math
+import time
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -100,14 +102,16 @@ def run_up_result(
         spec.rtol, impact_law(spec),
     )  # fmt: skip
     omap = run.order_map
+    began = time.perf_counter()
     linear = linear_order_acceleration(
         model.system, config_damping(loaded), ex.at, torque_harmonic(engine, fo), omap.dofs,
         np.sort(omap.rpm),
     )  # fmt: skip
-    h = run.history
+    h, t = run.history, run.timing
+    timing = replace(t, metrics_s=t.metrics_s + time.perf_counter() - began)
     result = RunUpResult(
         model.system.name, name, h.integrator, h.duration, h.settle, h.excitation.ramp,
-        h.real_time_factor, span, run.bins, omap, fo, linear, tuple(notes),
+        h.real_time_factor, span, run.bins, omap, fo, linear, tuple(notes), timing,
     )  # fmt: skip
     object.__setattr__(result, "history", h)
     return result

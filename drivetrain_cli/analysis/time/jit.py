@@ -21,7 +21,13 @@ def _interp(x, grid, values):
         return values[0]
     if x >= grid[g - 1]:
         return values[g - 1]
-    k = np.searchsorted(grid, x) - 1
+    k, hi = 0, g - 1  # bisection to grid[k] < x <= grid[k + 1] (np.searchsorted's, less
+    while hi - k > 1:  # to compile: its generic compare and side-string code)
+        mid = (k + hi) // 2
+        if grid[mid] < x:
+            k = mid
+        else:
+            hi = mid
     u = (x - grid[k]) / (grid[k + 1] - grid[k])
     return values[k] + u * (values[k + 1] - values[k])
 
@@ -158,7 +164,8 @@ def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, e_tab, p_dens
     y = y0.copy()
     t = t0_
     ts[0] = t
-    ys[0] = y
+    for q in range(m):
+        ys[0, q] = y[q]
     count = 1
     nfev = 0
     rhs(t, y, p, mode, k[0])
@@ -180,7 +187,8 @@ def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, e_tab, p_dens
                     stage[q] = acc
                 rhs(t + c_nodes[i] * h, stage, p, mode, k[i])
                 nfev += 1
-            y_new[:] = stage  # row 6 of the tableau is the 5th-order solution (FSAL)
+            for q in range(m):  # row 6 of the tableau is the 5th-order solution (FSAL)
+                y_new[q] = stage[q]
             acc = 0.0
             for q in range(m):
                 e = 0.0
@@ -207,7 +215,8 @@ def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, e_tab, p_dens
                         lo, hi = 0.0, -1.0
                         for quarter in range(1, 5):
                             if quarter == 4:
-                                probe[:] = y_new
+                                for q in range(m):
+                                    probe[q] = y_new[q]
                             else:
                                 _dense(y, h, k, p_dense, 0.25 * quarter, probe)
                             if _crossed(j, side, entry, probe, n, Db, half, kb, cb):

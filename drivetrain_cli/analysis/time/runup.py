@@ -18,6 +18,7 @@ from ..results import Results, ResultTable, serializable
 from .integrate import TimeHistory
 from .metrics import WheelRattle
 from .study import OrderMap, RunUpBin
+from .timing import RunTiming
 
 serializable(OrderMap)
 serializable(RunUpBin)
@@ -33,7 +34,9 @@ class RunUpResult(Results):
     bins : the metrics per speed bin. order_map : |θ̈| [rad/s², 0-peak] per bin and order.
     firing_order : [per rev]. linear : (k, b) the linear |θ̈| [rad/s², 0-peak] of the map's DOFs
     at the firing order, at the bin centres sorted by speed. notes : what the time model holds.
-    history : the integration, when this object ran it (not saved).
+    timing : where the run's wall-clock time went [s] (measured; its metrics_s: the bins'
+    rattle metrics, the order map and the linear reference). history : the integration, when
+    this object ran it (not saved).
     """
 
     kind = "simulate-runup"
@@ -51,6 +54,7 @@ class RunUpResult(Results):
     firing_order: float
     linear: np.ndarray
     notes: tuple[str, ...] = ()
+    timing: RunTiming = field(default_factory=RunTiming)
     history: TimeHistory | None = field(default=None, init=False)
 
     @property
@@ -118,6 +122,7 @@ class RunUpResult(Results):
             "settle_s": self.settle,
             "ramp_rpm_per_s": self.ramp,
             "real_time_factor": self.real_time_factor,
+            "timing_s": self.timing.to_dict(),
             "rpm": [b.rpm for b in self.bins],
             "bins": [
                 {

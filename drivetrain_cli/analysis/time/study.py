@@ -343,6 +343,14 @@ class RunUp:
     bins: tuple[RunUpBin, ...]
     order_map: OrderMap
     firing_order: float
+    metrics_s: float = 0.0
+
+    @property
+    def timing(self) -> RunTiming:
+        """Where the run's wall-clock time went [s] (:class:`.timing.RunTiming`); metrics_s:
+        the bins' rattle metrics and the order map (no severity is taken of a run-up)."""
+        h = self.history
+        return RunTiming(h.start_s, h.load_s, h.wall_s, self.metrics_s)
 
 
 def _window(history: TimeHistory, t0: float, t1: float) -> TimeHistory:
@@ -434,6 +442,7 @@ def run_up(
         )
     duration = settle + (hi - lo) / ex.ramp
     history = _integrate(model, ex, duration, settle, method, rtol, impact)
+    began = time.perf_counter()
     edges = np.linspace(lo, hi, bins + 1)
     times = settle + (edges - lo) / ex.ramp
     found = []
@@ -442,7 +451,9 @@ def run_up(
         a, b = sorted((float(edges[k]), float(edges[k + 1])))
         found.append(RunUpBin(0.5 * (a + b), a, b, wheel_rattle(part)))
     dofs = model.names_w or tuple(dict.fromkeys(wheel_dof(e, model.names_w) for e in model.ends_b))
-    return RunUp(scenario, history, tuple(found), order_map(history, dofs, edges), firing_order)
+    omap = order_map(history, dofs, edges)
+    metrics_s = time.perf_counter() - began
+    return RunUp(scenario, history, tuple(found), omap, firing_order, metrics_s)
 
 
 def linear_order_acceleration(
