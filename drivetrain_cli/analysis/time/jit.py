@@ -3,6 +3,11 @@
 Imported only by :func:`drivetrain_cli.analysis.time.kernel.integrate`, so that numba is never
 loaded unless the compiled integrator is asked for. Cached to disk by numba after the first run,
 in the user's cache folder (:mod:`.jit_cache`), configured before the first decorator below.
+
+Arrays are copied by explicit loops, never ``a[:] = b`` or ``ys[0] = y``, and the grid is
+searched by bisection, not ``np.searchsorted``: numba compiles a shape-mismatch error message
+(its unicode string code) for every slice assignment and a generic search with its side
+string, a third of the first run's compile (benchmarks/bench_first_run.py --parts).
 """
 
 import numba
