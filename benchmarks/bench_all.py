@@ -181,16 +181,20 @@ def _runner(command: list[str]) -> Callable[[], object]:
 
 
 def batch(rounds: int) -> None:
-    from drivetrain_cli.studies.mappers import cores
+    from drivetrain_cli.studies.mappers import cores, default_jobs
 
     compiled_package()
     n = max(2, cores())  # --jobs N against N independent --jobs 1 parts side by side
+    print(f"  os.cpu_count() {os.cpu_count()}, this process's affinity {cores()} cores: "
+          f"batch's default --jobs {default_jobs(112, None)} for 112 configs; measured "
+          f"--jobs {n}")  # fmt: skip
     base = [*cli(), "batch", "--no-plots"]
     with tempfile.TemporaryDirectory() as tmp:
         parent = Path(tmp)
         spin = [sys.executable, "-c", "s = 0\nfor i in range(6_000_000): s += i"]
         t = interleaved({"pair": _runner(_side_by_side([spin] * n)), "one": _runner(spin)},
                         rounds)  # fmt: skip
+        bound = t["pair"] / t["one"]
         row(f"the machine's bound: {n} CPU-bound processes against one ({cores()} cores)",
             t["pair"], t["one"], "1.0: free cores")  # fmt: skip
         for size in (28, 112):
@@ -206,7 +210,7 @@ def batch(rounds: int) -> None:
                 {"n": _runner(pool), "split": _runner(split), "1": _runner(one)}, rounds
             )
             row(f"batch --jobs {n}, {size} configs, against {n} --jobs 1 parts", t["n"],
-                t["split"], "target <= 1.05")  # fmt: skip
+                t["split"], f"target <= 1.05; machine's bound {bound:.2f}")  # fmt: skip
             row(f"  the {n} parts side by side against --jobs 1, {size} configs", t["split"],
                 t["1"], "the bound: the machine's parallelism")  # fmt: skip
             row(f"  batch --jobs {n} against --jobs 1, {size} configs", t["n"], t["1"],
@@ -228,7 +232,8 @@ def main() -> None:
         for p in busy:
             p.start()
         try:
-            print(f"\n{load} busy processes, {os.cpu_count()} cores, {args.rounds} rounds")
+            print(f"\n{load} busy processes, {os.cpu_count()} cores, {args.rounds} rounds; "
+                  f"load average {os.getloadavg()[0]:.1f} as it starts")  # fmt: skip
             for name in chosen:
                 print(f"{name}:")
                 globals()[name](args.rounds)
