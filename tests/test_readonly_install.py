@@ -104,3 +104,27 @@ def test_user_cache_folder_follows_xdg(tmp_path: Path, monkeypatch: pytest.Monke
     monkeypatch.setenv("XDG_CACHE_HOME", "relative/ignored")  # the spec: relative paths are invalid
     monkeypatch.setenv("HOME", str(tmp_path / "home"))
     assert jit_cache.cache_dir() == tmp_path / "home" / ".cache" / "drivetrain" / "numba"
+
+
+def test_another_copys_kernel_is_not_this_ones(tmp_path: Path, monkeypatch) -> None:
+    """The first-run notice asks for this copy's kernel: another checkout's or install's in
+    the same cache, or an index older than the source (an edit, an upgrade), means a compile."""
+    import hashlib
+    import os
+
+    from drivetrain_cli.analysis.time import jit_cache
+
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    other = tmp_path / f"time_{hashlib.sha1(b'/elsewhere/time').hexdigest()}"
+    other.mkdir()
+    (other / "jit.integrate-150.py311.nbi").write_bytes(b"")
+    assert not jit_cache.compiled()
+    source = os.path.abspath(Path(jit_cache.__file__).with_name("jit.py"))
+    where = os.path.dirname(source)
+    mine = tmp_path / f"time_{hashlib.sha1(where.encode()).hexdigest()}"
+    mine.mkdir()
+    index = mine / "jit.integrate-150.py311.nbi"
+    index.write_bytes(b"")
+    assert jit_cache.compiled()
+    os.utime(index, (os.stat(source).st_mtime - 10.0,) * 2)
+    assert not jit_cache.compiled()

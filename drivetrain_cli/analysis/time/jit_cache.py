@@ -14,6 +14,7 @@ points numba at one folder per user before :mod:`.jit` is compiled:
 
 from __future__ import annotations
 
+import hashlib
 import os
 import sys
 import tempfile
@@ -62,6 +63,16 @@ def configure() -> None:
 
 
 def compiled() -> bool:
-    """True if the cache already holds the compiled integration loop (so no compile this run)."""
-    folder = cache_dir()
-    return folder.is_dir() and any(folder.rglob(KERNEL))
+    """True if the cache already holds the compiled integration loop of this copy of the
+    package (so no compile this run): numba keeps it in a sub-folder named after the source's
+    folder and the SHA-1 of that folder's path (numba.core.caching's cache locator), and
+    compiles again when the source is newer than its index (an edit, an upgrade). Another
+    install's or checkout's kernel in the same cache does not count."""
+    source = os.path.abspath(Path(__file__).with_name("jit.py"))
+    where = os.path.dirname(source)
+    sub = f"{os.path.basename(where)}_{hashlib.sha1(where.encode()).hexdigest()}"
+    folder = cache_dir() / sub
+    if not folder.is_dir():
+        return False
+    stamp = os.stat(source).st_mtime
+    return any(index.stat().st_mtime >= stamp for index in folder.glob(KERNEL))
