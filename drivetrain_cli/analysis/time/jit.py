@@ -3,6 +3,11 @@
 Imported only by :func:`drivetrain_cli.analysis.time.kernel.integrate`, so that numba is never
 loaded unless the compiled integrator is asked for. Cached to disk by numba after the first run,
 in the user's cache folder (:mod:`.jit_cache`), configured before the first decorator below.
+
+Arrays are copied by explicit loops, never ``a[:] = b`` or ``ys[0] = y``, and the grid is
+searched by bisection, not ``np.searchsorted``: numba compiles a shape-mismatch error message
+(its unicode string code) for every slice assignment and a generic search with its side
+string, a third of the first run's compile (benchmarks/bench_first_run.py --parts).
 """
 
 import numba
@@ -21,7 +26,13 @@ def _interp(x, grid, values):
         return values[0]
     if x >= grid[g - 1]:
         return values[g - 1]
-    k = np.searchsorted(grid, x) - 1
+    k, hi = 0, g - 1  # bisection to grid[k] < x <= grid[k + 1] (np.searchsorted's, less
+    while hi - k > 1:  # to compile: its generic compare and side-string code)
+        mid = (k + hi) // 2
+        if grid[mid] < x:
+            k = mid
+        else:
+            hi = mid
     u = (x - grid[k]) / (grid[k + 1] - grid[k])
     return values[k] + u * (values[k + 1] - values[k])
 
@@ -158,7 +169,8 @@ def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, e_tab, p_dens
     y = y0.copy()
     t = t0_
     ts[0] = t
-    ys[0] = y
+    for q in range(m):
+        ys[0, q] = y[q]
     count = 1
     nfev = 0
     rhs(t, y, p, mode, k[0])
@@ -180,7 +192,8 @@ def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, e_tab, p_dens
                     stage[q] = acc
                 rhs(t + c_nodes[i] * h, stage, p, mode, k[i])
                 nfev += 1
-            y_new[:] = stage  # row 6 of the tableau is the 5th-order solution (FSAL)
+            for q in range(m):  # row 6 of the tableau is the 5th-order solution (FSAL)
+                y_new[q] = stage[q]
             acc = 0.0
             for q in range(m):
                 e = 0.0
@@ -207,7 +220,8 @@ def integrate(t0_, t1, y0, h0, rtol, atol, p, cap, a_tab, c_nodes, e_tab, p_dens
                         lo, hi = 0.0, -1.0
                         for quarter in range(1, 5):
                             if quarter == 4:
-                                probe[:] = y_new
+                                for q in range(m):
+                                    probe[q] = y_new[q]
                             else:
                                 _dense(y, h, k, p_dense, 0.25 * quarter, probe)
                             if _crossed(j, side, entry, probe, n, Db, half, kb, cb):
