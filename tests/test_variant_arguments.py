@@ -21,6 +21,10 @@ ALLOWED = {
     # new on main while this scan was written (issue of the harmonic balance); to take a Variant
     # with time_model
     "studies/nlfrf.py": {"nlfrf_result"},
+    # the same session's sources sweep and steady-state search pass the flags on to
+    # time_model: they change with it, in one step
+    "studies/nlfrf_sources.py": {"sources_nlfrf"},
+    "studies/steady_states.py": {"steady_states_result"},
 }
 
 

@@ -83,7 +83,7 @@ def newton(problem: Problem, X: np.ndarray, w: float, tol: float = 1e-10) -> np.
         X += step * dX
         if not np.all(np.isfinite(X)):
             break
-        if np.abs(R).max() <= tol and np.abs(dX / xs).max() <= tol:
+        if np.abs(R).max(initial=0.0) <= tol and np.abs(dX / xs).max(initial=0.0) <= tol:
             return X
     raise ModelError(f"the harmonic balance did not converge at {w:g} {problem.unit}")
 
@@ -141,7 +141,7 @@ def continue_branch(
                 except np.linalg.LinAlgError:  # e.g. a wheel free at every sample
                     break
                 yc = yc + dy
-                if np.abs(dy).max() <= tol and np.abs(R).max() <= tol:
+                if np.abs(dy).max() <= tol and np.abs(R).max(initial=0.0) <= tol:
                     # a point behind the tangent is the branch retraced past a sharp corner
                     done = (yc, it) if (yc - y) @ t > 0.0 else None
                     break
@@ -180,7 +180,7 @@ def continue_branch(
     Y, T, S = np.array(ys), np.array(ts), np.array(arc)
     w = Y[:, -1] * ws
     folds, index = locate_folds(S, w, T[:, -1], ws)
-    X = (Y[:, :-1] * qs).reshape(-1, m, n)
+    X = (Y[:, :-1] * qs).reshape(len(Y), m, n)
     return Trace(w, X, S, T[:, -1], folds, index, end)
 
 
