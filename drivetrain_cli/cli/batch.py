@@ -17,19 +17,16 @@ import typer
 from ..errors import DrivetrainError
 from ..report.export import Outputs, commit_staged, folder_lock, json_text
 from .common import (
-    ConfigArg,
-    JsonOpt,
-    NoPlotsOpt,
     OptionError,
     check_parents,
     commit,
-    folder_name,
     guarded,
     literal,
     rich_console,
     safe_name,
     writable_folder,
 )
+from .options import ConfigArg, JsonOpt, NoPlotsOpt, folder_name
 
 #: threads that write the configs' folders (file-system latency, not CPU: the GIL is free)
 WRITERS = 4

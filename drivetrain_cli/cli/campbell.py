@@ -9,22 +9,9 @@ import typer
 from ..api import Driveline
 from ..errors import OptionError
 from ..studies.engine import check_order
-from .common import (
-    ConfigArg,
-    DmfOpt,
-    EngagedOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    ReducedOpt,
-    Run,
-    driveline,
-    finish,
-    guarded,
-    output_folder,
-    variant_tags,
-)
+from .common import Run, driveline, finish, guarded, output_folder, variant_tags
 from .engine import RpmOpt, parse_rpm
+from .options import ConfigArg, DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
 from .views import results_run
 
 if TYPE_CHECKING:

@@ -13,22 +13,8 @@ import typer
 from ..api import Driveline
 from ..errors import OptionError
 from .clutch_amplitude import clutch_amplitude
-from .common import (
-    ConfigArg,
-    DmfOpt,
-    EngagedOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    ReducedOpt,
-    Run,
-    check_hz,
-    driveline,
-    finish,
-    guarded,
-    output_folder,
-    variant_tags,
-)
+from .common import Run, check_hz, driveline, finish, guarded, output_folder, variant_tags
+from .options import ConfigArg, DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
 from .spans import DEFAULT_SHARES, parse_shares
 from .views import results_run
 

@@ -1,4 +1,5 @@
-"""What every command shares: options, loading, damping and grid, errors, output and printing."""
+"""What every command shares: loading, damping and grid, errors, output and printing (its
+options: :mod:`.options`)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import typer
@@ -29,53 +30,6 @@ if TYPE_CHECKING:
     from rich.text import Text
 
     from ..analysis import Damping
-
-ConfigArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
-
-
-def folder_name(value: str) -> Path:
-    """``--out``'s text as a folder; an empty text (which Path reads as '.', the working
-    directory, where the run would replace files) is refused."""
-    if not value.strip():
-        raise typer.BadParameter("an empty name is not a folder; name one, e.g. --out results")
-    return Path(value)
-
-
-OutOpt = Annotated[
-    Path | None,
-    typer.Option(
-        "--out",
-        help="output folder (default: outputs/<config name>/)",
-        parser=folder_name,
-        metavar="<path>",
-    ),
-]
-JsonOpt = Annotated[bool, typer.Option("--json", help="print JSON results on stdout, nothing else")]
-NoPlotsOpt = Annotated[bool, typer.Option("--no-plots", help="skip the PNG figures")]
-EngagedOpt = Annotated[
-    str | None,
-    typer.Option(
-        "--engaged",
-        help="override the engaged gear: 1..n, R or N; with the network's switches "
-        "GEAR,SWITCH=POSITION (e.g. 2,lock=on or lock=on)",
-    ),
-]
-DmfOpt = Annotated[bool, typer.Option("--dmf", help="replace the flywheel by the config's DMF")]
-ReducedOpt = Annotated[
-    bool, typer.Option("--reduced", help="analyse the reduced model (paper Eqs 20-28)")
-]
-FminOpt = Annotated[float | None, typer.Option("--fmin", help="band: lowest frequency [Hz]")]
-FmaxOpt = Annotated[float | None, typer.Option("--fmax", help="band: highest frequency [Hz]")]
-PointsOpt = Annotated[int | None, typer.Option("--points", help="frequencies in the band")]
-DaskOpt = Annotated[
-    str | None,
-    typer.Option(
-        "--dask",
-        envvar="DRIVETRAIN_DASK",
-        help="dask.distributed scheduler address (tcp://host:8786) to solve the chunks on; "
-        "needs pip install 'drivetrain[dask]'",
-    ),
-]
 
 MIN_HZ, MAX_HZ = 1e-6, 1e6  # frequencies an option may name [Hz]; beyond, ω² under/overflows
 

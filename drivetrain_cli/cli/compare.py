@@ -8,20 +8,8 @@ from typing import Annotated
 import typer
 
 from ..errors import OptionError
-from .common import (
-    DmfOpt,
-    EngagedOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    ReducedOpt,
-    Run,
-    driveline,
-    finish,
-    guarded,
-    output_folder,
-    safe_name,
-)
+from .common import Run, driveline, finish, guarded, output_folder, safe_name
+from .options import DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
 from .views import results_run
 
 DesignArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]

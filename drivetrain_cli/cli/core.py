@@ -12,13 +12,6 @@ from ..api import Driveline
 from ..errors import OptionError
 from ..report.export import shared_floats
 from .common import (
-    ConfigArg,
-    DmfOpt,
-    EngagedOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    ReducedOpt,
     Run,
     check_damping,
     driveline,
@@ -31,6 +24,7 @@ from .common import (
     variant_tags,
 )
 from .export import FrfExportOpt, ModesExportOpt, stage_frf_exports, stage_modes_exports
+from .options import ConfigArg, DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
 from .views import results_run
 
 if TYPE_CHECKING:

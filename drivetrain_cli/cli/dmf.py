@@ -12,7 +12,8 @@ import typer
 
 from ..api import Driveline
 from ..studies.engine import firing_hz
-from .common import (
+from .common import Run, check_hz, driveline, finish, frf_grid, guarded, output_folder, variant_tags
+from .options import (
     ConfigArg,
     EngagedOpt,
     FmaxOpt,
@@ -22,14 +23,6 @@ from .common import (
     OutOpt,
     PointsOpt,
     ReducedOpt,
-    Run,
-    check_hz,
-    driveline,
-    finish,
-    frf_grid,
-    guarded,
-    output_folder,
-    variant_tags,
 )
 from .views import results_run
 

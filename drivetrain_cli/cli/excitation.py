@@ -9,19 +9,8 @@ import typer
 
 from ..errors import OptionError
 from ..studies.engine import MAX_RPM
-from .common import (
-    ConfigArg,
-    DmfOpt,
-    EngagedOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    driveline,
-    finish,
-    guarded,
-    output_folder,
-    variant_tags,
-)
+from .common import driveline, finish, guarded, output_folder, variant_tags
+from .options import ConfigArg, DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt
 from .views import results_run
 
 ExcitationRpmOpt = Annotated[

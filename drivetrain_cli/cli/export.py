@@ -12,13 +12,7 @@ from ..api import Driveline
 from ..model import System
 from ..report.export import Outputs, npz_bytes
 from .common import (
-    ConfigArg,
-    DmfOpt,
-    EngagedOpt,
-    JsonOpt,
     OptionError,
-    OutOpt,
-    ReducedOpt,
     Run,
     check_damping,
     driveline,
@@ -29,6 +23,7 @@ from .common import (
     rich_console,
     variant_tags,
 )
+from .options import ConfigArg, DmfOpt, EngagedOpt, JsonOpt, OutOpt, ReducedOpt
 
 if TYPE_CHECKING:
     from ..analysis.frf import FrequencyResponse

@@ -8,20 +8,8 @@ import typer
 
 from ..api import Driveline
 from ..report.export import figure_bytes
-from .common import (
-    ConfigArg,
-    DmfOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    ReducedOpt,
-    Run,
-    driveline,
-    finish,
-    guarded,
-    output_folder,
-    variant_tags,
-)
+from .common import Run, driveline, finish, guarded, output_folder, variant_tags
+from .options import ConfigArg, DmfOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
 from .views import results_run
 
 ModesOpt = Annotated[int, typer.Option("--modes", help="elastic modes listed per gear")]

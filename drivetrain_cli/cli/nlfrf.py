@@ -6,22 +6,9 @@ from typing import Annotated
 
 import typer
 
-from .common import (
-    ConfigArg,
-    DmfOpt,
-    EngagedOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    ReducedOpt,
-    driveline,
-    finish,
-    guarded,
-    output_folder,
-    rich_console,
-    variant_tags,
-)
+from .common import driveline, finish, guarded, output_folder, rich_console, variant_tags
 from .engine import parse_rpm
+from .options import ConfigArg, DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
 from .spans import parse_span
 from .views import results_run
 

@@ -1,5 +1,7 @@
-"""How every command reads its options: a repeated single-valued option is refused, and a
-usage error under ``--json`` is also a JSON document on stdout.
+"""How every command declares and reads its options: the options several commands share, as
+``Annotated`` aliases (``config: ConfigArg``, ``engaged: EngagedOpt = None``, ...); a repeated
+single-valued option is refused, and a usage error under ``--json`` is also a JSON document on
+stdout.
 
 Click keeps the last value of an option given twice (``--orders 0.5 --orders 1.5`` would
 silently be 1.5). :class:`StrictCommand` counts each option's occurrences before click parses
@@ -13,7 +15,8 @@ from __future__ import annotations
 
 import json
 import sys
-from typing import Any
+from pathlib import Path
+from typing import Annotated, Any
 
 import typer
 import typer.core
@@ -27,6 +30,53 @@ except ImportError:  # pragma: no cover - typer on click
     from click.exceptions import UsageError
 
 JSON_FLAG = "--json"
+
+ConfigArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
+
+
+def folder_name(value: str) -> Path:
+    """``--out``'s text as a folder; an empty text (which Path reads as '.', the working
+    directory, where the run would replace files) is refused."""
+    if not value.strip():
+        raise typer.BadParameter("an empty name is not a folder; name one, e.g. --out results")
+    return Path(value)
+
+
+OutOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--out",
+        help="output folder (default: outputs/<config name>/)",
+        parser=folder_name,
+        metavar="<path>",
+    ),
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="print JSON results on stdout, nothing else")]
+NoPlotsOpt = Annotated[bool, typer.Option("--no-plots", help="skip the PNG figures")]
+EngagedOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--engaged",
+        help="override the engaged gear: 1..n, R or N; with the network's switches "
+        "GEAR,SWITCH=POSITION (e.g. 2,lock=on or lock=on)",
+    ),
+]
+DmfOpt = Annotated[bool, typer.Option("--dmf", help="replace the flywheel by the config's DMF")]
+ReducedOpt = Annotated[
+    bool, typer.Option("--reduced", help="analyse the reduced model (paper Eqs 20-28)")
+]
+FminOpt = Annotated[float | None, typer.Option("--fmin", help="band: lowest frequency [Hz]")]
+FmaxOpt = Annotated[float | None, typer.Option("--fmax", help="band: highest frequency [Hz]")]
+PointsOpt = Annotated[int | None, typer.Option("--points", help="frequencies in the band")]
+DaskOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--dask",
+        envvar="DRIVETRAIN_DASK",
+        help="dask.distributed scheduler address (tcp://host:8786) to solve the chunks on; "
+        "needs pip install 'drivetrain[dask]'",
+    ),
+]
 
 
 def error_document(errors: list[dict[str, Any]]) -> str:

@@ -10,23 +10,9 @@ from ..api import Driveline
 from ..errors import OptionError
 from ..report.export import csv_bytes
 from ..studies.spans import check_points
-from .common import (
-    ConfigArg,
-    DmfOpt,
-    EngagedOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    ReducedOpt,
-    Run,
-    driveline,
-    finish,
-    guarded,
-    output_folder,
-    rich_console,
-    variant_tags,
-)
+from .common import Run, driveline, finish, guarded, output_folder, rich_console, variant_tags
 from .engine import RpmOpt, parse_rpm
+from .options import ConfigArg, DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
 from .views import results_run
 
 if TYPE_CHECKING:

@@ -11,7 +11,8 @@ import numpy as np
 import typer
 
 from ..api import Driveline
-from .common import (
+from .common import Run, driveline, finish, frf_grid, guarded, output_folder, variant_tags
+from .options import (
     ConfigArg,
     DmfOpt,
     EngagedOpt,
@@ -21,13 +22,6 @@ from .common import (
     NoPlotsOpt,
     OutOpt,
     PointsOpt,
-    Run,
-    driveline,
-    finish,
-    frf_grid,
-    guarded,
-    output_folder,
-    variant_tags,
 )
 from .views import results_run
 

@@ -15,19 +15,8 @@ from typing import Annotated, Any
 import typer
 
 from ..report.export import Outputs, figure_bytes, json_text
-from .common import (
-    ConfigArg,
-    EngagedOpt,
-    OutOpt,
-    Run,
-    commit,
-    driveline,
-    gear_tag,
-    guarded,
-    literal,
-    output_folder,
-    rich_console,
-)
+from .common import Run, commit, driveline, gear_tag, guarded, literal, output_folder, rich_console
+from .options import ConfigArg, EngagedOpt, OutOpt
 
 #: figure key of the document → file the analysis stages
 FIGURE_FILES = {

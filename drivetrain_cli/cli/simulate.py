@@ -15,14 +15,6 @@ from ..report.export import Outputs, compressed_npz_bytes, csv_bytes, figure_byt
 from ..studies.engine import MAX_RPM
 from ..studies.mappers import speed_mapper
 from .common import (
-    ConfigArg,
-    DaskOpt,
-    DmfOpt,
-    EngagedOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    ReducedOpt,
     Run,
     check_points,
     driveline,
@@ -34,6 +26,7 @@ from .common import (
     variant_tags,
 )
 from .kernel_note import announce_compile
+from .options import ConfigArg, DaskOpt, DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
 from .progress_bar import terminal_progress
 from .spans import parse_span
 from .views import results_run

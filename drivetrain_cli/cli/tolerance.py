@@ -7,22 +7,8 @@ from typing import Annotated
 import typer
 
 from ..api import Driveline
-from .common import (
-    ConfigArg,
-    DaskOpt,
-    DmfOpt,
-    EngagedOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    ReducedOpt,
-    Run,
-    driveline,
-    finish,
-    guarded,
-    output_folder,
-    variant_tags,
-)
+from .common import Run, driveline, finish, guarded, output_folder, variant_tags
+from .options import ConfigArg, DaskOpt, DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
 from .progress_bar import terminal_progress
 from .views import results_run
 

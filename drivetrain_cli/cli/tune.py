@@ -8,17 +8,8 @@ from typing import Annotated, Any
 import typer
 
 from ..errors import OptionError
-from .common import (
-    ConfigArg,
-    DaskOpt,
-    JsonOpt,
-    NoPlotsOpt,
-    OutOpt,
-    driveline,
-    finish,
-    guarded,
-    output_folder,
-)
+from .common import driveline, finish, guarded, output_folder
+from .options import ConfigArg, DaskOpt, JsonOpt, NoPlotsOpt, OutOpt
 from .views import results_run
 
 
