@@ -3,16 +3,11 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
-
-import typer
 
 from ..errors import OptionError
 from .common import Run, driveline, finish, guarded, output_folder, safe_name
-from .options import DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
+from .options import ConfigArg, DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
 from .views import results_run
-
-DesignArg = Annotated[Path, typer.Argument(help="driveline YAML config", show_default=False)]
 
 
 def compare_run(
@@ -43,8 +38,8 @@ def compare_run(
 
 
 def compare(
-    a: DesignArg,
-    b: DesignArg,
+    a: ConfigArg,
+    b: ConfigArg,
     engaged: EngagedOpt = None,
     dmf: DmfOpt = False,
     reduced: ReducedOpt = False,

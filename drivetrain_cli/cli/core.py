@@ -24,7 +24,16 @@ from .common import (
     variant_tags,
 )
 from .export import FrfExportOpt, ModesExportOpt, stage_frf_exports, stage_modes_exports
-from .options import ConfigArg, DmfOpt, EngagedOpt, JsonOpt, NoPlotsOpt, OutOpt, ReducedOpt
+from .options import (
+    ConfigArg,
+    DampingOpt,
+    DmfOpt,
+    EngagedOpt,
+    JsonOpt,
+    NoPlotsOpt,
+    OutOpt,
+    ReducedOpt,
+)
 from .views import results_run
 
 if TYPE_CHECKING:
@@ -132,9 +141,7 @@ def frf(
     linear_axis: Annotated[
         bool, typer.Option("--linear-axis", help="plot a linear frequency axis (default: log)")
     ] = False,
-    damping: Annotated[
-        float | None, typer.Option("--damping", help="modal damping ratio for every mode")
-    ] = None,
+    damping: DampingOpt = None,
     engaged: EngagedOpt = None,
     dmf: DmfOpt = False,
     reduced: ReducedOpt = False,

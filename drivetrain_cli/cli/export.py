@@ -23,7 +23,7 @@ from .common import (
     rich_console,
     variant_tags,
 )
-from .options import ConfigArg, DmfOpt, EngagedOpt, JsonOpt, OutOpt, ReducedOpt
+from .options import ConfigArg, DampingOpt, DmfOpt, EngagedOpt, JsonOpt, OutOpt, ReducedOpt
 
 if TYPE_CHECKING:
     from ..analysis.frf import FrequencyResponse
@@ -114,9 +114,7 @@ def export(
             "--dt", help="also the zero-order-hold discrete model at this sample time [s]"
         ),
     ] = None,
-    damping: Annotated[
-        float | None, typer.Option("--damping", help="modal damping ratio for every mode")
-    ] = None,
+    damping: DampingOpt = None,
     file_format: Annotated[
         str, typer.Option("--format", help="npz (numpy) or mat (MATLAB, scipy.io)")
     ] = "npz",

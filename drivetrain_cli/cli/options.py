@@ -61,6 +61,9 @@ EngagedOpt = Annotated[
         "GEAR,SWITCH=POSITION (e.g. 2,lock=on or lock=on)",
     ),
 ]
+DampingOpt = Annotated[
+    float | None, typer.Option("--damping", help="modal damping ratio for every mode")
+]
 DmfOpt = Annotated[bool, typer.Option("--dmf", help="replace the flywheel by the config's DMF")]
 ReducedOpt = Annotated[
     bool, typer.Option("--reduced", help="analyse the reduced model (paper Eqs 20-28)")
