@@ -37,9 +37,9 @@ from drivetrain_cli.analysis.batched import (  # noqa: E402
     loop_variants,
     solve_variants,
 )
-from drivetrain_cli.cli.common import solver  # noqa: E402
 from drivetrain_cli.config import load  # noqa: E402
 from drivetrain_cli.config.paths import with_values  # noqa: E402
+from drivetrain_cli.studies.variant import solver  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "configs" / "paper.yaml"
