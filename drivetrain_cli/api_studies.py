@@ -337,6 +337,8 @@ class StudiesMixin:
         response_coupling : couplings whose torque history [N·m] (mesh force [N]) is read:
         extremes, mean and order spectrum of the steady part in each run.
         """
+        from dataclasses import replace
+
         from .analysis.time.simulation import SimulationPair
         from .config.simulate import Simulate
         from .studies.simulate import (
@@ -352,12 +354,12 @@ class StudiesMixin:
         name, chosen = pick_scenario(loaded, spec, scenario)
         speeds = speeds_of(loaded, chosen, rpm, points)
         length = spec.duration if duration is None else check_duration(duration, spec.settle)
-        engaged, reduced = self._engaged(), bool(self.settings.reduced)
+        variant = self._study_variant()
         if compare_dmf and self.settings.dmf:
             raise DrivetrainError("compare_dmf runs both flywheels: use dmf=False")
         sides = []
         for dmf in (False, True) if compare_dmf else (bool(self.settings.dmf),):
-            model, notes = time_model(loaded, chosen, speeds[0], engaged, dmf, reduced)
+            model, notes = time_model(loaded, chosen, speeds[0], replace(variant, dmf=dmf))
             sides.append(
                 simulation_of(
                     loaded,
@@ -404,8 +406,8 @@ class StudiesMixin:
 
         loaded = self._config_for("simulate")
         return steady_states_result(
-            loaded, self._engaged(), bool(self.settings.dmf), bool(self.settings.reduced),
-            scenario, rpm, frequency, points, duration, sweep, starts, seed, tolerance,
+            loaded, self._study_variant(), scenario, rpm, frequency, points, duration, sweep,
+            starts, seed, tolerance,
         )  # fmt: skip
 
     # --- excitation sources -----------------------------------------------------------------
@@ -443,7 +445,4 @@ class StudiesMixin:
         from .studies.nlfrf import nlfrf_result
 
         loaded = self._config_for("nlfrf")
-        return nlfrf_result(
-            loaded, self._engaged(), bool(self.settings.dmf), bool(self.settings.reduced),
-            rpm, frequency, harmonics, scenario,
-        )  # fmt: skip
+        return nlfrf_result(loaded, self._study_variant(), rpm, frequency, harmonics, scenario)

@@ -16,15 +16,6 @@ ALLOWED = {
     "config/__init__.py": {"network"},
     # analysis/ imports numpy and scipy only: it cannot take the studies' Variant
     "analysis/model_compare.py": {"compare_dmf"},
-    # the time model's builder (studies/simulate.py is being restructured on its own branch)
-    "studies/simulate.py": {"time_model"},
-    # new on main while this scan was written (issue of the harmonic balance); to take a Variant
-    # with time_model
-    "studies/nlfrf.py": {"nlfrf_result"},
-    # the same session's sources sweep and steady-state search pass the flags on to
-    # time_model: they change with it, in one step
-    "studies/nlfrf_sources.py": {"sources_nlfrf"},
-    "studies/steady_states.py": {"steady_states_result"},
 }
 
 

@@ -18,6 +18,7 @@ from .simulate import excitation, pick_scenario, time_model
 if TYPE_CHECKING:
     from ..analysis.hb.results import NonlinearFrf
     from ..analysis.time.model import TimeModel
+    from .variant import Variant
 
 TWO_PI = 2.0 * math.pi
 
@@ -45,16 +46,14 @@ def _span(value: tuple[float, float], name: str, top: float) -> tuple[float, flo
 
 def nlfrf_result(
     loaded: LoadedConfig,
-    engaged: str | None,
-    dmf: bool,
-    reduced: bool,
+    variant: Variant,
     rpm: tuple[float, float] | None,
     frequency: tuple[float, float] | None,
     harmonics: int | None,
     scenario: str | None,
 ) -> NonlinearFrf:
-    """The branch over ``rpm`` (engine orders) or ``frequency`` [Hz] (nlfrf.amplitude at
-    nlfrf.excite), else over the config's nlfrf.omega or nlfrf.rpm."""
+    """The branch of ``variant``'s time model over ``rpm`` (engine orders) or ``frequency``
+    [Hz] (nlfrf.amplitude at nlfrf.excite), else over the config's nlfrf.omega or nlfrf.rpm."""
     from ..analysis.hb.build import nonlinear_frf, order_forcing
     from ..analysis.time.integrate import Excitation, mean_forces
 
@@ -91,10 +90,10 @@ def nlfrf_result(
         if loaded.config.sources:  # each at its DOF with its phases
             from .nlfrf_sources import sources_nlfrf
 
-            return sources_nlfrf(loaded, engaged, dmf, reduced, (lo, hi), H, scenario, notes)
+            return sources_nlfrf(loaded, variant, (lo, hi), H, scenario, notes)
         engine, _ = engine_of(loaded)
         name, chosen = pick_scenario(loaded, sim, scenario)
-        model, more = time_model(loaded, chosen, lo, engaged, dmf, reduced)
+        model, more = time_model(loaded, chosen, lo, variant)
         orders = [h.order for h in engine.harmonics]
         if not orders:
             raise OptionError("an rpm sweep needs engine.harmonics (the orders to apply)")
@@ -116,9 +115,7 @@ def nlfrf_result(
         return with_meshes(found, model, sim)
     if spec.amplitude is None:
         raise OptionError("a frequency sweep needs nlfrf.amplitude (the 0-peak harmonic torque)")
-    model, more = time_model(
-        loaded, Scenario(mean_torque=spec.mean_torque), 0.0, engaged, dmf, reduced
-    )
+    model, more = time_model(loaded, Scenario(mean_torque=spec.mean_torque), 0.0, variant)
     system = model.system
     at = spec.excite or system.roles.get("engine", system.dofs[0])
     if at not in system.dofs and at not in getattr(system, "nodes", ()):

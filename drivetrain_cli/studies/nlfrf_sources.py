@@ -15,15 +15,14 @@ from .simulate import excitation, pick_scenario, time_model
 
 if TYPE_CHECKING:
     from ..analysis.hb.results import NonlinearFrf
+    from .variant import Variant
 
 TWO_PI = 6.283185307179586
 
 
 def sources_nlfrf(
     loaded: LoadedConfig,
-    engaged: str | None,
-    dmf: bool,
-    reduced: bool,
+    variant: Variant,
     span: tuple[float, float],
     H: int,
     scenario: str | None,
@@ -38,7 +37,7 @@ def sources_nlfrf(
 
     lo, hi = span
     name, chosen = pick_scenario(loaded, loaded.config.simulate or Simulate(), scenario)
-    model, more = time_model(loaded, chosen, lo, engaged, dmf, reduced)
+    model, more = time_model(loaded, chosen, lo, variant)
     first = excitation(loaded, model, chosen, lo)
     orders = sorted({float(o) for o in first.orders})
     try:

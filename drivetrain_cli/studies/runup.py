@@ -96,10 +96,7 @@ def run_up_result(
     spec = loaded.config.simulate or Simulate()
     name, chosen = pick_scenario(loaded, spec, scenario)
     span = ramp_span(chosen, rpm)
-    engaged = None if variant.engaged is None else str(variant.engaged)
-    model, notes = time_model(
-        loaded, chosen, span[0], engaged, bool(variant.dmf), bool(variant.reduced)
-    )
+    model, notes = time_model(loaded, chosen, span[0], variant)
     if not model.names_b:
         raise ModelError(
             f"a run-up tracks the wheels of the gear meshes with a backlash; {model.system.name} "

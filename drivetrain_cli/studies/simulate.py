@@ -16,7 +16,7 @@ from ..model.network import engine_dof
 from .engine import MAX_RPM, engine_of, firing, torque_harmonic
 from .orders_sources import has_sources
 from .spans import check_points
-from .variant import config_damping, solve_network
+from .variant import Variant, config_damping, solve_network
 
 if TYPE_CHECKING:
     from ..analysis.time.model import TimeModel
@@ -116,18 +116,19 @@ def time_model(
     loaded: LoadedConfig,
     scenario: Scenario,
     rpm: float,
-    engaged: str | None,
-    dmf: bool,
-    reduced: bool = False,
+    variant: Variant | None = None,
 ) -> tuple[TimeModel, list[str]]:
-    """The time-domain model of the config variant, and notes on what it holds."""
+    """The time-domain model of the config's ``variant`` (default the config's own), and notes
+    on what it holds."""
     from ..analysis.time.model import LINEAR_NOTE, build_time_model
     from .operating import template_clutch_curve
 
     spec = loaded.config.simulate or Simulate()
-    network = loaded.network(dmf=dmf, engaged=engaged)
+    variant = Variant() if variant is None else variant
+    dmf = variant.dmf
+    network = loaded.network(dmf=dmf, engaged=variant.engaged)
     notes = [LINEAR_NOTE + " (here the backlash is simulated)"]
-    system = solve_network(loaded, network, True) if reduced else None
+    system = solve_network(loaded, network, True) if variant.reduced else None
     if system is not None:
         notes.append(f"reduced model: {system.size} DOFs ({', '.join(system.dofs)})")
     tm = loaded.config.transmission

@@ -36,6 +36,7 @@ if TYPE_CHECKING:
     from ..analysis.time.integrate import Excitation
     from ..analysis.time.model import TimeModel
     from ..analysis.time.steady_states import SteadyStates
+    from .variant import Variant
 
 TWO_PI = 2.0 * math.pi
 
@@ -88,9 +89,7 @@ def harmonic_torque(loaded: LoadedConfig, model: TimeModel, spec: Nlfrf, hz: flo
 
 def steady_states_result(
     loaded: LoadedConfig,
-    engaged: str | None,
-    dmf: bool,
-    reduced: bool,
+    variant: Variant,
     scenario: str | None,
     rpm: float | tuple[float, float] | None,
     frequency: float | tuple[float, float] | None,
@@ -102,7 +101,7 @@ def steady_states_result(
     tolerance: float,
 ) -> SteadyStates:
     """Every distinct steady state at each speed of ``rpm`` or ``frequency`` (module
-    docstring), on the variant's time model."""
+    docstring), on ``variant``'s time model."""
     from ..analysis.periodic import common_base, response_harmonic
     from ..analysis.time.branches import Runs, check_search, every_state
     from ..analysis.time.steady_states import SpeedStates, SteadyStates, state_of
@@ -123,7 +122,7 @@ def steady_states_result(
                 "a frequency sweep needs nlfrf.amplitude (the 0-peak harmonic torque)"
             )
         name, chosen = "nlfrf", Scenario(mean_torque=hb.mean_torque)
-        model, more = time_model(loaded, chosen, 0.0, engaged, dmf, reduced)
+        model, more = time_model(loaded, chosen, 0.0, variant)
         exs = [harmonic_torque(loaded, model, hb, f) for f in frequencies_of(frequency, points)]
         bases, base_order, k = [TWO_PI * f for f in frequencies_of(frequency, points)], None, 1
         notes.append(f"harmonic torque nlfrf.amplitude {hb.amplitude:g} N·m at {exs[0].at!r}, "
@@ -131,7 +130,7 @@ def steady_states_result(
     else:
         name, chosen = pick_scenario(loaded, spec, scenario)
         speeds = speeds_of(loaded, chosen, rpm, points)
-        model, more = time_model(loaded, chosen, speeds[0], engaged, dmf, reduced)
+        model, more = time_model(loaded, chosen, speeds[0], variant)
         exs = [excitation(loaded, model, chosen, r) for r in speeds]
         orders = [
             float(o) for o, a in zip(exs[0].orders, exs[0].amplitudes, strict=True) if a != 0.0
