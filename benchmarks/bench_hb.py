@@ -44,7 +44,7 @@ def main() -> None:
     args = parser.parse_args()
     d = dt.load(PAIR)
     spec = d.loaded.config.nlfrf
-    model, _ = time_model(d.loaded, Scenario(mean_torque=spec.mean_torque), 0.0)
+    model, _ = time_model(d.loaded, Scenario(mean_torque=spec.mean_torque))
     method = resolve_method(d.loaded.config.simulate, [])
     omegas = np.linspace(*spec.omega, args.speeds)
 

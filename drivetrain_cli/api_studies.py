@@ -359,7 +359,7 @@ class StudiesMixin:
             raise DrivetrainError("compare_dmf runs both flywheels: use dmf=False")
         sides = []
         for dmf in (False, True) if compare_dmf else (bool(self.settings.dmf),):
-            model, notes = time_model(loaded, chosen, speeds[0], replace(variant, dmf=dmf))
+            model, notes = time_model(loaded, chosen, replace(variant, dmf=dmf))
             sides.append(
                 simulation_of(
                     loaded,

@@ -68,7 +68,7 @@ def _time_check(d, r, picks: list[int]) -> None:
     1e-9, contact switches located) keeps a first harmonic within 1 % of the HB's on every
     DOF after 60 periods."""
     b = r.branches[0]
-    model, _ = time_model(d.loaded, Scenario(mean_torque=1.0), 0.0)
+    model, _ = time_model(d.loaded, Scenario(mean_torque=1.0))
     k = np.arange(1, r.harmonics + 1)
     for i in picks:
         w = float(b.omega[i])
@@ -155,7 +155,7 @@ def test_rpm_sweep_in_contact_is_the_tangent_model_order_response() -> None:
     from drivetrain_cli.studies.simulate import pick_scenario
 
     _, chosen = pick_scenario(d.loaded, d.loaded.config.simulate, None)
-    model, _ = time_model(d.loaded, chosen, 1000.0)
+    model, _ = time_model(d.loaded, chosen)
     b = r.branches[0]
     e = model.system.selector("rotor")
     C = model.C + model.C_contact

@@ -111,7 +111,7 @@ def test_a_stable_separating_branch_of_the_gear_pair_matches_simulate():
     b, r = result.branches[best[0]], result.rattle[best[0]]
     i = best[1]
     w = float(b.omega[i])
-    model, _ = time_model(d.loaded, Scenario(mean_torque=1.0), 0.0)
+    model, _ = time_model(d.loaded, Scenario(mean_torque=1.0))
     ex = Excitation("b", w * 30.0 / np.pi, 1.0, np.array([1.0]), np.array([0.45]))
     T = 2.0 * np.pi / w
     h = simulate(model, ex, 80 * T, 60 * T, method=COMPILED, rtol=1e-9,

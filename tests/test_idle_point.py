@@ -49,7 +49,7 @@ def _idle_run(d: dt.Driveline, periods: int = 40):
     loaded = d.loaded
     _, scenario = pick_scenario(loaded, loaded.config.simulate, "idle")
     rpm = loaded.config.engine.idle_rpm
-    model, _ = time_model(loaded, scenario, rpm)
+    model, _ = time_model(loaded, scenario)
     ex = excitation(loaded, model, scenario, rpm)
     period = 60.0 / rpm
     h = simulate(model, ex, periods * period, periods / 2 * period, method=FAST, rtol=1e-9)
@@ -81,7 +81,7 @@ def test_the_idle_scenario_takes_engine_idle(tmp_path: Path) -> None:
     d = dt.load(_truck(tmp_path))
     _, scenario = pick_scenario(d.loaded, d.loaded.config.simulate, "idle")
     assert (scenario.mean_torque, scenario.harmonic_scale, scenario.drag_factor) == (60, 0.1, 2)
-    model, _ = time_model(d.loaded, scenario, 600.0)
+    model, _ = time_model(d.loaded, scenario)
     ex = excitation(d.loaded, model, scenario, 600.0)
     assert ex.amplitudes == pytest.approx([90.0])  # 0.1 × 900 N·m
     assert ex.mean_torque == 60.0
@@ -118,7 +118,7 @@ def test_time_model_damping_is_the_tangent_models(tmp_path: Path) -> None:
     network's drive-stage spring (solve_modes' Rayleigh quotients read the springs): ζ of the
     tangent model's modes at 2.51 and 19.52 Hz were 0.073 and 0.069 instead of 0.04."""
     d = dt.load(_truck(tmp_path, idle=None))
-    model, _ = time_model(d.loaded, Scenario(mean_torque=60.0), 600.0)
+    model, _ = time_model(d.loaded, Scenario(mean_torque=60.0))
     k = 2000.0  # the idle stage
     springs = tuple(
         replace(s, stiffness=k) if s.name == "clutch" else s for s in model.system.springs

@@ -67,7 +67,7 @@ def test_the_time_model_winds_the_clutch_the_other_way() -> None:
     for sign in (1.0, -1.0):
         loaded = two_gear("100 N*m", f"{sign * 100.0} N*m")
         scenario = loaded.config.simulate.scenarios["coast"]
-        models[sign], _ = time_model(loaded, scenario, 2000.0)
+        models[sign], _ = time_model(loaded, scenario)
     np.testing.assert_array_equal(models[1.0].K_tangent, models[-1.0].K_tangent)
     curve = staged_curve(two_gear("100 N*m").network())
     assert curve.operating_angle(-100.0) < 0.0

@@ -61,7 +61,7 @@ def test_the_ramp_excitation_follows_each_source_at_its_speed() -> None:
     both mean torques act throughout."""
     d = dt.load(CONFIGS / "e_axle_two_motors.yaml")
     scenario = Scenario(kind="runup", rpm_range=(1400.0, 2000.0), ramp=1000.0)
-    model, _ = time_model(d.loaded, scenario, 1300.0)
+    model, _ = time_model(d.loaded, scenario)
     ex = excitation(d.loaded, model, scenario, 1300.0, 1000.0, (1300.0, 2000.0))
     assert dict(ex.means) == {"rotor": 150.0, "g1": -50.0}
     assert ex.sites == ("rotor", "g1")

@@ -28,7 +28,7 @@ FAST = COMPILED if kernel.available() else "DOP853"
 def _run():
     d = dt.load(P2)
     scenario = Scenario()
-    model, _ = time_model(d.loaded, scenario, RPM)
+    model, _ = time_model(d.loaded, scenario)
     ex = excitation(d.loaded, model, scenario, RPM)
     period = 3 * 60.0 / RPM  # the wheel's order 1/3 of the crank repeats every 3 turns
     h = simulate(model, ex, 40 * period, 20 * period, method=FAST, rtol=1e-9)
@@ -38,7 +38,7 @@ def _run():
 def test_simulate_excites_every_source_at_its_dof() -> None:
     d = dt.load(P2)
     scenario = Scenario()
-    model, _ = time_model(d.loaded, scenario, RPM)
+    model, _ = time_model(d.loaded, scenario)
     ex = excitation(d.loaded, model, scenario, RPM)
     assert set(ex.sites) == {"crank", "rotor", "wheels"}
     k = [j for j, (o, s) in enumerate(zip(ex.orders, ex.sites, strict=True)) if o == 2.0]
@@ -66,7 +66,7 @@ def test_linear_start_is_the_superposition() -> None:
     the engine's alone plus the motor's alone."""
     d = dt.load(P2)
     scenario = Scenario()
-    model, _ = time_model(d.loaded, scenario, RPM)
+    model, _ = time_model(d.loaded, scenario)
     ex = excitation(d.loaded, model, scenario, RPM)
     both, _ = linear_steady(model, ex, 0.01)
     parts = [

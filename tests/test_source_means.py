@@ -43,7 +43,7 @@ def test_the_mean_force_is_each_source_at_its_dof_plus_the_road_load() -> None:
     """F = 150·s_rotor − 50·s_g1 (g1 counter-rotates: a driving torque acts along its rotation)
     + the road load at v, which takes the power of both: φᵀF = 0 on the rigid-body mode."""
     d = dt.load(CONFIG)
-    model, _ = time_model(d.loaded, Scenario(), RPM)
+    model, _ = time_model(d.loaded, Scenario())
     ex = excitation(d.loaded, model, Scenario(), RPM)
     assert dict(ex.means) == {"rotor": 150.0, "g1": -50.0}
     F = mean_forces(model, ex)
@@ -61,7 +61,7 @@ def test_linear_limit_with_the_means_applied_equals_orders(order: float) -> None
     ripple equals `orders`' superposition at every DOF (the linear steady state about the
     static state of the means)."""
     d = dt.load(CONFIG)
-    model, _ = time_model(d.loaded, Scenario(), RPM)
+    model, _ = time_model(d.loaded, Scenario())
     ex = excitation(d.loaded, model, Scenario(), RPM)
     period = 41 * 60.0 / RPM  # orders 24 and 12·17/41 of the rotor repeat every 41 turns
     h = simulate(model, ex, 3 * period, period, method=FAST, rtol=1e-9)
@@ -80,7 +80,7 @@ def test_linear_limit_with_the_means_applied_equals_orders(order: float) -> None
 def test_a_mean_given_twice_at_the_engine_role_is_refused() -> None:
     d = dt.load(CONFIG)
     scenario = Scenario(mean_torque=150.0)
-    model, _ = time_model(d.loaded, scenario, RPM)
+    model, _ = time_model(d.loaded, scenario)
     with pytest.raises(ConfigError, match=r"given twice.*'main machine'"):
         excitation(d.loaded, model, scenario, RPM)
 
@@ -104,7 +104,7 @@ def test_the_means_follow_the_topology_not_names_or_order(tmp_path: Path) -> Non
     path = tmp_path / "renamed.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
     d = dt.load(path)
-    model, _ = time_model(d.loaded, Scenario(), RPM)
+    model, _ = time_model(d.loaded, Scenario())
     ex = excitation(d.loaded, model, Scenario(), RPM)
     assert dict(ex.means) == {"Xrotor": 150.0, "Xg1": -50.0}
     names = ["left half-shaft", "right half-shaft"]

@@ -47,7 +47,7 @@ def config(tmp_path: Path, drive_stiffness: str) -> str:
 def run(path: str, dmf: bool):
     loaded = load(path)
     scenario = Scenario(mean_torque=100.0)
-    model, _ = time_model(loaded, scenario, 1500.0, Variant(dmf=dmf))
+    model, _ = time_model(loaded, scenario, Variant(dmf=dmf))
     ex = excitation(loaded, model, scenario, 1500.0)
     return model, simulate(model, ex, 0.12, 0.04, method="DOP853", rtol=1e-7)
 
@@ -80,7 +80,7 @@ def test_the_smf_run_does_see_its_clutch_stages(pair):
 def test_dmf_run_clutch_is_the_linear_clutch_stiffness(pair):
     """The DMF's clutch in the time model is dmf.clutch_stiffness, as the linear --dmf model."""
     loaded = load(pair[0])
-    model, _ = time_model(loaded, Scenario(mean_torque=100.0), 1500.0, Variant(dmf=True))
+    model, _ = time_model(loaded, Scenario(mean_torque=100.0), Variant(dmf=True))
     np.testing.assert_allclose(model.K_tangent, model.system.K)
     clutch = next(s for s in model.system.springs if s.name == "clutch")
     assert clutch.stiffness == pytest.approx(10000.0)

@@ -123,7 +123,7 @@ def test_backlash_in_contact_with_the_default_contact_damper_is_the_api_frf(path
     driveline = load_driveline(path)
     loaded = driveline.loaded
     scenario = Scenario(mean_torque=150.0, harmonic_scale=scale)
-    model, _ = time_model(loaded, scenario, rpm)
+    model, _ = time_model(loaded, scenario)
     assert model.names_b and np.all(model.backlash.damping > 0.0)
     ex = excitation(loaded, model, scenario, rpm)
     h, fit = steady_fit(model, ex, periods=periods, settle=settle)
@@ -144,7 +144,7 @@ def test_e_axle_simulate_equals_orders_at_every_dof():
     driveline = load_driveline(E_AXLE)
     loaded = driveline.loaded
     scenario = Scenario(mean_torque=150.0)
-    model, _ = time_model(loaded, scenario, 1681.0)
+    model, _ = time_model(loaded, scenario)
     ex = excitation(loaded, model, scenario, 1681.0)
     _, fit = steady_fit(model, ex, periods=200, settle=120)
     engine, _ = engine_of(loaded)

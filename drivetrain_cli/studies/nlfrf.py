@@ -93,7 +93,7 @@ def nlfrf_result(
             return sources_nlfrf(loaded, variant, (lo, hi), H, scenario, notes)
         engine, _ = engine_of(loaded)
         name, chosen = pick_scenario(loaded, sim, scenario)
-        model, more = time_model(loaded, chosen, lo, variant)
+        model, more = time_model(loaded, chosen, variant)
         orders = [h.order for h in engine.harmonics]
         if not orders:
             raise OptionError("an rpm sweep needs engine.harmonics (the orders to apply)")
@@ -115,7 +115,7 @@ def nlfrf_result(
         return with_meshes(found, model, sim)
     if spec.amplitude is None:
         raise OptionError("a frequency sweep needs nlfrf.amplitude (the 0-peak harmonic torque)")
-    model, more = time_model(loaded, Scenario(mean_torque=spec.mean_torque), 0.0, variant)
+    model, more = time_model(loaded, Scenario(mean_torque=spec.mean_torque), variant)
     system = model.system
     at = spec.excite or system.roles.get("engine", system.dofs[0])
     if at not in system.dofs and at not in getattr(system, "nodes", ()):

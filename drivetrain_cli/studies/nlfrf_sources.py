@@ -37,7 +37,7 @@ def sources_nlfrf(
 
     lo, hi = span
     name, chosen = pick_scenario(loaded, loaded.config.simulate or Simulate(), scenario)
-    model, more = time_model(loaded, chosen, lo, variant)
+    model, more = time_model(loaded, chosen, variant)
     first = excitation(loaded, model, chosen, lo)
     orders = sorted({float(o) for o in first.orders})
     try:

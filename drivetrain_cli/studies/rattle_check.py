@@ -41,7 +41,7 @@ def rattle_limit(loaded: LoadedConfig, check: Any, variant: Variant) -> Any:
     spec = loaded.config.simulate or Simulate()
     name, scenario = pick_scenario(loaded, spec, check.scenario)
     speeds = speeds_of(loaded, scenario, check.rpm, 1)
-    model, notes = time_model(loaded, scenario, speeds[0], Variant(variant.engaged, variant.dmf))
+    model, notes = time_model(loaded, scenario, Variant(variant.engaged, variant.dmf))
     if not model.names_b:
         raise ModelError("a rattle check needs a gear mesh with a backlash in its variant")
     run = simulation_of(loaded, model, spec, name, scenario, speeds, spec.duration, notes).runs[0]

@@ -96,7 +96,7 @@ def run_up_result(
     spec = loaded.config.simulate or Simulate()
     name, chosen = pick_scenario(loaded, spec, scenario)
     span = ramp_span(chosen, rpm)
-    model, notes = time_model(loaded, chosen, span[0], variant)
+    model, notes = time_model(loaded, chosen, variant)
     if not model.names_b:
         raise ModelError(
             f"a run-up tracks the wheels of the gear meshes with a backlash; {model.system.name} "

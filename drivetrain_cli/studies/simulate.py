@@ -115,7 +115,6 @@ def _staged_clutch(network):
 def time_model(
     loaded: LoadedConfig,
     scenario: Scenario,
-    rpm: float,
     variant: Variant | None = None,
 ) -> tuple[TimeModel, list[str]]:
     """The time-domain model of the config's ``variant`` (default the config's own), and notes

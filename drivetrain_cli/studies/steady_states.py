@@ -122,7 +122,7 @@ def steady_states_result(
                 "a frequency sweep needs nlfrf.amplitude (the 0-peak harmonic torque)"
             )
         name, chosen = "nlfrf", Scenario(mean_torque=hb.mean_torque)
-        model, more = time_model(loaded, chosen, 0.0, variant)
+        model, more = time_model(loaded, chosen, variant)
         exs = [harmonic_torque(loaded, model, hb, f) for f in frequencies_of(frequency, points)]
         bases, base_order, k = [TWO_PI * f for f in frequencies_of(frequency, points)], None, 1
         notes.append(f"harmonic torque nlfrf.amplitude {hb.amplitude:g} N·m at {exs[0].at!r}, "
@@ -130,7 +130,7 @@ def steady_states_result(
     else:
         name, chosen = pick_scenario(loaded, spec, scenario)
         speeds = speeds_of(loaded, chosen, rpm, points)
-        model, more = time_model(loaded, chosen, speeds[0], variant)
+        model, more = time_model(loaded, chosen, variant)
         exs = [excitation(loaded, model, chosen, r) for r in speeds]
         orders = [
             float(o) for o, a in zip(exs[0].orders, exs[0].amplitudes, strict=True) if a != 0.0
