@@ -22,7 +22,7 @@ def test_load_imports_every_module_that_defines_a_kind() -> None:
     defining = {
         "drivetrain_cli." + ".".join(p.relative_to(package).with_suffix("").parts)
         for p in package.rglob("*.py")
-        if re.search(r"^class \w+\(Results\):", p.read_text(encoding="utf-8"), re.M)
+        if re.search(r'^    kind = "\w', p.read_text(encoding="utf-8"), re.M)  # a named kind
     }
     assert defining == set(RESULTS_MODULES)
 

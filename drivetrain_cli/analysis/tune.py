@@ -70,7 +70,20 @@ def shrunk_box(
 
 
 @dataclass(frozen=True, repr=False, eq=False)
-class DesignTuning(Results):
+class TuneSearch(Results):
+    """The fields every tune result has (:func:`search_payload`). name : the model. paths,
+    low, high : the parameters and their bounds (SI). seed, samples : of the search."""
+
+    name: str
+    paths: tuple[str, ...]
+    low: np.ndarray
+    high: np.ndarray
+    seed: int
+    samples: int
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class DesignTuning(TuneSearch):
     """The candidates of a tuning run and the best of them.
 
     name : the model. paths, low, high : the parameters and their bounds (SI). seed, samples :
@@ -84,12 +97,6 @@ class DesignTuning(Results):
 
     kind = "tune"
 
-    name: str
-    paths: tuple[str, ...]
-    low: np.ndarray
-    high: np.ndarray
-    seed: int
-    samples: int
     values: np.ndarray
     checks: tuple[str, ...]
     margins: tuple[tuple[float, ...], ...]

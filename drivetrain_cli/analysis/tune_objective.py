@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 
 from .checks import CheckOutcome
-from .results import Results, ResultTable
-from .tune import normalised_margin, search_payload
+from .results import ResultTable
+from .tune import TuneSearch, normalised_margin, search_payload
 
 Response = Callable[[np.ndarray], np.ndarray]  # unit design (p,) -> (f,) |H| on the grid
 
@@ -98,7 +98,7 @@ def local_peaks(grid: np.ndarray, values: np.ndarray, level: float, rtol: float 
 
 
 @dataclass(frozen=True, repr=False, eq=False)
-class ObjectiveTuning(Results):
+class ObjectiveTuning(TuneSearch):
     """The optimum of a tuning run with an objective.
 
     name : the model. paths, low, high : the parameters and their bounds (SI). seed, samples :
@@ -116,12 +116,6 @@ class ObjectiveTuning(Results):
 
     kind = "tune-objective"
 
-    name: str
-    paths: tuple[str, ...]
-    low: np.ndarray
-    high: np.ndarray
-    seed: int
-    samples: int
     quantity: str
     response: str
     excite: str

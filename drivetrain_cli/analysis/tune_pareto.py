@@ -10,12 +10,12 @@ from typing import Any
 import numpy as np
 
 from .checks import CheckOutcome
-from .results import Results, ResultTable
-from .tune import search_payload
+from .results import ResultTable
+from .tune import TuneSearch, search_payload
 
 
 @dataclass(frozen=True, repr=False, eq=False)
-class ParetoTuning(Results):
+class ParetoTuning(TuneSearch):
     """The candidates of a two-objective tuning run and their Pareto front.
 
     name : the model. paths, low, high : the parameters and their bounds (SI). seed, samples :
@@ -29,12 +29,6 @@ class ParetoTuning(Results):
 
     kind = "tune-pareto"
 
-    name: str
-    paths: tuple[str, ...]
-    low: np.ndarray
-    high: np.ndarray
-    seed: int
-    samples: int
     quantities: tuple[str, str]
     goals: tuple[str, str]
     units: tuple[str, str]
