@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from . import literal_texts, pyplot
+from . import literal_texts, pyplot, wrapped
 
 
 def tune_figure(
@@ -25,7 +25,7 @@ def tune_figure(
         ax.set_xlabel(f"{path} [SI]")
         ax.set_ylabel("least margin / limit [%]")
         ax.legend(fontsize="small")
-    fig.suptitle(title)
+    fig.suptitle(wrapped(title, fig))
     literal_texts(fig)
     fig.tight_layout()
     return fig
@@ -42,7 +42,7 @@ def objective_figure(
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("|H| (0-peak response per N·m)")
     ax.legend(fontsize="small")
-    ax.set_title(title, fontsize="small")
+    ax.set_title(wrapped(title, fig, 8.33), fontsize="small")
     literal_texts(fig)
     fig.tight_layout()
     return fig
@@ -55,7 +55,7 @@ def cases_figure(cases: Sequence[str], values: Sequence[float], unit: str, title
     ax.bar(range(len(cases)), values, color="C0")
     ax.set_xticks(range(len(cases)), cases, rotation=60, ha="right", fontsize="small")
     ax.set_ylabel(f"metric at the optimum [{unit}]")
-    ax.set_title(title, fontsize="small")
+    ax.set_title(wrapped(title, fig, 8.33), fontsize="small")
     literal_texts(fig)
     fig.tight_layout()
     return fig
@@ -84,7 +84,7 @@ def pareto_figure(
     ax.set_xlabel(labels[0])
     ax.set_ylabel(labels[1])
     ax.legend(fontsize="small")
-    ax.set_title(title, fontsize="small")
+    ax.set_title(wrapped(title, fig, 8.33), fontsize="small")
     literal_texts(fig)
     fig.tight_layout()
     return fig
